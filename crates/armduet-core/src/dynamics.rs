@@ -1,0 +1,350 @@
+//! Rigid-body dynamics of a six-joint standard-DH chain by the recursive
+//! Newton-Euler equations (Luh, Walker and Paul 1980), written in each link's
+//! own frame, with an optional payload in the hand, motor rotor inertia
+//! reflected through the gears, and friction.
+//!
+//! The equation of motion is eq. (3.20) of the thesis plus the drive terms:
+//! tau = D(q) qddot + h(q, qdot) + c(q) + f(qdot), where D includes the
+//! reflected rotor inertia G^2 J_m on its diagonal and f is joint friction
+//! (zero unless enabled).
+
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+use crate::dh::DhChain;
+use crate::error::{ensure_finite, Error, Result};
+use crate::limits::Joints;
+
+/// Mass properties of one link, in that link's DH frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkInertia {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the link frame (m).
+    pub com: Vector3<f64>,
+    /// Inertia tensor about the centre of mass, link-frame axes (kg m^2).
+    pub inertia: Matrix3<f64>,
+}
+
+impl LinkInertia {
+    /// A body with no mass.
+    pub fn zero() -> Self {
+        Self { mass: 0.0, com: Vector3::zeros(), inertia: Matrix3::zeros() }
+    }
+
+    /// Mass properties of the rigid union of `self` and `other` (same frame).
+    pub fn combined(&self, other: &LinkInertia) -> LinkInertia {
+        let mass = self.mass + other.mass;
+        if mass <= 0.0 {
+            return LinkInertia { mass: 0.0, com: Vector3::zeros(), inertia: self.inertia + other.inertia };
+        }
+        let com = (self.com * self.mass + other.com * other.mass) / mass;
+        // Parallel-axis theorem: I_c + m (|d|^2 E - d d^T), d from the new centre.
+        let shift = |b: &LinkInertia| {
+            let d = b.com - com;
+            b.inertia + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * b.mass
+        };
+        LinkInertia { mass, com, inertia: shift(self) + shift(other) }
+    }
+
+    /// Checks finiteness, a non-negative mass, and a symmetric inertia tensor.
+    /// The triangle inequality is not required: the published PUMA 560 link 3
+    /// violates it (see `puma560`), and Newton-Euler does not need it.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `what` and the defect.
+    pub fn validate(&self, what: &str) -> Result<()> {
+        let all: Vec<f64> = std::iter::once(self.mass)
+            .chain(self.com.iter().copied())
+            .chain(self.inertia.iter().copied())
+            .collect();
+        if let Some(v) = all.iter().find(|v| !v.is_finite()) {
+            return Err(Error::InvalidParameter { name: what.to_string(), detail: format!("contains {v}") });
+        }
+        if self.mass < 0.0 {
+            return Err(Error::InvalidParameter {
+                name: format!("{what}.mass"),
+                detail: format!("must be >= 0 kg, got {}", self.mass),
+            });
+        }
+        let asym = (self.inertia - self.inertia.transpose()).abs().max();
+        if asym > 1e-12 * (1.0 + self.inertia.abs().max()) {
+            return Err(Error::InvalidParameter {
+                name: format!("{what}.inertia"),
+                detail: format!("is not symmetric (max |I - I^T| = {asym:.3e} kg m^2)"),
+            });
+        }
+        if let Some(i) = (0..3).find(|&i| self.inertia[(i, i)] < 0.0) {
+            return Err(Error::InvalidParameter {
+                name: format!("{what}.inertia"),
+                detail: format!("diagonal element {i} is negative ({})", self.inertia[(i, i)]),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A load rigidly held by the hand, in the hand frame (the frame of link 6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Payload {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the hand frame (m).
+    pub com: Vector3<f64>,
+    /// Inertia about its centre of mass, hand-frame axes (kg m^2).
+    pub inertia: Matrix3<f64>,
+}
+
+impl Payload {
+    /// No payload.
+    pub fn none() -> Self {
+        Self { mass: 0.0, com: Vector3::zeros(), inertia: Matrix3::zeros() }
+    }
+
+    /// A point mass (kg) at `com` (m, hand frame).
+    pub fn point(mass: f64, com: Vector3<f64>) -> Self {
+        Self { mass, com, inertia: Matrix3::zeros() }
+    }
+
+    /// Checks the payload like a link.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `payload` and the defect.
+    pub fn validate(&self) -> Result<()> {
+        self.as_link().validate("payload")
+    }
+
+    fn as_link(&self) -> LinkInertia {
+        LinkInertia { mass: self.mass, com: self.com, inertia: self.inertia }
+    }
+}
+
+impl Default for Payload {
+    fn default() -> Self {
+        Self::none()
+    }
+}
+
+/// A joint drive: rotor inertia and gear ratio, plus friction on the joint side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Rotor inertia on the motor side (kg m^2).
+    pub motor_inertia: f64,
+    /// Gear ratio G (motor angle / joint angle); its sign does not matter here.
+    pub gear_ratio: f64,
+    /// Viscous friction on the joint side (N m s / rad).
+    pub viscous: f64,
+    /// Coulomb friction on the joint side for positive velocity (N m, >= 0).
+    pub coulomb_positive: f64,
+    /// Coulomb friction on the joint side for negative velocity (N m, >= 0, applied as -value).
+    pub coulomb_negative: f64,
+}
+
+impl Drive {
+    /// Rotor inertia seen at the joint, G^2 J_m (kg m^2).
+    pub fn reflected_inertia(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.motor_inertia
+    }
+
+    /// Friction torque (N m) at joint velocity `qd` (rad/s).
+    pub fn friction(&self, qd: f64) -> f64 {
+        let coulomb = if qd > 0.0 {
+            self.coulomb_positive
+        } else if qd < 0.0 {
+            -self.coulomb_negative
+        } else {
+            0.0
+        };
+        self.viscous * qd + coulomb
+    }
+}
+
+/// Everything the Newton-Euler recursion needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidBodyModel {
+    /// Kinematic chain.
+    pub chain: DhChain,
+    /// Links 1..6 in their DH frames.
+    pub links: [LinkInertia; 6],
+    /// Drives 1..6.
+    pub drives: [Drive; 6],
+    /// Include the reflected rotor inertia G^2 J_m in D(q).
+    pub motor_inertia: bool,
+    /// Include friction f(qdot) in inverse dynamics.
+    pub friction: bool,
+    /// Gravitational acceleration in the base frame (m/s^2), e.g. (0, 0, -9.81).
+    pub gravity: Vector3<f64>,
+}
+
+/// Which terms of the equation of motion to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Terms {
+    gravity: bool,
+    drives: bool,
+}
+
+impl RigidBodyModel {
+    /// Checks the model's parameters.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the link or drive.
+    pub fn validate(&self) -> Result<()> {
+        for (i, l) in self.links.iter().enumerate() {
+            l.validate(&format!("links[{}]", i + 1))?;
+        }
+        ensure_finite("gravity", self.gravity.as_slice())?;
+        for (i, d) in self.drives.iter().enumerate() {
+            let non_negative = [d.motor_inertia, d.viscous, d.coulomb_positive, d.coulomb_negative];
+            if !d.gear_ratio.is_finite() || non_negative.iter().any(|v| !v.is_finite() || *v < 0.0) {
+                return Err(Error::InvalidParameter {
+                    name: format!("drives[{}]", i + 1),
+                    detail: format!(
+                        "gear ratio must be finite, rotor inertia and friction finite and >= 0; got {d:?}"
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Inverse dynamics tau(q, qdot, qddot) (N m) by recursive Newton-Euler,
+    /// with gravity, drives as configured, and `payload` in the hand.
+    pub fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
+        self.rne(q, qd, qdd, payload, Terms { gravity: true, drives: true })
+    }
+
+    /// Gravity torques c(q) of eq. (3.20) (N m): the torques that hold the arm still.
+    pub fn gravity_torques(&self, q: &Joints, payload: &Payload) -> Joints {
+        let zero = Joints::zeros();
+        self.rne(q, &zero, &zero, payload, Terms { gravity: true, drives: false })
+    }
+
+    /// Coriolis and centrifugal torques h(q, qdot) of eq. (3.20) (N m), without friction.
+    pub fn coriolis_torques(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
+        self.rne(q, qd, &Joints::zeros(), payload, Terms { gravity: false, drives: false })
+    }
+
+    /// Friction torques f(qdot) (N m); zero when friction is off.
+    pub fn friction_torques(&self, qd: &Joints) -> Joints {
+        if !self.friction {
+            return Joints::zeros();
+        }
+        Joints::from_fn(|i, _| self.drives[i].friction(qd[i]))
+    }
+
+    /// The joint-space inertia matrix D(q) of eq. (3.20) (kg m^2), symmetric
+    /// positive definite, including reflected rotor inertia when enabled.
+    /// Column j is the Newton-Euler torque for a unit acceleration of joint j
+    /// at rest without gravity.
+    pub fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
+        let zero = Joints::zeros();
+        let mut d = Matrix6::zeros();
+        let rot = self.rotations(q);
+        let links = self.links_with(payload);
+        for j in 0..6 {
+            let mut e = Joints::zeros();
+            e[j] = 1.0;
+            let col = self.rne_with(&rot, &links, &zero, &e, Vector3::zeros());
+            d.set_column(j, &col);
+        }
+        // Newton-Euler columns are symmetric only to rounding; make D exactly so.
+        d = (d + d.transpose()) * 0.5;
+        if self.motor_inertia {
+            for i in 0..6 {
+                d[(i, i)] += self.drives[i].reflected_inertia();
+            }
+        }
+        d
+    }
+
+    /// Forward dynamics qddot = D^-1 (tau - h - c - f) (rad/s^2).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] if D(q) is not positive definite (only possible
+    /// for user-supplied parameters without rotor inertia and with massless links).
+    pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
+        let bias = self.inverse_dynamics(q, qd, &Joints::zeros(), payload);
+        let d = self.mass_matrix(q, payload);
+        let chol = d.cholesky().ok_or_else(|| Error::Singular {
+            what: "the mass matrix D(q)",
+            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
+        })?;
+        Ok(chol.solve(&(tau - bias)))
+    }
+
+    /// Rotation of frame i in frame i-1 for each link.
+    fn rotations(&self, q: &Joints) -> [Matrix3<f64>; 6] {
+        std::array::from_fn(|i| self.chain.links[i].rotation(q[i]))
+    }
+
+    /// Link 6 merged with the payload.
+    fn links_with(&self, payload: &Payload) -> [LinkInertia; 6] {
+        let mut links = self.links;
+        if payload.mass != 0.0 || payload.inertia != Matrix3::zeros() {
+            links[5] = links[5].combined(&payload.as_link());
+        }
+        links
+    }
+
+    fn rne(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload, terms: Terms) -> Joints {
+        let rot = self.rotations(q);
+        let links = self.links_with(payload);
+        // Gravity enters as an upward acceleration of the base (Luh-Walker-Paul).
+        let base_acc = if terms.gravity { -self.gravity } else { Vector3::zeros() };
+        let mut tau = self.rne_with(&rot, &links, qd, qdd, base_acc);
+        if terms.drives {
+            if self.motor_inertia {
+                for i in 0..6 {
+                    tau[i] += self.drives[i].reflected_inertia() * qdd[i];
+                }
+            }
+            tau += self.friction_torques(qd);
+        }
+        tau
+    }
+
+    /// The recursion itself, every vector of link i in frame i.
+    fn rne_with(
+        &self,
+        rot: &[Matrix3<f64>; 6],
+        links: &[LinkInertia; 6],
+        qd: &Joints,
+        qdd: &Joints,
+        base_acc: Vector3<f64>,
+    ) -> Joints {
+        let z0 = Vector3::z();
+        let mut w = Vector3::zeros();
+        let mut wd = Vector3::zeros();
+        let mut vd = base_acc;
+        let mut force = [Vector3::zeros(); 6];
+        let mut moment = [Vector3::zeros(); 6];
+        let mut pstar = [Vector3::zeros(); 6];
+        // Outward: velocities and accelerations of each link frame.
+        for i in 0..6 {
+            let rt = rot[i].transpose();
+            let p = self.chain.links[i].offset_in_own_frame();
+            pstar[i] = p;
+            let w_prev = w;
+            w = rt * (w_prev + z0 * qd[i]);
+            wd = rt * (wd + z0 * qdd[i] + w_prev.cross(&(z0 * qd[i])));
+            vd = wd.cross(&p) + w.cross(&w.cross(&p)) + rt * vd;
+            let link = &links[i];
+            let acc_com = wd.cross(&link.com) + w.cross(&w.cross(&link.com)) + vd;
+            force[i] = acc_com * link.mass;
+            moment[i] = link.inertia * wd + w.cross(&(link.inertia * w));
+        }
+        // Inward: forces f_i and moments n_i exerted on link i by link i-1,
+        // n_i about origin i-1, both in frame i.
+        let mut f = Vector3::zeros();
+        let mut n = Vector3::zeros();
+        let mut tau = Joints::zeros();
+        for i in (0..6).rev() {
+            let (f_next, n_next) = if i < 5 { (rot[i + 1] * f, rot[i + 1] * n) } else { (f, n) };
+            let p = pstar[i];
+            n = n_next + p.cross(&f_next) + (p + links[i].com).cross(&force[i]) + moment[i];
+            f = f_next + force[i];
+            // z_{i-1} in frame i is the last row of Rz(q)Rx(alpha): (0, sin alpha, cos alpha).
+            tau[i] = n.dot(&rot[i].row(2).transpose());
+        }
+        tau
+    }
+}

@@ -1,0 +1,37 @@
+//! # armduet-core
+//!
+//! The algorithms of armduet, free of Python and I/O: the robot model
+//! (kinematics, inverse kinematics, Jacobians, Newton-Euler dynamics, torque
+//! envelope) after B. H. Lee, *An Approach to Motion Planning and Motion
+//! Control of Two Robots in a Common Workspace* (University of Michigan, 1985).
+//!
+//! Units are SI throughout: metres, radians, seconds, kilograms, newton metres.
+//! Orientation is R = Rz(gamma) Ry(beta) Rx(alpha) (the thesis's eq. 2.2).
+//!
+//! ```
+//! use armduet_core::prelude::*;
+//! let puma = Puma560::new();
+//! let q = Joints::from([0.1, -0.5, 0.3, 0.2, 0.4, -0.1]);
+//! let pose = puma.fk(&q);
+//! let solutions = puma.ik(&pose, &IkQuery::default()).unwrap();
+//! assert!(solutions.iter().any(|s| (s.q - q).norm() < 1e-9));
+//! ```
+
+pub mod dh;
+pub mod dynamics;
+pub mod error;
+pub mod limits;
+pub mod pose;
+pub mod puma560;
+pub mod robot;
+pub mod tolerance;
+
+/// The names most programs need.
+pub mod prelude {
+    pub use crate::dynamics::Payload;
+    pub use crate::error::{Error, Result};
+    pub use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+    pub use crate::pose::{euler_from_rotation, rotation_from_euler, Pose};
+    pub use crate::puma560::Puma560;
+    pub use crate::robot::{Arm, Configuration, IkQuery, IkSolution};
+}

@@ -1,0 +1,342 @@
+//! The PUMA 560 of the thesis: Appendix A geometry, the closed-form forward
+//! kinematics of Appendix B, the analytic inverse kinematics of Appendix D,
+//! published inertial and drive parameters, and its torque envelope.
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+use crate::dh::{DhChain, DhLink};
+use crate::dynamics::{Drive, LinkInertia, Payload, RigidBodyModel};
+use crate::error::{Error, Result, Unreachable};
+use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+use crate::pose::{wrap_angle, Pose};
+use crate::robot::{Arm, Configuration, IkSolution};
+use crate::tolerance::{REACH_SLACK, WRIST_SINGULAR_SIN};
+
+/// Appendix A: a2 (m).
+pub const A2: f64 = 0.432;
+/// Appendix A: d2, the shoulder offset (m).
+pub const D2: f64 = 0.1485;
+/// Appendix A: a3 (m).
+pub const A3: f64 = -0.02032;
+/// Appendix A: d4, the forearm length (m).
+pub const D4: f64 = 0.432;
+/// Appendix A: d6, wrist centre to hand-frame origin (m).
+pub const D6: f64 = 0.0585;
+
+/// Standard gravitational acceleration used by default (m/s^2).
+pub const GRAVITY: f64 = 9.81;
+
+/// Appendix A joint ranges (deg). Joint 6 spans +-268 deg as printed there.
+pub const RANGE_MIN_DEG: [f64; 6] = [-180.0, -225.0, -45.0, -110.0, -100.0, -268.0];
+/// Appendix A joint ranges (deg).
+pub const RANGE_MAX_DEG: [f64; 6] = [160.0, 45.0, 225.0, 170.0, 100.0, 268.0];
+
+/// The Appendix A DH table: alpha = (-90, 0, 90, -90, 90, 0) deg, zero offsets.
+pub fn thesis_chain() -> DhChain {
+    use std::f64::consts::FRAC_PI_2 as H;
+    let l = |a: f64, alpha: f64, d: f64| DhLink { a, alpha, d, offset: 0.0 };
+    DhChain {
+        links: [l(0.0, -H, 0.0), l(A2, 0.0, D2), l(A3, H, 0.0), l(0.0, -H, D4), l(0.0, H, 0.0), l(0.0, 0.0, D6)],
+    }
+}
+
+/// Link inertial parameters in this model's link frames.
+///
+/// Source: P. Corke and B. Armstrong-Helouvry, "A search for consensus among
+/// model parameters reported for the PUMA 560 robot", ICRA 1994 (CAH94),
+/// which builds on B. Armstrong, O. Khatib and J. Burdick, "The explicit
+/// dynamic model and inertial parameters of the PUMA 560 arm", ICRA 1986.
+/// CAH94 states them in frames whose DH twists are the negatives of the
+/// thesis's; re-expressed here: links 1, 3, 4, 5 have x and y negated, link
+/// 2's centre is shifted along z by the shoulder offset, link 6's x and y are
+/// negated and its centre moved by d6 (the thesis's hand frame lies d6 beyond
+/// CAH94's frame 6). Products of inertia are zero in the source.
+///
+/// Known flaws of the published set, kept as published: link 1's mass is 0
+/// (only its inertia about the joint-1 axis, 0.35 kg m^2, acts), and link 3's
+/// inertia violates the triangle inequality (0.066 + 0.0125 < 0.086).
+pub fn cah94_links() -> [LinkInertia; 6] {
+    let l = |mass: f64, com: [f64; 3], diag: [f64; 3]| LinkInertia {
+        mass,
+        com: Vector3::from(com),
+        inertia: Matrix3::from_diagonal(&Vector3::from(diag)),
+    };
+    [
+        l(0.0, [0.0, 0.0, 0.0], [0.0, 0.35, 0.0]),
+        l(17.4, [-0.3638, 0.006, 0.0790], [0.13, 0.524, 0.539]),
+        l(4.8, [0.0203, 0.0141, 0.070], [0.066, 0.086, 0.0125]),
+        l(0.82, [0.0, -0.019, 0.0], [1.8e-3, 1.3e-3, 1.8e-3]),
+        l(0.34, [0.0, 0.0, 0.0], [0.3e-3, 0.4e-3, 0.3e-3]),
+        l(0.09, [0.0, 0.0, -0.0265], [0.15e-3, 0.15e-3, 0.04e-3]),
+    ]
+}
+
+/// Drive parameters.
+///
+/// Source: CAH94 (as carried by Robotics Toolbox for Python,
+/// `models/DH/Puma560.py`): gear ratios G, rotor inertias J_m (motor side,
+/// kg m^2), viscous friction B and Coulomb friction Tc (motor side). They are
+/// reflected here to the joint side: viscous B G^2, Coulomb Tc |G|.
+pub fn cah94_drives() -> [Drive; 6] {
+    // (G, Jm, B, Tc+, Tc-) motor side.
+    let data = [
+        (-62.6111, 200e-6, 1.48e-3, 0.395, 0.435),
+        (107.815, 200e-6, 0.817e-3, 0.126, 0.071),
+        (-53.7063, 200e-6, 1.38e-3, 0.132, 0.105),
+        (76.0364, 33e-6, 71.2e-6, 11.2e-3, 16.9e-3),
+        (71.923, 33e-6, 82.6e-6, 9.26e-3, 14.5e-3),
+        (76.686, 33e-6, 36.7e-6, 3.96e-3, 10.5e-3),
+    ];
+    data.map(|(g, jm, b, tcp, tcn): (f64, f64, f64, f64, f64)| Drive {
+        motor_inertia: jm,
+        gear_ratio: g,
+        viscous: b * g * g,
+        coulomb_positive: tcp * g.abs(),
+        coulomb_negative: tcn * g.abs(),
+    })
+}
+
+/// The default torque envelope.
+///
+/// Peak torques tau_I: Armstrong, Khatib and Burdick 1986, Table 7
+/// (97.6, 186.4, 89.4, 24.2, 20.1, 21.3 N m). No-load speeds at the joint:
+/// P. Corke, *Visual Control of Robots*, 1996, Table 2.21, the speed at
+/// which the amplifier voltage saturates (1.92, 1.51, 2.40, 5.34, 5.09,
+/// 5.74 rad/s). The stall torque is not published; the default takes
+/// tau_0 = tau_I, the least capable drive consistent with both numbers, so
+/// that the driving torque falls linearly from tau_I at rest to zero at the
+/// no-load speed. With it, joint 2 cannot drive beyond 86.6 deg/s, below the
+/// thesis's 95 deg/s velocity bound: torque bounds, when on, are the tighter.
+pub fn default_envelope() -> TorqueEnvelope {
+    let peak = Joints::from([97.6, 186.4, 89.4, 24.2, 20.1, 21.3]);
+    TorqueEnvelope { peak, stall: peak, no_load_speed: Joints::from([1.92, 1.51, 2.40, 5.34, 5.09, 5.74]) }
+}
+
+/// The PUMA 560 with the thesis's geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Puma560 {
+    /// Dynamics (chain, links, drives, gravity).
+    pub model: RigidBodyModel,
+    /// Joint ranges.
+    pub ranges: JointRanges,
+    /// Torque envelope.
+    pub envelope: TorqueEnvelope,
+}
+
+impl Default for Puma560 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Puma560 {
+    /// The thesis's PUMA 560 with CAH94 inertias, rotor inertia included,
+    /// friction off, gravity 9.81 m/s^2 along -z of the base frame.
+    pub fn new() -> Self {
+        Self {
+            model: RigidBodyModel {
+                chain: thesis_chain(),
+                links: cah94_links(),
+                drives: cah94_drives(),
+                motor_inertia: true,
+                friction: false,
+                gravity: Vector3::new(0.0, 0.0, -GRAVITY),
+            },
+            ranges: JointRanges::from_degrees(RANGE_MIN_DEG, RANGE_MAX_DEG)
+                .expect("Appendix A ranges are ordered"),
+            envelope: default_envelope(),
+        }
+    }
+
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the offending parameter.
+    pub fn validate(&self) -> Result<()> {
+        self.model.validate()?;
+        self.ranges.validate()?;
+        self.envelope.validate()
+    }
+
+    /// The hand pose by the closed forms of Appendix B.
+    pub fn fk_closed_form(q: &Joints) -> Pose {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (s4, c4) = q[3].sin_cos();
+        let (s5, c5) = q[4].sin_cos();
+        let (s6, c6) = q[5].sin_cos();
+        // Appendix B (its "S7 S6" in n_x, n_y is S4 S6, as n_z shows).
+        let t_n = c4 * c5 * c6 - s4 * s6;
+        let u_n = c23 * t_n - s23 * s5 * c6;
+        let w_n = s4 * c5 * c6 + c4 * s6;
+        let n = Vector3::new(c1 * u_n - s1 * w_n, s1 * u_n + c1 * w_n, -s23 * t_n - c23 * s5 * c6);
+        let t_s = c4 * c5 * s6 + s4 * c6;
+        let u_s = -c23 * t_s + s23 * s5 * s6;
+        let w_s = -s4 * c5 * s6 + c4 * c6;
+        let s = Vector3::new(c1 * u_s - s1 * w_s, s1 * u_s + c1 * w_s, s23 * t_s + c23 * s5 * s6);
+        let u_a = c23 * c4 * s5 + s23 * c5;
+        let a = Vector3::new(c1 * u_a - s1 * s4 * s5, s1 * u_a + c1 * s4 * s5, -s23 * c4 * s5 + c23 * c5);
+        let reach = D6 * u_a + s23 * D4 + A3 * c23 + A2 * c2;
+        let side = D6 * s4 * s5 + D2;
+        let p = Vector3::new(
+            c1 * reach - s1 * side,
+            s1 * reach + c1 * side,
+            D6 * (c23 * c5 - s23 * c4 * s5) + c23 * D4 - A3 * s23 - A2 * s2,
+        );
+        Pose { position: p, rotation: Matrix3::from_columns(&[n, s, a]) }
+    }
+
+    /// Signed horizontal reach of the wrist centre along x1 and its height,
+    /// (X, Z) with X = a2 C2 + a3 C23 + d4 S23, Z = -a2 S2 - a3 S23 + d4 C23.
+    fn arm_plane(q2: f64, q3: f64) -> (f64, f64) {
+        let (s2, c2) = q2.sin_cos();
+        let (s23, c23) = (q2 + q3).sin_cos();
+        (A2 * c2 + A3 * c23 + D4 * s23, -A2 * s2 - A3 * s23 + D4 * c23)
+    }
+
+    /// Appendix D, joints 1-3 for given ARM and ELBOW, from the wrist centre.
+    fn solve_position(w: &Vector3<f64>, arm: i8, elbow: i8) -> [f64; 3] {
+        let r_xy = (w.x * w.x + w.y * w.y - D2 * D2).max(0.0).sqrt();
+        // Joint 1: C1 wx + S1 wy = X and -S1 wx + C1 wy = d2, with X = -ARM r.
+        let x = -f64::from(arm) * r_xy;
+        let q1 = (x * w.y - D2 * w.x).atan2(x * w.x + D2 * w.y);
+        // Joints 2, 3: the planar two-link problem in (X, -Z) with links a2 and
+        // L3 = |(a3, d4)|, the second at angle q2 + q3 - phi, phi = atan2(d4, a3).
+        let l3 = A3.hypot(D4);
+        let phi = D4.atan2(A3);
+        let z = w.z;
+        let cos_rel = ((x * x + z * z - A2 * A2 - l3 * l3) / (2.0 * A2 * l3)).clamp(-1.0, 1.0);
+        let sin_rel_abs = (1.0 - cos_rel * cos_rel).max(0.0).sqrt();
+        // ELBOW above (+1) for a right arm puts the elbow at negative relative angle.
+        let sign = -f64::from(arm) * f64::from(elbow);
+        let rel = sign * sin_rel_abs;
+        let q3 = rel.atan2(cos_rel) + phi;
+        let q2 = (-z).atan2(x) - (l3 * rel).atan2(A2 + l3 * cos_rel);
+        [wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)]
+    }
+
+    /// Appendix D, joints 4-6 from R36 = R03^T R, given the WRIST flag.
+    fn solve_orientation(r36: &Matrix3<f64>, wrist: i8, q4_reference: f64) -> ([f64; 3], bool) {
+        // R36 = Rz(q4) Rx(-90) Rz(q5) Rx(90) Rz(q6): third column (C4 S5, S4 S5, C5),
+        // third row (-S5 C6, S5 S6, C5).
+        let (ax, ay, az) = (r36[(0, 2)], r36[(1, 2)], r36[(2, 2)]);
+        let s5_abs = ax.hypot(ay);
+        let w = f64::from(wrist);
+        if s5_abs < WRIST_SINGULAR_SIN {
+            // q5 = 0 (or pi): only q4 + q6 (or q4 - q6) is determined. Hold q4 at the
+            // reference so that a path through the singularity stays continuous.
+            let q4 = if wrist > 0 { q4_reference } else { wrap_angle(q4_reference + std::f64::consts::PI) };
+            let q5 = if az >= 0.0 { 0.0 } else { std::f64::consts::PI };
+            // R36 = Rz(q4) Rz(+-q6) in its upper block when q5 = 0 / pi.
+            let sum = r36[(1, 0)].atan2(r36[(0, 0)]);
+            let q6 = if az >= 0.0 { sum - q4 } else { q4 - sum };
+            return ([wrap_angle(q4), q5, wrap_angle(q6)], true);
+        }
+        let q4 = (w * ay).atan2(w * ax);
+        let q5 = (w * s5_abs).atan2(az);
+        let q6 = (w * r36[(2, 1)]).atan2(-w * r36[(2, 0)]);
+        ([q4, q5, q6], false)
+    }
+
+    /// How far the wrist centre `w` is outside the reachable set, if it is.
+    fn reach_violation(w: &Vector3<f64>) -> Option<(Unreachable, f64)> {
+        let rho_xy_sq = w.x * w.x + w.y * w.y;
+        if rho_xy_sq < D2 * D2 - REACH_SLACK {
+            return Some((Unreachable::InsideShoulderCylinder, D2 - rho_xy_sq.sqrt()));
+        }
+        let l3 = A3.hypot(D4);
+        let rho = ((rho_xy_sq - D2 * D2).max(0.0) + w.z * w.z).sqrt();
+        if rho > A2 + l3 + REACH_SLACK {
+            return Some((Unreachable::BeyondReach, rho - (A2 + l3)));
+        }
+        if rho < (A2 - l3).abs() - REACH_SLACK {
+            return Some((Unreachable::InsideInnerReach, (A2 - l3).abs() - rho));
+        }
+        None
+    }
+}
+
+impl Arm for Puma560 {
+    fn name(&self) -> &str {
+        "PUMA 560"
+    }
+
+    fn joint_ranges(&self) -> &JointRanges {
+        &self.ranges
+    }
+
+    fn torque_envelope(&self) -> &TorqueEnvelope {
+        &self.envelope
+    }
+
+    fn fk(&self, q: &Joints) -> Pose {
+        Self::fk_closed_form(q)
+    }
+
+    fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>> {
+        let a = target.rotation.column(2).into_owned();
+        let w = target.position - a * D6;
+        if let Some((reason, distance)) = Self::reach_violation(&w) {
+            return Err(Error::Unreachable { reason, distance });
+        }
+        let q4_reference = reference.map_or(0.0, |r| r[3]);
+        let mut out = Vec::with_capacity(8);
+        for arm in [1i8, -1] {
+            for elbow in [1i8, -1] {
+                let [q1, q2, q3] = Self::solve_position(&w, arm, elbow);
+                let r03 = {
+                    let chain = &self.model.chain;
+                    chain.links[0].rotation(q1) * chain.links[1].rotation(q2) * chain.links[2].rotation(q3)
+                };
+                let r36 = r03.transpose() * target.rotation;
+                for wrist in [1i8, -1] {
+                    let ([q4, q5, q6], singular) = Self::solve_orientation(&r36, wrist, q4_reference);
+                    let q = Joints::from([q1, q2, q3, q4, q5, q6]);
+                    out.push(IkSolution { q, config: Configuration::new(arm, elbow, wrist), wrist_singular: singular });
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    fn configuration(&self, q: &Joints) -> Configuration {
+        let (x, z) = Self::arm_plane(q[1], q[2]);
+        let arm: i8 = if x <= 0.0 { 1 } else { -1 };
+        // Elbow in the arm plane: (a2 C2, -a2 S2); above the shoulder-wrist line
+        // when its cross product with the wrist, oriented by the reach direction, is positive.
+        let (s2, c2) = q[1].sin_cos();
+        let cross = x * (-A2 * s2) - z * (A2 * c2);
+        let elbow: i8 = if cross * -f64::from(arm) >= 0.0 { 1 } else { -1 };
+        let wrist: i8 = if q[4].sin() >= 0.0 { 1 } else { -1 };
+        Configuration { arm, elbow, wrist }
+    }
+
+    fn jacobian(&self, q: &Joints) -> Matrix6<f64> {
+        self.model.chain.jacobian(q)
+    }
+
+    fn jdot_qdot(&self, q: &Joints, qd: &Joints) -> Vector6<f64> {
+        self.model.chain.jdot_qdot(q, qd)
+    }
+
+    fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
+        self.model.inverse_dynamics(q, qd, qdd, payload)
+    }
+
+    fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
+        self.model.mass_matrix(q, payload)
+    }
+
+    fn gravity(&self, q: &Joints, payload: &Payload) -> Joints {
+        self.model.gravity_torques(q, payload)
+    }
+
+    fn coriolis(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
+        self.model.coriolis_torques(q, qd, payload)
+    }
+
+    fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
+        self.model.forward_dynamics(q, qd, tau, payload)
+    }
+}

@@ -1,0 +1,213 @@
+//! The arm abstraction used by planning, collision and control code.
+//!
+//! Planning, collision and control depend only on [`Arm`]; a second kind of
+//! six-joint arm is added by implementing it, without touching them.
+
+use std::fmt;
+
+use nalgebra::{Matrix6, Vector6};
+
+use crate::dynamics::Payload;
+use crate::error::{Error, Result};
+use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+use crate::pose::Pose;
+
+/// The thesis's arm configuration indicators (Appendix D), each +1 or -1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Configuration {
+    /// ARM: +1 right arm, -1 left arm.
+    pub arm: i8,
+    /// ELBOW: +1 elbow above the wrist, -1 below.
+    pub elbow: i8,
+    /// WRIST: +1 when sin q5 >= 0, -1 when sin q5 < 0 (the two wrist
+    /// solutions differ by q4 + pi, -q5, q6 + pi).
+    pub wrist: i8,
+}
+
+impl Configuration {
+    /// Flags from three signs; anything non-negative counts as +1.
+    pub fn new(arm: i8, elbow: i8, wrist: i8) -> Self {
+        let s = |v: i8| if v < 0 { -1 } else { 1 };
+        Self { arm: s(arm), elbow: s(elbow), wrist: s(wrist) }
+    }
+
+    /// All eight combinations, in a fixed order.
+    pub fn all() -> [Configuration; 8] {
+        let mut out = [Configuration::new(1, 1, 1); 8];
+        let mut k = 0;
+        for arm in [1, -1] {
+            for elbow in [1, -1] {
+                for wrist in [1, -1] {
+                    out[k] = Configuration::new(arm, elbow, wrist);
+                    k += 1;
+                }
+            }
+        }
+        out
+    }
+}
+
+impl fmt::Display for Configuration {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "ARM={:+} ({}), ELBOW={:+} ({}), WRIST={:+}",
+            self.arm,
+            if self.arm > 0 { "right" } else { "left" },
+            self.elbow,
+            if self.elbow > 0 { "above" } else { "below" },
+            self.wrist
+        )
+    }
+}
+
+/// One inverse-kinematics solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution {
+    /// Joint vector (rad).
+    pub q: Joints,
+    /// Its configuration flags.
+    pub config: Configuration,
+    /// True when the wrist was singular (sin q5 ~ 0) and q4 was chosen, not solved.
+    pub wrist_singular: bool,
+}
+
+/// Which inverse-kinematics solutions to return.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct IkQuery {
+    /// Keep only solutions with these flags.
+    pub config: Option<Configuration>,
+    /// Sort by distance to this joint vector (rad), nearest first; it is also
+    /// the reference for q4 at a singular wrist.
+    pub nearest: Option<Joints>,
+    /// Also return solutions outside the joint ranges (angles then in (-pi, pi]).
+    pub ignore_ranges: bool,
+}
+
+/// A six-joint arm: kinematics, dynamics and limits.
+///
+/// Units: m, rad, kg, N m, s. Poses are in the arm's base frame. Methods take
+/// finite inputs; the checked entry points of the bindings and of the planner
+/// validate before calling.
+pub trait Arm: fmt::Debug + Send + Sync {
+    /// A short name, e.g. "PUMA 560".
+    fn name(&self) -> &str;
+
+    /// Joint ranges (rad).
+    fn joint_ranges(&self) -> &JointRanges;
+
+    /// The torque envelope of eq. (3.23).
+    fn torque_envelope(&self) -> &TorqueEnvelope;
+
+    /// Pose of the hand frame in the base frame.
+    fn fk(&self, q: &Joints) -> Pose;
+
+    /// Every inverse-kinematics branch of `target`, angles in (-pi, pi],
+    /// with no range filtering. `reference` fixes q4 where the wrist is singular.
+    ///
+    /// # Errors
+    /// [`Error::Unreachable`] saying how far outside the workspace the pose is.
+    fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>>;
+
+    /// The configuration flags of a joint vector.
+    fn configuration(&self, q: &Joints) -> Configuration;
+
+    /// Geometric Jacobian (v; Omega) at the hand origin, base frame, eq. (2.6).
+    fn jacobian(&self, q: &Joints) -> Matrix6<f64>;
+
+    /// Jdot(q, qdot) qdot (m/s^2; rad/s^2), eq. (2.7).
+    fn jdot_qdot(&self, q: &Joints, qd: &Joints) -> Vector6<f64>;
+
+    /// Inverse dynamics (N m).
+    fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints;
+
+    /// Inertia matrix D(q) (kg m^2).
+    fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64>;
+
+    /// Gravity torques c(q) (N m).
+    fn gravity(&self, q: &Joints, payload: &Payload) -> Joints;
+
+    /// Coriolis and centrifugal torques h(q, qdot) (N m).
+    fn coriolis(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints;
+
+    /// Forward dynamics (rad/s^2).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] if the inertia matrix is not positive definite.
+    fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints>;
+
+    /// (tau_min, tau_max) at (q, qdot), eq. (3.23).
+    fn torque_limits(&self, _q: &Joints, qd: &Joints) -> (Joints, Joints) {
+        self.torque_envelope().limits(qd)
+    }
+
+    /// Inverse kinematics with joint-range filtering and selection.
+    ///
+    /// Each branch is mapped into the joint ranges by adding multiples of
+    /// 2 pi; a joint whose range spans more than 2 pi (PUMA q6) can give one
+    /// branch two solutions. Results are ordered by `query.nearest` when
+    /// given, otherwise by flags and then q6.
+    ///
+    /// # Errors
+    /// [`Error::Unreachable`] for a pose outside the workspace, and
+    /// [`Error::NoSolution`] when the pose is reachable but no solution
+    /// satisfies the flags or the ranges (the message lists what was found).
+    fn ik(&self, target: &Pose, query: &IkQuery) -> Result<Vec<IkSolution>> {
+        let branches = self.ik_branches(target, query.nearest.as_ref())?;
+        let ranges = self.joint_ranges();
+        let mut out = Vec::new();
+        let mut rejected = Vec::new();
+        for b in &branches {
+            if query.config.is_some_and(|c| c != b.config) {
+                continue;
+            }
+            if query.ignore_ranges {
+                out.push(*b);
+                continue;
+            }
+            let mut partial: Vec<Joints> = vec![Joints::zeros()];
+            for i in 0..6 {
+                let reps: Vec<f64> = ranges.representatives(i, b.q[i]).collect();
+                if reps.is_empty() {
+                    rejected.push(format!(
+                        "[{}] joint {} at {:.3} deg is outside [{:.1}, {:.1}] deg",
+                        b.config,
+                        i + 1,
+                        b.q[i].to_degrees(),
+                        ranges.min[i].to_degrees(),
+                        ranges.max[i].to_degrees()
+                    ));
+                }
+                partial = partial
+                    .iter()
+                    .flat_map(|p| {
+                        reps.iter().map(move |&v| {
+                            let mut n = *p;
+                            n[i] = v;
+                            n
+                        })
+                    })
+                    .collect();
+            }
+            out.extend(partial.into_iter().map(|q| IkSolution { q, ..*b }));
+        }
+        if out.is_empty() {
+            let wanted = query.config.map_or("any configuration".to_string(), |c| c.to_string());
+            let why = if rejected.is_empty() {
+                "no branch has these flags".to_string()
+            } else {
+                rejected.join("; ")
+            };
+            return Err(Error::NoSolution { detail: format!("asked for {wanted}; {why}") });
+        }
+        match query.nearest {
+            Some(reference) => {
+                out.sort_by(|a, b| (a.q - reference).norm().total_cmp(&(b.q - reference).norm()))
+            }
+            None => out.sort_by(|a, b| {
+                b.config.cmp(&a.config).then(a.q[5].total_cmp(&b.q[5]))
+            }),
+        }
+        Ok(out)
+    }
+}
