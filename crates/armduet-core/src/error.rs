@@ -103,7 +103,7 @@ pub enum Error {
         max: f64,
     },
     /// A pose that no joint vector reaches.
-    #[error("unreachable pose: {reason}, by {distance:.6e} m")]
+    #[error("unreachable pose: {reason}, by {distance:.6} m")]
     Unreachable {
         /// Which part of the workspace boundary is violated.
         reason: Unreachable,

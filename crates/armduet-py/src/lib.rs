@@ -1,1 +1,23 @@
+//! Python bindings of armduet: conversions and error mapping only; every
+//! algorithm lives in `armduet-core`.
 
+use pyo3::prelude::*;
+
+mod convert;
+mod errors;
+mod pose;
+mod robot;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    m.add_class::<robot::PyPuma560>()?;
+    m.add_class::<robot::PyPayload>()?;
+    m.add_class::<robot::PyIkSolution>()?;
+    m.add_function(wrap_pyfunction!(pose::rotation_from_euler, m)?)?;
+    m.add_function(wrap_pyfunction!(pose::euler_from_rotation, m)?)?;
+    m.add_function(wrap_pyfunction!(pose::angular_velocity_map, m)?)?;
+    m.add_function(wrap_pyfunction!(pose::euler_rate_map, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,53 @@
+"""armduet: two industrial arms in one workspace.
+
+Straight-line trajectory planning, two-robot collision scheduling and
+resolved-motion adaptive control, after B. H. Lee, *An Approach to Motion
+Planning and Motion Control of Two Robots in a Common Workspace* (University
+of Michigan, 1985).
+
+Units are SI and radians throughout (m, rad, s, kg, N m); degrees appear only
+where a name says so. Orientation is R = Rz(gamma) Ry(beta) Rx(alpha), the
+thesis's eq. (2.2), with Euler angles ordered (alpha, beta, gamma).
+
+Every error raised by armduet derives from :class:`armduet.Error`.
+"""
+
+from armduet._core import (
+    Error,
+    IkSolution,
+    InvalidInputError,
+    JointLimitError,
+    NoSolutionError,
+    ParameterError,
+    Payload,
+    Puma560,
+    SingularError,
+    UnreachableError,
+    __version__,
+    angular_velocity_map,
+    euler_from_rotation,
+    euler_rate_map,
+    rotation_from_euler,
+)
+from armduet.poses import pose_from_euler, pose_from_euler_deg, euler_deg
+
+__all__ = [
+    "Error",
+    "IkSolution",
+    "InvalidInputError",
+    "JointLimitError",
+    "NoSolutionError",
+    "ParameterError",
+    "Payload",
+    "Puma560",
+    "SingularError",
+    "UnreachableError",
+    "__version__",
+    "angular_velocity_map",
+    "euler_deg",
+    "euler_from_rotation",
+    "euler_rate_map",
+    "pose_from_euler",
+    "pose_from_euler_deg",
+    "rotation_from_euler",
+]

@@ -1,0 +1,26 @@
+"""Shared fixtures: seeded random states inside the PUMA 560's joint ranges."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import armduet
+
+
+@pytest.fixture(scope="session")
+def robot() -> armduet.Puma560:
+    return armduet.Puma560()
+
+
+@pytest.fixture(scope="session")
+def random_states(robot: armduet.Puma560) -> dict[str, np.ndarray]:
+    """1,000 seeded states (q in range, qd within +-2 rad/s, qdd within +-5 rad/s^2)."""
+    rng = np.random.default_rng(20261213)
+    lim = robot.joint_limits
+    n = 1000
+    return {
+        "q": rng.uniform(lim[:, 0], lim[:, 1], size=(n, 6)),
+        "qd": rng.uniform(-2.0, 2.0, size=(n, 6)),
+        "qdd": rng.uniform(-5.0, 5.0, size=(n, 6)),
+    }
