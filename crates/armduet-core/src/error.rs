@@ -117,6 +117,26 @@ pub enum Error {
         /// What was asked and what was found.
         detail: String,
     },
+    /// A straight line that cannot be followed on one configuration branch:
+    /// it leaves the workspace or a joint range, crosses a singularity, or
+    /// would need a change of IK branch.
+    #[error("the path cannot be followed at lambda = {lambda:.6}{segment}: {detail}", segment = segment.map_or(String::new(), |s| format!(" of segment {}", s + 1)))]
+    Path {
+        /// Path ratio where the problem starts (0 at the start, 1 at the end).
+        lambda: f64,
+        /// Segment index for a path of several segments.
+        segment: Option<usize>,
+        /// What fails there, with the numbers.
+        detail: String,
+    },
+    /// No trajectory meets the bounds (the planner's answer, not a crash).
+    #[error("no trajectory within the bounds: {detail}{hint}", hint = speed_scale.map_or(String::new(), |s| format!("; the largest feasible speed scaling of VB/AB/JB is {s:.4}")))]
+    Infeasible {
+        /// Where and which bound.
+        detail: String,
+        /// Largest scaling s of the smoothness bounds (VB s, AB s^2, JB s^3) at which a plan exists.
+        speed_scale: Option<f64>,
+    },
     /// A map that is singular at the given point (for example the Euler-rate
     /// map at beta = +-90 deg).
     #[error("{what} is singular: {detail}")]

@@ -17,14 +17,17 @@
 //! assert!(solutions.iter().any(|s| (s.q - q).norm() < 1e-9));
 //! ```
 
+pub mod collide;
 pub mod dh;
 pub mod dynamics;
 pub mod error;
 pub mod limits;
+pub mod plan;
 pub mod pose;
 pub mod puma560;
 pub mod robot;
 pub mod tolerance;
+pub mod verify;
 
 /// The names most programs need.
 pub mod prelude {

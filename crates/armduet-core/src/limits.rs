@@ -161,6 +161,70 @@ impl TorqueEnvelope {
     }
 }
 
+/// The smoothness bounds of eqs. (3.9)-(3.11): |qdot_i| <= VB_i,
+/// |qddot_i| <= AB_i, |jerk_i| <= JB_i, applied to the finite differences of
+/// eqs. (3.5)-(3.7). Units rad/s, rad/s^2, rad/s^3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmoothnessBounds {
+    /// VB, eq. (3.9) (rad/s).
+    pub velocity: Joints,
+    /// AB, eq. (3.10) (rad/s^2).
+    pub acceleration: Joints,
+    /// JB, eq. (3.11) (rad/s^3).
+    pub jerk: Joints,
+}
+
+impl SmoothnessBounds {
+    /// Table 6.2 of the thesis: VB = (100, 95, 100, 150, 130, 110) deg/s,
+    /// AB = (45, 40, 75, 70, 90, 80) deg/s^2, JB = (700, 500, 2100, 4000, 2100,
+    /// 8100) deg/s^3. The velocity and acceleration bounds come from Lin, Chang
+    /// and Luh (1983); the jerk bounds were chosen by the thesis's author.
+    pub fn table_6_2() -> Self {
+        let deg = |v: [f64; 6]| Joints::from_iterator(v.iter().map(|d| d.to_radians()));
+        Self {
+            velocity: deg([100.0, 95.0, 100.0, 150.0, 130.0, 110.0]),
+            acceleration: deg([45.0, 40.0, 75.0, 70.0, 90.0, 80.0]),
+            jerk: deg([700.0, 500.0, 2100.0, 4000.0, 2100.0, 8100.0]),
+        }
+    }
+
+    /// Every bound scaled by `factor` (velocity by factor, acceleration by
+    /// factor^2, jerk by factor^3: the same motion played `factor` times faster).
+    pub fn time_scaled(&self, factor: f64) -> Self {
+        Self {
+            velocity: self.velocity * factor,
+            acceleration: self.acceleration * factor.powi(2),
+            jerk: self.jerk * factor.powi(3),
+        }
+    }
+
+    /// Checks every bound is finite and positive.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the bound and joint, e.g. `jerk[3]`.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [("velocity", &self.velocity), ("acceleration", &self.acceleration), ("jerk", &self.jerk)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite() || *x <= 0.0) {
+                return Err(Error::InvalidParameter {
+                    name: format!("{name}[{}]", i + 1),
+                    detail: format!("bound must be finite and positive, got {}", v[i]),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The bound of a quantity (velocity, acceleration or jerk).
+    pub fn of(&self, quantity: Quantity) -> Option<&Joints> {
+        match quantity {
+            Quantity::Velocity => Some(&self.velocity),
+            Quantity::Acceleration => Some(&self.acceleration),
+            Quantity::Jerk => Some(&self.jerk),
+            _ => None,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,393 @@
+//! Straight-line trajectory planning (thesis Chapter 3 and beyond).
+//!
+//! A move from one hand pose to another becomes set points at every servo
+//! period T, each exactly on the line (eq. 3.31), within the smoothness
+//! bounds of eqs. (3.9)-(3.11) applied to the finite differences of eqs.
+//! (3.5)-(3.7), and optionally within the torque envelope of eq. (3.23).
+//!
+//! Two methods share the set-point model and the verifier:
+//! [`Method::Thesis`] (Algorithms FW, BW, MFW, Procedures BR and ESLT,
+//! relaxation points) and [`Method::Optimal`] (the fewest periods, by
+//! sequential linear programming).
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+use crate::error::{Error, Result};
+use crate::limits::Joints;
+use crate::robot::{Arm, Configuration};
+use crate::verify::{self, Checks};
+
+pub mod differences;
+pub mod line;
+pub(crate) mod lp;
+pub mod optimal;
+pub mod relax;
+pub mod search;
+pub mod thesis;
+pub mod trajectory;
+
+pub use line::{Orientation, StraightLine};
+pub use relax::Relaxation;
+pub use search::PlanLimits;
+pub use thesis::Tuning;
+pub use trajectory::{Phase, Summary, ThesisReport, Trajectory};
+
+use line::BranchIk;
+use search::{at_rest, push, History, Oracle};
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Chapter 3 as written.
+    Thesis,
+    /// The fewest servo periods (the default).
+    #[default]
+    Optimal,
+}
+
+/// How the arm configuration at the start is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Start {
+    /// An in-range branch that stays in range along the whole line,
+    /// preferring the fastest (by a lower estimate of its duration).
+    #[default]
+    Auto,
+    /// The branch with these flags.
+    Flags(Configuration),
+    /// This joint vector (rad), which must reach the start pose.
+    Joints(Joints),
+}
+
+/// Everything a plan needs besides the arm and the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOptions {
+    /// Servo period T (s), > 0.
+    pub period: f64,
+    /// Bounds.
+    pub limits: PlanLimits,
+    /// Planner.
+    pub method: Method,
+    /// Chapter 3 tunables (method Thesis).
+    pub tuning: Tuning,
+    /// Relaxation after the final search point (method Thesis).
+    pub relaxation: Relaxation,
+    /// Start configuration.
+    pub start: Start,
+    /// Give up beyond this many periods per segment.
+    pub max_periods: usize,
+}
+
+impl PlanOptions {
+    /// The thesis's setting: Table 6.2 bounds, torque off, at period `period`.
+    pub fn thesis(period: f64, method: Method) -> Self {
+        Self {
+            period,
+            limits: PlanLimits::thesis(),
+            method,
+            tuning: Tuning::default(),
+            relaxation: Relaxation::default(),
+            start: Start::Auto,
+            max_periods: 20_000,
+        }
+    }
+
+    /// Checks the options.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the option.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.period > 0.0 && self.period.is_finite()) {
+            return Err(Error::InvalidParameter { name: "period".into(), detail: format!("must be a positive number of seconds, got {}", self.period) });
+        }
+        self.limits.smoothness.validate()?;
+        self.limits.payload.validate()?;
+        for (name, v) in [("hand_speed", self.limits.hand_speed), ("hand_angular_speed", self.limits.hand_angular_speed)] {
+            if let Some(v) = v {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(Error::InvalidParameter { name: name.into(), detail: format!("must be positive, got {v}") });
+                }
+            }
+        }
+        let t = &self.tuning;
+        for (name, v) in [("delta1", t.delta1), ("delta2", t.delta2), ("kd", t.kd), ("rho2_fw", t.rho2_fw), ("rho2_mfw", t.rho2_mfw)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(Error::InvalidParameter { name: name.into(), detail: format!("must be finite and >= 0, got {v}") });
+            }
+        }
+        if t.rho1_fw >= t.rho2_fw || t.rho1_mfw >= t.rho2_mfw {
+            return Err(Error::InvalidParameter {
+                name: "rho1/rho2".into(),
+                detail: format!("rho1 must be below rho2 (FW {} / {}, MFW {} / {})", t.rho1_fw, t.rho2_fw, t.rho1_mfw, t.rho2_mfw),
+            });
+        }
+        if t.max_bisections == 0 {
+            return Err(Error::InvalidParameter { name: "max_bisections".into(), detail: "must be at least 1".into() });
+        }
+        Ok(())
+    }
+}
+
+/// Samples per line in the branch scan: the Jacobian's smallest singular
+/// value and joint continuity are checked at 1/2048 steps of lambda.
+const SCAN_SAMPLES: usize = 2048;
+/// Below this smallest singular value of J (m or rad per rad) a line is
+/// declared to cross a singularity.
+const SINGULAR_SIGMA: f64 = 1e-5;
+
+/// What the scan found along one branch.
+#[derive(Debug, Clone)]
+pub(crate) struct Scan {
+    /// q at lambda = 0 and 1.
+    pub(crate) q_start: Joints,
+    pub(crate) q_end: Joints,
+    /// Total variation of each joint along the line (rad).
+    pub(crate) variation: Joints,
+}
+
+/// Follows the line on `config` from `q_start` at 1/2048 steps of lambda:
+/// the line must stay in the workspace, in the joint ranges, away from
+/// singularities, and continuous (no branch change).
+pub(crate) fn scan<A: Arm + ?Sized>(arm: &A, line: &StraightLine, config: Configuration, q_start: Joints, segment: Option<usize>) -> Result<Scan> {
+    let ik = BranchIk { arm, line, config };
+    let ranges = arm.joint_ranges();
+    let mut q = q_start;
+    let mut variation = Joints::zeros();
+    let mut dq_prev = ik.dq_dlambda(0.0, &q).map_err(|e| Error::Path { lambda: 0.0, segment, detail: e.to_string() })?;
+    for j in 1..=SCAN_SAMPLES {
+        let lambda = j as f64 / SCAN_SAMPLES as f64;
+        let next = ik.q_at(lambda, &q).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
+        if let Err(e) = ranges.check(&next) {
+            return Err(Error::Path { lambda, segment, detail: format!("the {config} branch leaves its joint range: {e}") });
+        }
+        let sigma = arm.jacobian(&next).singular_values().min();
+        if sigma < SINGULAR_SIGMA {
+            return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
+        }
+        let dq = ik.dq_dlambda(lambda, &next).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
+        let step = next - q;
+        let h = 1.0 / SCAN_SAMPLES as f64;
+        for i in 0..6 {
+            // A smooth branch moves by about the mean slope times the step; a
+            // jump several times larger (plus a floor) is a branch change.
+            let expected = 0.5 * (dq[i].abs() + dq_prev[i].abs()) * h;
+            if step[i].abs() > 4.0 * expected + 1e-3 {
+                return Err(Error::Path {
+                    lambda,
+                    segment,
+                    detail: format!(
+                        "joint {} jumps by {:.4} rad between lambda {:.6} and {:.6}: the {config} branch changes (a singularity is crossed)",
+                        i + 1,
+                        step[i],
+                        lambda - h,
+                        lambda
+                    ),
+                });
+            }
+        }
+        variation += step.abs();
+        q = next;
+        dq_prev = dq;
+    }
+    Ok(Scan { q_start, q_end: q, variation })
+}
+
+/// A lower estimate of the duration (s) of a line on a branch: the slowest
+/// joint's rest-to-rest time over its total travel.
+fn duration_estimate(scan: &Scan, limits: &PlanLimits) -> f64 {
+    let b = &limits.smoothness;
+    (0..6).map(|i| optimal::scurve_time(scan.variation[i], b.velocity[i], b.acceleration[i], b.jerk[i])).fold(0.0, f64::max)
+}
+
+/// The start joint vector and configuration, and the scan along the line.
+fn choose_start<A: Arm + ?Sized>(arm: &A, line: &StraightLine, options: &PlanOptions) -> Result<(Joints, Configuration, Scan)> {
+    let start_pose = line.pose_at(0.0);
+    match options.start {
+        Start::Joints(q) => {
+            arm.joint_ranges().check(&q)?;
+            let pose = arm.fk(&q);
+            let dp = (pose.position - start_pose.position).norm();
+            let dr = crate::pose::rotation_angle_between(&pose.rotation, &start_pose.rotation);
+            if dp > 1e-9 || dr > 1e-9 {
+                return Err(Error::InvalidParameter {
+                    name: "start joint vector".into(),
+                    detail: format!("its hand pose is {dp:.3e} m and {dr:.3e} rad from the line's start"),
+                });
+            }
+            let config = arm.configuration(&q);
+            let s = scan(arm, line, config, q, None)?;
+            Ok((q, config, s))
+        }
+        Start::Flags(config) => {
+            let sols = arm.ik(&start_pose, &crate::robot::IkQuery { config: Some(config), ..Default::default() })?;
+            let mut last_err = None;
+            for s in sols {
+                match scan(arm, line, config, s.q, None) {
+                    Ok(sc) => return Ok((s.q, config, sc)),
+                    Err(e) => last_err = Some(e),
+                }
+            }
+            Err(last_err.expect("ik returned at least one solution"))
+        }
+        Start::Auto => {
+            let sols = arm.ik(&start_pose, &crate::robot::IkQuery::default())?;
+            let mut best: Option<(f64, f64, Joints, Configuration, Scan)> = None;
+            let mut failures = Vec::new();
+            for s in sols {
+                match scan(arm, line, s.config, s.q, None) {
+                    Ok(sc) => {
+                        let est = duration_estimate(&sc, &options.limits);
+                        // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
+                        let key = (est, s.q.norm());
+                        if best.as_ref().is_none_or(|b| key < (b.0, b.1)) {
+                            best = Some((key.0, key.1, s.q, s.config, sc));
+                        }
+                    }
+                    Err(e) => failures.push(format!("[{}] {e}", s.config)),
+                }
+            }
+            match best {
+                Some((_, _, q, c, sc)) => Ok((q, c, sc)),
+                None => Err(Error::Path { lambda: 0.0, segment: None, detail: format!("no configuration branch follows the whole line: {}", failures.join("; ")) }),
+            }
+        }
+    }
+}
+
+/// Plans one straight line from rest to rest.
+///
+/// # Errors
+/// Invalid options, unreachable end points, a line that leaves the
+/// workspace or a joint range or crosses a singularity ([`Error::Path`]),
+/// and no trajectory within the bounds ([`Error::Infeasible`]).
+pub fn plan_line<A: Arm + ?Sized>(arm: &A, line: &StraightLine, options: &PlanOptions) -> Result<Trajectory> {
+    plan_path(arm, std::slice::from_ref(line), options)
+}
+
+/// Builds the lines of a path through `poses` (position m, Euler angles rad).
+///
+/// # Errors
+/// Fewer than two poses, or non-finite input.
+pub fn path_through(poses: &[(Vector3<f64>, Vector3<f64>)], orientation: Orientation) -> Result<Vec<StraightLine>> {
+    if poses.len() < 2 {
+        return Err(Error::InvalidParameter { name: "path".into(), detail: format!("needs at least two poses, got {}", poses.len()) });
+    }
+    poses.windows(2).map(|w| StraightLine::new(w[0].0, w[0].1, w[1].0, w[1].1, orientation)).collect()
+}
+
+/// Plans connected straight-line segments with a stop at each corner
+/// (Section 6.3): each segment from rest to rest on the same branch; at a
+/// corner the arm holds still for two periods, the instants after a stop at
+/// which the finite differences still see the arrival.
+///
+/// # Errors
+/// As [`plan_line`], naming the segment.
+pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
+    options.validate()?;
+    if lines.is_empty() {
+        return Err(Error::InvalidParameter { name: "path".into(), detail: "has no segment".into() });
+    }
+    if options.method == Method::Thesis && options.relaxation == Relaxation::Printed && lines.len() > 1 {
+        return Err(Error::InvalidParameter {
+            name: "relaxation".into(),
+            detail: "the printed relaxation (eq. 3.79) does not end at the corner, so it cannot start the next segment; use stop or spline".into(),
+        });
+    }
+    let clock = Instant::now();
+    let (q0, config, first_scan) = choose_start(arm, &lines[0], options)?;
+    let mut traj = trajectory::Builder::new(options.period, config, lines.to_vec());
+    let mut q_start = q0;
+    let mut thesis_reports = Vec::new();
+    let mut corner_errors = Vec::new();
+    let mut optimal_stats = Vec::new();
+    for (s, line) in lines.iter().enumerate() {
+        let sc = if s == 0 { first_scan.clone() } else { scan(arm, line, config, q_start, Some(s))? };
+        let oracle = Oracle::new(arm, line, config, options.period, &options.limits);
+        let base = if s > 0 { traj.len() + differences::REST_TAIL - 1 } else { 0 };
+        if s > 0 {
+            for _ in 0..differences::REST_TAIL {
+                traj.push(q_start, s, 0.0, Phase::Dwell);
+            }
+        } else {
+            traj.push(q_start, 0, 0.0, Phase::Dwell);
+        }
+        // The planners see the arm at rest at q_start.
+        match options.method {
+            Method::Thesis => {
+                let reversed = line.reversed();
+                let back = Oracle::new(arm, &reversed, config, options.period, &options.limits);
+                let tp = thesis::plan(&oracle, &back, &options.tuning, q_start, sc.q_end);
+                let mut history: History = at_rest(q_start);
+                for (p, accel) in &tp.points {
+                    traj.push(p.q, s, p.lambda, if *accel { Phase::Acceleration } else { Phase::Deceleration });
+                    history = push(&history, p.q);
+                }
+                let last_lambda = tp.points.last().map_or(0.0, |p| p.0.lambda);
+                if !tp.points.is_empty() && tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
+                    return Err(Error::Infeasible {
+                        detail: format!("segment {}: Procedure ESLT stalled at lambda = {last_lambda:.6}: {}", s + 1, tp.passes.join("; ")),
+                        speed_scale: None,
+                    });
+                }
+                let feasible = |q: &Joints, h: &History| oracle.differences_feasible(q, &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period));
+                let relaxation_points = match options.relaxation {
+                    Relaxation::Printed => Some(relax::printed(&history, options.period, &options.limits.smoothness)),
+                    Relaxation::Stop => relax::stop(&history, &sc.q_end, options.period, &options.limits.smoothness, &feasible, options.max_periods),
+                    Relaxation::Spline => relax::spline(&history, &sc.q_end, options.period, &options.limits.smoothness, &feasible, options.max_periods),
+                };
+                let Some(relaxation_points) = relaxation_points else {
+                    return Err(Error::Infeasible {
+                        detail: format!("segment {}: no {:?} relaxation from the final search point (lambda = {last_lambda:.6}) within {} periods", s + 1, options.relaxation, options.max_periods),
+                        speed_scale: None,
+                    });
+                };
+                let report = trajectory::thesis_report(arm, line, &tp, &history, &relaxation_points, options, base);
+                for q in &relaxation_points {
+                    let (_, lambda) = line.distance(&arm.fk(q).position);
+                    traj.push(*q, s, lambda, Phase::Relaxation);
+                }
+                thesis_reports.push(report);
+            }
+            Method::Optimal => {
+                let lower = (duration_estimate(&sc, &options.limits) / options.period * 0.9).floor() as usize;
+                let Some((lambdas, qs, stats)) = optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods) else {
+                    return Err(Error::Infeasible {
+                        detail: format!("segment {}: no on-line trajectory within {} periods", s + 1, options.max_periods),
+                        speed_scale: None,
+                    });
+                };
+                for k in 1..lambdas.len() {
+                    let dd = lambdas[k] - lambdas[k - 1] - if k >= 2 { lambdas[k - 1] - lambdas[k - 2] } else { 0.0 };
+                    let phase = if dd >= 0.0 { Phase::Acceleration } else { Phase::Deceleration };
+                    traj.push(qs[k], s, lambdas[k], phase);
+                }
+                optimal_stats.push(stats);
+            }
+        }
+        let end = traj.last_q();
+        let corner = line.pose_at(1.0);
+        let reached = arm.fk(&end);
+        corner_errors.push((
+            (reached.position - corner.position).norm(),
+            crate::pose::rotation_angle_between(&reached.rotation, &corner.rotation),
+        ));
+        q_start = sc.q_end;
+        if (end - sc.q_end).norm() > 1e-9 && options.relaxation != Relaxation::Printed {
+            return Err(Error::Infeasible { detail: format!("segment {} ended {:.3e} rad from its final joint vector", s + 1, (end - sc.q_end).norm()), speed_scale: None });
+        }
+    }
+    let checks = Checks {
+        period: options.period,
+        smoothness: options.limits.smoothness,
+        torque: options.limits.torque.then_some(options.limits.payload),
+        path: lines.to_vec(),
+        off_path: traj.off_path(),
+        rest_after: !(options.method == Method::Thesis && options.relaxation == Relaxation::Printed),
+        hand_speed: options.limits.hand_speed,
+        hand_angular_speed: options.limits.hand_angular_speed,
+    };
+    let report = verify::verify(arm, traj.qs(), &checks);
+    let elapsed = clock.elapsed().as_secs_f64();
+    Ok(traj.finish(arm, options, report, thesis_reports, optimal_stats, corner_errors, elapsed))
+}
