@@ -30,9 +30,17 @@ from armduet._core import (
     rotation_from_euler,
 )
 from armduet.poses import pose_from_euler, pose_from_euler_deg, euler_deg
+from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
 
 __all__ = [
     "Error",
+    "Limits",
+    "LimitsError",
+    "Trajectory",
+    "check",
+    "plan_line",
+    "plan_path",
+    "read_csv",
     "IkSolution",
     "InvalidInputError",
     "JointLimitError",

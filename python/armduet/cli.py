@@ -8,8 +8,11 @@ tables give them), SI and radians in files unless a column name says ``_deg``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -56,9 +59,156 @@ def _build_parser() -> argparse.ArgumentParser:
                     help="metres, then Euler angles in degrees")
     ik.add_argument("--all", action="store_true", help="include solutions outside the joint ranges")
 
+    pose_args = dict(nargs=6, type=float, metavar=("X", "Y", "Z", "ALPHA", "BETA", "GAMMA"))
+    line = sub.add_parser(
+        "line",
+        help="plan a straight line (or connected lines) and verify it",
+        description=(
+            "Plans the straight line from --start to --end (through each --via, stopping at each "
+            "corner) at every servo period, verifies every set point, and writes the trajectory. "
+            "Positions in metres, Euler angles (alpha, beta, gamma) in degrees, R = Rz(gamma) "
+            "Ry(beta) Rx(alpha). Without --limits the bounds of the thesis's Table 6.2 apply and "
+            "torque bounds are off (--torque turns on the robot's torque envelope)."
+        ),
+    )
+    line.add_argument("--start", required=True, help="start pose", **pose_args)
+    line.add_argument("--end", required=True, help="end pose", **pose_args)
+    line.add_argument("--via", action="append", default=[], help="corner pose, repeatable (connected segments)", **pose_args)
+    _add_plan_options(line)
+    line.add_argument("--out", metavar="CSV", help="write the set points (SI units; units and inputs in CSV.json)")
+    line.add_argument("--summary", metavar="JSON", help="write the summary")
+    line.add_argument("--plot", metavar="DIR", help="write Figs. 6.1-6.7 style plots (PNG and SVG)")
+
+    chk = sub.add_parser(
+        "check",
+        help="independently verify a trajectory CSV",
+        description=(
+            "Recomputes, from the joint columns q1..q6 alone, the finite differences, torques, "
+            "distance from the line and orientation error, and exits 1 listing every violation "
+            "(set point, joint, bound, value, limit). Options default to the inputs recorded in "
+            "CSV.json beside the file; options given here override them."
+        ),
+    )
+    chk.add_argument("csv", help="trajectory file written by 'armduet line --out'")
+    chk.add_argument("--start", help="start pose", **pose_args)
+    chk.add_argument("--end", help="end pose", **pose_args)
+    chk.add_argument("--via", action="append", default=None, help="corner pose, repeatable", **pose_args)
+    chk.add_argument("--period", type=float, help="servo period (s); default: from the t column")
+    chk.add_argument("--limits", metavar="TOML", help="limits file (see README); default: recorded, else Table 6.2")
+    chk.add_argument("--torque", action="store_true", default=None, help="check the torque envelope")
+    chk.add_argument("--payload", type=float, metavar="KG", help="point mass at the hand origin (kg)")
+
     fk = sub.add_parser("fk", help="forward kinematics of one joint vector")
     fk.add_argument("q", nargs=6, type=float, metavar="Q", help="joint angles in degrees")
     return parser
+
+
+def _add_plan_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--period", type=float, default=0.01, help="servo period T in seconds (default 0.01)")
+    p.add_argument("--method", choices=["optimal", "thesis"], default="optimal",
+                   help="optimal: fewest periods (default); thesis: Chapter 3's FW/BW/BR/MFW/ESLT")
+    p.add_argument("--limits", metavar="TOML", help="limits file (see README); default: Table 6.2, torque off")
+    p.add_argument("--torque", action="store_true", help="apply the robot's torque envelope (eq. 3.23)")
+    p.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)")
+    p.add_argument("--relaxation", choices=["stop", "spline", "printed"], default="stop",
+                   help="thesis method: relaxation after the final search point (default stop)")
+    p.add_argument("--orientation", choices=["euler", "slerp"], default="euler",
+                   help="orientation interpolation (default euler, eq. 3.2)")
+    p.add_argument("--flags", nargs=3, type=int, metavar=("ARM", "ELBOW", "WRIST"),
+                   help="configuration flags (+1/-1); default: the fastest in-range branch")
+
+
+def _pose_rad(values: list[float]) -> np.ndarray:
+    v = np.asarray(values, dtype=float)
+    return np.concatenate([v[:3], np.radians(v[3:])])
+
+
+def _limits_of(args: argparse.Namespace) -> armduet.Limits:
+    limits = armduet.Limits.from_file(args.limits) if args.limits else armduet.Limits.table_6_2()
+    if args.torque and not limits.torque:
+        limits = dataclasses.replace(limits, torque=True)
+    return limits
+
+
+def _cmd_line(args: argparse.Namespace) -> int:
+    robot = armduet.Puma560()
+    limits = _limits_of(args)
+    payload = armduet.Payload(args.payload) if args.payload > 0 else None
+    poses = [_pose_rad(args.start), *(_pose_rad(v) for v in args.via), _pose_rad(args.end)]
+    traj = armduet.plan_path(
+        robot, poses, period=args.period, limits=limits, method=args.method, payload=payload,
+        orientation=args.orientation, relaxation=args.relaxation,
+        flags=tuple(args.flags) if args.flags else None,
+    )
+    s = traj.summary()
+    ver = s["verification"]
+    arm, elbow, wrist = s["configuration"]
+    print(f"{s['method']} plan: {s['set_points']} set points, {s['duration_s']:.3f} s at T = {args.period} s")
+    print(f"configuration ARM={arm:+d} ELBOW={elbow:+d} WRIST={wrist:+d}, start q = "
+          + " ".join(f"{v:.2f}" for v in s["q_start_deg"]) + " deg")
+    print(f"break points {s['break_points']}, relaxation points {s['relaxation_points']}, "
+          f"max distance from the line {ver['max_line_deviation_m']:.2e} m, compute {s['compute_time_s'] * 1e3:.1f} ms")
+    for th in s["thesis"]:
+        back = th["backward_points"]
+        print(f"thesis: forward search points {th['forward_points']}, backward {back if back is not None else '-'}, "
+              f"ESLT {'yes' if th['eslt'] else 'no'}, relaxation points used {th['relaxation_used']}")
+    print(f"verified: {'yes' if ver['passed'] else 'NO'} ({len(ver['violations'])} violations)")
+    for v in ver["violations"][:20]:
+        print("  " + v["message"])
+    if args.out:
+        traj.to_csv(args.out)
+        print(f"wrote {args.out} (+ {args.out}.json)")
+    if args.summary:
+        Path(args.summary).write_text(json.dumps(s, indent=2))
+        print(f"wrote {args.summary}")
+    if args.plot:
+        from armduet import plots
+
+        paths = plots.joint_figures(traj, args.plot)
+        print(f"wrote {len(paths)} figures to {args.plot}")
+    return 0 if ver["passed"] else 1
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    robot = armduet.Puma560()
+    data = armduet.read_csv(args.csv)
+    rec = data["inputs"] or {}
+    if args.start is not None or args.end is not None:
+        if args.start is None or args.end is None:
+            raise armduet.InvalidInputError("give both --start and --end")
+        waypoints = [_pose_rad(args.start), *(_pose_rad(v) for v in (args.via or [])), _pose_rad(args.end)]
+    elif rec.get("waypoints"):
+        waypoints = rec["waypoints"]
+    else:
+        raise armduet.InvalidInputError(f"{args.csv}: no recorded path; give --start and --end")
+    if args.limits:
+        limits = armduet.Limits.from_file(args.limits)
+    elif rec.get("limits"):
+        limits = armduet.Limits.from_mapping(rec["limits"], source=f"{args.csv}.json limits")
+    else:
+        limits = armduet.Limits.table_6_2()
+    if args.torque:
+        limits = dataclasses.replace(limits, torque=True)
+    t = data["t"]
+    period = args.period if args.period else (rec.get("period_s") or (float(t[1] - t[0]) if len(t) > 1 else None))
+    if not period:
+        raise armduet.InvalidInputError("give --period")
+    mass = args.payload if args.payload is not None else ((rec.get("payload") or {}).get("mass") or 0.0)
+    payload = armduet.Payload(mass) if mass > 0 else None
+    report = armduet.check(
+        robot, data["q"], period=period, limits=limits, waypoints=waypoints,
+        orientation=rec.get("orientation", "euler"), payload=payload,
+        off_path=[p == "relaxation" for p in data["phase"]], rest_after=rec.get("rest_after", True),
+    )
+    n = len(data["q"])
+    if report["passed"]:
+        print(f"{args.csv}: {n} set points pass every check (max distance from the line "
+              f"{report['max_line_deviation_m']:.2e} m, orientation {report['max_orientation_error_rad']:.2e} rad)")
+        return 0
+    print(f"{args.csv}: {len(report['violations'])} violation(s) in {n} set points:")
+    for v in report["violations"]:
+        print("  " + v["message"])
+    return 1
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
@@ -89,6 +239,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "demo":
             return demo_module.run(args.pose, payload_kg=args.payload)
+        if args.command == "line":
+            return _cmd_line(args)
+        if args.command == "check":
+            return _cmd_check(args)
         if args.command == "ik":
             return _cmd_ik(args)
         if args.command == "fk":

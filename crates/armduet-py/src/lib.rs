@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod plan;
 mod pose;
 mod robot;
 
@@ -15,6 +16,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::PyPuma560>()?;
     m.add_class::<robot::PyPayload>()?;
     m.add_class::<robot::PyIkSolution>()?;
+    m.add_class::<plan::PyTrajectory>()?;
+    m.add_function(wrap_pyfunction!(plan::plan_path, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::verify_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::table_6_2, m)?)?;
     m.add_function(wrap_pyfunction!(pose::rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(pose::euler_from_rotation, m)?)?;
     m.add_function(wrap_pyfunction!(pose::angular_velocity_map, m)?)?;

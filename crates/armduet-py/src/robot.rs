@@ -122,6 +122,10 @@ pub(crate) struct PyPuma560 {
 }
 
 impl PyPuma560 {
+    pub(crate) fn core(&self) -> &Puma560 {
+        &self.inner
+    }
+
     fn check_rows(&self, name: &'static str, r: &Rows, check_range: bool) -> PyResult<()> {
         if !check_range {
             return Ok(());

@@ -139,8 +139,7 @@ const SINGULAR_SIGMA: f64 = 1e-5;
 /// What the scan found along one branch.
 #[derive(Debug, Clone)]
 pub(crate) struct Scan {
-    /// q at lambda = 0 and 1.
-    pub(crate) q_start: Joints,
+    /// q at lambda = 1, reached continuously from the start.
     pub(crate) q_end: Joints,
     /// Total variation of each joint along the line (rad).
     pub(crate) variation: Joints,
@@ -190,7 +189,7 @@ pub(crate) fn scan<A: Arm + ?Sized>(arm: &A, line: &StraightLine, config: Config
         q = next;
         dq_prev = dq;
     }
-    Ok(Scan { q_start, q_end: q, variation })
+    Ok(Scan { q_end: q, variation })
 }
 
 /// A lower estimate of the duration (s) of a line on a branch: the slowest

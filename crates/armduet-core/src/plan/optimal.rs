@@ -359,10 +359,9 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, q0: &Joints, lower: usize
     };
     let mut lo = lower.max(1) - 1; // assumed infeasible
     let mut hi = lower.max(2);
-    let mut best: Option<(Vec<f64>, Vec<Joints>)> = None;
     let mut seed = profile(hi);
     // Grow until feasible.
-    loop {
+    let first = loop {
         if hi > max_periods {
             return None;
         }
@@ -370,14 +369,14 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, q0: &Joints, lower: usize
         let ok = v <= 0.0;
         stats.tried.push((hi, ok));
         if ok {
-            best = Some((l, q));
-            break;
+            break (l, q);
         }
         lo = hi;
         let next = ((hi as f64) * 1.15).ceil() as usize + 1;
         seed = resample(&l, next);
         hi = next;
-    }
+    };
+    let mut best = Some(first);
     // Bisect down.
     while hi - lo > 1 {
         let mid = (lo + hi) / 2;

@@ -102,18 +102,4 @@ impl<'a, A: Arm + ?Sized> Oracle<'a, A> {
                 .hand_angular_speed
                 .is_none_or(|w| crate::pose::rotation_angle_between(&a.rotation, &b.rotation) / t <= w)
     }
-
-    /// Holding q for the instants after it (at rest after the end) stays within bounds.
-    pub(crate) fn can_hold(&self, q: &Joints, history: &History) -> bool {
-        let mut h = *history;
-        let mut cur = *q;
-        for _ in 0..crate::plan::differences::REST_TAIL {
-            h = push(&h, cur);
-            cur = *q;
-            if !self.feasible(&cur, &h) {
-                return false;
-            }
-        }
-        true
-    }
 }

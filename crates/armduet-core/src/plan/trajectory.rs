@@ -10,7 +10,7 @@ use crate::plan::relax;
 use crate::plan::search::History;
 use crate::plan::thesis::ThesisPlan;
 use crate::plan::{Method, PlanOptions};
-use crate::pose::{euler_from_rotation_near, rotation_angle_between};
+use crate::pose::euler_from_rotation_near;
 use crate::robot::{Arm, Configuration};
 use crate::verify::Report;
 

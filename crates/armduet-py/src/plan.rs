@@ -1,0 +1,448 @@
+//! The planner and the verifier for Python: `plan_path`, `verify` and the
+//! `Trajectory` they return.
+
+use armduet_core::dynamics::Payload as CorePayload;
+use armduet_core::limits::{Joints, SmoothnessBounds};
+use armduet_core::plan::{self, Method, Orientation, PlanLimits, PlanOptions, Relaxation, Start, StraightLine, Tuning};
+use armduet_core::prelude::*;
+use armduet_core::verify::{self, Checks, Report};
+use nalgebra::Vector3;
+use numpy::PyArrayDyn;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert::{output, rows};
+use crate::errors::{IntoPyResult, InvalidInputError};
+use crate::robot::{PyPayload, PyPuma560};
+
+fn joints6(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Joints> {
+    let r = rows(name, obj, 6)?;
+    if r.batch {
+        return Err(InvalidInputError::new_err(format!("{name} must have shape (6,)")));
+    }
+    Ok(r.joints(0))
+}
+
+fn bounds(velocity: &Bound<'_, PyAny>, acceleration: &Bound<'_, PyAny>, jerk: &Bound<'_, PyAny>) -> PyResult<SmoothnessBounds> {
+    let b = SmoothnessBounds { velocity: joints6("velocity", velocity)?, acceleration: joints6("acceleration", acceleration)?, jerk: joints6("jerk", jerk)? };
+    b.validate().py()?;
+    Ok(b)
+}
+
+/// Lines through waypoints given as rows (x, y, z, alpha, beta, gamma) in m and rad.
+fn lines_of(waypoints: &Bound<'_, PyAny>, orientation: &str) -> PyResult<Vec<StraightLine>> {
+    let w = rows("waypoints", waypoints, 6)?;
+    if !w.batch || w.len() < 2 {
+        return Err(InvalidInputError::new_err("waypoints must have shape (N, 6) with N >= 2: rows (x, y, z, alpha, beta, gamma) in m and rad"));
+    }
+    let orientation = match orientation {
+        "euler" => Orientation::Euler,
+        "slerp" => Orientation::Slerp,
+        other => return Err(InvalidInputError::new_err(format!("orientation must be 'euler' or 'slerp', got {other:?}"))),
+    };
+    let poses: Vec<(Vector3<f64>, Vector3<f64>)> = (0..w.len())
+        .map(|i| {
+            let r = w.joints(i);
+            (Vector3::new(r[0], r[1], r[2]), Vector3::new(r[3], r[4], r[5]))
+        })
+        .collect();
+    plan::path_through(&poses, orientation).py()
+}
+
+/// A planned trajectory: one row per servo instant k = 0, 1, ...
+#[pyclass(module = "armduet._core", name = "Trajectory", frozen)]
+#[derive(Debug)]
+pub(crate) struct PyTrajectory {
+    inner: plan::Trajectory,
+}
+
+fn vec3s<'py>(py: Python<'py>, v: &[Vector3<f64>]) -> Bound<'py, PyArrayDyn<f64>> {
+    output(py, true, v.len(), &[3], v.iter().flat_map(|x| [x.x, x.y, x.z]).collect())
+}
+
+fn joint_rows<'py>(py: Python<'py>, v: &[Joints]) -> Bound<'py, PyArrayDyn<f64>> {
+    output(py, true, v.len(), &[6], v.iter().flat_map(|x| x.iter().copied().collect::<Vec<_>>()).collect())
+}
+
+#[pymethods]
+impl PyTrajectory {
+    /// Servo period T (s).
+    #[getter]
+    fn period(&self) -> f64 {
+        self.inner.period
+    }
+    /// Servo index k, shape (N,).
+    #[getter]
+    fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        output(py, true, self.inner.len(), &[], (0..self.inner.len()).map(|k| k as f64).collect())
+    }
+    /// Time t = k T (s), shape (N,).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        output(py, true, self.inner.len(), &[], (0..self.inner.len()).map(|k| k as f64 * self.inner.period).collect())
+    }
+    /// Path ratio lambda on each set point's segment (projection for relaxation points), shape (N,).
+    #[getter]
+    fn lam<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        output(py, true, self.inner.len(), &[], self.inner.lambda.clone())
+    }
+    /// Segment index of each set point, shape (N,).
+    #[getter]
+    fn segment<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        output(py, true, self.inner.len(), &[], self.inner.segment.iter().map(|s| *s as f64).collect())
+    }
+    /// Traveled length along the path (m), shape (N,).
+    #[getter]
+    fn length<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        output(py, true, self.inner.len(), &[], self.inner.length.clone())
+    }
+    /// Hand position (m), shape (N, 3).
+    #[getter]
+    fn p<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vec3s(py, &self.inner.position)
+    }
+    /// Hand Euler angles (alpha, beta, gamma) (rad), shape (N, 3).
+    #[getter]
+    fn euler<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vec3s(py, &self.inner.euler)
+    }
+    /// Hand linear velocity (m/s), shape (N, 3).
+    #[getter]
+    fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vec3s(py, &self.inner.velocity)
+    }
+    /// Hand angular velocity (rad/s), shape (N, 3).
+    #[getter]
+    fn omega<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vec3s(py, &self.inner.omega)
+    }
+    /// Hand linear acceleration (m/s^2), shape (N, 3).
+    #[getter]
+    fn vdot<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vec3s(py, &self.inner.acceleration)
+    }
+    /// Hand angular acceleration (rad/s^2), shape (N, 3).
+    #[getter]
+    fn omegadot<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vec3s(py, &self.inner.omega_dot)
+    }
+    /// Joint positions (rad), shape (N, 6).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        joint_rows(py, &self.inner.q)
+    }
+    /// Joint velocities of eq. (3.5) (rad/s), shape (N, 6).
+    #[getter]
+    fn qd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        joint_rows(py, &self.inner.qd)
+    }
+    /// Joint accelerations of eq. (3.6) (rad/s^2), shape (N, 6).
+    #[getter]
+    fn qdd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        joint_rows(py, &self.inner.qdd)
+    }
+    /// Joint jerks of eq. (3.7) (rad/s^3), shape (N, 6).
+    #[getter]
+    fn jerk<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        joint_rows(py, &self.inner.jerk)
+    }
+    /// Joint torques of eq. (3.21) with the plan's payload (N m), shape (N, 6).
+    #[getter]
+    fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        joint_rows(py, &self.inner.tau)
+    }
+    /// Phase names per set point: acceleration, deceleration, relaxation, dwell.
+    #[getter]
+    fn phase(&self) -> Vec<&'static str> {
+        self.inner.phase.iter().map(|p| p.name()).collect()
+    }
+    /// Number of set points.
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+    /// The summary as a dict (see README: duration, break points, the Table
+    /// 6.3/6.4 quantities, bound use per joint, verification, compute time).
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        summary_dict(py, &self.inner.summary)
+    }
+    fn __repr__(&self) -> String {
+        let s = &self.inner.summary;
+        format!(
+            "Trajectory({} set points, {:.3} s at T = {} s, method {:?}, verified {})",
+            s.set_points,
+            s.duration,
+            s.period,
+            s.method,
+            s.verification.passed()
+        )
+    }
+}
+
+fn deg6(v: &Joints) -> Vec<f64> {
+    v.iter().map(|x| x.to_degrees()).collect()
+}
+
+fn report_dict<'py>(py: Python<'py>, r: &Report, torque_checked: bool) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("passed", r.passed())?;
+    let v = PyList::empty(py);
+    for x in &r.violations {
+        let e = PyDict::new(py);
+        e.set_item("k", x.k)?;
+        e.set_item("joint", x.joint.map(|j| j + 1))?;
+        e.set_item("bound", format!("{:?}", x.bound).to_lowercase())?;
+        e.set_item("value", x.value)?;
+        e.set_item("limit", x.limit)?;
+        e.set_item("message", x.to_string())?;
+        v.append(e)?;
+    }
+    d.set_item("violations", v)?;
+    d.set_item("max_line_deviation_m", r.max_line_deviation)?;
+    d.set_item("max_orientation_error_rad", r.max_orientation_error)?;
+    let usage = PyList::empty(py);
+    for (i, u) in r.usage.iter().enumerate() {
+        let j = PyDict::new(py);
+        j.set_item("joint", i + 1)?;
+        for (slot, name) in ["velocity", "acceleration", "jerk", "torque"].iter().enumerate() {
+            if slot == 3 && !torque_checked {
+                continue;
+            }
+            let b = PyDict::new(py);
+            b.set_item("peak_ratio", u[slot].peak_ratio)?;
+            b.set_item("peak_k", u[slot].peak_k)?;
+            b.set_item("binding_k", compress(&u[slot].binding))?;
+            j.set_item(*name, b)?;
+        }
+        usage.append(j)?;
+    }
+    d.set_item("usage", usage)?;
+    Ok(d)
+}
+
+/// Consecutive indices as [first, last] ranges.
+fn compress(ks: &[usize]) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for &k in ks {
+        match out.last_mut() {
+            Some(last) if last.1 + 1 == k => last.1 = k,
+            _ => out.push((k, k)),
+        }
+    }
+    out
+}
+
+fn final_point_dict<'py>(py: Python<'py>, f: &plan::trajectory::FinalSearchPoint) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("break_point", f.break_point)?;
+    d.set_item("reachable", f.reachable)?;
+    d.set_item("k", f.k)?;
+    d.set_item("lambda", f.lambda)?;
+    d.set_item("position_error_mm", f.position_error_mm)?;
+    d.set_item("orientation_error_deg", f.orientation_error_deg)?;
+    d.set_item("velocity_error_mm_s", f.velocity_error_mm_s)?;
+    d.set_item("acceleration_error_mm_s2", f.acceleration_error_mm_s2)?;
+    d.set_item("position_m", f.position.as_slice().to_vec())?;
+    d.set_item("euler_deg", f.euler_deg.as_slice().to_vec())?;
+    d.set_item("qd_deg_s", f.qd_deg.as_slice().to_vec())?;
+    d.set_item("qdd_deg_s2", f.qdd_deg.as_slice().to_vec())?;
+    d.set_item("m_eq_3_76", f.m_eq_3_76)?;
+    d.set_item("set_points", f.set_points)?;
+    d.set_item("relaxation_points", f.relaxation_points)?;
+    d.set_item("total_set_points", f.set_points + f.relaxation_points)?;
+    d.set_item("after_printed_relaxation_mm", f.after_printed_mm)?;
+    d.set_item("after_printed_relaxation_deg", f.after_printed_deg)?;
+    Ok(d)
+}
+
+fn summary_dict<'py>(py: Python<'py>, s: &plan::Summary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("method", format!("{:?}", s.method).to_lowercase())?;
+    d.set_item("period_s", s.period)?;
+    d.set_item("duration_s", s.duration)?;
+    d.set_item("set_points", s.set_points)?;
+    d.set_item("periods", s.set_points.saturating_sub(1))?;
+    d.set_item("configuration", (s.config.arm, s.config.elbow, s.config.wrist))?;
+    d.set_item("q_start_deg", deg6(&s.q_start))?;
+    d.set_item("break_points", s.break_points.clone())?;
+    d.set_item("relaxation_points", s.relaxation_points)?;
+    d.set_item("verification", report_dict(py, &s.verification, s.verification.usage.iter().any(|u| u[3].peak_ratio > 0.0))?)?;
+    let corner = PyList::empty(py);
+    for (p, r) in &s.corner_errors {
+        corner.append((p, r.to_degrees()))?;
+    }
+    d.set_item("segment_end_errors_m_deg", corner)?;
+    d.set_item("compute_time_s", s.compute_time)?;
+    let thesis = PyList::empty(py);
+    for r in &s.thesis {
+        let t = PyDict::new(py);
+        t.set_item("forward_points", r.forward_points)?;
+        t.set_item("backward_points", r.backward_points)?;
+        t.set_item("break_points", r.break_points.clone())?;
+        t.set_item("eslt", r.eslt)?;
+        t.set_item("passes", r.passes.clone())?;
+        t.set_item("relaxation_used", r.relaxation_used)?;
+        t.set_item("final_search_point", r.chosen.as_ref().map(|f| final_point_dict(py, f)).transpose()?)?;
+        let c = PyList::empty(py);
+        for f in &r.candidates {
+            c.append(final_point_dict(py, f)?)?;
+        }
+        t.set_item("break_point_candidates", c)?;
+        thesis.append(t)?;
+    }
+    d.set_item("thesis", thesis)?;
+    let opt = PyList::empty(py);
+    for o in &s.optimal {
+        let t = PyDict::new(py);
+        t.set_item("periods_tried", o.tried.clone())?;
+        t.set_item("lp_solves", o.lp_solves)?;
+        opt.append(t)?;
+    }
+    d.set_item("optimal", opt)?;
+    Ok(d)
+}
+
+fn payload_of(p: Option<&PyPayload>) -> CorePayload {
+    p.map_or_else(CorePayload::none, |p| p.inner)
+}
+
+/// Plans connected straight lines through `waypoints` (rows x, y, z, alpha,
+/// beta, gamma in m and rad), stopping at each corner. Bounds in rad/s,
+/// rad/s^2, rad/s^3; `torque` applies the robot's torque envelope.
+#[pyfunction]
+#[pyo3(signature = (
+    robot, waypoints, *, period, velocity, acceleration, jerk, torque = false, payload = None,
+    method = "optimal", relaxation = "stop", orientation = "euler", flags = None, q_start = None,
+    hand_speed = None, hand_angular_speed = None, rho1_fw = 1.0, rho2_fw = 2.0, rho1_mfw = 0.0,
+    rho2_mfw = 1.0, delta1 = 1e-6, delta2 = 1e-4, kd = 0.01, max_bisections = 14, strict_estimate = false,
+    max_periods = 20000
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan_path(
+    py: Python<'_>,
+    robot: &PyPuma560,
+    waypoints: &Bound<'_, PyAny>,
+    period: f64,
+    velocity: &Bound<'_, PyAny>,
+    acceleration: &Bound<'_, PyAny>,
+    jerk: &Bound<'_, PyAny>,
+    torque: bool,
+    payload: Option<PyPayload>,
+    method: &str,
+    relaxation: &str,
+    orientation: &str,
+    flags: Option<(i8, i8, i8)>,
+    q_start: Option<&Bound<'_, PyAny>>,
+    hand_speed: Option<f64>,
+    hand_angular_speed: Option<f64>,
+    rho1_fw: f64,
+    rho2_fw: f64,
+    rho1_mfw: f64,
+    rho2_mfw: f64,
+    delta1: f64,
+    delta2: f64,
+    kd: f64,
+    max_bisections: u32,
+    strict_estimate: bool,
+    max_periods: usize,
+) -> PyResult<PyTrajectory> {
+    let lines = lines_of(waypoints, orientation)?;
+    let method = match method {
+        "optimal" => Method::Optimal,
+        "thesis" => Method::Thesis,
+        other => return Err(InvalidInputError::new_err(format!("method must be 'optimal' or 'thesis', got {other:?}"))),
+    };
+    let relaxation = match relaxation {
+        "stop" => Relaxation::Stop,
+        "spline" => Relaxation::Spline,
+        "printed" => Relaxation::Printed,
+        other => return Err(InvalidInputError::new_err(format!("relaxation must be 'stop', 'spline' or 'printed', got {other:?}"))),
+    };
+    let start = match (flags, q_start) {
+        (Some(_), Some(_)) => return Err(InvalidInputError::new_err("give flags or q_start, not both")),
+        (Some((a, e, w)), None) => {
+            for (name, f) in [("arm", a), ("elbow", e), ("wrist", w)] {
+                if f != 1 && f != -1 {
+                    return Err(InvalidInputError::new_err(format!("flags: {name} must be +1 or -1, got {f}")));
+                }
+            }
+            Start::Flags(Configuration::new(a, e, w))
+        }
+        (None, Some(q)) => Start::Joints(joints6("q_start", q)?),
+        (None, None) => Start::Auto,
+    };
+    let options = PlanOptions {
+        period,
+        limits: PlanLimits { smoothness: bounds(velocity, acceleration, jerk)?, torque, payload: payload_of(payload.as_ref()), hand_speed, hand_angular_speed },
+        method,
+        tuning: Tuning { rho1_fw, rho2_fw, rho1_mfw, rho2_mfw, delta1, delta2, kd, max_bisections, strict_estimate },
+        relaxation,
+        start,
+        max_periods,
+    };
+    let arm = robot.core().clone();
+    let traj = py.detach(move || plan::plan_path(&arm, &lines, &options)).py()?;
+    Ok(PyTrajectory { inner: traj })
+}
+
+/// Checks a joint trajectory `q` (N, 6) independently: finite differences
+/// against the bounds, torques (when `torque`), distance from the path and
+/// orientation error (set points with `off_path` True are exempt), progress
+/// and end points. Returns the report as a dict.
+#[pyfunction]
+#[pyo3(signature = (robot, q, *, period, velocity, acceleration, jerk, waypoints = None, orientation = "euler",
+    torque = false, payload = None, off_path = None, rest_after = true, hand_speed = None, hand_angular_speed = None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn verify_trajectory<'py>(
+    py: Python<'py>,
+    robot: &PyPuma560,
+    q: &Bound<'py, PyAny>,
+    period: f64,
+    velocity: &Bound<'py, PyAny>,
+    acceleration: &Bound<'py, PyAny>,
+    jerk: &Bound<'py, PyAny>,
+    waypoints: Option<&Bound<'py, PyAny>>,
+    orientation: &str,
+    torque: bool,
+    payload: Option<PyPayload>,
+    off_path: Option<Vec<bool>>,
+    rest_after: bool,
+    hand_speed: Option<f64>,
+    hand_angular_speed: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(InvalidInputError::new_err(format!("period must be positive, got {period}")));
+    }
+    let qr = rows("q", q, 6)?;
+    if !qr.batch || qr.len() == 0 {
+        return Err(InvalidInputError::new_err("q must have shape (N, 6) with N >= 1"));
+    }
+    let qs: Vec<Joints> = (0..qr.len()).map(|i| qr.joints(i)).collect();
+    let path = match waypoints {
+        Some(w) => lines_of(w, orientation)?,
+        None => Vec::new(),
+    };
+    let off = off_path.unwrap_or_default();
+    if !off.is_empty() && off.len() != qs.len() {
+        return Err(InvalidInputError::new_err(format!("off_path has {} entries for {} set points", off.len(), qs.len())));
+    }
+    let checks = Checks {
+        period,
+        smoothness: bounds(velocity, acceleration, jerk)?,
+        torque: torque.then(|| payload_of(payload.as_ref())),
+        path,
+        off_path: off,
+        rest_after,
+        hand_speed,
+        hand_angular_speed,
+    };
+    let arm = robot.core().clone();
+    let report = py.detach(move || verify::verify(&arm, &qs, &checks));
+    report_dict(py, &report, torque)
+}
+
+/// Table 6.2's bounds (rad/s, rad/s^2, rad/s^3) as three (6,) lists.
+#[pyfunction]
+pub(crate) fn table_6_2() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let b = SmoothnessBounds::table_6_2();
+    (b.velocity.as_slice().to_vec(), b.acceleration.as_slice().to_vec(), b.jerk.as_slice().to_vec())
+}
