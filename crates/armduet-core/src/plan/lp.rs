@@ -1,5 +1,7 @@
-//! A small linear-programming front end over the Clarabel interior-point
-//! solver: rows are added as sparse (index, coefficient) lists.
+//! A small linear-programming front end: rows are added as sparse (index,
+//! coefficient) lists and variables may carry bounds. The problem is solved
+//! by the microlp simplex (vertex solutions, fast on these banded problems);
+//! if it fails numerically, by the Clarabel interior-point method.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -12,6 +14,7 @@ pub(crate) type Row = Vec<(usize, f64)>;
 pub(crate) struct LinearProgram {
     n: usize,
     objective: Vec<f64>,
+    bounds: Vec<(f64, f64)>,
     equalities: Vec<(Row, f64)>,
     inequalities: Vec<(Row, f64)>,
 }
@@ -29,7 +32,12 @@ pub(crate) enum Outcome {
 
 impl LinearProgram {
     pub(crate) fn new(n: usize) -> Self {
-        Self { n, objective: vec![0.0; n], ..Default::default() }
+        Self { n, objective: vec![0.0; n], bounds: vec![(f64::NEG_INFINITY, f64::INFINITY); n], ..Default::default() }
+    }
+
+    /// lo <= x_j <= hi
+    pub(crate) fn bound(&mut self, j: usize, lo: f64, hi: f64) {
+        self.bounds[j] = (lo, hi);
     }
 
     pub(crate) fn set_objective(&mut self, j: usize, c: f64) {
@@ -53,7 +61,99 @@ impl LinearProgram {
         self.equalities.push((row, rhs));
     }
 
+    /// Solves by the interior-point method (robust and fast on the planner's
+    /// large banded problems), falling back to the simplex if it fails.
     pub(crate) fn solve(&self) -> Outcome {
+        match self.solve_interior_point() {
+            Outcome::Failed(_) => self.solve_simplex(),
+            done => done,
+        }
+    }
+
+    /// Solves with a working set of inequality rows: those within `threshold`
+    /// of binding at `x0` first, then any row the solution violates, until the
+    /// solution satisfies every row (to 1e-9). On the planner's problems most
+    /// of the ~36 K rows never bind, so the LPs solved are several times smaller.
+    pub(crate) fn solve_lazy(&self, x0: &[f64], threshold: f64) -> Outcome {
+        let slack = |row: &Row, rhs: f64, x: &[f64]| rhs - row.iter().map(|&(j, c)| c * x[j]).sum::<f64>();
+        let mut active: Vec<bool> = self.inequalities.iter().map(|(r, b)| slack(r, *b, x0) <= threshold).collect();
+        for _round in 0..20 {
+            let mut sub = LinearProgram { n: self.n, objective: self.objective.clone(), bounds: self.bounds.clone(), equalities: self.equalities.clone(), inequalities: Vec::new() };
+            sub.inequalities = self.inequalities.iter().zip(&active).filter(|(_, a)| **a).map(|(r, _)| r.clone()).collect();
+            let t0 = std::time::Instant::now();
+            let out = sub.solve();
+            if std::env::var("ARMDUET_LP_DEBUG").is_ok() {
+                eprintln!("lazy round {_round}: {} of {} rows, {:.2} ms, {:?}", sub.inequalities.len(), self.inequalities.len(), t0.elapsed().as_secs_f64() * 1e3, matches!(out, Outcome::Optimal { .. }));
+            }
+            let Outcome::Optimal { x, .. } = &out else { return out };
+            let mut added = false;
+            for (i, (r, b)) in self.inequalities.iter().enumerate() {
+                let sl = slack(r, *b, x);
+                if sl < -1e-9 {
+                    added = true;
+                }
+                // Take in the rows the solution violates and those it nearly binds.
+                if !active[i] && sl < 0.05 {
+                    active[i] = true;
+                }
+            }
+            if !added {
+                return out;
+            }
+        }
+        self.solve()
+    }
+
+    /// Solves by the simplex (fast on small problems), falling back to the
+    /// interior-point method if it fails numerically.
+    pub(crate) fn solve_small(&self) -> Outcome {
+        match self.solve_simplex() {
+            Outcome::Failed(_) => self.solve_interior_point(),
+            done => done,
+        }
+    }
+
+    fn solve_simplex(&self) -> Outcome {
+        use microlp::{ComparisonOp, OptimizationDirection, Problem};
+        let mut p = Problem::new(OptimizationDirection::Minimize);
+        let vars: Vec<_> = (0..self.n).map(|j| p.add_var(self.objective[j], self.bounds[j])).collect();
+        let expr = |row: &Row| -> Vec<(microlp::Variable, f64)> { row.iter().map(|&(j, c)| (vars[j], c)).collect() };
+        for (row, rhs) in &self.equalities {
+            p.add_constraint(expr(row).as_slice(), ComparisonOp::Eq, *rhs);
+        }
+        for (row, rhs) in &self.inequalities {
+            p.add_constraint(expr(row).as_slice(), ComparisonOp::Le, *rhs);
+        }
+        match p.solve() {
+            Ok(microlp::SolveOutcome::Interrupted(_)) => Outcome::Failed("simplex interrupted".into()),
+            Ok(microlp::SolveOutcome::Solution(sol)) => {
+                let x: Vec<f64> = vars.iter().map(|v| sol.var_value(*v)).collect();
+                if x.iter().all(|v| v.is_finite()) {
+                    Outcome::Optimal { objective: sol.objective(), x }
+                } else {
+                    Outcome::Failed("non-finite simplex solution".into())
+                }
+            }
+            Err(microlp::Error::Infeasible) => Outcome::Infeasible,
+            Err(e) => Outcome::Failed(format!("{e}")),
+        }
+    }
+
+    fn solve_interior_point(&self) -> Outcome {
+        // Variable bounds become rows for the conic form.
+        let mut with_bounds = self.clone();
+        for (j, &(lo, hi)) in self.bounds.iter().enumerate() {
+            if hi.is_finite() {
+                with_bounds.inequalities.push((vec![(j, 1.0)], hi));
+            }
+            if lo.is_finite() {
+                with_bounds.inequalities.push((vec![(j, -1.0)], -lo));
+            }
+        }
+        with_bounds.solve_conic()
+    }
+
+    fn solve_conic(&self) -> Outcome {
         let m_eq = self.equalities.len();
         let m = m_eq + self.inequalities.len();
         let mut triplets: Vec<(usize, usize, f64)> = Vec::new();

@@ -129,9 +129,13 @@ impl PlanOptions {
     }
 }
 
-/// Samples per line in the branch scan: the Jacobian's smallest singular
-/// value and joint continuity are checked at 1/2048 steps of lambda.
-const SCAN_SAMPLES: usize = 2048;
+/// Samples per line in the branch scan: joint continuity is checked at
+/// 1/1024 steps of lambda, the Jacobian's smallest singular value at every
+/// fourth sample (1/256): a PUMA singularity crossed by a straight line
+/// shows in either test over several samples.
+const SCAN_SAMPLES: usize = 1024;
+/// Samples of the coarse scan that ranks candidate branches (no singular values).
+const RANK_SAMPLES: usize = 64;
 /// Below this smallest singular value of J (m or rad per rad) a line is
 /// declared to cross a singularity.
 const SINGULAR_SIGMA: f64 = 1e-5;
@@ -149,24 +153,36 @@ pub(crate) struct Scan {
 /// the line must stay in the workspace, in the joint ranges, away from
 /// singularities, and continuous (no branch change).
 pub(crate) fn scan<A: Arm + ?Sized>(arm: &A, line: &StraightLine, config: Configuration, q_start: Joints, segment: Option<usize>) -> Result<Scan> {
+    scan_with(arm, line, config, q_start, segment, SCAN_SAMPLES, true)
+}
+
+fn scan_with<A: Arm + ?Sized>(
+    arm: &A,
+    line: &StraightLine,
+    config: Configuration,
+    q_start: Joints,
+    segment: Option<usize>,
+    samples: usize,
+    singular_values: bool,
+) -> Result<Scan> {
     let ik = BranchIk { arm, line, config };
     let ranges = arm.joint_ranges();
     let mut q = q_start;
     let mut variation = Joints::zeros();
     let mut dq_prev = ik.dq_dlambda(0.0, &q).map_err(|e| Error::Path { lambda: 0.0, segment, detail: e.to_string() })?;
-    for j in 1..=SCAN_SAMPLES {
-        let lambda = j as f64 / SCAN_SAMPLES as f64;
+    for j in 1..=samples {
+        let lambda = j as f64 / samples as f64;
         let next = ik.q_at(lambda, &q).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
         if let Err(e) = ranges.check(&next) {
             return Err(Error::Path { lambda, segment, detail: format!("the {config} branch leaves its joint range: {e}") });
         }
-        let sigma = arm.jacobian(&next).singular_values().min();
+        let sigma = if singular_values && (j % 4 == 0 || j == samples) { arm.jacobian(&next).singular_values().min() } else { f64::INFINITY };
         if sigma < SINGULAR_SIGMA {
             return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
         }
         let dq = ik.dq_dlambda(lambda, &next).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
         let step = next - q;
-        let h = 1.0 / SCAN_SAMPLES as f64;
+        let h = 1.0 / samples as f64;
         for i in 0..6 {
             // A smooth branch moves by about the mean slope times the step; a
             // jump several times larger (plus a floor) is a branch change.
@@ -230,24 +246,31 @@ fn choose_start<A: Arm + ?Sized>(arm: &A, line: &StraightLine, options: &PlanOpt
             Err(last_err.expect("ik returned at least one solution"))
         }
         Start::Auto => {
+            // Rank every in-range start solution by a coarse scan, then scan
+            // the best fully (falling back to the next if the full scan fails).
             let sols = arm.ik(&start_pose, &crate::robot::IkQuery::default())?;
-            let mut best: Option<(f64, f64, Joints, Configuration, Scan)> = None;
+            let mut ranked: Vec<(f64, f64, Joints, Configuration)> = Vec::new();
             let mut failures = Vec::new();
             for s in sols {
-                match scan(arm, line, s.config, s.q, None) {
-                    Ok(sc) => {
-                        let est = duration_estimate(&sc, &options.limits);
-                        // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
-                        let key = (est, s.q.norm());
-                        if best.as_ref().is_none_or(|b| key < (b.0, b.1)) {
-                            best = Some((key.0, key.1, s.q, s.config, sc));
-                        }
-                    }
+                match scan_with(arm, line, s.config, s.q, None, RANK_SAMPLES, false) {
+                    Ok(sc) => ranked.push((duration_estimate(&sc, &options.limits), s.q.norm(), s.q, s.config)),
                     Err(e) => failures.push(format!("[{}] {e}", s.config)),
                 }
             }
+            // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
+            ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+            let mut best = None;
+            for (_, _, q, config) in ranked {
+                match scan(arm, line, config, q, None) {
+                    Ok(sc) => {
+                        best = Some((q, config, sc));
+                        break;
+                    }
+                    Err(e) => failures.push(format!("[{config}] {e}")),
+                }
+            }
             match best {
-                Some((_, _, q, c, sc)) => Ok((q, c, sc)),
+                Some((q, c, sc)) => Ok((q, c, sc)),
                 None => Err(Error::Path { lambda: 0.0, segment: None, detail: format!("no configuration branch follows the whole line: {}", failures.join("; ")) }),
             }
         }
@@ -349,8 +372,18 @@ pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pla
                 thesis_reports.push(report);
             }
             Method::Optimal => {
-                let lower = (duration_estimate(&sc, &options.limits) / options.period * 0.9).floor() as usize;
-                let Some((lambdas, qs, stats)) = optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods) else {
+                let lower = (duration_estimate(&sc, &options.limits) / options.period).ceil() as usize;
+                // A quintic rest-to-rest shape seeds the first trial: smooth at both
+                // ends, so that the first linearisation starts near feasibility.
+                let shape = |k_total: usize| -> Vec<f64> {
+                    (0..=k_total)
+                        .map(|k| {
+                            let x = k as f64 / k_total as f64;
+                            x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
+                        })
+                        .collect()
+                };
+                let Some((lambdas, qs, stats)) = optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods, &shape) else {
                     return Err(Error::Infeasible {
                         detail: format!("segment {}: no on-line trajectory within {} periods", s + 1, options.max_periods),
                         speed_scale: None,

@@ -111,7 +111,7 @@ fn solve_k<A: Arm + ?Sized>(
         let tv = n; // index of t
         let mut lp = LinearProgram::new(n + 1);
         lp.set_objective(tv, 1.0);
-        lp.range(vec![(tv, 1.0)], -1.0, 1e3);
+        lp.bound(tv, -1.0, 1e3);
         // Index helper: q at extended index j (rest before 0 and after K).
         let clamp = |j: isize| -> usize { j.clamp(0, k_total as isize) as usize };
         let var = |k: usize| -> Option<usize> { (k >= 1 && k < k_total).then(|| k - 1) };
@@ -188,11 +188,12 @@ fn solve_k<A: Arm + ?Sized>(
             }
         }
         for k in 1..k_total {
-            let v = k - 1;
-            lp.range(vec![(v, 1.0)], (lambdas[k] - trust).max(0.0), (lambdas[k] + trust).min(1.0));
+            lp.bound(k - 1, (lambdas[k] - trust).max(0.0), (lambdas[k] + trust).min(1.0));
         }
         *lp_solves += 1;
-        let Outcome::Optimal { x, objective } = lp.solve() else {
+        let mut x0: Vec<f64> = lambdas[1..k_total].to_vec();
+        x0.push(current);
+        let Outcome::Optimal { x, objective } = lp.solve_lazy(&x0, 0.5) else {
             trust *= 0.25;
             if trust < 1e-12 {
                 break;
@@ -226,6 +227,11 @@ fn solve_k<A: Arm + ?Sized>(
             }
             if objective > 1e-4 && step < 1e-9 {
                 break; // converged to an infeasible point
+            }
+            // The model predicts the true violation well and still cannot reach
+            // zero inside the trust region: this K is infeasible.
+            if objective > 0.02 && actual_gain > 0.8 * predicted_gain && step < 0.5 * trust {
+                break;
             }
         } else {
             trust *= 0.25;
@@ -335,17 +341,17 @@ pub fn scurve_time(distance: f64, vb: f64, ab: f64, jb: f64) -> f64 {
     2.0 * accel_phase(lo).0
 }
 
-/// The minimum-time plan. `lower` is a lower estimate of K (periods).
-pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, q0: &Joints, lower: usize, max_periods: usize) -> Option<(Vec<f64>, Vec<Joints>, OptimalStats)> {
+/// The minimum-time plan. `lower` is a lower estimate of K (periods);
+/// `shape` gives a starting profile (0 to 1) for a K.
+pub(crate) fn plan<A: Arm + ?Sized>(
+    o: &Oracle<'_, A>,
+    q0: &Joints,
+    lower: usize,
+    max_periods: usize,
+    shape: &dyn Fn(usize) -> Vec<f64>,
+) -> Option<(Vec<f64>, Vec<Joints>, OptimalStats)> {
     let mut stats = OptimalStats { tried: Vec::new(), lp_solves: 0 };
-    let profile = |k_total: usize| -> Vec<f64> {
-        (0..=k_total)
-            .map(|k| {
-                let s = k as f64 / k_total as f64;
-                s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
-            })
-            .collect()
-    };
+    let profile = shape;
     let resample = |from: &[f64], k_total: usize| -> Vec<f64> {
         let src = from.len() - 1;
         (0..=k_total)
@@ -357,38 +363,55 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, q0: &Joints, lower: usize
             })
             .collect()
     };
-    let mut lo = lower.max(1) - 1; // assumed infeasible
-    let mut hi = lower.max(2);
-    let mut seed = profile(hi);
-    // Grow until feasible.
-    let first = loop {
-        if hi > max_periods {
-            return None;
-        }
-        let (l, q, v) = solve_k(o, q0, seed.clone(), &mut stats.lp_solves)?;
-        let ok = v <= 0.0;
-        stats.tried.push((hi, ok));
-        if ok {
-            break (l, q);
-        }
-        lo = hi;
-        let next = ((hi as f64) * 1.15).ceil() as usize + 1;
-        seed = resample(&l, next);
-        hi = next;
-    };
-    let mut best = Some(first);
-    // Bisect down.
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        let from = &best.as_ref().expect("feasible").0;
-        let (l, q, v) = solve_k(o, q0, resample(from, mid), &mut stats.lp_solves)?;
-        let ok = v <= 0.0;
-        stats.tried.push((mid, ok));
-        if ok {
-            hi = mid;
+    // Start at the lower estimate; walk down while feasible, or grow (then
+    // bisect) while infeasible. The estimate is usually within a period or two.
+    let mut k = lower.max(2);
+    let (l0, q0s, v0) = solve_k(o, q0, profile(k), &mut stats.lp_solves)?;
+    stats.tried.push((k, v0 <= 0.0));
+    let mut best;
+    if v0 <= 0.0 {
+        best = Some((l0, q0s));
+        while k > 2 {
+            let from = &best.as_ref().expect("feasible").0;
+            let (l, q, v) = solve_k(o, q0, resample(from, k - 1), &mut stats.lp_solves)?;
+            stats.tried.push((k - 1, v <= 0.0));
+            if v > 0.0 {
+                break;
+            }
+            k -= 1;
             best = Some((l, q));
-        } else {
-            lo = mid;
+        }
+    } else {
+        let mut lo = k;
+        let mut last = l0;
+        let mut step = 1;
+        let mut hi;
+        loop {
+            hi = lo + step;
+            if hi > max_periods {
+                return None;
+            }
+            let (l, q, v) = solve_k(o, q0, resample(&last, hi), &mut stats.lp_solves)?;
+            stats.tried.push((hi, v <= 0.0));
+            if v <= 0.0 {
+                best = Some((l, q));
+                break;
+            }
+            lo = hi;
+            last = l;
+            step *= 2;
+        }
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            let from = &best.as_ref().expect("feasible").0;
+            let (l, q, v) = solve_k(o, q0, resample(from, mid), &mut stats.lp_solves)?;
+            stats.tried.push((mid, v <= 0.0));
+            if v <= 0.0 {
+                hi = mid;
+                best = Some((l, q));
+            } else {
+                lo = mid;
+            }
         }
     }
     let (l, q) = best?;

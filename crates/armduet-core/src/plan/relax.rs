@@ -59,7 +59,7 @@ fn stop_joint(x0: f64, v0: f64, a0: f64, target: f64, m: usize, t: f64, vb: f64,
     let (vb, ab, jb) = (vb * (1.0 - LP_MARGIN), ab * (1.0 - LP_MARGIN), jb * (1.0 - LP_MARGIN));
     let mut lp = LinearProgram::new(n);
     for j in 0..n {
-        lp.range(vec![(j, 1.0)], -1.0, 1.0); // |w_j| <= JB (w = JB u)
+        lp.bound(j, -1.0, 1.0); // |w_j| <= JB (w = JB u)
     }
     for j in 1..=n {
         // a_j = a0 + T JB sum_{i<=j} u_i, scaled by AB.
@@ -79,7 +79,7 @@ fn stop_joint(x0: f64, v0: f64, a0: f64, target: f64, m: usize, t: f64, vb: f64,
     let base = x0 + m as f64 * t * v0 + t * t * a0 * (m * (m + 1)) as f64 / 2.0;
     let row: Vec<(usize, f64)> = (1..=m).map(|i| (i - 1, ((m - i + 1) * (m - i + 2)) as f64 / 2.0)).collect();
     lp.eq(row, (target - base) / scale);
-    let Outcome::Optimal { x: u, .. } = lp.solve() else { return None };
+    let Outcome::Optimal { x: u, .. } = lp.solve_small() else { return None };
     let (mut x, mut v, mut a) = (x0, v0, a0);
     let mut out = Vec::with_capacity(m);
     for ui in u.iter().take(m) {
