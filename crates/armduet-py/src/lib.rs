@@ -3,6 +3,7 @@
 
 use pyo3::prelude::*;
 
+mod collide;
 mod convert;
 mod errors;
 mod plan;
@@ -13,6 +14,7 @@ mod robot;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
+    collide::register(m)?;
     m.add_class::<robot::PyPuma560>()?;
     m.add_class::<robot::PyPayload>()?;
     m.add_class::<robot::PyIkSolution>()?;
