@@ -21,6 +21,8 @@ def test_version_and_error_hierarchy() -> None:
         armduet.NoSolutionError,
         armduet.SingularError,
         armduet.ParameterError,
+        armduet.PathError,
+        armduet.InfeasibleError,
     ):
         assert issubclass(cls, armduet.Error)
 

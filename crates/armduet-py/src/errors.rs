@@ -13,6 +13,8 @@ create_exception!(armduet, UnreachableError, ArmduetError, "A pose lies outside 
 create_exception!(armduet, NoSolutionError, ArmduetError, "A reachable pose has no solution with the requested flags or ranges.");
 create_exception!(armduet, SingularError, ArmduetError, "A map is singular where it was evaluated.");
 create_exception!(armduet, ParameterError, ArmduetError, "Model or limit parameters are invalid.");
+create_exception!(armduet, PathError, ArmduetError, "A path leaves the workspace or a joint range, crosses a singularity, or needs a branch change.");
+create_exception!(armduet, InfeasibleError, ArmduetError, "No trajectory meets the bounds (a planner's answer, not a crash).");
 
 /// Maps a core error to its Python exception, prefixing `context` (e.g. "row 3").
 pub(crate) fn to_py(err: Error, context: Option<String>) -> PyErr {
@@ -27,6 +29,8 @@ pub(crate) fn to_py(err: Error, context: Option<String>) -> PyErr {
         Error::NoSolution { .. } => NoSolutionError::new_err(msg),
         Error::Singular { .. } => SingularError::new_err(msg),
         Error::InvalidParameter { .. } => ParameterError::new_err(msg),
+        Error::Path { .. } => PathError::new_err(msg),
+        Error::Infeasible { .. } => InfeasibleError::new_err(msg),
         _ => ArmduetError::new_err(msg),
     }
 }
@@ -51,5 +55,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("NoSolutionError", py.get_type::<NoSolutionError>())?;
     m.add("SingularError", py.get_type::<SingularError>())?;
     m.add("ParameterError", py.get_type::<ParameterError>())?;
+    m.add("PathError", py.get_type::<PathError>())?;
+    m.add("InfeasibleError", py.get_type::<InfeasibleError>())?;
     Ok(())
 }

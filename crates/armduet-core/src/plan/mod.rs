@@ -152,11 +152,7 @@ pub(crate) struct Scan {
 /// Follows the line on `config` from `q_start` at 1/2048 steps of lambda:
 /// the line must stay in the workspace, in the joint ranges, away from
 /// singularities, and continuous (no branch change).
-pub(crate) fn scan<A: Arm + ?Sized>(arm: &A, line: &StraightLine, config: Configuration, q_start: Joints, segment: Option<usize>) -> Result<Scan> {
-    scan_with(arm, line, config, q_start, segment, SCAN_SAMPLES, true)
-}
-
-fn scan_with<A: Arm + ?Sized>(
+pub(crate) fn scan<A: Arm + ?Sized>(
     arm: &A,
     line: &StraightLine,
     config: Configuration,
@@ -215,10 +211,32 @@ fn duration_estimate(scan: &Scan, limits: &PlanLimits) -> f64 {
     (0..6).map(|i| optimal::scurve_time(scan.variation[i], b.velocity[i], b.acceleration[i], b.jerk[i])).fold(0.0, f64::max)
 }
 
-/// The start joint vector and configuration, and the scan along the line.
-fn choose_start<A: Arm + ?Sized>(arm: &A, line: &StraightLine, options: &PlanOptions) -> Result<(Joints, Configuration, Scan)> {
-    let start_pose = line.pose_at(0.0);
-    match options.start {
+/// Scans every segment of a path in turn on one branch, each from the
+/// previous segment's end; returns the scans or the first failure.
+fn scan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], config: Configuration, q0: Joints, samples: usize, singular_values: bool) -> Result<Vec<Scan>> {
+    let mut out = Vec::with_capacity(lines.len());
+    let mut q = q0;
+    for (s, line) in lines.iter().enumerate() {
+        let segment = (lines.len() > 1).then_some(s);
+        let sc = scan(arm, line, config, q, segment, samples, singular_values)?;
+        q = sc.q_end;
+        out.push(sc);
+    }
+    Ok(out)
+}
+
+/// How far along a path an error got: (segment, lambda), for choosing which failure to report.
+fn progress_of(e: &Error) -> (usize, f64) {
+    match e {
+        Error::Path { lambda, segment, .. } => (segment.unwrap_or(0), *lambda),
+        _ => (0, 0.0),
+    }
+}
+
+/// The start joint vector and configuration, and the scans along the path.
+fn choose_start<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<(Joints, Configuration, Vec<Scan>)> {
+    let start_pose = lines[0].pose_at(0.0);
+    let candidates: Vec<(Joints, Configuration)> = match options.start {
         Start::Joints(q) => {
             arm.joint_ranges().check(&q)?;
             let pose = arm.fk(&q);
@@ -230,51 +248,59 @@ fn choose_start<A: Arm + ?Sized>(arm: &A, line: &StraightLine, options: &PlanOpt
                     detail: format!("its hand pose is {dp:.3e} m and {dr:.3e} rad from the line's start"),
                 });
             }
-            let config = arm.configuration(&q);
-            let s = scan(arm, line, config, q, None)?;
-            Ok((q, config, s))
+            vec![(q, arm.configuration(&q))]
         }
-        Start::Flags(config) => {
-            let sols = arm.ik(&start_pose, &crate::robot::IkQuery { config: Some(config), ..Default::default() })?;
-            let mut last_err = None;
-            for s in sols {
-                match scan(arm, line, config, s.q, None) {
-                    Ok(sc) => return Ok((s.q, config, sc)),
-                    Err(e) => last_err = Some(e),
-                }
+        Start::Flags(config) => arm
+            .ik(&start_pose, &crate::robot::IkQuery { config: Some(config), ..Default::default() })?
+            .into_iter()
+            .map(|s| (s.q, config))
+            .collect(),
+        Start::Auto => arm.ik(&start_pose, &crate::robot::IkQuery::default())?.into_iter().map(|s| (s.q, s.config)).collect(),
+    };
+    // Rank the candidates by a coarse scan, then scan the best fully (falling
+    // back to the next if the full scan finds a singularity the coarse one missed).
+    let mut ranked: Vec<(f64, f64, Joints, Configuration)> = Vec::new();
+    let mut failures: Vec<(Configuration, Error)> = Vec::new();
+    for (q, config) in candidates {
+        match scan_path(arm, lines, config, q, RANK_SAMPLES, false) {
+            Ok(scans) => {
+                let estimate: f64 = scans.iter().map(|sc| duration_estimate(sc, &options.limits)).sum();
+                ranked.push((estimate, q.norm(), q, config));
             }
-            Err(last_err.expect("ik returned at least one solution"))
-        }
-        Start::Auto => {
-            // Rank every in-range start solution by a coarse scan, then scan
-            // the best fully (falling back to the next if the full scan fails).
-            let sols = arm.ik(&start_pose, &crate::robot::IkQuery::default())?;
-            let mut ranked: Vec<(f64, f64, Joints, Configuration)> = Vec::new();
-            let mut failures = Vec::new();
-            for s in sols {
-                match scan_with(arm, line, s.config, s.q, None, RANK_SAMPLES, false) {
-                    Ok(sc) => ranked.push((duration_estimate(&sc, &options.limits), s.q.norm(), s.q, s.config)),
-                    Err(e) => failures.push(format!("[{}] {e}", s.config)),
-                }
-            }
-            // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
-            ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-            let mut best = None;
-            for (_, _, q, config) in ranked {
-                match scan(arm, line, config, q, None) {
-                    Ok(sc) => {
-                        best = Some((q, config, sc));
-                        break;
-                    }
-                    Err(e) => failures.push(format!("[{config}] {e}")),
-                }
-            }
-            match best {
-                Some((q, c, sc)) => Ok((q, c, sc)),
-                None => Err(Error::Path { lambda: 0.0, segment: None, detail: format!("no configuration branch follows the whole line: {}", failures.join("; ")) }),
-            }
+            Err(e) => failures.push((config, e)),
         }
     }
+    // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    for (_, _, q, config) in ranked {
+        match scan_path(arm, lines, config, q, SCAN_SAMPLES, true) {
+            Ok(scans) => return Ok((q, config, scans)),
+            Err(e) => failures.push((config, e)),
+        }
+    }
+    // Report the branch that got farthest, and list the others.
+    failures.sort_by(|a, b| {
+        let (sa, la) = progress_of(&a.1);
+        let (sb, lb) = progress_of(&b.1);
+        sb.cmp(&sa).then(lb.total_cmp(&la))
+    });
+    let mut failures = failures.into_iter();
+    let Some((config, farthest)) = failures.next() else {
+        return Err(Error::NoSolution { detail: "no start configuration".into() });
+    };
+    if options.start != Start::Auto && failures.len() == 0 {
+        return Err(farthest);
+    }
+    let (segment, lambda) = progress_of(&farthest);
+    let others: Vec<String> = failures.map(|(c, e)| format!("[{c}] {e}")).collect();
+    Err(Error::Path {
+        lambda,
+        segment: (lines.len() > 1).then_some(segment),
+        detail: format!(
+            "no configuration branch follows the whole path; the farthest, {config}, fails: {farthest}{}",
+            if others.is_empty() { String::new() } else { format!(" (other branches: {})", others.join("; ")) }
+        ),
+    })
 }
 
 /// Plans one straight line from rest to rest.
@@ -317,14 +343,18 @@ pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pla
         });
     }
     let clock = Instant::now();
-    let (q0, config, first_scan) = choose_start(arm, &lines[0], options)?;
+    // Every corner and the end must be reachable at all before any branch is followed.
+    for line in lines {
+        arm.ik_branches(&line.pose_at(1.0), None)?;
+    }
+    let (q0, config, scans) = choose_start(arm, lines, options)?;
     let mut traj = trajectory::Builder::new(options.period, config, lines.to_vec());
     let mut q_start = q0;
     let mut thesis_reports = Vec::new();
     let mut corner_errors = Vec::new();
     let mut optimal_stats = Vec::new();
     for (s, line) in lines.iter().enumerate() {
-        let sc = if s == 0 { first_scan.clone() } else { scan(arm, line, config, q_start, Some(s))? };
+        let sc = &scans[s];
         let oracle = Oracle::new(arm, line, config, options.period, &options.limits);
         let base = if s > 0 { traj.len() + differences::REST_TAIL - 1 } else { 0 };
         if s > 0 {
@@ -419,7 +449,7 @@ pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pla
         hand_speed: options.limits.hand_speed,
         hand_angular_speed: options.limits.hand_angular_speed,
     };
-    let report = verify::verify(arm, traj.qs(), &checks);
     let elapsed = clock.elapsed().as_secs_f64();
+    let report = verify::verify(arm, traj.qs(), &checks);
     Ok(traj.finish(arm, options, report, thesis_reports, optimal_stats, corner_errors, elapsed))
 }
