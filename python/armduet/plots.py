@@ -71,3 +71,37 @@ def joint_figures(traj: Any, out_dir: str | Path, label: str = "") -> list[Path]
     paths += _save(fig, out, "traveled_length")
     plt.close(fig)
     return paths
+
+
+def collision_map_figure(cmap: Any, period: float, out_dir: str | Path, curve: Any = None, name: str = "collision_map",
+                         title: str = "Collision map", start: float = 0.0) -> list[Path]:
+    """The collision map (Figs. 4.6-4.16, 6.29): servo time of robot 1 on the
+    horizontal axis, traveled length of robot 2's path (cm) on the vertical;
+    each instant's colliding interval(s) shaded, each region's window
+    (k_s, k_e, l_s, l_e) outlined, and robot 2's traveled-length curve."""
+    plt = _pyplot()
+    from matplotlib.patches import Rectangle
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    iv = np.asarray(cmap.intervals)
+    if len(iv):
+        t = start + iv[:, 0] * period
+        ax.vlines(t, iv[:, 1] * 100, iv[:, 2] * 100, color="C3", alpha=0.35, lw=max(0.5, 300 / max(len(iv), 1)))
+    for i, (ks, ke, ls, le) in enumerate(np.asarray(cmap.windows)):
+        ax.add_patch(Rectangle((start + ks * period, ls * 100), (ke - ks) * period, (le - ls) * 100,
+                               fill=False, ec="C3", lw=1.2, ls="--", label="window" if i == 0 else None))
+    if curve is not None:
+        curve = np.asarray(curve)
+        ax.plot(start + np.arange(len(curve)) * period, curve * 100, "-", color="C0", lw=1.5, label="robot 2 traveled length")
+    ax.set_xlabel("servo time of robot 1 (s)")
+    ax.set_ylabel("traveled length of robot 2 (cm)")
+    ax.set_ylim(0, max(cmap.path_length * 100, 1e-6) * 1.02)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="best", fontsize=8)
+    paths = _save(fig, out, name)
+    plt.close(fig)
+    return paths

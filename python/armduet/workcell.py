@@ -1,0 +1,543 @@
+"""Two (or more) robots in one workcell: scenario files, planning of every
+robot's task, wrist-sphere detection between them and the collision map.
+
+Frames: each robot has a base pose in the world frame. A robot's task poses
+are given in its own base frame (that is what its inverse kinematics
+solves); wrist-sphere centres (the hand-frame origins, thesis Section 2.4)
+are reported in the world frame. Units: m, s, rad inside; scenario files
+give angles in degrees where a key ends in ``_deg``.
+
+Scenario file (TOML)::
+
+    [scenario]
+    name = "two PUMAs across a table"
+    period = 0.01                       # servo period (s), shared by all robots
+
+    [[robot]]
+    name = "robot1"
+    model = "puma560"
+    base = { position = [0, 0, 0], euler_deg = [0, 0, 0] }   # world frame
+    sphere_radius = 0.10                # m, covers links 4-6 and the workpiece
+    limits = "table_6_2"                # or a table with the keys of a limits file
+    payload_kg = 0.0                    # optional
+    method = "optimal"                  # optional: "optimal" or "thesis"
+    flags = [1, 1, 1]                   # optional ARM, ELBOW, WRIST
+    priority = 1                        # optional: lower yields first (conflict resolution)
+
+    [[robot.move]]                      # one or more straight-line moves, in order
+    start = [-0.14, 0.56, 0.39, 0, 90, 90]   # x, y, z (m), alpha, beta, gamma (deg), base frame
+    end = [0.0, 0.44, 0.48, 30, 60, 60]
+    via = []                            # optional corner poses (connected segments)
+    start_time = 0.0                    # optional, s; default: when the previous move ends
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+import armduet
+from armduet import _core, collision
+from armduet.planning import Limits, LimitsError, Trajectory, plan_path
+
+
+class ScenarioError(_core.ParameterError):
+    """A scenario file is missing a key, has a wrong value, or describes an impossible cell (names file and key)."""
+
+
+def _rotation(euler: ArrayLike) -> NDArray[np.float64]:
+    return np.asarray(_core.rotation_from_euler(np.asarray(euler, dtype=float)))
+
+
+@dataclass
+class Move:
+    """A straight-line move (or connected lines) in the robot's base frame.
+    Poses are (x, y, z, alpha, beta, gamma) in m and rad."""
+
+    start: NDArray[np.float64]
+    end: NDArray[np.float64]
+    via: list[NDArray[np.float64]] = field(default_factory=list)
+    start_time: float | None = None
+
+    def poses(self) -> list[NDArray[np.float64]]:
+        return [self.start, *self.via, self.end]
+
+
+@dataclass
+class Robot:
+    """One arm of a workcell: base pose in the world frame (position m, Euler
+    angles rad), wrist-sphere radius (m), limits, payload, planner options and
+    its task (a list of moves)."""
+
+    name: str
+    base_position: NDArray[np.float64]
+    base_euler: NDArray[np.float64]
+    sphere_radius: float
+    limits: Limits
+    moves: list[Move]
+    payload_kg: float = 0.0
+    method: str = "optimal"
+    flags: tuple[int, int, int] | None = None
+    priority: int = 0
+    model: armduet.Puma560 = field(default_factory=armduet.Puma560)
+
+    @property
+    def base_rotation(self) -> NDArray[np.float64]:
+        return _rotation(self.base_euler)
+
+    def to_world(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Points (N, 3) in the base frame to the world frame."""
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        return p @ self.base_rotation.T + self.base_position
+
+    def payload(self) -> armduet.Payload | None:
+        return armduet.Payload(self.payload_kg) if self.payload_kg > 0 else None
+
+    def describe(self) -> dict[str, Any]:
+        """What an independent checker needs: base pose, sphere, limits, task."""
+        return {
+            "name": self.name,
+            "model": "puma560",
+            "base_position_m": self.base_position.tolist(),
+            "base_euler_deg": np.degrees(self.base_euler).tolist(),
+            "sphere_radius_m": self.sphere_radius,
+            "limits": self.limits.to_dict(),
+            "payload_kg": self.payload_kg,
+            "method": self.method,
+            "flags": self.flags,
+            "priority": self.priority,
+            "moves": [
+                {
+                    "start": m.start.tolist(),
+                    "end": m.end.tolist(),
+                    "via": [v.tolist() for v in m.via],
+                    "start_time_s": m.start_time,
+                    "units": "x, y, z in m; alpha, beta, gamma in rad; base frame",
+                }
+                for m in self.moves
+            ],
+        }
+
+
+@dataclass
+class StandStill:
+    """The 'trajectory' of a robot that does not move: one set point (base frame)."""
+
+    p: NDArray[np.float64]
+    period: float
+    duration: float = 0.0
+
+    @property
+    def vdot(self) -> NDArray[np.float64]:
+        return np.zeros((1, 3))
+
+
+@dataclass
+class TimedPlan:
+    """A robot's planned task: one trajectory per move, with its start time (s),
+    and the wrist-sphere centres in the world frame at every servo instant."""
+
+    robot: Robot
+    trajectories: list[Any]
+    start_times: list[float]
+    period: float
+
+    def centres(self) -> NDArray[np.float64]:
+        """World-frame sphere centres at k = 0 .. N-1 of the whole task, at rest
+        between moves; sample i is at time start + i T."""
+        rows: list[NDArray[np.float64]] = []
+        t = self.start_times[0]
+        for traj, start in zip(self.trajectories, self.start_times):
+            gap = int(round((start - t) / self.period))
+            if rows and gap > 0:
+                rows.extend([rows[-1]] * gap)
+            pts = self.robot.to_world(traj.p)
+            rows.extend(pts if not rows else pts[1:])
+            t = start + traj.duration
+        return np.array(rows)
+
+    @property
+    def start(self) -> float:
+        return self.start_times[0]
+
+    @property
+    def end(self) -> float:
+        return self.start + (len(self.centres()) - 1) * self.period
+
+    def path_vertices(self) -> NDArray[np.float64]:
+        """The task's path (all corner points) in the world frame, (V, 3)."""
+        verts = []
+        for m in self.robot.moves:
+            for p in m.poses():
+                w = self.robot.to_world(p[:3])[0]
+                if not verts or np.linalg.norm(w - verts[-1]) > 0:
+                    verts.append(w)
+        return np.array(verts)
+
+    def traveled_length(self) -> NDArray[np.float64]:
+        """Traveled length along the task's path (m) at every sample of :meth:`centres`."""
+        return collision_lengths(self.path_vertices(), self.centres())
+
+
+def collision_lengths(vertices: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Traveled length along a polyline of each point (nearest, monotone)."""
+    seg = np.diff(vertices, axis=0)
+    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(seg, axis=1))])
+    out = np.empty(len(points))
+    last = 0.0
+    for i, p in enumerate(points):
+        best = (math.inf, 0.0)
+        for s in range(len(seg)):
+            d2 = float(seg[s] @ seg[s])
+            lam = 0.0 if d2 == 0 else float(np.clip((p - vertices[s]) @ seg[s] / d2, 0, 1))
+            dist = float(np.linalg.norm(vertices[s] + lam * seg[s] - p))
+            length = cum[s] + lam * math.sqrt(d2)
+            if dist < best[0] - 1e-12 or (abs(dist - best[0]) <= 1e-12 and abs(length - last) < abs(best[1] - last)):
+                best = (dist, length)
+        last = max(last, best[1])
+        out[i] = last
+    return out
+
+
+@dataclass
+class Workcell:
+    """Robots sharing one workspace, with a common servo period (s)."""
+
+    robots: list[Robot]
+    period: float = 0.01
+    name: str = "workcell"
+
+    def robot(self, name: str) -> Robot:
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise ScenarioError(f"no robot named {name!r}; robots are {[r.name for r in self.robots]}")
+
+    def describe(self) -> dict[str, Any]:
+        """The workcell as recorded in every output (base poses, sphere radii, tasks)."""
+        return {"name": self.name, "period_s": self.period, "robots": [r.describe() for r in self.robots]}
+
+    def validate(self, source: str | None = None) -> None:
+        """Checks that every pose is reachable and that no two spheres overlap
+        where both robots stand still: at their start poses and at their final
+        poses. ``source`` (a file name) prefixes the messages."""
+        try:
+            self._validate()
+        except ScenarioError as err:
+            if source:
+                raise ScenarioError(f"{source}: {err}") from None
+            raise
+
+    def _validate(self) -> None:
+        for r in self.robots:
+            for i, m in enumerate(r.moves):
+                for which, pose in (("start", m.start), ("end", m.end), *((f"via[{j}]", v) for j, v in enumerate(m.via))):
+                    try:
+                        r.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]))
+                    except armduet.Error as err:
+                        raise ScenarioError(f"robot {r.name!r} move {i + 1} {which}: {err}") from None
+        for a_i, a in enumerate(self.robots):
+            for b in self.robots[a_i + 1:]:
+                for label, pa, pb in (("start", a.moves[0].start, b.moves[0].start), ("final", a.moves[-1].end, b.moves[-1].end)):
+                    ca = a.to_world(pa[:3])[0]
+                    cb = b.to_world(pb[:3])[0]
+                    d = float(np.linalg.norm(ca - cb))
+                    if d < a.sphere_radius + b.sphere_radius:
+                        raise ScenarioError(
+                            f"wrist spheres of {a.name!r} and {b.name!r} overlap at their {label} poses: centres "
+                            f"{np.round(ca, 4).tolist()} and {np.round(cb, 4).tolist()} m (world) are {d:.4f} m apart, "
+                            f"less than the radius sum {a.sphere_radius + b.sphere_radius:.4f} m"
+                        )
+
+    def plan(self, robot: Robot | str) -> TimedPlan:
+        """Plans every move of one robot (the planner's verifier runs on each)."""
+        r = self.robot(robot) if isinstance(robot, str) else robot
+        trajs: list[Trajectory] = []
+        starts: list[float] = []
+        t = 0.0
+        for m in r.moves:
+            start = m.start_time if m.start_time is not None else t
+            poses = m.poses()
+            if all(np.array_equal(poses[0], p) for p in poses[1:]):
+                # A robot that holds its pose: a stationary obstacle (Section 4.2).
+                trajs.append(StandStill(m.start[None, :3], self.period))
+                starts.append(start)
+                continue
+            tr = plan_path(r.model, m.poses(), period=self.period, limits=r.limits, method=r.method,
+                           payload=r.payload(), flags=r.flags)
+            trajs.append(tr)
+            starts.append(start)
+            t = start + tr.duration
+        return TimedPlan(r, trajs, starts, self.period)
+
+    def plan_all(self) -> dict[str, TimedPlan]:
+        return {r.name: self.plan(r) for r in self.robots}
+
+
+def detect(a: TimedPlan, b: TimedPlan) -> dict[str, Any]:
+    """Sphere-centre distances of two timed plans at every instant of their
+    common time grid, the first and last colliding instants and the minimum
+    margin (:func:`armduet.collision.detect_spheres`), plus the swept check
+    between instants with chord-deviation bounds from each plan's hand accelerations."""
+    ca, cb = a.centres(), b.centres()
+    at = collision.detect_spheres(ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius)
+    dev = []
+    for plan in (a, b):
+        acc = np.vstack([t.vdot for t in plan.trajectories])
+        jerk = np.diff(acc, axis=0) / plan.period if len(acc) > 1 else np.zeros((1, 3))
+        dev.append(collision.chord_deviation_from_samples(plan.period, acc, float(np.max(np.linalg.norm(jerk, axis=1)))))
+    swept = collision.detect_swept(ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius,
+                                   deviation_a=dev[0], deviation_b=dev[1])
+    at["swept"] = swept
+    at["chord_deviation_m"] = dev
+    return at
+
+
+def collision_map(moving: TimedPlan, other: TimedPlan) -> collision.CollisionMap:
+    """The collision map (Section 4.3.3) of ``moving``'s timed trajectory
+    against ``other``'s path: at every servo instant of ``moving``, the
+    traveled-length intervals of ``other``'s path within r1 + r2 (eq. 4.29)."""
+    return collision.collision_map(moving.centres(), other.path_vertices(), moving.robot.sphere_radius + other.robot.sphere_radius)
+
+
+def curve_on_grid(moving: TimedPlan, other: TimedPlan) -> NDArray[np.float64]:
+    """``other``'s traveled length at each servo instant of ``moving`` (resting before and after its own span)."""
+    lengths = other.traveled_length()
+    times = moving.start + np.arange(len(moving.centres())) * moving.period
+    own = other.start + np.arange(len(lengths)) * other.period
+    return np.interp(times, own, lengths)
+
+
+# ----------------------------------------------------------------------------- scenario files
+
+
+def _need(table: dict[str, Any], key: str, where: str) -> Any:
+    if key not in table:
+        raise ScenarioError(f"{where}: missing key {key!r}")
+    return table[key]
+
+
+def _number(value: Any, where: str, positive: bool = False, nonneg: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ScenarioError(f"{where}: must be a number, got {value!r}")
+    if positive and not value > 0:
+        raise ScenarioError(f"{where}: must be positive, got {value!r}")
+    if nonneg and value < 0:
+        raise ScenarioError(f"{where}: must be >= 0, got {value!r}")
+    return float(value)
+
+
+def _vector(value: Any, n: int, where: str) -> NDArray[np.float64]:
+    if not isinstance(value, list) or len(value) != n:
+        raise ScenarioError(f"{where}: must be a list of {n} numbers, got {value!r}")
+    return np.array([_number(v, f"{where}[{i}]") for i, v in enumerate(value)])
+
+
+def _pose(value: Any, where: str) -> NDArray[np.float64]:
+    v = _vector(value, 6, where + " (x, y, z in m; alpha, beta, gamma in deg)")
+    return np.concatenate([v[:3], np.radians(v[3:])])
+
+
+def _check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise ScenarioError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+
+
+def load_scenario(path: str | Path) -> Workcell:
+    """Reads and validates a scenario TOML file (see the module docstring)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ScenarioError(f"{path}: no such scenario file") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ScenarioError(f"{path}: not valid TOML: {err}") from None
+    return scenario_from_mapping(data, str(path))
+
+
+def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Workcell:
+    """A workcell from a parsed scenario mapping; errors name ``source`` and the key."""
+    _check_keys(data, {"scenario", "robot", "resolve", "simulate"}, source)
+    sc = _need(data, "scenario", source)
+    _check_keys(sc, {"name", "period", "description"}, f"{source}: [scenario]")
+    period = _number(_need(sc, "period", f"{source}: [scenario]"), f"{source}: scenario.period", positive=True)
+    robots_raw = _need(data, "robot", source)
+    if not isinstance(robots_raw, list) or not robots_raw:
+        raise ScenarioError(f"{source}: [[robot]] must list at least one robot")
+    robots = []
+    names: set[str] = set()
+    for i, rr in enumerate(robots_raw):
+        where = f"{source}: robot[{i}]"
+        _check_keys(rr, {"name", "model", "base", "sphere_radius", "limits", "payload_kg", "method", "flags", "priority", "move"}, where)
+        name = _need(rr, "name", where)
+        if not isinstance(name, str) or not name or name in names:
+            raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {name!r}")
+        names.add(name)
+        where = f"{source}: robot {name!r}"
+        model = rr.get("model", "puma560")
+        if model != "puma560":
+            raise ScenarioError(f"{where}.model: only 'puma560' is built in, got {model!r}")
+        base = _need(rr, "base", where)
+        if not isinstance(base, dict):
+            raise ScenarioError(f"{where}.base: must be a table with position (m) and euler_deg, got {base!r}")
+        _check_keys(base, {"position", "euler_deg"}, f"{where}.base")
+        base_p = _vector(_need(base, "position", f"{where}.base"), 3, f"{where}.base.position (m)")
+        base_e = np.radians(_vector(_need(base, "euler_deg", f"{where}.base"), 3, f"{where}.base.euler_deg"))
+        radius = _number(_need(rr, "sphere_radius", where), f"{where}.sphere_radius (m)", positive=True)
+        lim = _need(rr, "limits", where)
+        try:
+            if lim == "table_6_2":
+                limits = Limits.table_6_2()
+            elif isinstance(lim, dict):
+                limits = Limits.from_mapping(lim, source=f"{where}.limits")
+            else:
+                raise ScenarioError(f"{where}.limits: must be \"table_6_2\" or a table of limits, got {lim!r}")
+        except LimitsError as err:
+            raise ScenarioError(str(err)) from None
+        payload = _number(rr.get("payload_kg", 0.0), f"{where}.payload_kg", nonneg=True)
+        method = rr.get("method", "optimal")
+        if method not in ("optimal", "thesis"):
+            raise ScenarioError(f"{where}.method: must be 'optimal' or 'thesis', got {method!r}")
+        flags = rr.get("flags")
+        if flags is not None:
+            if not isinstance(flags, list) or len(flags) != 3 or any(f not in (1, -1) for f in flags):
+                raise ScenarioError(f"{where}.flags: must be [ARM, ELBOW, WRIST] of +1/-1, got {flags!r}")
+            flags = tuple(int(f) for f in flags)
+        priority = rr.get("priority", 0)
+        if isinstance(priority, bool) or not isinstance(priority, int):
+            raise ScenarioError(f"{where}.priority: must be an integer, got {priority!r}")
+        moves_raw = _need(rr, "move", where)
+        if not isinstance(moves_raw, list) or not moves_raw:
+            raise ScenarioError(f"{where}: [[robot.move]] must list at least one move")
+        moves = []
+        for j, mm in enumerate(moves_raw):
+            mw = f"{where}.move[{j}]"
+            _check_keys(mm, {"start", "end", "via", "start_time"}, mw)
+            via = mm.get("via", [])
+            if not isinstance(via, list):
+                raise ScenarioError(f"{mw}.via: must be a list of poses")
+            st = mm.get("start_time")
+            moves.append(Move(
+                _pose(_need(mm, "start", mw), f"{mw}.start"),
+                _pose(_need(mm, "end", mw), f"{mw}.end"),
+                [_pose(v, f"{mw}.via[{k}]") for k, v in enumerate(via)],
+                None if st is None else _number(st, f"{mw}.start_time (s)", nonneg=True),
+            ))
+        for j in range(1, len(moves)):
+            gap = float(np.linalg.norm(moves[j].start[:3] - moves[j - 1].end[:3]))
+            if gap > 1e-9:
+                raise ScenarioError(f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)")
+        robots.append(Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority))
+    cell = Workcell(robots, period, sc.get("name", Path(source).stem))
+    cell.validate(source)
+    return cell
+
+
+def map_report(cell: Workcell, moving: str, other: str) -> dict[str, Any]:
+    """Plans both robots, detects, builds the map of ``moving`` against
+    ``other``'s path, and checks ``other``'s traveled-length curve."""
+    a, b = cell.plan(moving), cell.plan(other)
+    det = detect(a, b)
+    cmap = collision_map(a, b)
+    curve = curve_on_grid(a, b)
+    check = cmap.check_curve(curve)
+    return {"plans": (a, b), "detection": det, "map": cmap, "curve": curve, "curve_check": check}
+
+
+def to_jsonable(value: Any) -> Any:
+    """numpy arrays and scalars to plain lists and floats."""
+    if isinstance(value, dict):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    return value
+
+
+def write_json(path: str | Path, data: Any) -> None:
+    Path(path).write_text(json.dumps(to_jsonable(data), indent=2))
+
+
+# ----------------------------------------------------------------------------- stationary robot (Section 4.2)
+
+
+def detour_poses(start: NDArray[np.float64], end: NDArray[np.float64], points: NDArray[np.float64]) -> list[NDArray[np.float64]]:
+    """Full poses for a detour's corner points: positions from ``points``, Euler
+    angles interpolated from ``start`` to ``end`` by the fraction of the
+    detour's length travelled (so the orientation still arrives with the position)."""
+    pts = np.asarray(points, dtype=float)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    frac = np.concatenate([[0.0], np.cumsum(seg)]) / max(seg.sum(), 1e-300)
+    poses = [np.concatenate([p, start[3:] + f * (end[3:] - start[3:])]) for p, f in zip(pts, frac)]
+    poses[0], poses[-1] = start.copy(), end.copy()
+    return poses
+
+
+def avoid_stationary(
+    robot: Robot,
+    move: Move,
+    obstacle_world: ArrayLike,
+    obstacle_radius: float,
+    *,
+    measure: collision.Measure = "curve",
+    allowable: float = 0.005,
+    period: float = 0.01,
+    clearance: float = 0.001,
+) -> dict[str, Any]:
+    """Plans ``robot``'s straight ``move`` around a stationary robot whose wrist
+    sphere (centre in the world frame, radius m) sits in the way (Section 4.2):
+    the collision start and end points A and B, the tangent planes, via points
+    by Measure (1) ``"curve"`` (eqs. 4.12-4.20) or Measure (2) ``"path"``
+    (eqs. 4.21-4.25) for the ``allowable`` deviation (m), then the connected
+    segments through them planned and verified by the planner, and the swept
+    check of the result against the stationary sphere.
+
+    Returns the detour, the trajectory, the via-point count, the traveling
+    time and the swept-check margin. The detour is built for the radius sum
+    plus ``clearance`` (m): its tangent segments touch that enlarged sphere, so
+    the swept check, which also allows for the hand's deviation from the chord
+    between servo instants, keeps a positive margin."""
+    centre_world = np.asarray(obstacle_world, dtype=float)
+    centre_base = (centre_world - robot.base_position) @ robot.base_rotation
+    radius_sum = robot.sphere_radius + obstacle_radius
+    detour = collision.stationary_detour(move.start[:3], move.end[:3], centre_base, radius_sum + clearance, measure, allowable)
+    if not detour["crosses"]:
+        poses = move.poses()
+    else:
+        poses = detour_poses(move.start, move.end, detour["points"])
+    traj = plan_path(robot.model, poses, period=period, limits=robot.limits, method=robot.method,
+                     payload=robot.payload(), flags=robot.flags)
+    centres = robot.to_world(traj.p)
+    acc = traj.vdot
+    jerk = np.diff(acc, axis=0) / period if len(acc) > 1 else np.zeros((1, 3))
+    dev = collision.chord_deviation_from_samples(period, acc, float(np.max(np.linalg.norm(jerk, axis=1))))
+    swept = collision.detect_swept(centres, period, 0.0, centre_world[None, :], period, 0.0,
+                                   robot.sphere_radius, obstacle_radius, deviation_a=dev, deviation_b=0.0)
+    at_instants = collision.detect_spheres(centres, period, 0.0, centre_world[None, :], period, 0.0,
+                                           robot.sphere_radius, obstacle_radius)
+    return {
+        "measure": measure,
+        "allowable_m": allowable,
+        "detour": detour,
+        "via_count": int(detour["via_count"]) if detour["crosses"] else 0,
+        "poses": poses,
+        "trajectory": traj,
+        "traveling_time_s": traj.duration,
+        "verified": traj.summary()["verification"]["passed"],
+        "min_margin_at_instants_m": at_instants["min_margin"],
+        "swept": swept,
+        "obstacle": {"centre_world_m": centre_world.tolist(), "radius_m": obstacle_radius, "radius_sum_m": radius_sum,
+                     "clearance_m": clearance},
+        "robot": robot.describe(),
+    }
