@@ -22,12 +22,28 @@ pub struct DhLink {
     pub offset: f64,
 }
 
+/// sin and cos of a link twist, exact for the usual twists 0 and +-90 deg
+/// (which also saves two libm calls per use).
+#[inline]
+pub fn twist_sin_cos(alpha: f64) -> (f64, f64) {
+    use std::f64::consts::FRAC_PI_2;
+    if alpha == 0.0 {
+        (0.0, 1.0)
+    } else if alpha == FRAC_PI_2 {
+        (1.0, 0.0)
+    } else if alpha == -FRAC_PI_2 {
+        (-1.0, 0.0)
+    } else {
+        alpha.sin_cos()
+    }
+}
+
 impl DhLink {
     /// Rotation of frame i in frame i-1, Rz(theta) Rx(alpha).
     #[inline]
     pub fn rotation(&self, q: f64) -> Matrix3<f64> {
         let (st, ct) = (q + self.offset).sin_cos();
-        let (sa, ca) = self.alpha.sin_cos();
+        let (sa, ca) = twist_sin_cos(self.alpha);
         Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca)
     }
 
@@ -42,7 +58,7 @@ impl DhLink {
     /// p*_i = (a_i, d_i sin alpha_i, d_i cos alpha_i). Independent of q.
     #[inline]
     pub fn offset_in_own_frame(&self) -> Vector3<f64> {
-        let (sa, ca) = self.alpha.sin_cos();
+        let (sa, ca) = twist_sin_cos(self.alpha);
         Vector3::new(self.a, self.d * sa, self.d * ca)
     }
 }

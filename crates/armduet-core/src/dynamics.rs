@@ -272,8 +272,13 @@ impl RigidBodyModel {
     }
 
     /// Rotation of frame i in frame i-1 for each link.
-    fn rotations(&self, q: &Joints) -> [Matrix3<f64>; 6] {
-        std::array::from_fn(|i| self.chain.links[i].rotation(q[i]))
+    fn rotations(&self, q: &Joints) -> [LinkRotation; 6] {
+        std::array::from_fn(|i| {
+            let l = &self.chain.links[i];
+            let (st, ct) = (q[i] + l.offset).sin_cos();
+            let (sa, ca) = crate::dh::twist_sin_cos(l.alpha);
+            LinkRotation { st, ct, sa, ca }
+        })
     }
 
     /// Link 6 merged with the payload.
@@ -287,10 +292,16 @@ impl RigidBodyModel {
 
     fn rne(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload, terms: Terms) -> Joints {
         let rot = self.rotations(q);
-        let links = self.links_with(payload);
+        let merged;
+        let links = if payload.mass != 0.0 || payload.inertia != Matrix3::zeros() {
+            merged = self.links_with(payload);
+            &merged
+        } else {
+            &self.links
+        };
         // Gravity enters as an upward acceleration of the base (Luh-Walker-Paul).
         let base_acc = if terms.gravity { -self.gravity } else { Vector3::zeros() };
-        let mut tau = self.rne_with(&rot, &links, qd, qdd, base_acc);
+        let mut tau = self.rne_with(&rot, links, qd, qdd, base_acc);
         if terms.drives {
             if self.motor_inertia {
                 for i in 0..6 {
@@ -305,7 +316,7 @@ impl RigidBodyModel {
     /// The recursion itself, every vector of link i in frame i.
     fn rne_with(
         &self,
-        rot: &[Matrix3<f64>; 6],
+        rot: &[LinkRotation; 6],
         links: &[LinkInertia; 6],
         qd: &Joints,
         qdd: &Joints,
@@ -320,13 +331,13 @@ impl RigidBodyModel {
         let mut pstar = [Vector3::zeros(); 6];
         // Outward: velocities and accelerations of each link frame.
         for i in 0..6 {
-            let rt = rot[i].transpose();
-            let p = self.chain.links[i].offset_in_own_frame();
+            let rt = &rot[i];
+            let p = Vector3::new(self.chain.links[i].a, self.chain.links[i].d * rt.sa, self.chain.links[i].d * rt.ca);
             pstar[i] = p;
             let w_prev = w;
-            w = rt * (w_prev + z0 * qd[i]);
-            wd = rt * (wd + z0 * qdd[i] + w_prev.cross(&(z0 * qd[i])));
-            vd = wd.cross(&p) + w.cross(&w.cross(&p)) + rt * vd;
+            w = rt.inv(&(w_prev + z0 * qd[i]));
+            wd = rt.inv(&(wd + z0 * qdd[i] + w_prev.cross(&(z0 * qd[i]))));
+            vd = wd.cross(&p) + w.cross(&w.cross(&p)) + rt.inv(&vd);
             let link = &links[i];
             let acc_com = wd.cross(&link.com) + w.cross(&w.cross(&link.com)) + vd;
             force[i] = acc_com * link.mass;
@@ -338,13 +349,39 @@ impl RigidBodyModel {
         let mut n = Vector3::zeros();
         let mut tau = Joints::zeros();
         for i in (0..6).rev() {
-            let (f_next, n_next) = if i < 5 { (rot[i + 1] * f, rot[i + 1] * n) } else { (f, n) };
+            let (f_next, n_next) = if i < 5 { (rot[i + 1].apply(&f), rot[i + 1].apply(&n)) } else { (f, n) };
             let p = pstar[i];
             n = n_next + p.cross(&f_next) + (p + links[i].com).cross(&force[i]) + moment[i];
             f = f_next + force[i];
             // z_{i-1} in frame i is the last row of Rz(q)Rx(alpha): (0, sin alpha, cos alpha).
-            tau[i] = n.dot(&rot[i].row(2).transpose());
+            tau[i] = rot[i].sa * n.y + rot[i].ca * n.z;
         }
         tau
+    }
+}
+
+/// Rz(theta) Rx(alpha) by its sines and cosines.
+#[derive(Debug, Clone, Copy)]
+struct LinkRotation {
+    st: f64,
+    ct: f64,
+    sa: f64,
+    ca: f64,
+}
+
+impl LinkRotation {
+    /// R v = Rz(theta) (Rx(alpha) v).
+    #[inline(always)]
+    fn apply(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let y = self.ca * v.y - self.sa * v.z;
+        let z = self.sa * v.y + self.ca * v.z;
+        Vector3::new(self.ct * v.x - self.st * y, self.st * v.x + self.ct * y, z)
+    }
+    /// R^T v = Rx(-alpha) (Rz(-theta) v).
+    #[inline(always)]
+    fn inv(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let x = self.ct * v.x + self.st * v.y;
+        let y = -self.st * v.x + self.ct * v.y;
+        Vector3::new(x, self.ca * y + self.sa * v.z, -self.sa * y + self.ca * v.z)
     }
 }

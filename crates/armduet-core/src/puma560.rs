@@ -195,27 +195,6 @@ impl Puma560 {
         (A2 * c2 + A3 * c23 + D4 * s23, -A2 * s2 - A3 * s23 + D4 * c23)
     }
 
-    /// Appendix D, joints 1-3 for given ARM and ELBOW, from the wrist centre.
-    fn solve_position(w: &Vector3<f64>, arm: i8, elbow: i8) -> [f64; 3] {
-        let r_xy = (w.x * w.x + w.y * w.y - D2 * D2).max(0.0).sqrt();
-        // Joint 1: C1 wx + S1 wy = X and -S1 wx + C1 wy = d2, with X = -ARM r.
-        let x = -f64::from(arm) * r_xy;
-        let q1 = (x * w.y - D2 * w.x).atan2(x * w.x + D2 * w.y);
-        // Joints 2, 3: the planar two-link problem in (X, -Z) with links a2 and
-        // L3 = |(a3, d4)|, the second at angle q2 + q3 - phi, phi = atan2(d4, a3).
-        let l3 = A3.hypot(D4);
-        let phi = D4.atan2(A3);
-        let z = w.z;
-        let cos_rel = ((x * x + z * z - A2 * A2 - l3 * l3) / (2.0 * A2 * l3)).clamp(-1.0, 1.0);
-        let sin_rel_abs = (1.0 - cos_rel * cos_rel).max(0.0).sqrt();
-        // ELBOW above (+1) for a right arm puts the elbow at negative relative angle.
-        let sign = -f64::from(arm) * f64::from(elbow);
-        let rel = sign * sin_rel_abs;
-        let q3 = rel.atan2(cos_rel) + phi;
-        let q2 = (-z).atan2(x) - (l3 * rel).atan2(A2 + l3 * cos_rel);
-        [wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)]
-    }
-
     /// Appendix D, joints 4-6 from R36 = R03^T R, given the WRIST flag.
     fn solve_orientation(r36: &Matrix3<f64>, wrist: i8, q4_reference: f64) -> ([f64; 3], bool) {
         // R36 = Rz(q4) Rx(-90) Rz(q5) Rx(90) Rz(q6): third column (C4 S5, S4 S5, C5),
@@ -257,6 +236,58 @@ impl Puma560 {
     }
 }
 
+/// The parts of Appendix D shared by all branches of one pose: the elbow
+/// angle's cosine is the same for all four (ARM, ELBOW) pairs (ARM only flips
+/// the sign of X), q3 and q2 differ by the sign of one angle, and R03 needs
+/// only q1 and q2 + q3.
+#[derive(Debug, Clone, Copy)]
+struct ArmGeometry {
+    w: Vector3<f64>,
+    r_xy: f64,
+    phi: f64,
+    rel_angle: f64,
+    shoulder: f64,
+}
+
+impl ArmGeometry {
+    fn of(target: &Pose) -> Result<Self> {
+        let a = target.rotation.column(2).into_owned();
+        let w = target.position - a * D6;
+        if let Some((reason, distance)) = Puma560::reach_violation(&w) {
+            return Err(Error::Unreachable { reason, distance });
+        }
+        let l3 = A3.hypot(D4);
+        let r_xy = (w.x * w.x + w.y * w.y - D2 * D2).max(0.0).sqrt();
+        let cos_rel = ((r_xy * r_xy + w.z * w.z - A2 * A2 - l3 * l3) / (2.0 * A2 * l3)).clamp(-1.0, 1.0);
+        let sin_rel_abs = (1.0 - cos_rel * cos_rel).max(0.0).sqrt();
+        Ok(Self {
+            w,
+            r_xy,
+            phi: D4.atan2(A3),
+            rel_angle: sin_rel_abs.atan2(cos_rel),
+            shoulder: (l3 * sin_rel_abs).atan2(A2 + l3 * cos_rel),
+        })
+    }
+
+    /// Joints 1-3 of one (ARM, ELBOW) branch and R36 = R03^T R.
+    fn position_branch(&self, target: &Pose, arm: i8, elbow: i8) -> ([f64; 3], Matrix3<f64>) {
+        let w = &self.w;
+        // Joint 1: C1 wx + S1 wy = X and -S1 wx + C1 wy = d2, with X = -ARM r.
+        let x = -f64::from(arm) * self.r_xy;
+        let q1 = (x * w.y - D2 * w.x).atan2(x * w.x + D2 * w.y);
+        let (s1, c1) = q1.sin_cos();
+        // Joints 2, 3: the planar two-link problem in (X, -Z) with links a2 and
+        // L3 = |(a3, d4)|; ELBOW above (+1) for a right arm is the negative relative angle.
+        let sign = -f64::from(arm) * f64::from(elbow);
+        let q3 = sign * self.rel_angle + self.phi;
+        let q2 = (-w.z).atan2(x) - sign * self.shoulder;
+        let (s23, c23) = (q2 + q3).sin_cos();
+        // R03 = Rz(q1) Rx(-90) Rz(q2 + q3) Rx(90).
+        let r03 = Matrix3::new(c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23);
+        ([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)], r03.transpose() * target.rotation)
+    }
+}
+
 impl Arm for Puma560 {
     fn name(&self) -> &str {
         "PUMA 560"
@@ -275,29 +306,44 @@ impl Arm for Puma560 {
     }
 
     fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>> {
-        let a = target.rotation.column(2).into_owned();
-        let w = target.position - a * D6;
-        if let Some((reason, distance)) = Self::reach_violation(&w) {
-            return Err(Error::Unreachable { reason, distance });
-        }
+        let g = ArmGeometry::of(target)?;
         let q4_reference = reference.map_or(0.0, |r| r[3]);
         let mut out = Vec::with_capacity(8);
         for arm in [1i8, -1] {
             for elbow in [1i8, -1] {
-                let [q1, q2, q3] = Self::solve_position(&w, arm, elbow);
-                let r03 = {
-                    let chain = &self.model.chain;
-                    chain.links[0].rotation(q1) * chain.links[1].rotation(q2) * chain.links[2].rotation(q3)
+                let (q123, r36) = g.position_branch(target, arm, elbow);
+                let ([q4, q5, q6], singular) = Self::solve_orientation(&r36, 1, q4_reference);
+                let flipped = if singular {
+                    Self::solve_orientation(&r36, -1, q4_reference).0
+                } else {
+                    // The two wrist solutions of one arm branch: (q4 + pi, -q5, q6 + pi).
+                    use std::f64::consts::PI;
+                    [wrap_angle(q4 + PI), -q5, wrap_angle(q6 + PI)]
                 };
-                let r36 = r03.transpose() * target.rotation;
-                for wrist in [1i8, -1] {
-                    let ([q4, q5, q6], singular) = Self::solve_orientation(&r36, wrist, q4_reference);
-                    let q = Joints::from([q1, q2, q3, q4, q5, q6]);
+                for (wrist, [a4, a5, a6]) in [(1i8, [q4, q5, q6]), (-1, flipped)] {
+                    let q = Joints::from([q123[0], q123[1], q123[2], a4, a5, a6]);
                     out.push(IkSolution { q, config: Configuration::new(arm, elbow, wrist), wrist_singular: singular });
                 }
             }
         }
         Ok(out)
+    }
+
+    fn ik_branch(&self, target: &Pose, config: Configuration, reference: Option<&Joints>) -> Result<IkSolution> {
+        let g = ArmGeometry::of(target)?;
+        let (q123, r36) = g.position_branch(target, config.arm, config.elbow);
+        let q4_reference = reference.map_or(0.0, |r| r[3]);
+        // Derived exactly as in ik_branches, so that both give the same bits.
+        let ([mut q4, mut q5, mut q6], singular) = Self::solve_orientation(&r36, 1, q4_reference);
+        if config.wrist < 0 {
+            [q4, q5, q6] = if singular {
+                Self::solve_orientation(&r36, -1, q4_reference).0
+            } else {
+                use std::f64::consts::PI;
+                [wrap_angle(q4 + PI), -q5, wrap_angle(q6 + PI)]
+            };
+        }
+        Ok(IkSolution { q: Joints::from([q123[0], q123[1], q123[2], q4, q5, q6]), config, wrist_singular: singular })
     }
 
     fn configuration(&self, q: &Joints) -> Configuration {

@@ -109,6 +109,18 @@ pub trait Arm: fmt::Debug + Send + Sync {
     /// [`Error::Unreachable`] saying how far outside the workspace the pose is.
     fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>>;
 
+    /// One branch of [`Arm::ik_branches`]; arms with a cheaper single-branch
+    /// solution override it (the planners call it at every candidate set point).
+    ///
+    /// # Errors
+    /// As [`Arm::ik_branches`], and [`Error::NoSolution`] if no branch has `config`.
+    fn ik_branch(&self, target: &Pose, config: Configuration, reference: Option<&Joints>) -> Result<IkSolution> {
+        self.ik_branches(target, reference)?
+            .into_iter()
+            .find(|s| s.config == config)
+            .ok_or_else(|| Error::NoSolution { detail: format!("no branch with {config}") })
+    }
+
     /// The configuration flags of a joint vector.
     fn configuration(&self, q: &Joints) -> Configuration;
 
@@ -155,9 +167,10 @@ pub trait Arm: fmt::Debug + Send + Sync {
     fn ik(&self, target: &Pose, query: &IkQuery) -> Result<Vec<IkSolution>> {
         let branches = self.ik_branches(target, query.nearest.as_ref())?;
         let ranges = self.joint_ranges();
-        let mut out = Vec::new();
-        let mut rejected = Vec::new();
-        for b in &branches {
+        let mut out = Vec::with_capacity(2 * branches.len());
+        // (branch, joint) pairs outside the ranges; formatted only if nothing is left.
+        let mut rejected: Vec<(usize, usize)> = Vec::new();
+        for (k, b) in branches.iter().enumerate() {
             if query.config.is_some_and(|c| c != b.config) {
                 continue;
             }
@@ -165,38 +178,53 @@ pub trait Arm: fmt::Debug + Send + Sync {
                 out.push(*b);
                 continue;
             }
-            let mut partial: Vec<Joints> = vec![Joints::zeros()];
+            let mut reps = [[0.0f64; 4]; 6];
+            let mut count = [0usize; 6];
             for i in 0..6 {
-                let reps: Vec<f64> = ranges.representatives(i, b.q[i]).collect();
-                if reps.is_empty() {
-                    rejected.push(format!(
-                        "[{}] joint {} at {:.3} deg is outside [{:.1}, {:.1}] deg",
-                        b.config,
-                        i + 1,
-                        b.q[i].to_degrees(),
-                        ranges.min[i].to_degrees(),
-                        ranges.max[i].to_degrees()
-                    ));
+                for v in ranges.representatives(i, b.q[i]) {
+                    if count[i] < 4 {
+                        reps[i][count[i]] = v;
+                    }
+                    count[i] += 1;
                 }
-                partial = partial
-                    .iter()
-                    .flat_map(|p| {
-                        reps.iter().map(move |&v| {
-                            let mut n = *p;
-                            n[i] = v;
-                            n
-                        })
-                    })
-                    .collect();
+                count[i] = count[i].min(4);
+                if count[i] == 0 {
+                    rejected.push((k, i));
+                }
             }
-            out.extend(partial.into_iter().map(|q| IkSolution { q, ..*b }));
+            if count.iter().any(|&c| c == 0) {
+                continue;
+            }
+            let total: usize = count.iter().product();
+            for mut n in 0..total {
+                let mut q = Joints::zeros();
+                for i in (0..6).rev() {
+                    q[i] = reps[i][n % count[i]];
+                    n /= count[i];
+                }
+                out.push(IkSolution { q, ..*b });
+            }
         }
         if out.is_empty() {
             let wanted = query.config.map_or("any configuration".to_string(), |c| c.to_string());
             let why = if rejected.is_empty() {
                 "no branch has these flags".to_string()
             } else {
-                rejected.join("; ")
+                rejected
+                    .iter()
+                    .map(|&(k, i)| {
+                        let b = &branches[k];
+                        format!(
+                            "[{}] joint {} at {:.3} deg is outside [{:.1}, {:.1}] deg",
+                            b.config,
+                            i + 1,
+                            b.q[i].to_degrees(),
+                            ranges.min[i].to_degrees(),
+                            ranges.max[i].to_degrees()
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
             };
             return Err(Error::NoSolution { detail: format!("asked for {wanted}; {why}") });
         }

@@ -59,6 +59,12 @@ fn ik_round_trip_recovers_q_and_every_solution_reaches_the_target() {
         let err = (sols[0].q - q).norm();
         assert!(err < 1e-7, "case {n}: q = {q:?} nearest solution off by {err:e}");
         assert_eq!(sols[0].config, puma.configuration(&q), "case {n}: flags of the recovered solution");
+        // The single-branch solver gives exactly the branch of the full solver.
+        let all = puma.ik_branches(&target, Some(&q)).unwrap();
+        for b in &all {
+            let one = puma.ik_branch(&target, b.config, Some(&q)).unwrap();
+            assert_eq!(one.q, b.q, "case {n}: ik_branch {} differs", b.config);
+        }
         for s in &sols {
             let p = puma.fk(&s.q);
             worst_pos = worst_pos.max((p.position - target.position).norm());

@@ -136,11 +136,7 @@ impl<A: Arm + ?Sized> BranchIk<'_, A> {
     /// [`Error::Unreachable`] where the line leaves the workspace.
     pub fn q_at(&self, lambda: f64, reference: &Joints) -> Result<Joints> {
         let pose = self.line.pose_at(lambda);
-        let branches = self.arm.ik_branches(&pose, Some(reference))?;
-        let b = branches
-            .iter()
-            .find(|s| s.config == self.config)
-            .ok_or_else(|| Error::NoSolution { detail: format!("no branch with {} at lambda = {lambda}", self.config) })?;
+        let b = self.arm.ik_branch(&pose, self.config, Some(reference))?;
         Ok(unwrap_near(&b.q, reference))
     }
 
