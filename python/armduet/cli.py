@@ -38,10 +38,11 @@ def _build_parser() -> argparse.ArgumentParser:
         "demo",
         help="run the built-in thesis scenario and print a summary",
         description=(
-            "The built-in thesis scenario. Prints, for the thesis start pose "
-            "(-0.14, 0.56, 0.39) m, (0, 90, 90) deg: every inverse-kinematics solution "
-            "with its ARM/ELBOW/WRIST flags, the Jacobian's condition number and the "
-            "gravity torques."
+            "The built-in thesis scenario: the robot model at the thesis start pose "
+            "(-0.14, 0.56, 0.39) m, (0, 90, 90) deg (IK solutions with flags, Jacobian "
+            "condition, gravity torques); the thesis line planned by both methods and "
+            "verified; the built-in two-robot cell's conflict and collision map. Writes "
+            "trajectories, summaries and figures to --out."
         ),
     )
     demo.add_argument(
@@ -53,6 +54,7 @@ def _build_parser() -> argparse.ArgumentParser:
         help="hand pose: metres, then Euler angles in degrees (default: the thesis start pose)",
     )
     demo.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)")
+    demo.add_argument("--out", default="armduet_demo", help="folder for the files it writes (default armduet_demo)")
 
     ik = sub.add_parser("ik", help="inverse kinematics of one hand pose")
     ik.add_argument("pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ALPHA", "BETA", "GAMMA"),
@@ -109,7 +111,8 @@ def _build_parser() -> argparse.ArgumentParser:
             "sphere radii), map.npz and map.png/svg to --out."
         ),
     )
-    mp.add_argument("scenario", help="scenario TOML file (see README)")
+    mp.add_argument("scenario", help="scenario TOML file (see README), or the name of a built-in one "
+                    "(two_pumas_table, stationary_robot)")
     mp.add_argument("--out", default="map_out", help="output folder (default map_out)")
     mp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
     mp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
@@ -230,7 +233,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
 def _cmd_map(args: argparse.Namespace) -> int:
     from armduet import plots, workcell
 
-    cell = workcell.load_scenario(args.scenario)
+    cell = workcell.load_scenario(workcell.scenario_path(args.scenario))
     if len(cell.robots) < 2:
         raise armduet.InvalidInputError(f"{args.scenario}: a map needs two robots")
     moving = args.moving or cell.robots[0].name
@@ -301,7 +304,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     try:
         if args.command == "demo":
-            return demo_module.run(args.pose, payload_kg=args.payload)
+            return demo_module.run(args.pose, payload_kg=args.payload, out_dir=args.out)
         if args.command == "line":
             return _cmd_line(args)
         if args.command == "check":

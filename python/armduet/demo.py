@@ -1,41 +1,95 @@
-"""``armduet demo``: the built-in thesis scenario.
+"""``armduet demo``: the built-in thesis scenario, end to end as far as armduet goes today.
 
-Until the planner lands this is the robot-model demo of the thesis start
-pose: every inverse-kinematics solution with its flags, the Jacobian's
-condition number at each, and the gravity torques.
+1. The robot model at the thesis start pose: every inverse-kinematics solution
+   with its flags, the Jacobian's condition number and the gravity torques.
+2. The thesis line (Table 6.1) planned by both methods at T = 10 ms, each
+   verified independently; trajectory files, summaries and Figs. 6.1-6.7.
+3. The built-in two-robot cell (``scenarios/two_pumas_table.toml``): both
+   robots planned, their wrist-sphere conflict detected and the collision
+   map (Section 4.3.3) written and plotted.
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
 import armduet
 
+THESIS_END = (0.0, 0.44, 0.48, 30.0, 60.0, 60.0)
 
-def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0) -> int:
-    """Prints the model demo for a pose given as (x, y, z) m and (alpha, beta, gamma) deg."""
-    robot = armduet.Puma560()
+
+def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: float) -> None:
     pose = armduet.pose_from_euler_deg(pose_m_deg[:3], pose_m_deg[3:])
     payload = armduet.Payload(payload_kg) if payload_kg > 0 else None
-    print(f"armduet {armduet.__version__}: {robot.name} model demo")
     x, y, z, a, b, g = pose_m_deg
-    print(f"hand pose: p = ({x}, {y}, {z}) m, (alpha, beta, gamma) = ({a}, {b}, {g}) deg")
-    if payload is not None:
-        print(f"payload: {payload_kg} kg at the hand origin")
+    print(f"1. {robot.name} model at p = ({x}, {y}, {z}) m, (alpha, beta, gamma) = ({a}, {b}, {g}) deg"
+          + (f", payload {payload_kg} kg" if payload else ""))
     solutions = robot.ik(pose)
-    print(f"{len(solutions)} in-range inverse-kinematics solution(s) (joint angles in deg):")
-    header = "  ARM ELBOW WRIST" + "".join(f"{'q' + str(i + 1):>9}" for i in range(6))
+    print(f"   {len(solutions)} in-range inverse-kinematics solution(s) (joint angles in deg):")
+    header = "   ARM ELBOW WRIST" + "".join(f"{'q' + str(i + 1):>9}" for i in range(6))
     print(header + "   cond(J)" + "".join(f"{'c' + str(i + 1):>9}" for i in range(6)) + "  (gravity torques, N m)")
     for s in solutions:
         cond = np.linalg.cond(robot.jacobian(s.q))
         c = robot.gravity(s.q, payload=payload)
         c = np.where(np.abs(c) < 5e-4, 0.0, c)  # print no "-0.000"
-        print(
-            f"  {s.arm:+3d} {s.elbow:+5d} {s.wrist:+5d}"
-            + "".join(f"{v:9.2f}" for v in np.degrees(s.q))
-            + f"{cond:10.2f}"
-            + "".join(f"{v:9.3f}" for v in c)
-        )
+        print(f"   {s.arm:+3d} {s.elbow:+5d} {s.wrist:+5d}" + "".join(f"{v:9.2f}" for v in np.degrees(s.q))
+              + f"{cond:10.2f}" + "".join(f"{v:9.3f}" for v in c))
+
+
+def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
+    from armduet import plots
+
+    s_rad = np.concatenate([start[:3], np.radians(start[3:])])
+    e_rad = np.concatenate([THESIS_END[:3], np.radians(THESIS_END[3:])])
+    print("2. The thesis line, T = 10 ms, bounds of Table 6.2, torque bounds off:")
+    for method in ("optimal", "thesis"):
+        traj = armduet.plan_line(robot, s_rad, e_rad, period=0.01, method=method)
+        s = traj.summary()
+        ver = s["verification"]
+        print(f"   {method:8s} {s['set_points']:4d} set points, {s['duration_s']:.2f} s, break points {s['break_points']}, "
+              f"relaxation points {s['relaxation_points']}, verified {'yes' if ver['passed'] else 'NO'}, "
+              f"max distance from the line {ver['max_line_deviation_m']:.1e} m, {s['compute_time_s'] * 1e3:.0f} ms")
+        traj.to_csv(out / f"line_{method}.csv")
+        (out / f"line_{method}_summary.json").write_text(json.dumps(s, indent=2))
+        plots.joint_figures(traj, out / f"figures_{method}")
+
+
+def _two_robots(out: Path) -> None:
+    from armduet import plots, workcell
+
+    scenario = resources.files("armduet") / "scenarios" / "two_pumas_table.toml"
+    cell = workcell.load_scenario(Path(str(scenario)))
+    rep = workcell.map_report(cell, "robot1", "robot2")
+    a, b = rep["plans"]
+    det = rep["detection"]
+    verified = all(t.summary()["verification"]["passed"] for plan in (a, b) for t in plan.trajectories)
+    print(f"3. {cell.name}: robot1 {a.end - a.start:.2f} s, robot2 {b.end - b.start:.2f} s "
+          f"(both verified: {'yes' if verified else 'NO'})")
+    if det["collides"]:
+        print(f"   their wrist spheres collide from t = {det['first_collision_time']:.2f} s to "
+              f"{det['last_collision_time']:.2f} s (minimum margin {det['min_margin'] * 1e3:.0f} mm)")
+    for i, (ks, ke, ls, le) in enumerate(np.asarray(rep["map"].windows)):
+        print(f"   collision map region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, "
+              f"l_s = {ls * 100:.1f} cm, l_e = {le * 100:.1f} cm")
+    workcell.write_json(out / "map.json", {"workcell": cell.describe(), "map": rep["map"].to_dict(),
+                                           "curve_m": rep["curve"], "curve_check": rep["curve_check"]})
+    plots.collision_map_figure(rep["map"], cell.period, out, curve=rep["curve"], name="map",
+                               title="Collision map: robot1 against the path of robot2")
+
+
+def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Path = "armduet_demo") -> int:
+    """Runs the demo and writes its files to ``out_dir``."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    robot = armduet.Puma560()
+    print(f"armduet {armduet.__version__}: the thesis scenario")
+    _model(robot, pose_m_deg, payload_kg)
+    _lines(robot, pose_m_deg, out)
+    _two_robots(out)
+    print(f"wrote trajectories, summaries, figures and the collision map to {out.resolve()}")
     return 0

@@ -351,6 +351,23 @@ def _check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
         raise ScenarioError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
 
 
+def builtin_scenarios() -> dict[str, Path]:
+    """The scenarios shipped with armduet, by name."""
+    from importlib import resources
+
+    folder = Path(str(resources.files("armduet") / "scenarios"))
+    return {p.stem: p for p in sorted(folder.glob("*.toml"))}
+
+
+def scenario_path(name_or_path: str | Path) -> Path:
+    """A scenario file, or a built-in scenario's file when given its name."""
+    p = Path(name_or_path)
+    if p.exists():
+        return p
+    builtin = builtin_scenarios()
+    return builtin.get(str(name_or_path), p)
+
+
 def load_scenario(path: str | Path) -> Workcell:
     """Reads and validates a scenario TOML file (see the module docstring)."""
     path = Path(path)
