@@ -79,9 +79,10 @@ def test_stationary_robot_both_measures() -> None:
         assert res["verified"], measure
         assert not res["swept"]["collides"] and res["swept"]["min_margin"] > 0
         det = res["detour"]
-        # eqs. (4.20) and (4.25): the via-point count for the allowable deviation.
+        # eqs. (4.20) and (4.25): the via-point count for the allowable deviation,
+        # over the whole arc phi (Measure 1) or the arc phi' between the corner points (Measure 2).
         angle = det["phi"] if measure == "curve" else det["arc"]
-        assert res["via_count"] == collision.via_count(measure, angle, r1.sphere_radius + r2.sphere_radius + 0.001, 0.005) or measure == "path"
+        assert res["via_count"] == collision.via_count(measure, angle, r1.sphere_radius + r2.sphere_radius + 0.001, 0.005)
         assert det["deviation"] <= 0.005 + 1e-12
         results[measure] = res
     # Section 4.2.4: Measure (2) needs no more via points than Measure (1).

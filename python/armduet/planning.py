@@ -327,9 +327,8 @@ def plan_line(
     Raises :class:`armduet.Error` subclasses: ``UnreachableError``,
     ``ParameterError``, and ``InfeasibleError``/``PathError`` (see README).
     """
-    waypoints = np.vstack([as_waypoint(start), as_waypoint(end)])
-    return _plan(robot, waypoints, period=period, limits=limits, method=method, payload=payload,
-                 orientation=orientation, relaxation=relaxation, flags=flags, q_start=q_start, tuning=tuning)
+    return plan_path(robot, [start, end], period=period, limits=limits, method=method, payload=payload,
+                     orientation=orientation, relaxation=relaxation, flags=flags, q_start=q_start, tuning=tuning)
 
 
 def plan_path(

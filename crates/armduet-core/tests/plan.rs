@@ -171,7 +171,7 @@ fn random_line(rng: &mut ChaCha8Rng, puma: &Puma560) -> StraightLine {
 fn random_lines_give_a_verified_plan_or_a_typed_error() {
     let puma = Puma560::new();
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let (mut planned, mut refused) = (0, 0);
+    let (mut planned, mut refused, mut scaled) = (0, 0, 0);
     for n in 0..cases() {
         let line = random_line(&mut rng, &puma);
         // Periods drawn from 8-30 ms (shorter periods only make the plans longer;
@@ -190,12 +190,22 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
                     assert_verified(&traj, &format!("case {n} {method:?}"));
                     planned += 1;
                 }
+                Err(Error::Infeasible { speed_scale: Some(scale), .. }) => {
+                    // The reported scaling must itself give a verified plan.
+                    assert!(scale > 0.0 && scale < 1.0, "case {n}: scale {scale}");
+                    let mut slower = PlanOptions::thesis(period, method);
+                    slower.limits.smoothness = slower.limits.smoothness.time_scaled(scale);
+                    let traj = plan_line(&puma, &line, &slower).unwrap_or_else(|e| panic!("case {n} at scale {scale}: {e}"));
+                    assert_verified(&traj, &format!("case {n} {method:?} scaled {scale}"));
+                    scaled += 1;
+                    refused += 1;
+                }
                 Err(Error::Path { .. } | Error::Infeasible { .. } | Error::Unreachable { .. } | Error::NoSolution { .. }) => refused += 1,
                 Err(other) => panic!("case {n} {method:?}: unexpected error {other:?}"),
             }
         }
     }
-    eprintln!("random lines: {planned} verified plans, {refused} typed refusals");
+    eprintln!("random lines: {planned} verified plans, {refused} typed refusals ({scaled} with a speed scaling that was re-planned and verified)");
     // The sample must exercise the planner, not only the refusals.
     assert!(planned >= cases() / 4, "only {planned} plans of {} cases", cases());
 }

@@ -332,6 +332,41 @@ pub fn path_through(poses: &[(Vector3<f64>, Vector3<f64>)], orientation: Orienta
 /// # Errors
 /// As [`plan_line`], naming the segment.
 pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
+    match plan_path_once(arm, lines, options) {
+        Err(Error::Infeasible { detail, .. }) => {
+            Err(Error::Infeasible { speed_scale: largest_speed_scale(arm, lines, options), detail })
+        }
+        other => other,
+    }
+}
+
+/// For a request with no plan: the largest s in (0, 1) for which the same
+/// request with bounds VB s, AB s^2, JB s^3 (the same motion played s times
+/// as fast) has one, to 1 %, or None if even s = 1/64 has none. Torque
+/// bounds then have the dynamic torques' headroom to work with.
+fn largest_speed_scale<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Option<f64> {
+    let feasible = |s: f64| {
+        let mut o = options.clone();
+        o.limits.smoothness = options.limits.smoothness.time_scaled(s);
+        plan_path_once(arm, lines, &o).is_ok()
+    };
+    let mut lo = 1.0 / 64.0;
+    if !feasible(lo) {
+        return None;
+    }
+    let mut hi = 1.0;
+    while hi - lo > 0.01 {
+        let mid = 0.5 * (lo + hi);
+        if feasible(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
+
+fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
     options.validate()?;
     if lines.is_empty() {
         return Err(Error::InvalidParameter { name: "path".into(), detail: "has no segment".into() });

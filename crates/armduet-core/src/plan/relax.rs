@@ -24,10 +24,27 @@ pub enum Relaxation {
     Spline,
 }
 
+/// Velocity and acceleration (eqs. 3.5, 3.6) at the newest set point of a history.
+fn state(history: &History, t: f64) -> (Joints, Joints) {
+    ((history[0] - history[1]) / t, (history[0] - history[1] * 2.0 + history[2]) / (t * t))
+}
+
+/// Whether `points`, then holding `target` for the rest tail, pass `feasible` after `history`.
+fn passes(history: &History, points: &[Joints], target: &Joints, feasible: &dyn Fn(&Joints, &History) -> bool) -> bool {
+    let mut h = *history;
+    for q in points.iter().chain([target, target]) {
+        if !feasible(q, &h) {
+            return false;
+        }
+        h = push(&h, *q);
+    }
+    true
+}
+
 /// Eq. (3.76): m = max_i ceil(|w_i| / (JB_i T)), with w_i the acceleration
 /// difference between the final search point and the final location (at rest).
 pub fn periods_eq_3_76(history: &History, period: f64, bounds: &SmoothnessBounds) -> usize {
-    let qdd = (history[0] - history[1] * 2.0 + history[2]) / (period * period);
+    let (_, qdd) = state(history, period);
     (0..6).map(|i| (qdd[i].abs() / (bounds.jerk[i] * period)).ceil() as usize).max().unwrap_or(0)
 }
 
@@ -35,8 +52,7 @@ pub fn periods_eq_3_76(history: &History, period: f64, bounds: &SmoothnessBounds
 pub fn printed(history: &History, period: f64, bounds: &SmoothnessBounds) -> Vec<Joints> {
     let t = period;
     let m = periods_eq_3_76(history, t, bounds).max(1);
-    let mut qd = (history[0] - history[1]) / t;
-    let qdd0 = (history[0] - history[1] * 2.0 + history[2]) / (t * t);
+    let (mut qd, qdd0) = state(history, t);
     let mut q = history[0];
     let mut out = Vec::with_capacity(m);
     for j in 1..=m {
@@ -105,22 +121,14 @@ pub fn stop(
     max_periods: usize,
 ) -> Option<Vec<Joints>> {
     let t = period;
-    let v0 = (history[0] - history[1]) / t;
-    let a0 = (history[0] - history[1] * 2.0 + history[2]) / (t * t);
+    let (v0, a0) = state(history, t);
     let try_m = |m: usize| -> Option<Vec<Joints>> {
         let mut cols = Vec::with_capacity(6);
         for i in 0..6 {
             cols.push(stop_joint(history[0][i], v0[i], a0[i], target[i], m, t, bounds.velocity[i], bounds.acceleration[i], bounds.jerk[i])?);
         }
         let points: Vec<Joints> = (0..m).map(|j| Joints::from_fn(|i, _| cols[i][j])).collect();
-        let mut h = *history;
-        for q in points.iter().chain([target, target].into_iter()) {
-            if !feasible(q, &h) {
-                return None;
-            }
-            h = push(&h, *q);
-        }
-        Some(points)
+        passes(history, &points, target, feasible).then_some(points)
     };
     let lower = periods_eq_3_76(history, t, bounds).max(1);
     // Grow until feasible, then bisect down to the fewest periods.
@@ -162,8 +170,7 @@ pub fn spline(
     max_periods: usize,
 ) -> Option<Vec<Joints>> {
     let t = period;
-    let v0 = (history[0] - history[1]) / t;
-    let a0 = (history[0] - history[1] * 2.0 + history[2]) / (t * t);
+    let (v0, a0) = state(history, t);
     let lower = periods_eq_3_76(history, t, bounds).max(3);
     for n in lower..=max_periods {
         let h = n as f64 * t / 3.0;
@@ -182,16 +189,7 @@ pub fn spline(
             continue;
         }
         samples[n - 1] = *target;
-        let mut hist = *history;
-        let mut pass = true;
-        for q in samples.iter().chain([target, target].into_iter()) {
-            if !feasible(q, &hist) {
-                pass = false;
-                break;
-            }
-            hist = push(&hist, *q);
-        }
-        if pass {
+        if passes(history, &samples, target, feasible) {
             return Some(samples);
         }
     }
