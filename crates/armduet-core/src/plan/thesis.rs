@@ -416,10 +416,19 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>,
             return out;
         }
         // ESLT3 failed: MFW from the final FW point stalls; ESLT4 restarts FW there.
-        let h_end = hist_at(start_s, &prior);
-        let dec = decelerate(o, tuning, all[start_s].lambda, h_end);
+        // If the final FW point is a dead end (no step of MFW is feasible from
+        // it), the deceleration starts from the latest earlier FW point that
+        // has one: a step back the thesis does not spell out.
+        let mut start_s = start_s;
+        let mut h_end = hist_at(start_s, &prior);
+        let mut dec = decelerate(o, tuning, all[start_s].lambda, h_end);
+        while dec.points.is_empty() && dec.end != PassEnd::Completed && dec.end != PassEnd::Stalled && start_s > 1 {
+            start_s -= 1;
+            h_end = hist_at(start_s, &prior);
+            dec = decelerate(o, tuning, all[start_s].lambda, h_end);
+        }
         passes.push(format!("ESLT3: MFW from set point {} ends {:?} after {} points", base_len + start_s, dec.end, dec.points.len()));
-        out.points.extend(all[1..].iter().map(|p| (*p, true)));
+        out.points.extend(all[1..=start_s].iter().map(|p| (*p, true)));
         out.break_points.push(base_len + start_s);
         out.points.extend(dec.points.iter().map(|p| (*p, false)));
         let mut h = h_end;
