@@ -203,3 +203,17 @@ def test_cli_errors_name_the_problem(tmp_path: Path) -> None:
     out = cli("line", "--start", "-0.14", "0.56", "0.39", "0", "90", "90", "--end", "0", "0.44", "0.48", "30", "60", "60",
               "--limits", "missing.toml", cwd=tmp_path)
     assert out.returncode == 2 and "no such limits file" in out.stderr
+
+
+def test_infeasible_thesis_plan_names_joint_and_bound() -> None:
+    # A drive whose voltage runs out at a fifth of the PUMA's no-load speeds:
+    # the greedy thesis search runs joint 5 into its back-EMF limit.
+    weak = armduet.Puma560()
+    env = weak.torque_envelope
+    weak.set_torque_envelope(env["peak"], env["stall"], env["no_load_speed"] * 0.2)
+    limits = armduet.Limits.table_6_2(torque=True)
+    with pytest.raises(armduet.InfeasibleError, match=r"lambda = 0\.\d+ \(k = \d+\): a step of .* violates joint \d torque"):
+        armduet.plan_line(weak, START, END, method="thesis", limits=limits)
+    # The minimum-time planner slows down instead, and stays within the envelope.
+    tr = armduet.plan_line(weak, START, END, limits=limits)
+    assert tr.summary()["verification"]["passed"]

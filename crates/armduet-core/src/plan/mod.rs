@@ -411,9 +411,28 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
                     history = push(&history, p.q);
                 }
                 let last_lambda = tp.points.last().map_or(0.0, |p| p.0.lambda);
-                if !tp.points.is_empty() && tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
+                let k_last = base + tp.points.len();
+                if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
                     return Err(Error::Infeasible {
-                        detail: format!("segment {}: Procedure ESLT stalled at lambda = {last_lambda:.6}: {}", s + 1, tp.passes.join("; ")),
+                        detail: format!(
+                            "segment {}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",
+                            s + 1,
+                            thesis::blocking(&oracle, last_lambda, &history),
+                            tp.passes.join("; ")
+                        ),
+                        speed_scale: None,
+                    });
+                }
+                // Relaxation joins the vicinity of the end (Section 3.4.3), not a
+                // pass that stopped far from it.
+                let gap = (arm.fk(&history[0]).position - line.p1).norm();
+                if gap > 0.05 * line.length().max(1e-3) {
+                    return Err(Error::Infeasible {
+                        detail: format!(
+                            "segment {}: the deceleration pass stopped at lambda = {last_lambda:.6} (k = {k_last}), {gap:.4} m from the end: {}",
+                            s + 1,
+                            thesis::blocking(&oracle, last_lambda, &history)
+                        ),
                         speed_scale: None,
                     });
                 }

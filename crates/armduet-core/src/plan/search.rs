@@ -102,4 +102,32 @@ impl<'a, A: Arm + ?Sized> Oracle<'a, A> {
                 .hand_angular_speed
                 .is_none_or(|w| crate::pose::rotation_angle_between(&a.rotation, &b.rotation) / t <= w)
     }
+
+    /// The bounds q (after `history`) violates, as "joint i bound = value > limit" phrases.
+    pub(crate) fn violations(&self, q: &Joints, history: &History) -> Vec<String> {
+        let d = Differences::from_history(q, &history[0], &history[1], &history[2], self.period);
+        let b = &self.limits.smoothness;
+        let mut out = Vec::new();
+        for i in 0..6 {
+            for (name, value, limit, unit) in [
+                ("velocity", d.velocity[i], b.velocity[i], "rad/s"),
+                ("acceleration", d.acceleration[i], b.acceleration[i], "rad/s^2"),
+                ("jerk", d.jerk[i], b.jerk[i], "rad/s^3"),
+            ] {
+                if value.abs() > limit {
+                    out.push(format!("joint {} {name} {value:.4} {unit} beyond +-{limit:.4} by {:.3e}", i + 1, value.abs() - limit));
+                }
+            }
+        }
+        if self.limits.torque {
+            let tau = self.arm.inverse_dynamics(q, &d.velocity, &d.acceleration, &self.limits.payload);
+            let (lo, hi) = self.arm.torque_limits(q, &d.velocity);
+            for i in 0..6 {
+                if tau[i] > hi[i] || tau[i] < lo[i] {
+                    out.push(format!("joint {} torque {:.3} N m outside [{:.3}, {:.3}]", i + 1, tau[i], lo[i], hi[i]));
+                }
+            }
+        }
+        out
+    }
 }

@@ -299,6 +299,30 @@ fn run_pass<A: Arm + ?Sized>(
     Pass { points, end: PassEnd::StepLimit }
 }
 
+/// Why no step is possible from a state: the bounds violated at the initial
+/// estimate of eqs. (3.68)-(3.74) and at half of it.
+pub(crate) fn blocking<A: Arm + ?Sized>(o: &Oracle<'_, A>, lambda: f64, history: &History) -> String {
+    let estimate = next_estimate(o, history);
+    let mut parts = Vec::new();
+    for factor in [1.0, 0.5] {
+        let step = (estimate * factor).max(1e-9);
+        match o.ik.q_at((lambda + step).min(1.0), &history[0]) {
+            Ok(q) => {
+                let v = o.violations(&q, history);
+                if !v.is_empty() {
+                    parts.push(format!("a step of {step:.3e} in lambda violates {}", v.join(", ")));
+                }
+            }
+            Err(e) => parts.push(format!("a step of {step:.3e} in lambda: {e}")),
+        }
+    }
+    if parts.is_empty() {
+        "every probed step is feasible but the pass could not continue".into()
+    } else {
+        parts.join("; ")
+    }
+}
+
 /// Algorithm FW from rest at lambda0 with joint vector q0.
 pub(crate) fn forward<A: Arm + ?Sized>(o: &Oracle<'_, A>, tuning: &Tuning, lambda0: f64, q0: Joints) -> Pass {
     run_pass(o, tuning, lambda0, at_rest(q0), true, Goal::Largest)
