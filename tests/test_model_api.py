@@ -110,3 +110,11 @@ def test_euler_helpers() -> None:
     with pytest.raises(armduet.SingularError, match="beta = 90"):
         armduet.euler_rate_map(np.radians([0, 90, 90]))
     assert np.allclose(armduet.euler_deg(THESIS_START), [0, 90, 90], atol=1e-12)
+
+
+def test_non_contiguous_input_reads_the_same(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+    q = random_states["q"][:20]
+    fortran = np.asfortranarray(q)
+    strided = np.repeat(q, 2, axis=0)[::2]
+    assert np.array_equal(robot.fk(fortran), robot.fk(q))
+    assert np.array_equal(robot.jacobian(strided), robot.jacobian(q))

@@ -54,7 +54,11 @@ pub(crate) fn rows(name: &'static str, obj: &Bound<'_, PyAny>, k: usize) -> PyRe
             )))
         }
     };
-    let data: Vec<f64> = view.iter().copied().collect();
+    // A C-contiguous array is copied in one go; others element by element.
+    let data: Vec<f64> = match view.as_slice() {
+        Some(slice) => slice.to_vec(),
+        None => view.iter().copied().collect(),
+    };
     if let Some(i) = data.iter().position(|v| !v.is_finite()) {
         let err = Error::NonFinite { name, index: i % k, value: data[i] };
         let ctx = if batch { Some(format!("row {}", i / k)) } else { None };
