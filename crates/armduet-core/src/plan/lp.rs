@@ -1,7 +1,9 @@
 //! A small linear-programming front end: rows are added as sparse (index,
-//! coefficient) lists and variables may carry bounds. The problem is solved
-//! by the microlp simplex (vertex solutions, fast on these banded problems);
-//! if it fails numerically, by the Clarabel interior-point method.
+//! coefficient) lists and variables may carry bounds. `solve` uses the
+//! Clarabel interior-point method (fastest on the optimal planner's banded
+//! LPs of thousands of rows; measured 5-10x faster than the simplex there)
+//! and falls back to the microlp simplex; `solve_small` does the reverse for
+//! the relaxation's LPs of a few dozen variables.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -80,11 +82,7 @@ impl LinearProgram {
         for _round in 0..20 {
             let mut sub = LinearProgram { n: self.n, objective: self.objective.clone(), bounds: self.bounds.clone(), equalities: self.equalities.clone(), inequalities: Vec::new() };
             sub.inequalities = self.inequalities.iter().zip(&active).filter(|(_, a)| **a).map(|(r, _)| r.clone()).collect();
-            let t0 = std::time::Instant::now();
             let out = sub.solve();
-            if std::env::var("ARMDUET_LP_DEBUG").is_ok() {
-                eprintln!("lazy round {_round}: {} of {} rows, {:.2} ms, {:?}", sub.inequalities.len(), self.inequalities.len(), t0.elapsed().as_secs_f64() * 1e3, matches!(out, Outcome::Optimal { .. }));
-            }
             let Outcome::Optimal { x, .. } = &out else { return out };
             let mut added = false;
             for (i, (r, b)) in self.inequalities.iter().enumerate() {
