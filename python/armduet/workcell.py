@@ -138,6 +138,10 @@ class StandStill:
     def vdot(self) -> NDArray[np.float64]:
         return np.zeros((1, 3))
 
+    @property
+    def length(self) -> NDArray[np.float64]:
+        return np.zeros(1)
+
 
 @dataclass
 class TimedPlan:
@@ -148,20 +152,29 @@ class TimedPlan:
     trajectories: list[Any]
     start_times: list[float]
     period: float
+    _cache: dict[str, NDArray[np.float64]] = field(default_factory=dict, init=False, repr=False)
+
+    def _joined(self, name: str, per_move: Any) -> NDArray[np.float64]:
+        """Per-move sample arrays joined on the task's servo grid (k = 0 .. N-1):
+        a move's first sample is the previous move's last, and the robot rests
+        (the last value repeats) while it waits for a move's start time."""
+        if name not in self._cache:
+            rows: list[Any] = []
+            t = self.start_times[0]
+            for i, (traj, start) in enumerate(zip(self.trajectories, self.start_times)):
+                gap = int(round((start - t) / self.period))
+                if rows and gap > 0:
+                    rows.extend([rows[-1]] * gap)
+                values = per_move(i, traj)
+                rows.extend(values if not rows else values[1:])
+                t = start + traj.duration
+            self._cache[name] = np.array(rows)
+        return self._cache[name]
 
     def centres(self) -> NDArray[np.float64]:
         """World-frame sphere centres at k = 0 .. N-1 of the whole task, at rest
         between moves; sample i is at time start + i T."""
-        rows: list[NDArray[np.float64]] = []
-        t = self.start_times[0]
-        for traj, start in zip(self.trajectories, self.start_times):
-            gap = int(round((start - t) / self.period))
-            if rows and gap > 0:
-                rows.extend([rows[-1]] * gap)
-            pts = self.robot.to_world(traj.p)
-            rows.extend(pts if not rows else pts[1:])
-            t = start + traj.duration
-        return np.array(rows)
+        return self._joined("centres", lambda _, traj: self.robot.to_world(traj.p))
 
     @property
     def start(self) -> float:
@@ -182,28 +195,21 @@ class TimedPlan:
         return np.array(verts)
 
     def traveled_length(self) -> NDArray[np.float64]:
-        """Traveled length along the task's path (m) at every sample of :meth:`centres`."""
-        return collision_lengths(self.path_vertices(), self.centres())
+        """Traveled length along the task's path (m) at every sample of
+        :meth:`centres`: each trajectory's own traveled length (computed by the
+        planner), offset by the lengths of the moves before it."""
+        move_lengths = [float(np.sum(np.linalg.norm(np.diff([p[:3] for p in m.poses()], axis=0), axis=1)))
+                        for m in self.robot.moves]
+        offsets = np.concatenate([[0.0], np.cumsum(move_lengths)])
+        return self._joined("length", lambda i, traj: offsets[i] + np.asarray(traj.length))
 
 
-def collision_lengths(vertices: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Traveled length along a polyline of each point (nearest, monotone)."""
-    seg = np.diff(vertices, axis=0)
-    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(seg, axis=1))])
-    out = np.empty(len(points))
-    last = 0.0
-    for i, p in enumerate(points):
-        best = (math.inf, 0.0)
-        for s in range(len(seg)):
-            d2 = float(seg[s] @ seg[s])
-            lam = 0.0 if d2 == 0 else float(np.clip((p - vertices[s]) @ seg[s] / d2, 0, 1))
-            dist = float(np.linalg.norm(vertices[s] + lam * seg[s] - p))
-            length = cum[s] + lam * math.sqrt(d2)
-            if dist < best[0] - 1e-12 or (abs(dist - best[0]) <= 1e-12 and abs(length - last) < abs(best[1] - last)):
-                best = (dist, length)
-        last = max(last, best[1])
-        out[i] = last
-    return out
+def _chord_deviation(period: float, hand_acceleration: NDArray[np.float64]) -> float:
+    """Bound (m) on the hand's distance from the chord between servo instants,
+    from its accelerations and their largest finite-difference jerk."""
+    acc = np.atleast_2d(hand_acceleration)
+    jerk = np.diff(acc, axis=0) / period if len(acc) > 1 else np.zeros((1, 3))
+    return collision.chord_deviation_from_samples(period, acc, float(np.max(np.linalg.norm(jerk, axis=1))))
 
 
 @dataclass
@@ -288,11 +294,7 @@ def detect(a: TimedPlan, b: TimedPlan) -> dict[str, Any]:
     between instants with chord-deviation bounds from each plan's hand accelerations."""
     ca, cb = a.centres(), b.centres()
     at = collision.detect_spheres(ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius)
-    dev = []
-    for plan in (a, b):
-        acc = np.vstack([t.vdot for t in plan.trajectories])
-        jerk = np.diff(acc, axis=0) / plan.period if len(acc) > 1 else np.zeros((1, 3))
-        dev.append(collision.chord_deviation_from_samples(plan.period, acc, float(np.max(np.linalg.norm(jerk, axis=1)))))
+    dev = [_chord_deviation(plan.period, np.vstack([t.vdot for t in plan.trajectories])) for plan in (a, b)]
     swept = collision.detect_swept(ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius,
                                    deviation_a=dev[0], deviation_b=dev[1])
     at["swept"] = swept
@@ -536,9 +538,7 @@ def avoid_stationary(
     traj = plan_path(robot.model, poses, period=period, limits=robot.limits, method=robot.method,
                      payload=robot.payload(), flags=robot.flags)
     centres = robot.to_world(traj.p)
-    acc = traj.vdot
-    jerk = np.diff(acc, axis=0) / period if len(acc) > 1 else np.zeros((1, 3))
-    dev = collision.chord_deviation_from_samples(period, acc, float(np.max(np.linalg.norm(jerk, axis=1))))
+    dev = _chord_deviation(period, traj.vdot)
     swept = collision.detect_swept(centres, period, 0.0, centre_world[None, :], period, 0.0,
                                    robot.sphere_radius, obstacle_radius, deviation_a=dev, deviation_b=0.0)
     at_instants = collision.detect_spheres(centres, period, 0.0, centre_world[None, :], period, 0.0,
