@@ -23,12 +23,25 @@ Scenario file (TOML)::
     method = "optimal"                  # optional: "optimal" or "thesis"
     flags = [1, 1, 1]                   # optional ARM, ELBOW, WRIST
     priority = 1                        # optional: lower yields first (conflict resolution)
+    may_retime = true                   # optional: its arrival may be later (cases 1, 2)
+    may_change_path = false             # optional: its path may change (cases 2, 3)
+    max_start_delay = 0.5               # optional, s: Delta k_allow, the longest wait at the start
+    deadline = 3.0                      # optional, s: latest arrival (absolute time)
 
     [[robot.move]]                      # one or more straight-line moves, in order
     start = [-0.14, 0.56, 0.39, 0, 90, 90]   # x, y, z (m), alpha, beta, gamma (deg), base frame
     end = [0.0, 0.44, 0.48, 30, 60, 60]
     via = []                            # optional corner poses (connected segments)
     start_time = 0.0                    # optional, s; default: when the previous move ends
+
+    [resolve]                           # optional: conflict resolution (Section 4.4)
+    yield = "priority"                  # "priority" (the lower yields), "auto" (try both), or a robot's name
+    clearance = 0.001                   # m of swept margin required beyond touching
+    max_segments = 3                    # delta 4 of Procedure TS
+    bisections = 6                      # delta 5 of Procedure PM
+    detour_allowance = 0.005            # m, via points around a settled robot (Section 4.2)
+    windows = [{ t = [0.42, 0.74], length = [0.049, 0.108] }]   # optional assumed collision windows
+                                        # (s, m; Section 6.4) for a one-robot scenario
 """
 
 from __future__ import annotations
@@ -87,6 +100,10 @@ class Robot:
     flags: tuple[int, int, int] | None = None
     priority: int = 0
     model: armduet.Puma560 = field(default_factory=armduet.Puma560)
+    may_retime: bool = True
+    may_change_path: bool = False
+    max_start_delay: float | None = None
+    deadline: float | None = None
 
     @property
     def base_rotation(self) -> NDArray[np.float64]:
@@ -113,6 +130,10 @@ class Robot:
             "method": self.method,
             "flags": self.flags,
             "priority": self.priority,
+            "may_retime": self.may_retime,
+            "may_change_path": self.may_change_path,
+            "max_start_delay_s": self.max_start_delay,
+            "deadline_s": self.deadline,
             "moves": [
                 {
                     "start": m.start.tolist(),
@@ -213,12 +234,36 @@ def _chord_deviation(period: float, hand_acceleration: NDArray[np.float64]) -> f
 
 
 @dataclass
+class ResolveSettings:
+    """How conflicts are resolved (Section 4.4): who yields (``"priority"``:
+    the robot with the lower priority; ``"auto"``: try both and keep the
+    smaller makespan; or a robot's name), the swept margin required (m), the
+    thesis's delta 4 (segments of Procedure TS) and delta 5 (bisections of
+    Procedure PM), the via-point allowance around a settled robot (m), and
+    collision windows given directly as (t_start, t_end, length_start,
+    length_end) in s and m (Section 6.4's assumed box)."""
+
+    yield_mode: str = "priority"
+    clearance: float = 0.001
+    max_segments: int = 3
+    bisections: int = 6
+    detour_allowance: float = 0.005
+    windows: list[tuple[float, float, float, float]] = field(default_factory=list)
+
+    def describe(self) -> dict[str, Any]:
+        return {"yield": self.yield_mode, "clearance_m": self.clearance, "max_segments": self.max_segments,
+                "bisections": self.bisections, "detour_allowance_m": self.detour_allowance,
+                "windows": [{"t_s": [w[0], w[1]], "length_m": [w[2], w[3]]} for w in self.windows]}
+
+
+@dataclass
 class Workcell:
     """Robots sharing one workspace, with a common servo period (s)."""
 
     robots: list[Robot]
     period: float = 0.01
     name: str = "workcell"
+    resolve: ResolveSettings = field(default_factory=ResolveSettings)
 
     def robot(self, name: str) -> Robot:
         for r in self.robots:
@@ -228,7 +273,8 @@ class Workcell:
 
     def describe(self) -> dict[str, Any]:
         """The workcell as recorded in every output (base poses, sphere radii, tasks)."""
-        return {"name": self.name, "period_s": self.period, "robots": [r.describe() for r in self.robots]}
+        return {"name": self.name, "period_s": self.period, "robots": [r.describe() for r in self.robots],
+                "resolve": self.resolve.describe()}
 
     def validate(self, source: str | None = None) -> None:
         """Checks that every pose is reachable and that no two spheres overlap
@@ -395,7 +441,8 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
     names: set[str] = set()
     for i, rr in enumerate(robots_raw):
         where = f"{source}: robot[{i}]"
-        _check_keys(rr, {"name", "model", "base", "sphere_radius", "limits", "payload_kg", "method", "flags", "priority", "move"}, where)
+        _check_keys(rr, {"name", "model", "base", "sphere_radius", "limits", "payload_kg", "method", "flags", "priority", "move",
+                         "may_retime", "may_change_path", "max_start_delay", "deadline"}, where)
         name = _need(rr, "name", where)
         if not isinstance(name, str) or not name or name in names:
             raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {name!r}")
@@ -454,10 +501,57 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             gap = float(np.linalg.norm(moves[j].start[:3] - moves[j - 1].end[:3]))
             if gap > 1e-9:
                 raise ScenarioError(f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)")
-        robots.append(Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority))
-    cell = Workcell(robots, period, sc.get("name", Path(source).stem))
+        rules: dict[str, Any] = {}
+        for key in ("may_retime", "may_change_path"):
+            if key in rr:
+                if not isinstance(rr[key], bool):
+                    raise ScenarioError(f"{where}.{key}: must be true or false, got {rr[key]!r}")
+                rules[key] = rr[key]
+        if "max_start_delay" in rr:
+            rules["max_start_delay"] = _number(rr["max_start_delay"], f"{where}.max_start_delay (s)", nonneg=True)
+        if "deadline" in rr:
+            rules["deadline"] = _number(rr["deadline"], f"{where}.deadline (s)", positive=True)
+        robots.append(Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority, **rules))
+    cell = Workcell(robots, period, sc.get("name", Path(source).stem), _resolve_settings(data.get("resolve", {}), source, {r.name for r in robots}))
     cell.validate(source)
     return cell
+
+
+def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings:
+    where = f"{source}: [resolve]"
+    if not isinstance(raw, dict):
+        raise ScenarioError(f"{where}: must be a table, got {raw!r}")
+    _check_keys(raw, {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows"}, where)
+    settings = ResolveSettings()
+    if "yield" in raw:
+        mode = raw["yield"]
+        if not isinstance(mode, str) or (mode not in ("priority", "auto") and mode not in names):
+            raise ScenarioError(f"{where}.yield: must be \"priority\", \"auto\" or a robot's name ({sorted(names)}), got {mode!r}")
+        settings.yield_mode = mode
+    if "clearance" in raw:
+        settings.clearance = _number(raw["clearance"], f"{where}.clearance (m)", nonneg=True)
+    for key, hi in (("max_segments", 64), ("bisections", 60)):
+        if key in raw:
+            v = raw[key]
+            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:
+                raise ScenarioError(f"{where}.{key}: must be an integer from 1 to {hi}, got {v!r}")
+            setattr(settings, key, v)
+    if "detour_allowance" in raw:
+        settings.detour_allowance = _number(raw["detour_allowance"], f"{where}.detour_allowance (m)", positive=True)
+    windows = raw.get("windows", [])
+    if not isinstance(windows, list):
+        raise ScenarioError(f"{where}.windows: must be a list of {{ t = [start, end], length = [start, end] }}")
+    for i, w in enumerate(windows):
+        ww = f"{where}.windows[{i}]"
+        if not isinstance(w, dict):
+            raise ScenarioError(f"{ww}: must be a table {{ t = [start, end], length = [start, end] }}, got {w!r}")
+        _check_keys(w, {"t", "length"}, ww)
+        t = _vector(_need(w, "t", ww), 2, f"{ww}.t (s)")
+        length = _vector(_need(w, "length", ww), 2, f"{ww}.length (m)")
+        if t[0] > t[1] or length[0] > length[1] or length[0] < 0:
+            raise ScenarioError(f"{ww}: needs t start <= end and 0 <= length start <= end, got t {t.tolist()} s, length {length.tolist()} m")
+        settings.windows.append((float(t[0]), float(t[1]), float(length[0]), float(length[1])))
+    return settings
 
 
 def map_report(cell: Workcell, moving: str, other: str) -> dict[str, Any]:

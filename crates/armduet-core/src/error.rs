@@ -117,6 +117,14 @@ pub enum Error {
         /// What was asked and what was found.
         detail: String,
     },
+    /// A geometric construction of conflict resolution that does not exist
+    /// for this situation (Section 4.4.2: no point C2, an end inside the
+    /// other robot's clearance).
+    #[error("no collision-free construction: {detail}")]
+    Conflict {
+        /// What is missing and why.
+        detail: String,
+    },
     /// A straight line that cannot be followed on one configuration branch:
     /// it leaves the workspace or a joint range, crosses a singularity, or
     /// would need a change of IK branch.

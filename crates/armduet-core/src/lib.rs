@@ -26,6 +26,7 @@ pub mod plan;
 pub mod pose;
 pub mod puma560;
 pub mod robot;
+pub mod schedule;
 pub mod tolerance;
 pub mod verify;
 

@@ -48,7 +48,7 @@ fn renamed(err: Error, names: &[(&str, &'static str)]) -> PyErr {
 }
 
 /// Reads an (N, 3) array of points (m), N >= 0; NaN or infinity is named by row.
-fn points(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<V3>> {
+pub(crate) fn points(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<V3>> {
     let a = array(obj)?;
     let view = a.as_array();
     let shape = view.shape().to_vec();

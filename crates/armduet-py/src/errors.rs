@@ -15,6 +15,7 @@ create_exception!(armduet, SingularError, ArmduetError, "A map is singular where
 create_exception!(armduet, ParameterError, ArmduetError, "Model or limit parameters are invalid.");
 create_exception!(armduet, PathError, ArmduetError, "A path leaves the workspace or a joint range, crosses a singularity, or needs a branch change.");
 create_exception!(armduet, InfeasibleError, ArmduetError, "No trajectory meets the bounds (a planner's answer, not a crash).");
+create_exception!(armduet, ConflictError, ArmduetError, "No collision-free plan exists under the given constraints (an answer, not a crash).");
 
 /// Maps a core error to its Python exception, prefixing `context` (e.g. "row 3").
 pub(crate) fn to_py(err: Error, context: Option<String>) -> PyErr {
@@ -31,6 +32,7 @@ pub(crate) fn to_py(err: Error, context: Option<String>) -> PyErr {
         Error::InvalidParameter { .. } => ParameterError::new_err(msg),
         Error::Path { .. } => PathError::new_err(msg),
         Error::Infeasible { .. } => InfeasibleError::new_err(msg),
+        Error::Conflict { .. } => ConflictError::new_err(msg),
         _ => ArmduetError::new_err(msg),
     }
 }
@@ -53,6 +55,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("JointLimitError", py.get_type::<JointLimitError>())?;
     m.add("UnreachableError", py.get_type::<UnreachableError>())?;
     m.add("NoSolutionError", py.get_type::<NoSolutionError>())?;
+    m.add("ConflictError", py.get_type::<ConflictError>())?;
     m.add("SingularError", py.get_type::<SingularError>())?;
     m.add("ParameterError", py.get_type::<ParameterError>())?;
     m.add("PathError", py.get_type::<PathError>())?;

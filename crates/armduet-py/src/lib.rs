@@ -9,6 +9,7 @@ mod errors;
 mod plan;
 mod pose;
 mod robot;
+mod schedule;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -22,6 +23,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::plan_path, m)?)?;
     m.add_function(wrap_pyfunction!(plan::verify_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(plan::table_6_2, m)?)?;
+    m.add_function(wrap_pyfunction!(schedule::resolve_conflict, m)?)?;
     m.add_function(wrap_pyfunction!(pose::rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(pose::euler_from_rotation, m)?)?;
     m.add_function(wrap_pyfunction!(pose::angular_velocity_map, m)?)?;

@@ -53,7 +53,9 @@ fn lines_of(waypoints: &Bound<'_, PyAny>, orientation: &str) -> PyResult<Vec<Str
 #[pyclass(module = "armduet._core", name = "Trajectory", frozen)]
 #[derive(Debug)]
 pub(crate) struct PyTrajectory {
-    inner: plan::Trajectory,
+    pub(crate) inner: plan::Trajectory,
+    /// The options it was planned with (reused when it is replanned, e.g. by conflict resolution).
+    pub(crate) options: PlanOptions,
 }
 
 fn vec3s<'py>(py: Python<'py>, v: &[Vector3<f64>]) -> Bound<'py, PyArrayDyn<f64>> {
@@ -66,6 +68,20 @@ fn joint_rows<'py>(py: Python<'py>, v: &[Joints]) -> Bound<'py, PyArrayDyn<f64>>
 
 #[pymethods]
 impl PyTrajectory {
+    /// The path's corners (V, 6): x, y, z (m), alpha, beta, gamma (rad), base frame.
+    #[getter]
+    fn waypoints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        let segs = &self.inner.segments;
+        let mut data = Vec::with_capacity(6 * (segs.len() + 1));
+        if let Some(first) = segs.first() {
+            data.extend(first.p0.iter().chain(first.euler0.iter()).copied());
+        }
+        for s in segs {
+            data.extend(s.p1.iter().chain(s.euler1.iter()).copied());
+        }
+        output(py, true, data.len() / 6, &[6], data)
+    }
+
     /// Servo period T (s).
     #[getter]
     fn period(&self) -> f64 {
@@ -380,8 +396,9 @@ pub(crate) fn plan_path(
         max_periods,
     };
     let arm = robot.core().clone();
+    let kept = options.clone();
     let traj = py.detach(move || plan::plan_path(&arm, &lines, &options)).py()?;
-    Ok(PyTrajectory { inner: traj })
+    Ok(PyTrajectory { inner: traj, options: kept })
 }
 
 /// Checks a joint trajectory `q` (N, 6) independently: finite differences

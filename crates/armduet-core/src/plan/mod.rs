@@ -303,6 +303,21 @@ fn choose_start<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Plan
     })
 }
 
+/// The verifier's checks for a plan of `lines` made with `options`; set
+/// points flagged in `off_path` (relaxation points) are exempt from the path checks.
+pub fn checks_for(options: &PlanOptions, lines: &[StraightLine], off_path: Vec<bool>) -> Checks {
+    Checks {
+        period: options.period,
+        smoothness: options.limits.smoothness,
+        torque: options.limits.torque.then_some(options.limits.payload),
+        path: lines.to_vec(),
+        off_path,
+        rest_after: !(options.method == Method::Thesis && options.relaxation == Relaxation::Printed),
+        hand_speed: options.limits.hand_speed,
+        hand_angular_speed: options.limits.hand_angular_speed,
+    }
+}
+
 /// Plans one straight line from rest to rest.
 ///
 /// # Errors
@@ -493,16 +508,7 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
             return Err(Error::Infeasible { detail: format!("segment {} ended {:.3e} rad from its final joint vector", s + 1, (end - sc.q_end).norm()), speed_scale: None });
         }
     }
-    let checks = Checks {
-        period: options.period,
-        smoothness: options.limits.smoothness,
-        torque: options.limits.torque.then_some(options.limits.payload),
-        path: lines.to_vec(),
-        off_path: traj.off_path(),
-        rest_after: !(options.method == Method::Thesis && options.relaxation == Relaxation::Printed),
-        hand_speed: options.limits.hand_speed,
-        hand_angular_speed: options.limits.hand_angular_speed,
-    };
+    let checks = checks_for(options, lines, traj.off_path());
     let elapsed = clock.elapsed().as_secs_f64();
     let report = verify::verify(arm, traj.qs(), &checks);
     Ok(traj.finish(arm, options, report, thesis_reports, optimal_stats, corner_errors, elapsed))

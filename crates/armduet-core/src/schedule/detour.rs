@@ -1,0 +1,165 @@
+//! The geometric detour of Section 4.4.2, category (2): the point C2 through
+//! which robot 2's path A2 -> C2 -> B2 keeps r1 + r2 from robot 1's path A1B1
+//! (eqs. 4.36-4.46), and the points C2(Δd) between C2 and its projection on
+//! A2B2 that Procedure PM bisects over (eq. 4.47).
+
+use nalgebra::Vector3;
+
+use crate::collide::distance::point_segment;
+use crate::error::{Error, Result};
+
+/// Closest points of two segments: (parameter on the first, on the second,
+/// distance). The lines' closest points of eq. (4.39), clamped to the
+/// segments (a closest point beyond a segment's end is replaced by the end).
+pub fn segment_closest(a0: &Vector3<f64>, a1: &Vector3<f64>, b0: &Vector3<f64>, b1: &Vector3<f64>) -> (f64, f64, f64) {
+    let u = a1 - a0;
+    let v = b1 - b0;
+    let w = a0 - b0;
+    let (a, b, c, d, e) = (u.dot(&u), u.dot(&v), v.dot(&v), u.dot(&w), v.dot(&w));
+    let den = a * c - b * b;
+    // Eq. (4.39): dDS^2/dλ1 = dDS^2/dλ2 = 0, a 2 x 2 linear system.
+    let mut s = if den > 1e-14 * a * c && a > 0.0 { ((b * e - c * d) / den).clamp(0.0, 1.0) } else { 0.0 };
+    let mut t = if c > 0.0 { ((b * s + e) / c).clamp(0.0, 1.0) } else { 0.0 };
+    if a > 0.0 {
+        s = ((b * t - d) / a).clamp(0.0, 1.0);
+    }
+    if c > 0.0 {
+        t = ((b * s + e) / c).clamp(0.0, 1.0);
+    }
+    let dist = ((a0 + u * s) - (b0 + v * t)).norm();
+    (s, t, dist)
+}
+
+fn segment_distance(a0: &Vector3<f64>, a1: &Vector3<f64>, b0: &Vector3<f64>, b1: &Vector3<f64>) -> f64 {
+    segment_closest(a0, a1, b0, b1).2
+}
+
+/// The category (2) construction and what Procedure PM needs of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetourGeometry {
+    /// K1, K2: the closest points of A1B1 and A2B2 (eq. 4.39).
+    pub k1: Vector3<f64>,
+    /// See `k1`.
+    pub k2: Vector3<f64>,
+    /// The unit direction from K1 in which the detour bulges (K1 -> K2, or a
+    /// normal to both paths when they meet).
+    pub direction: Vector3<f64>,
+    /// d1, d2 of eqs. (4.43)-(4.44) (m).
+    pub d1: f64,
+    /// See `d1`.
+    pub d2: f64,
+    /// C2: where lines l1 (A2 Q1) and l2 (B2 Q2) meet.
+    pub c2: Vector3<f64>,
+    /// C̄2: C2's projection on A2B2 (eq. 4.45).
+    pub c2_bar: Vector3<f64>,
+    /// Its parameter on A2B2 in [0, 1].
+    pub lambda_bar: f64,
+    /// d_act = |C2 - C̄2| (eq. 4.46, m).
+    pub d_act: f64,
+}
+
+impl DetourGeometry {
+    /// C2^Δd = C̄2 + (C2 - C̄2)/|C2 - C̄2| Δd (eq. 4.47).
+    pub fn via(&self, delta_d: f64) -> Vector3<f64> {
+        self.c2_bar + (self.c2 - self.c2_bar) * (delta_d / self.d_act)
+    }
+}
+
+/// Solves f(d) = target for d >= 0 with f increasing from f(0) < target, by
+/// doubling then bisection to 1e-9 m (eqs. 4.43, 4.44).
+fn invert(f: impl Fn(f64) -> f64, target: f64, scale: f64) -> Option<f64> {
+    let mut hi = scale.max(1e-3);
+    let mut tries = 0;
+    while f(hi) < target {
+        hi *= 2.0;
+        tries += 1;
+        if tries > 40 {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    while hi - lo > 1e-9 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// The construction of eqs. (4.36)-(4.46) for robot 1's segment A1B1 and
+/// robot 2's A2B2 (m, world) and clearance `radius` (r1 + r2 plus any pad).
+/// `side` = -1 mirrors the bulge (used when the paths meet, where both sides
+/// are equally valid).
+///
+/// # Errors
+/// [`Error::Conflict`] when the construction has no C2: the lines l1 and l2
+/// do not meet on the far side of A2B2 (they are parallel or diverge), or
+/// an end of robot 2's path lies within `radius` of robot 1's path.
+pub fn detour_geometry(a1: &Vector3<f64>, b1: &Vector3<f64>, a2: &Vector3<f64>, b2: &Vector3<f64>, radius: f64, side: f64) -> Result<DetourGeometry> {
+    let (l1, l2, dist) = segment_closest(a1, b1, a2, b2);
+    let k1 = a1 + (b1 - a1) * l1;
+    let k2 = a2 + (b2 - a2) * l2;
+    let dir2 = b2 - a2;
+    let direction = if dist > 1e-9 {
+        (k2 - k1) / dist
+    } else {
+        // The paths meet at K1 = K2: bulge normal to both (or, for parallel
+        // paths, normal to robot 2's path in the vertical plane).
+        let n = (b1 - a1).cross(&dir2);
+        let n = if n.norm() > 1e-9 * (b1 - a1).norm() * dir2.norm() { n } else { dir2.cross(&Vector3::z()) };
+        let n = if n.norm() > 0.0 { n } else { dir2.cross(&Vector3::x()) };
+        n.normalize()
+    };
+    let direction = direction * side.signum();
+    for (name, end) in [("start", a2), ("end", b2)] {
+        let (d, _) = point_segment(end, a1, b1);
+        if d < radius {
+            return Err(Error::Conflict {
+                detail: format!(
+                    "robot 2's path {name} lies {:.4} m from robot 1's path, within r1 + r2 = {radius:.4} m; no detour A2 -> C2 -> B2 keeps clear of it",
+                    d
+                ),
+            });
+        }
+    }
+    let scale = (b2 - a2).norm();
+    // Eq. (4.41)-(4.43): DS2 = dist(A1K1, A2Q1(d)) = r1 + r2.
+    let q_at = |d: f64| k1 + direction * d;
+    let d1 = if (k1 - a1).norm() < 1e-12 { 0.0 } else { invert(|d| segment_distance(a1, &k1, a2, &q_at(d)), radius, scale).ok_or_else(|| no_c2("d1"))? };
+    let d2 = if (k1 - b1).norm() < 1e-12 { 0.0 } else { invert(|d| segment_distance(b1, &k1, b2, &q_at(d)), radius, scale).ok_or_else(|| no_c2("d2"))? };
+    // Whichever half of robot 1's path is a single point has no constraint;
+    // the other then alone fixes the bulge.
+    let d_need = d1.max(d2).max(radius);
+    let q1 = q_at(if d1 > 0.0 { d1 } else { d_need });
+    let q2 = q_at(if d2 > 0.0 { d2 } else { d_need });
+    // l1: A2 + s (Q1 - A2); l2: B2 + t (Q2 - B2); both in the plane of A2B2 and
+    // K1K2, so they meet unless parallel. Least squares on the 3 x 2 system.
+    let u = q1 - a2;
+    let v = q2 - b2;
+    let w = b2 - a2;
+    let (uu, uv, vv, uw, vw) = (u.dot(&u), u.dot(&v), v.dot(&v), u.dot(&w), v.dot(&w));
+    let den = uu * vv - uv * uv;
+    if den <= 1e-12 * uu * vv {
+        return Err(no_c2("l1 and l2 are parallel"));
+    }
+    let s = (uw * vv - vw * uv) / den;
+    let t = (uw * uv - vw * uu) / den;
+    if !(s > 0.0 && t > 0.0) {
+        return Err(no_c2("l1 and l2 meet behind A2 or B2"));
+    }
+    let c2 = a2 + u * s;
+    let lambda_bar = ((c2 - a2).dot(&w) / w.dot(&w)).clamp(0.0, 1.0);
+    let c2_bar = a2 + w * lambda_bar;
+    let d_act = (c2 - c2_bar).norm();
+    if !(d_act.is_finite() && d_act > 0.0 && (c2 - a2).norm() < 100.0 * scale.max(radius)) {
+        return Err(no_c2("C2 is not a finite point beside A2B2"));
+    }
+    Ok(DetourGeometry { k1, k2, direction, d1, d2, c2, c2_bar, lambda_bar, d_act })
+}
+
+fn no_c2(why: &str) -> Error {
+    Error::Conflict { detail: format!("the detour of Section 4.4.2 has no point C2: {why}") }
+}
