@@ -1,0 +1,25 @@
+"""The armduet report: one self-contained HTML file with the thesis's
+figures and tables beside ours and an interactive 3D view of the workcell.
+
+- :class:`Report`: the builder (sections, figures, tables, the 3D view).
+- :mod:`armduet.report.scene`: the 3D view's data (DH link points, spheres).
+- :mod:`armduet.report.sections`: ready-made sections and
+  :func:`write_scenario_report`, which ``armduet report`` runs.
+"""
+
+from armduet.report.builder import Report, format_value
+from armduet.report.scene import Scene, SceneRun, dh_points, run_from_plans, scene_from_plans
+from armduet.report.sections import joint_series_figure, scenario_report, write_scenario_report
+
+__all__ = [
+    "Report",
+    "Scene",
+    "SceneRun",
+    "dh_points",
+    "format_value",
+    "joint_series_figure",
+    "run_from_plans",
+    "scenario_report",
+    "scene_from_plans",
+    "write_scenario_report",
+]

@@ -1,0 +1,356 @@
+"""The report: one self-contained HTML file (all CSS, JavaScript, figures and
+data inline; nothing is fetched when it is viewed), with every figure also
+written as PNG and SVG beside it.
+
+    rep = Report("armduet: two PUMA 560s")
+    rep.add_section("Planning", "Both robots are planned ...")
+    rep.add_figure(fig, "Joint 1 of robot1")        # a matplotlib figure, or a .svg/.png path
+    rep.add_table("Table 6.3", columns, rows, thesis=thesis_rows)
+    rep.set_scene(scene)                            # armduet.report.scene.Scene: the 3D view
+    rep.write("out/report.html")
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import html
+import io
+import json
+import math
+import re
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import armduet
+from armduet.report.scene import Scene
+
+
+def _asset(name: str) -> str:
+    return (resources.files("armduet.report") / name).read_text(encoding="utf-8")
+
+
+def _slug(text: str) -> str:
+    s = re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
+    return s[:60] or "item"
+
+
+def _paragraphs(text: str) -> str:
+    """Plain text to HTML: blank lines separate paragraphs, lines starting
+    with "- " make a list, `code` spans; everything else is escaped."""
+    out = []
+    for block in re.split(r"\n\s*\n", text.strip()):
+        lines = [ln.strip() for ln in block.strip().splitlines()]
+        if not lines or not lines[0]:
+            continue
+
+        def inline(s: str) -> str:
+            return re.sub(r"`([^`]+)`", r"<code>\1</code>", html.escape(s))
+
+        if all(ln.startswith("- ") for ln in lines):
+            out.append("<ul>" + "".join(f"<li>{inline(ln[2:])}</li>" for ln in lines) + "</ul>")
+        else:
+            out.append(f"<p>{inline(' '.join(lines))}</p>")
+    return "\n".join(out)
+
+
+def format_value(value: Any, spec: str | None = None) -> str:
+    """A table cell: None as an en dash, booleans as yes/no, floats by
+    ``spec`` (a format spec such as ".3f") or 4 significant digits."""
+    if value is None:
+        return "\u2013"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return str(value)
+        text = format(value, spec) if spec else f"{value:.4g}"
+        # No "-0.000": a value that rounds to zero prints without a sign.
+        return text[1:] if text.startswith("-") and float(text) == 0 else text
+    if isinstance(value, int) and spec and not spec.endswith(("d", "s")):
+        return format(float(value), spec)
+    return str(value)
+
+
+@dataclass
+class _Figure:
+    name: str
+    caption: str
+    svg: bytes | None
+    png: bytes | None
+
+
+@dataclass
+class _Table:
+    title: str
+    columns: list[str]
+    rows: list[list[Any]]
+    thesis: list[list[Any] | None] | None
+    key_columns: int
+    formats: list[str | None] | None
+    note: str
+    anchor: str
+
+
+@dataclass
+class _Section:
+    title: str
+    text: str
+    anchor: str
+    items: list[Any] = field(default_factory=list)
+
+
+class Report:
+    """Builder of the self-contained HTML report (see the module docstring).
+
+    Items go into the section added last (a first section is made if none
+    was added). Figures are stored when added, so a matplotlib figure may be
+    closed or changed afterwards."""
+
+    def __init__(self, title: str, subtitle: str = "") -> None:
+        self.title = title
+        self.subtitle = subtitle
+        self._sections: list[_Section] = []
+        self._scene: Scene | None = None
+        self._names: set[str] = set()
+
+    # ------------------------------------------------------------------ building
+    def _unique(self, base: str) -> str:
+        name, i = _slug(base), 2
+        while name in self._names:
+            name, i = f"{_slug(base)}_{i}", i + 1
+        self._names.add(name)
+        return name
+
+    def _current(self) -> _Section:
+        if not self._sections:
+            self.add_section(self.title, "")
+        return self._sections[-1]
+
+    def add_section(self, title: str, text: str = "") -> Report:
+        """Starts a section: a heading and plain text (blank lines separate
+        paragraphs; lines starting "- " form a list; `code` in backticks)."""
+        self._sections.append(_Section(title, text, self._unique("sec_" + title)))
+        return self
+
+    def add_text(self, text: str) -> Report:
+        """More text in the current section."""
+        self._current().items.append(("text", text))
+        return self
+
+    def add_figure(self, fig_or_path: Any, caption: str, name: str | None = None) -> Report:
+        """A figure: a matplotlib Figure (stored as SVG and PNG now), or the
+        path of an .svg or .png file (the other format is taken from a file of
+        the same stem beside it when one exists). It is shown inline and
+        written as ``figures/NAME.svg`` and ``.png`` beside the HTML."""
+        svg: bytes | None = None
+        png: bytes | None = None
+        if isinstance(fig_or_path, (str, Path)):
+            p = Path(fig_or_path)
+            if p.suffix.lower() not in (".svg", ".png"):
+                raise armduet.InvalidInputError(f"add_figure: {p} is neither .svg nor .png")
+            if not p.exists():
+                raise armduet.InvalidInputError(f"add_figure: no such file {p}")
+            for ext in (".svg", ".png"):
+                q = p.with_suffix(ext)
+                if q.exists():
+                    if ext == ".svg":
+                        svg = q.read_bytes()
+                    else:
+                        png = q.read_bytes()
+            stem = p.stem
+        else:
+            import matplotlib
+
+            if not hasattr(fig_or_path, "savefig"):
+                raise armduet.InvalidInputError(f"add_figure: expected a matplotlib Figure or a path, got {type(fig_or_path).__name__}")
+            # Text as <text> elements, not glyph outlines: several times smaller.
+            with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "armduet"}):
+                buf = io.BytesIO()
+                fig_or_path.savefig(buf, format="svg", bbox_inches="tight")
+                svg = buf.getvalue()
+            buf = io.BytesIO()
+            fig_or_path.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+            png = buf.getvalue()
+            stem = caption
+        self._current().items.append(_Figure(self._unique(name or stem), caption, svg, png))
+        return self
+
+    def add_table(
+        self,
+        title: str,
+        columns: list[str],
+        rows: list[list[Any]],
+        thesis: list[list[Any] | None] | None = None,
+        *,
+        key_columns: int = 1,
+        formats: list[str | None] | None = None,
+        note: str = "",
+    ) -> Report:
+        """A table. ``rows``: lists of cells, one per column. The first
+        ``key_columns`` columns label a row; with ``thesis`` (one entry per
+        row: the thesis's values for the other columns, or None where the
+        thesis has no such row) each value column shows ours beside the
+        thesis's. ``formats``: a format spec per column (e.g. ".3f")."""
+        for i, r in enumerate(rows):
+            if len(r) != len(columns):
+                raise armduet.InvalidInputError(f"add_table {title!r}: row {i} has {len(r)} cells for {len(columns)} columns")
+        if thesis is not None:
+            if len(thesis) != len(rows):
+                raise armduet.InvalidInputError(f"add_table {title!r}: {len(thesis)} thesis rows for {len(rows)} rows")
+            width = len(columns) - key_columns
+            for i, t in enumerate(thesis):
+                if t is not None and len(t) != width:
+                    raise armduet.InvalidInputError(f"add_table {title!r}: thesis row {i} has {len(t)} values for {width} columns")
+        if formats is not None and len(formats) != len(columns):
+            raise armduet.InvalidInputError(f"add_table {title!r}: {len(formats)} formats for {len(columns)} columns")
+        self._current().items.append(_Table(title, list(columns), [list(r) for r in rows],
+                                            None if thesis is None else [None if t is None else list(t) for t in thesis],
+                                            key_columns, formats, note, self._unique("tab_" + title)))
+        return self
+
+    def set_scene(self, scene: Scene, title: str = "3D view", text: str = "") -> Report:
+        """The interactive 3D view (one per report), shown as a section at
+        this point of the report."""
+        if self._scene is None:
+            self.add_section(title, text)
+            self._current().items.append(("scene", None))
+        self._scene = scene
+        return self
+
+    # ------------------------------------------------------------------ output
+    def _figure_html(self, f: _Figure) -> str:
+        if f.svg is not None:
+            src = "data:image/svg+xml;base64," + base64.b64encode(f.svg).decode()
+        else:
+            src = "data:image/png;base64," + base64.b64encode(f.png or b"").decode()
+        links = "".join(f'<a href="figures/{f.name}.{ext}">{ext.upper()}</a>'
+                        for ext, data in (("png", f.png), ("svg", f.svg)) if data is not None)
+        return (f'<figure id="fig_{f.name}"><img alt="{html.escape(f.caption)}" src="{src}">'
+                f"<figcaption>{html.escape(f.caption)}{links}</figcaption></figure>")
+
+    def _table_html(self, t: _Table) -> str:
+        fmt = t.formats or [None] * len(t.columns)
+        head1, head2 = [], []
+        for j, c in enumerate(t.columns):
+            if t.thesis is not None and j >= t.key_columns:
+                head1.append(f'<th colspan="2">{html.escape(c)}</th>')
+                head2.append('<th>ours</th><th class="thesis">thesis</th>')
+            else:
+                span = ' rowspan="2"' if t.thesis is not None else ""
+                head1.append(f"<th{span}>{html.escape(c)}</th>")
+        body = []
+        for i, r in enumerate(t.rows):
+            cells = []
+            th = t.thesis[i] if t.thesis is not None else None
+            for j, v in enumerate(r):
+                cls = ' class="key"' if j < t.key_columns else ""
+                cells.append(f"<td{cls}>{html.escape(format_value(v, fmt[j]))}</td>")
+                if t.thesis is not None and j >= t.key_columns:
+                    tv = th[j - t.key_columns] if th is not None else None
+                    cells.append(f'<td class="thesis">{html.escape(format_value(tv, fmt[j]) if not isinstance(tv, str) else tv)}</td>')
+            body.append("<tr>" + "".join(cells) + "</tr>")
+        heads = "<tr>" + "".join(head1) + "</tr>" + ("<tr>" + "".join(head2) + "</tr>" if head2 else "")
+        note = f'<p class="note">{html.escape(t.note)}</p>' if t.note else ""
+        return (f'<h3 id="{t.anchor}">{html.escape(t.title)}</h3><div class="table-wrap"><table>'
+                f"<thead>{heads}</thead><tbody>{''.join(body)}</tbody></table></div>{note}")
+
+    def _scene_html(self) -> str:
+        names = (self._scene.robots if self._scene else [])
+        colors = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1"]
+        legend = "".join(f'<span style="color:{colors[i % 4]}">&#9679; {html.escape(r["name"])}</span>'
+                         for i, r in enumerate(names))
+        return (
+            '<div id="armduet-view"><canvas id="armduet-canvas" tabindex="0" '
+            'aria-label="3D view of the workcell"></canvas>'
+            '<div class="armduet-controls">'
+            '<button id="armduet-play" type="button">Play</button>'
+            '<div class="armduet-track"><input id="armduet-slider" type="range" min="0" max="0" step="1" value="0" '
+            'aria-label="time"><div id="armduet-ticks"></div></div>'
+            '<span id="armduet-time"></span><span id="armduet-status"></span>'
+            '<label>speed <select id="armduet-speed"><option value="0.25">0.25x</option><option value="0.5">0.5x</option>'
+            '<option value="1" selected>1x</option><option value="2">2x</option></select></label>'
+            '<label>run <select id="armduet-run"></select></label></div>'
+            f'<p class="note legend">{legend}<span style="color:#e53e3e">&#9679; colliding wrist spheres '
+            "(red marks on the slider: colliding instants)</span></p>"
+            '<p class="note">Drag to orbit, wheel to zoom, double-click to reset the view; space plays or '
+            "pauses and the arrow keys step when the view has focus. Links are drawn between the DH frame "
+            "origins (and the points after each d offset); the sphere is the wrist sphere about the hand-frame "
+            "origin; the dashed lines are the tasks' straight-line paths; grey columns stand for the pedestals "
+            "down to a floor drawn just below the lowest point.</p></div>"
+        )
+
+    def html(self) -> str:
+        """The whole page as a string."""
+        now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+        toc = "".join(f'<a href="#{s.anchor}">{html.escape(s.title)}</a>' for s in self._sections)
+        parts = []
+        for s in self._sections:
+            inner = [f'<h2 id="{s.anchor}">{html.escape(s.title)}</h2>', _paragraphs(s.text)]
+            figs: list[str] = []
+
+            def flush() -> None:
+                if figs:
+                    inner.append('<div class="armduet-figures">' + "".join(figs) + "</div>")
+                    figs.clear()
+
+            for item in s.items:
+                if isinstance(item, _Figure):
+                    figs.append(self._figure_html(item))
+                    continue
+                flush()
+                if isinstance(item, _Table):
+                    inner.append(self._table_html(item))
+                elif item[0] == "text":
+                    inner.append(_paragraphs(item[1]))
+                elif item[0] == "scene":
+                    inner.append(self._scene_html())
+            flush()
+            parts.append("<section>" + "\n".join(inner) + "</section>")
+        scene_js = ""
+        if self._scene is not None:
+            # "</" cannot close the script element inside JSON text.
+            payload = json.dumps(self._scene.to_json(), separators=(",", ":")).replace("</", "<\\/")
+            scene_js = (f'<script type="application/json" id="armduet-scene-data">{payload}</script>\n'
+                        f"<script>\n{_asset('viewer.js')}\n</script>")
+        sub = f"<p class=\"meta\">{html.escape(self.subtitle)}</p>" if self.subtitle else ""
+        return (
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            '<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>{html.escape(self.title)}</title>"
+            '<link rel="icon" href="data:,">'
+            f"<style>\n{_asset('style.css')}</style></head>\n<body>"
+            f"<header><h1>{html.escape(self.title)}</h1>{sub}"
+            f'<p class="meta">armduet {html.escape(armduet.__version__)}, written {now}. Self-contained: '
+            "it needs no network.</p></header>"
+            f"<nav>{toc}</nav><main>\n" + "\n".join(parts) + f"\n</main>\n{scene_js}\n</body></html>\n"
+        )
+
+    def tables(self) -> list[dict[str, Any]]:
+        """Every table as plain data (title, columns, rows, thesis)."""
+        return [{"title": t.title, "columns": t.columns, "rows": t.rows, "thesis": t.thesis, "note": t.note}
+                for s in self._sections for t in s.items if isinstance(t, _Table)]
+
+    def write(self, path: str | Path) -> Path:
+        """Writes the HTML file, ``figures/*.png|svg`` and the tables as
+        ``<stem>.tables.json`` beside it; returns the HTML path."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figdir = path.parent / "figures"
+        for s in self._sections:
+            for f in s.items:
+                if isinstance(f, _Figure):
+                    figdir.mkdir(exist_ok=True)
+                    if f.svg is not None:
+                        (figdir / f"{f.name}.svg").write_bytes(f.svg)
+                    if f.png is not None:
+                        (figdir / f"{f.name}.png").write_bytes(f.png)
+        from armduet.workcell import to_jsonable
+
+        path.with_suffix(".tables.json").write_text(json.dumps(to_jsonable(self.tables()), indent=1))
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(self.html(), encoding="utf-8")
+        tmp.replace(path)
+        return path

@@ -1,0 +1,203 @@
+"""Data of the report's 3D view: both arms' link polylines, wrist spheres
+and base frames in the world frame at every instant of a common time grid.
+
+Everything is computed here, in numpy, from the robot's DH table (standard
+DH, thesis Appendix A); the viewer only draws it. Units: m and s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+import armduet
+
+#: Most frames kept in the view; longer grids are decimated (colliding
+#: instants and the ends are always kept) so the report stays small.
+MAX_FRAMES = 1500
+
+
+def dh_points(dh: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
+    """Points of the link polyline of a standard-DH arm in its base frame.
+
+    ``dh`` (6, 4): rows (a m, alpha rad, d m, offset rad); ``q`` (N, 6) rad.
+    Link i goes from frame i-1's origin along z_{i-1} by d_i, then along x_i
+    by a_i to frame i's origin (T_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i)
+    Rx(alpha_i)). Returns (N, 13, 3): the base origin, then for each link the
+    point after d_i and frame i's origin; the last point is the hand-frame
+    origin (frame 6), the wrist-sphere centre."""
+    table = np.asarray(dh, dtype=float)
+    qq = np.atleast_2d(np.asarray(q, dtype=float))
+    n = len(qq)
+    rot = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    org = np.zeros((n, 3))
+    pts = [org.copy()]
+    for i, (a, alpha, d, offset) in enumerate(table):
+        z = rot[:, :, 2]
+        after_d = org + d * z
+        th = qq[:, i] + offset
+        ct, st = np.cos(th), np.sin(th)
+        ca, sa = np.cos(alpha), np.sin(alpha)
+        # Rz(theta) Rx(alpha) as one matrix per row.
+        local = np.zeros((n, 3, 3))
+        local[:, 0, 0], local[:, 0, 1], local[:, 0, 2] = ct, -st * ca, st * sa
+        local[:, 1, 0], local[:, 1, 1], local[:, 1, 2] = st, ct * ca, -ct * sa
+        local[:, 2, 1], local[:, 2, 2] = sa, ca
+        x_new = np.einsum("nij,nj->ni", rot, local[:, :, 0])
+        org = after_d + a * x_new
+        rot = rot @ local
+        pts += [after_d, org.copy()]
+    return np.stack(pts, axis=1)
+
+
+def _link_point_mask(dh: ArrayLike) -> NDArray[np.bool_]:
+    """Which of :func:`dh_points`' 13 points differ from the one before for
+    every q (a zero d or a drops its point); the base and the hand are kept."""
+    table = np.asarray(dh, dtype=float)
+    keep = [True]
+    for a, _alpha, d, _off in table:
+        keep += [abs(d) > 0, abs(a) > 0]
+    # The hand-frame origin always closes the polyline; when a6 = 0 the point
+    # after d6 is that same origin and is dropped instead.
+    if not abs(table[-1, 0]) > 0:
+        keep[-2] = False
+    keep[-1] = True
+    return np.array(keep)
+
+
+def _plan_joints(plan: Any) -> NDArray[np.float64]:
+    """Joint vectors (rad) of a workcell TimedPlan on the grid of its
+    ``centres()``: the same joining (rests between moves) as the centres; a
+    robot that holds still gets the IK solution of its pose (its flags, else
+    the first in-range one)."""
+    robot = plan.robot
+
+    def per_move(i: int, traj: Any) -> Any:
+        if hasattr(traj, "q"):
+            return np.asarray(traj.q)
+        pose = robot.moves[i].start
+        flags = dict(zip(("arm", "elbow", "wrist"), robot.flags)) if robot.flags else {}
+        sol = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)[0]
+        return np.asarray(sol.q)[None, :]
+
+    return plan._joined("q_scene", per_move)
+
+
+@dataclass
+class SceneRun:
+    """One animation of the workcell: a name ("original plan", "resolved"),
+    times (F,) s, per robot link points (F, P, 3) m in the world frame, and
+    the instants where the wrist spheres overlap."""
+
+    name: str
+    times: NDArray[np.float64]
+    points: dict[str, NDArray[np.float64]]
+    colliding: NDArray[np.bool_]
+    distance: NDArray[np.float64]
+    note: str = ""
+
+
+@dataclass
+class Scene:
+    """The 3D view's content: robots (name, base pose, sphere radius, path
+    corners in the world frame) and one or more runs to play."""
+
+    robots: list[dict[str, Any]] = field(default_factory=list)
+    runs: list[SceneRun] = field(default_factory=list)
+    radius_sum: float = 0.0
+    highlight_run: int = 0
+
+    def to_json(self) -> dict[str, Any]:
+        """Plain data for the viewer (coordinates rounded to 0.1 mm)."""
+        return {
+            "robots": self.robots,
+            "radiusSum": self.radius_sum,
+            "highlightRun": self.highlight_run,
+            "runs": [
+                {
+                    "name": r.name,
+                    "note": r.note,
+                    "times": np.round(r.times, 6).tolist(),
+                    "points": {k: np.round(v, 4).tolist() for k, v in r.points.items()},
+                    "colliding": [int(c) for c in r.colliding],
+                    "distance": np.round(r.distance, 5).tolist(),
+                }
+                for r in self.runs
+            ],
+        }
+
+
+def _decimate(n: int, keep: NDArray[np.bool_], limit: int) -> NDArray[np.int64]:
+    """Indices 0..n-1 thinned to about ``limit`` evenly, always keeping the
+    ends and every index where ``keep`` is true."""
+    if n <= limit:
+        return np.arange(n)
+    step = int(np.ceil(n / limit))
+    mask = np.zeros(n, dtype=bool)
+    mask[::step] = True
+    mask[[0, n - 1]] = True
+    mask |= keep
+    return np.flatnonzero(mask)
+
+
+def run_from_plans(name: str, plans: dict[str, Any], note: str = "", max_frames: int = MAX_FRAMES) -> SceneRun:
+    """A run from timed plans (``workcell.TimedPlan`` by robot name) of one
+    cell: the common grid runs from the earliest start to the latest end at
+    the cell's period; a robot rests at its first pose before its start and
+    at its last after its end. Collisions are judged at each instant from the
+    wrist-sphere centres (hand-frame origins) against the radius sum, as
+    :func:`armduet.collision.detect_spheres` does; the pairwise minimum
+    distance is recorded (two or more robots)."""
+    items = list(plans.items())
+    period = items[0][1].period
+    t0 = min(p.start for _, p in items)
+    t1 = max(p.end for _, p in items)
+    n = int(round((t1 - t0) / period)) + 1
+    times = t0 + np.arange(n) * period
+    points: dict[str, NDArray[np.float64]] = {}
+    centres: dict[str, NDArray[np.float64]] = {}
+    radii: dict[str, float] = {}
+    for rname, plan in items:
+        robot = plan.robot
+        q = _plan_joints(plan)
+        idx = np.clip(np.round((times - plan.start) / period).astype(int), 0, len(q) - 1)
+        local = dh_points(robot.model.dh, q)[:, _link_point_mask(robot.model.dh)]
+        world = local @ robot.base_rotation.T + robot.base_position
+        points[rname] = world[idx]
+        centres[rname] = world[idx, -1]
+        radii[rname] = robot.sphere_radius
+    names = [k for k, _ in items]
+    distance = np.full(n, np.inf)
+    colliding = np.zeros(n, dtype=bool)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            d = np.linalg.norm(centres[a] - centres[b], axis=1)
+            colliding |= d < radii[a] + radii[b]
+            distance = np.minimum(distance, d)
+    keep = _decimate(n, colliding, max_frames)
+    return SceneRun(name, times[keep], {k: v[keep] for k, v in points.items()}, colliding[keep], distance[keep], note)
+
+
+def scene_from_plans(plans: dict[str, Any], resolved: dict[str, Any] | None = None,
+                     max_frames: int = MAX_FRAMES) -> Scene:
+    """The scene of a workcell's original timed plans (whose colliding
+    instants the viewer highlights) and, when given, the resolved plans as a
+    second run."""
+    robots = []
+    for rname, plan in plans.items():
+        r = plan.robot
+        robots.append({
+            "name": rname,
+            "basePosition": np.round(r.base_position, 6).tolist(),
+            "baseRotation": np.round(r.base_rotation, 9).tolist(),
+            "sphereRadius": r.sphere_radius,
+            "path": np.round(plan.path_vertices(), 5).tolist(),
+        })
+    radius_sum = sum(sorted(p.robot.sphere_radius for p in plans.values())[-2:])
+    scene = Scene(robots, [run_from_plans("original plan", plans, max_frames=max_frames)], float(radius_sum))
+    if resolved is not None:
+        scene.runs.append(run_from_plans("resolved plan", resolved, max_frames=max_frames))
+    return scene
