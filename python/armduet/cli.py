@@ -117,6 +117,26 @@ def _build_parser() -> argparse.ArgumentParser:
     mp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
     mp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
 
+    # --- report (issue 7: the report and 3D view) -------------------------------------------
+    rp = sub.add_parser(
+        "report",
+        help="plan a scenario and write the HTML report with its 3D view",
+        description=(
+            "Plans every robot of SCENARIO.toml (or a built-in scenario by name), detects their "
+            "wrist-sphere conflict, builds the collision map, and writes DIR/report.html: one "
+            "self-contained page (works offline) with joint, traveled-length, torque and collision-map "
+            "figures, the thesis's Tables 6.3, 6.4 and 6.6 beside ours, and an interactive 3D view of the "
+            "arms. Figures are also written as PNG and SVG to DIR/figures."
+        ),
+    )
+    rp.add_argument("scenario", help="scenario TOML file, or a built-in name (two_pumas_table, stationary_robot)")
+    rp.add_argument("--out", default="armduet_report", help="output folder (default armduet_report)")
+    rp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
+    rp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
+    rp.add_argument("--no-thesis-tables", action="store_true", help="leave out the Chapter 6 tables")
+    rp.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    # --- end report ---------------------------------------------------------------------------
+
     fk = sub.add_parser("fk", help="forward kinematics of one joint vector")
     fk.add_argument("q", nargs=6, type=float, metavar="Q", help="joint angles in degrees")
     return parser
@@ -277,6 +297,21 @@ def _cmd_map(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- report (issue 7: the report and 3D view) -----------------------------------------------
+def _cmd_report(args: argparse.Namespace) -> int:
+    from armduet import workcell
+    from armduet.report import write_scenario_report
+
+    cell = workcell.load_scenario(workcell.scenario_path(args.scenario))
+    path = write_scenario_report(cell, args.out, moving=args.moving, other=args.other,
+                                 thesis_tables=not args.no_thesis_tables, quiet=True if args.quiet else None)
+    size = path.stat().st_size / 1e6
+    print(f"{cell.name}: wrote {path} ({size:.1f} MB, self-contained; open it in a browser) and its figures in "
+          f"{path.parent / 'figures'}")
+    return 0
+# --- end report -----------------------------------------------------------------------------
+
+
 def _cmd_ik(args: argparse.Namespace) -> int:
     robot = armduet.Puma560()
     pose = armduet.pose_from_euler_deg(args.pose[:3], args.pose[3:])
@@ -311,6 +346,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_check(args)
         if args.command == "map":
             return _cmd_map(args)
+        if args.command == "report":  # issue 7: the report
+            return _cmd_report(args)
         if args.command == "ik":
             return _cmd_ik(args)
         if args.command == "fk":

@@ -277,7 +277,7 @@ def scenario_report(
     resolved_note: str = "",
     thesis_tables: bool = True,
     title: str | None = None,
-    quiet: bool = False,
+    quiet: bool | None = None,
 ) -> Report:
     """The report of a workcell (``workcell.Workcell``): every robot planned
     and verified, the detection between ``moving`` and ``other`` (default:
