@@ -23,6 +23,15 @@ use rand_chacha::ChaCha8Rng;
 
 type V3 = Vector3<f64>;
 
+/// Progress of a long property loop: a stderr line every tenth of the cases
+/// (seen with `cargo test -- --nocapture`; ARMDUET_QUIET=1 silences it).
+fn progress(test: &str, case: usize, total: usize) {
+    let every = (total / 10).max(1);
+    if case > 0 && case % every == 0 && std::env::var("ARMDUET_QUIET").map_or(true, |v| v.is_empty() || v == "0") {
+        eprintln!("{test}: {case}/{total} cases");
+    }
+}
+
 fn scale() -> usize {
     std::env::var("ARMDUET_COLLIDE_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(1).max(1)
 }
@@ -266,6 +275,7 @@ fn swept_check_agrees_with_sampling_1000_times_finer() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut found, mut clear, mut short_misses) = (0, 0, 0);
     for case in 0..400 * scale() {
+        progress("swept vs sampling", case, 400 * scale());
         let (ta, tb) = (rng.random_range(0.005..0.02), rng.random_range(0.005..0.02));
         let (oa, ob) = (rng.random_range(0.0..0.03), rng.random_range(0.0..0.03));
         let (na, nb) = (rng.random_range(3..25), rng.random_range(3..25));
@@ -329,6 +339,7 @@ fn swept_check_with_deviation_bound_is_sound_for_curved_motion() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let (mut found, mut clear, mut conservative) = (0, 0, 0);
     for case in 0..300 * scale() {
+        progress("swept with deviation", case, 300 * scale());
         let period = rng.random_range(0.005..0.02);
         let n = rng.random_range(5..30);
         let mk = |rng: &mut ChaCha8Rng| {
@@ -490,6 +501,7 @@ fn collision_map_matches_brute_force_on_random_line_pairs() {
     let mut colliding_cases = [0usize; 5];
     for (ki, &kind) in kinds.iter().enumerate() {
         for variant in 0..per_kind {
+            progress("map vs brute force", ki * per_kind + variant, kinds.len() * per_kind);
             let c = map_case(&mut rng, kind, variant);
             let path = Polyline::line(c.p0, c.p1).unwrap();
             let l = path.length();
@@ -601,6 +613,7 @@ fn collision_map_of_polylines_matches_brute_force_and_merges_at_vertices() {
     let mut rng = ChaCha8Rng::seed_from_u64(22);
     let mut merged_across_vertex = 0;
     for case in 0..150 * scale() {
+        progress("polyline maps", case, 150 * scale());
         let mut verts = vec![cube(&mut rng, 0.5)];
         for _ in 0..rng.random_range(1..6) {
             let last = *verts.last().unwrap();

@@ -149,6 +149,15 @@ fn typed_errors_for_impossible_requests() {
     }
 }
 
+/// Progress of a long property loop: a stderr line every tenth of the cases
+/// (seen with `cargo test -- --nocapture`; ARMDUET_QUIET=1 silences it).
+fn progress(test: &str, case: usize, total: usize) {
+    let every = (total / 10).max(1);
+    if case > 0 && case % every == 0 && std::env::var("ARMDUET_QUIET").map_or(true, |v| v.is_empty() || v == "0") {
+        eprintln!("{test}: {case}/{total} cases");
+    }
+}
+
 fn cases() -> usize {
     std::env::var("ARMDUET_PLAN_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(200)
 }
@@ -173,6 +182,7 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let (mut planned, mut refused, mut scaled) = (0, 0, 0);
     for n in 0..cases() {
+        progress("random lines", n, cases());
         let line = random_line(&mut rng, &puma);
         // Periods drawn from 8-30 ms (shorter periods only make the plans longer;
         // the 3-5 ms end is exercised by the Python tests on the thesis line).
