@@ -67,6 +67,7 @@ class Move:
     start_time: float | None = None
 
     def poses(self) -> list[NDArray[np.float64]]:
+        """Start, corners and end as (x, y, z, alpha, beta, gamma) in m and rad, base frame."""
         return [self.start, *self.via, self.end]
 
 
@@ -90,6 +91,7 @@ class Robot:
 
     @property
     def base_rotation(self) -> NDArray[np.float64]:
+        """Rotation (3, 3) of the base frame in the world frame, from ``base_euler`` (rad, eq. 2.2)."""
         return _rotation(self.base_euler)
 
     def to_world(self, points: ArrayLike) -> NDArray[np.float64]:
@@ -98,6 +100,7 @@ class Robot:
         return p @ self.base_rotation.T + self.base_position
 
     def payload(self) -> armduet.Payload | None:
+        """The point-mass payload of ``payload_kg`` (kg) at the hand origin, or None."""
         return armduet.Payload(self.payload_kg) if self.payload_kg > 0 else None
 
     def describe(self) -> dict[str, Any]:
@@ -136,10 +139,12 @@ class StandStill:
 
     @property
     def vdot(self) -> NDArray[np.float64]:
+        """Hand acceleration (m/s^2), (1, 3): zero."""
         return np.zeros((1, 3))
 
     @property
     def length(self) -> NDArray[np.float64]:
+        """Traveled length (m), (1,): zero."""
         return np.zeros(1)
 
 
@@ -178,10 +183,12 @@ class TimedPlan:
 
     @property
     def start(self) -> float:
+        """Start time of the task (s)."""
         return self.start_times[0]
 
     @property
     def end(self) -> float:
+        """Time of the task's last sample (s)."""
         return self.start + (len(self.centres()) - 1) * self.period
 
     def path_vertices(self) -> NDArray[np.float64]:
@@ -221,6 +228,7 @@ class Workcell:
     name: str = "workcell"
 
     def robot(self, name: str) -> Robot:
+        """The robot called ``name`` (ScenarioError naming the robots if none is)."""
         for r in self.robots:
             if r.name == name:
                 return r
@@ -284,6 +292,7 @@ class Workcell:
         return TimedPlan(r, trajs, starts, self.period)
 
     def plan_all(self) -> dict[str, TimedPlan]:
+        """Every robot's :meth:`plan`, by robot name (times in s, centres in m, world frame)."""
         return {r.name: self.plan(r) for r in self.robots}
 
 
@@ -485,6 +494,7 @@ def to_jsonable(value: Any) -> Any:
 
 
 def write_json(path: str | Path, data: Any) -> None:
+    """Writes ``data`` as indented JSON (numpy values as plain numbers; SI units as computed)."""
     Path(path).write_text(json.dumps(to_jsonable(data), indent=2))
 
 
