@@ -200,7 +200,8 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         f"{s['set_points']} set points, {s['duration_s']:.2f} s, verified: {'yes' if s['verification']['passed'] else 'NO'}. "
         "Break points are counted from 1 as the thesis counts set points. Our errors after relaxation are those of "
         "eq. (3.79) as printed (`relaxation=\"printed\"`); the plan itself relaxes to rest at the end point.")
-    rows, theirs = [], []
+    rows: list[list[Any]] = []
+    theirs: list[list[Any] | None] = []
     for c in sorted(th["break_point_candidates"], key=lambda c: c["break_point"]):
         n = c["break_point"] + 1
         rows.append([n, c["reachable"], c["position_error_mm"], c["orientation_error_deg"], c["velocity_error_mm_s"],
@@ -210,7 +211,7 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         if ref is not None:
             theirs.append([True, *ref])
         elif n < 84:
-            theirs.append([False] + [None] * 9)
+            theirs.append([False, *([None] * 9)])
         else:
             theirs.append(None)
     rep.add_table(
@@ -222,11 +223,12 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         formats=[None, None, ".3f", ".3f", ".1f", ".0f", "d", "d", "d", ".3f", ".3f"],
         note="Errors of the final search point against the end point, before relaxation. The thesis prints 157 as "
              "the total for break point 85 (164 + 3 = 167) and marks break points 1-83 not reachable.")
-    rows4, theirs4 = [], []
+    rows4: list[list[Any]] = []
+    theirs4: list[list[Any] | None] = []
     cands = {c["break_point"] + 1: c for c in th["break_point_candidates"]}
     for n in sorted(set(cands) | set(TV.TABLE_6_4)):
         c = cands.get(n)
-        ref = TV.TABLE_6_4.get(n)
+        ref4 = TV.TABLE_6_4.get(n)
         for key, label in (("pose", "p (m), Euler angles (deg)"), ("qd", "qd (deg/s)"), ("qdd", "qdd (deg/s^2)")):
             if c is None:
                 ours: list[Any] = [None] * 6
@@ -235,7 +237,7 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
             else:
                 ours = list(c["qd_deg_s"] if key == "qd" else c["qdd_deg_s2"])
             rows4.append([n, label, *ours])
-            theirs4.append(list(ref[key]) if ref else None)
+            theirs4.append(list(ref4[key]) if ref4 else None)
     rep.add_table(
         "Table 6.4: effects of various break points on the final search point",
         ["break point", "quantity", "px or joint 1", "py or joint 2", "pz or joint 3", "alpha or joint 4",
