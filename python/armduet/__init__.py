@@ -13,6 +13,7 @@ Every error raised by armduet derives from :class:`armduet.Error`.
 """
 
 from armduet._core import (
+    ConflictError,
     Error,
     IkSolution,
     InfeasibleError,
@@ -35,6 +36,7 @@ from armduet.poses import pose_from_euler, pose_from_euler_deg, euler_deg
 from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
 
 __all__ = [
+    "ConflictError",
     "Error",
     "Limits",
     "LimitsError",

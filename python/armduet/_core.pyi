@@ -23,6 +23,8 @@ __all__ = [
     "ParameterError",
     "PathError",
     "InfeasibleError",
+    "ConflictError",
+    "resolve_conflict",
     "CollisionMap",
     "detect_spheres",
     "detect_swept",
@@ -76,6 +78,9 @@ class PathError(Error):
 
 class InfeasibleError(Error):
     """No trajectory meets the bounds (a planner's answer, not a crash)."""
+
+class ConflictError(Error):
+    """No collision-free construction or plan exists under the given constraints."""
 
 # ----------------------------------------------------------------------------- robot (robot.rs)
 
@@ -208,6 +213,9 @@ class Trajectory:
     @property
     def period(self) -> float:
         """Servo period T (s)."""
+    @property
+    def waypoints(self) -> _F:
+        """The path's corners (V, 6): x, y, z (m), alpha, beta, gamma (rad), base frame."""
     @property
     def k(self) -> _F:
         """Servo index k, (N,)."""
@@ -389,3 +397,31 @@ def via_count(measure: str, phi: float, radius_sum: float, allowable: float) -> 
 
 def corner_angle(radius_sum: float, allowable: float) -> float:
     """Measure (2)'s corner angle delta (rad), eq. (4.22); radius_sum and allowable in m."""
+
+def resolve_conflict(
+    robot: Puma560,
+    original: Trajectory,
+    *,
+    base_position: ArrayLike,
+    base_rotation: ArrayLike,
+    start_time: float = 0.0,
+    radius: float,
+    obstacle_centres: ArrayLike | None = None,
+    obstacle_period: float | None = None,
+    obstacle_start: float = 0.0,
+    obstacle_path: ArrayLike | None = None,
+    obstacle_radius: float | None = None,
+    obstacle_deviation: float = 0.0,
+    windows: list[tuple[float, float, float, float]] | None = None,
+    clearance: float = 1e-3,
+    may_retime: bool = True,
+    may_change_path: bool = False,
+    max_start_delay: float | None = None,
+    deadline: float | None = None,
+    max_segments: int = 3,
+    bisections: int = 6,
+    detour_allowance: float = 0.02,
+) -> dict[str, Any]:
+    """Section 4.4 for one yielding robot against another robot's track (world, m, s) or assumed windows
+    (t_start, t_end, length_start, length_end in s and m); every alternative planned, swept-checked and
+    verified; "no solution" is an answer (chosen None, reason), not an exception."""

@@ -12,6 +12,7 @@ import dataclasses
 import json
 import sys
 from collections.abc import Sequence
+from typing import Any
 from pathlib import Path
 
 import numpy as np
@@ -116,6 +117,26 @@ def _build_parser() -> argparse.ArgumentParser:
     mp.add_argument("--out", default="map_out", help="output folder (default map_out)")
     mp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
     mp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
+
+    # --- plan (issue 5: conflict resolution) -------------------------------------------------
+    pl = sub.add_parser(
+        "plan",
+        help="plan both robots of a scenario, resolve their conflict, verify, write the result",
+        description=(
+            "Plans every robot of SCENARIO.toml (or a built-in scenario by name), detects the wrist-sphere "
+            "conflict, and resolves it (Section 4.4): the yielding robot (by priority, 'auto', or named in "
+            "[resolve].yield) waits, slows down by Procedure TS, or changes its path (C2 detour, Procedure "
+            "PM, via points around a settled robot), as its rules allow (may_retime, may_change_path, "
+            "max_start_delay, deadline). Every alternative is verified and swept-checked; the earliest "
+            "admissible arrival is kept. Writes one CSV per robot, decision.json (the workcell, every "
+            "alternative, the choice, the final check) and the collision maps before and after. Exit "
+            "status 0 when solved, 3 when no plan exists under the constraints (decision.json says why)."
+        ),
+    )
+    pl.add_argument("scenario", help="scenario TOML file, or the name of a built-in one (README lists them)")
+    pl.add_argument("--out", default="armduet_plan", help="output folder (default armduet_plan)")
+    pl.add_argument("--no-plots", action="store_true", help="skip the collision-map figures")
+    # --- end plan -------------------------------------------------------------------------------
 
     # --- report (issue 7: the report and 3D view) -------------------------------------------
     rp = sub.add_parser(
@@ -297,6 +318,53 @@ def _cmd_map(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- plan (issue 5: conflict resolution) ---------------------------------------------------
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from armduet import resolution, workcell
+
+    cell = workcell.load_scenario(workcell.scenario_path(args.scenario))
+    res = resolution.resolve(cell)
+    written = res.write(args.out, plots=not args.no_plots)
+    for name, plan in res.original.items():
+        print(f"{cell.name}: {name} planned {plan.start:.2f}-{plan.end:.2f} s")
+    print(_resolution_lines(res))
+    print(f"wrote {len(written)} files to {args.out} (decision.json, one CSV per robot, maps before/after)")
+    return 0 if res.solved else 3
+
+
+def _resolution_lines(res: Any) -> str:
+    """A short account of a :class:`armduet.resolution.Resolution`."""
+    lines = []
+    d = res.decision
+    first = res.attempts[0] if res.attempts else None
+    if first is not None and not first.conflict:
+        lines.append("no conflict: the planned trajectories are clear (swept check)")
+    elif d is None:
+        lines.append(f"NO SOLUTION under the constraints: {res.reason}")
+    else:
+        alt = d.alternatives[d.chosen]
+        how = alt.strategy
+        extra = []
+        if alt.start_delay:
+            extra.append(f"start delay {alt.start_delay:.2f} s")
+        if alt.wait:
+            extra.append(f"wait {alt.wait:.2f} s at {alt.wait_length * 100:.1f} cm")
+        if alt.deviation:
+            extra.append(f"path deviation {alt.deviation * 100:.1f} cm")
+        lines.append(f"case {d.case}: {d.yielding} yields by {how}" + (f" ({', '.join(extra)})" if extra else "")
+                     + f"; arrives {alt.arrival:.2f} s; makespan {d.makespan:.2f} s")
+        ok = [a for a in d.alternatives[1:] if a.ok]
+        lines.append("alternatives: " + ", ".join(f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}"
+                                                   for a in ok))
+    chk = res.check
+    for pair in chk["pairs"]:
+        lines.append(f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
+                     f"closest {pair['swept_min_distance_m'] * 1e3:.1f} mm at {pair['swept_min_distance_time_s']:.2f} s; "
+                     f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}")
+    return "\n".join(lines)
+# --- end plan -------------------------------------------------------------------------------
+
+
 # --- report (issue 7: the report and 3D view) -----------------------------------------------
 def _cmd_report(args: argparse.Namespace) -> int:
     from armduet import workcell
@@ -346,6 +414,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_check(args)
         if args.command == "map":
             return _cmd_map(args)
+        if args.command == "plan":  # issue 5: conflict resolution
+            return _cmd_plan(args)
         if args.command == "report":  # issue 7: the report
             return _cmd_report(args)
         if args.command == "ik":

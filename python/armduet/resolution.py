@@ -39,9 +39,9 @@ from armduet.workcell import (
 )
 
 
-class ConflictError(_core.ConflictError):
-    """No collision-free plan under the workcell's constraints (raised only
-    when asked to, by :meth:`Resolution.require`)."""
+# No collision-free plan under the constraints; raised by the core for a
+# construction that does not exist, and by :meth:`Resolution.require`.
+ConflictError = _core.ConflictError
 
 
 @dataclass
@@ -259,10 +259,9 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
     robot = cell.robot(yielding)
     plan = plans[yielding]
     if len(plan.trajectories) != 1 or isinstance(plan.trajectories[0], StandStill):
-        raise ScenarioError(
-            f"robot {yielding!r}: conflict resolution moves a robot with one move (connected segments allowed); "
-            f"it has {len(plan.trajectories)} moves"
-        )
+        reason = (f"robot {yielding!r} cannot yield: conflict resolution changes a robot with one move (connected "
+                  f"segments allowed), and it has {len(plan.trajectories)} moves")
+        return Attempt(yielding, keeping, 0, True, None, None, [], None, reason, None)
     traj: Trajectory = plan.trajectories[0]
     settings = cell.resolve
     kwargs: dict[str, Any] = dict(
@@ -378,4 +377,4 @@ def curve_against_windows(plan: TimedPlan) -> NDArray[np.float64]:
     return np.column_stack([t, plan.traveled_length()])
 
 
-__all__ = ["Alternative", "Attempt", "ConflictError", "Resolution", "resolve", "curve_against_windows", "to_jsonable"]
+__all__ = ["Alternative", "Attempt", "ConflictError", "Resolution", "resolve", "curve_against_windows"]

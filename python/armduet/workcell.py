@@ -39,7 +39,7 @@ Scenario file (TOML)::
     clearance = 0.001                   # m of swept margin required beyond touching
     max_segments = 3                    # delta 4 of Procedure TS
     bisections = 6                      # delta 5 of Procedure PM
-    detour_allowance = 0.005            # m, via points around a settled robot (Section 4.2)
+    detour_allowance = 0.02             # m, via points around a settled robot (Section 4.2)
     windows = [{ t = [0.42, 0.74], length = [0.049, 0.108] }]   # optional assumed collision windows
                                         # (s, m; Section 6.4) for a one-robot scenario
 """
@@ -254,7 +254,7 @@ class ResolveSettings:
     clearance: float = 0.001
     max_segments: int = 3
     bisections: int = 6
-    detour_allowance: float = 0.005
+    detour_allowance: float = 0.02
     windows: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def describe(self) -> dict[str, Any]:

@@ -91,7 +91,7 @@ fn candidate_dict<'py>(py: Python<'py>, c: &Candidate, options: &armduet_core::p
     obstacle_centres = None, obstacle_period = None, obstacle_start = 0.0, obstacle_path = None,
     obstacle_radius = None, obstacle_deviation = 0.0, windows = None, clearance = 1e-3,
     may_retime = true, may_change_path = false, max_start_delay = None, deadline = None,
-    max_segments = 3, bisections = 6, detour_allowance = 0.005
+    max_segments = 3, bisections = 6, detour_allowance = 0.02
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn resolve_conflict<'py>(

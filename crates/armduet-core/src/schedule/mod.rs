@@ -92,7 +92,7 @@ pub struct Rules {
 
 impl Default for Rules {
     fn default() -> Self {
-        Self { may_retime: true, may_change_path: false, max_start_delay: None, deadline: None, max_segments: 3, bisections: 6, detour_allowance: 0.005 }
+        Self { may_retime: true, may_change_path: false, max_start_delay: None, deadline: None, max_segments: 3, bisections: 6, detour_allowance: 0.02 }
     }
 }
 
@@ -149,7 +149,10 @@ pub enum Strategy {
         mirrored: bool,
     },
     /// Category (3), Procedure PM: the path through C2(Δd) with a start delay within Δk_allow.
-    PathModification,
+    PathModification {
+        /// On the mirrored construction.
+        mirrored: bool,
+    },
     /// Beyond the thesis: wait until the other robot has settled where it
     /// blocks the path, and pass its sphere by the via points of Section 4.2
     /// (Measure (2)).
@@ -182,7 +185,7 @@ impl Strategy {
                 }
             ),
             Strategy::Detour { mirrored } => if *mirrored { "detour_c2_mirrored".into() } else { "detour_c2".into() },
-            Strategy::PathModification => "path_modification".into(),
+            Strategy::PathModification { mirrored } => if *mirrored { "path_modification_mirrored".into() } else { "path_modification".into() },
             Strategy::AroundSettled => "around_settled_robot".into(),
         }
     }
@@ -567,7 +570,9 @@ pub fn resolve<A: Arm + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occupancy,
         return Ok(Resolution { case, conflict: true, window, window_delay, candidates, chosen: None, reason: Some(reason), geometry: None });
     }
 
-    if rules.may_retime {
+    // Time scheduling: in cases 1 and 2, and in case 3 when its deadline
+    // leaves slack beyond the original arrival (judged against the deadline).
+    if rules.may_retime || rules.deadline.is_some_and(|d| d > original_arrival + 1e-9) {
         // OM1: the original plan, later.
         candidates.push(Candidate { strategy: Strategy::DelayAtStart, outcome: ctx.timed(original, Wait::Start, None, None)? });
         // Procedure TS (and OM2, OM3): l_s in i segments, i = 1 .. δ4.
@@ -760,7 +765,7 @@ fn modify_path<A: Arm + ?Sized>(
         // Procedure PM (category 3): the smallest Δd in (0, d_act] whose
         // required start delay is within Δk_allow (and the deadline).
         if side > 0.0 || meets {
-            candidates.push(Candidate { strategy: Strategy::PathModification, outcome: procedure_pm(ctx, &g, &through)? });
+            candidates.push(Candidate { strategy: Strategy::PathModification { mirrored: side < 0.0 }, outcome: procedure_pm(ctx, &g, &through)? });
         }
     }
     Ok(best_geometry)

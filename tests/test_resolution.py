@@ -1,0 +1,197 @@
+"""Conflict resolution (Sections 2.5, 4.4 and 6.4) on the built-in scenarios,
+each result re-checked here independently of the core: joint trajectories by
+the verifier from q alone, and wrist-sphere distances recomputed from the
+forward kinematics of those joint vectors at every common servo instant."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import armduet
+from armduet import resolution, workcell
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+
+# 1e-9 m: the verifier's path tolerance; set points are on their lines to ~1e-16 m.
+PATH_TOLERANCE = 1e-9
+
+
+def _resolve(name: str) -> resolution.Resolution:
+    return resolution.resolve(workcell.load_scenario(SCENARIOS / f"{name}.toml"))
+
+
+@pytest.fixture(scope="module")
+def resolved() -> dict[str, resolution.Resolution]:
+    names = ["case1_delay", "case2_path_modification", "case3_deadline", "case4_other_yields", "section_6_4", "two_pumas_table"]
+    return {n: _resolve(n) for n in names}
+
+
+def _world_centres(plan: workcell.TimedPlan) -> tuple[np.ndarray, float]:
+    """Hand-frame origins from FK of the joint vectors (not the planner's p), world frame, on the task's grid."""
+    rows = []
+    for traj, start in zip(plan.trajectories, plan.start_times):
+        p = plan.robot.model.fk(np.asarray(traj.q))[:, :3, 3]
+        w = plan.robot.to_world(p)
+        gap = int(round((start - plan.start) / plan.period)) - len(rows)
+        if rows and gap > 0:
+            rows.extend([rows[-1]] * gap)
+        rows.extend(w if not rows else w[1:])
+    return np.array(rows), plan.start
+
+
+def _distances(a: workcell.TimedPlan, b: workcell.TimedPlan) -> np.ndarray:
+    """Centre distance at every instant of the common grid (equal periods), both resting outside their spans."""
+    ca, sa = _world_centres(a)
+    cb, sb = _world_centres(b)
+    t0, t1 = min(sa, sb), max(sa + (len(ca) - 1) * a.period, sb + (len(cb) - 1) * b.period)
+    k = np.arange(int(round((t1 - t0) / a.period)) + 1)
+    ia = np.clip(k - int(round((sa - t0) / a.period)), 0, len(ca) - 1)
+    ib = np.clip(k - int(round((sb - t0) / b.period)), 0, len(cb) - 1)
+    return np.linalg.norm(ca[ia] - cb[ib], axis=1)
+
+
+def _independent_check(res: resolution.Resolution) -> None:
+    for name, plan in res.final.items():
+        for traj in plan.trajectories:
+            if isinstance(traj, workcell.StandStill):
+                continue
+            rep = armduet.check(plan.robot.model, traj.q, period=traj.period, limits=traj.limits,
+                                waypoints=traj.native.waypoints, off_path=[p == "relaxation" for p in traj.phase])
+            assert rep["passed"], (name, rep["violations"][:3])
+            assert rep["max_line_deviation_m"] <= PATH_TOLERANCE
+    names = list(res.final)
+    if len(names) == 2:
+        a, b = (res.final[n] for n in names)
+        d = _distances(a, b)
+        radius_sum = a.robot.sphere_radius + b.robot.sphere_radius
+        # The core demands its 1 mm clearance beyond r1 + r2 plus chord deviations
+        # (each below 0.1 mm here); at the instants themselves that leaves >= 1 mm.
+        assert d.min() >= radius_sum + res.cell.resolve.clearance - 1e-9, d.min() - radius_sum
+        assert res.check["collision_free"] and res.check["passed"]
+
+
+@pytest.mark.parametrize("name", ["case1_delay", "case2_path_modification", "case3_deadline", "case4_other_yields", "two_pumas_table"])
+def test_conflicts_are_resolved_and_independently_clear(resolved: dict, name: str) -> None:
+    res = resolved[name]
+    assert res.attempts[0].conflict, "the scenario must start with a conflict"
+    det = workcell.detect(*res.original.values())
+    assert det["collides"], "the original plans collide at servo instants"
+    assert res.solved, res.reason
+    _independent_check(res)
+
+
+def test_case_1_waits_on_the_same_path(resolved: dict) -> None:
+    d = resolved["case1_delay"].decision
+    assert d.case == 1 and d.yielding == "robot2"
+    alt = d.alternatives[d.chosen]
+    assert alt.strategy == "delay_at_start" and alt.start_delay > 0
+    # Same path: the corners of the new trajectory are the original's.
+    orig = resolved["case1_delay"].original["robot2"].trajectories[0]
+    np.testing.assert_array_equal(alt.trajectory.native.waypoints, orig.native.waypoints)
+    # Procedure TS also found a clear speed reduction, later (eq. 4.34).
+    ts = [a for a in d.alternatives if a.strategy.startswith("speed_reduction") and a.ok and a.admissible]
+    assert ts and min(a.arrival for a in ts) > alt.arrival
+
+
+def test_case_2_has_ls_zero_and_a_binding_start_delay(resolved: dict) -> None:
+    res = resolved["case2_path_modification"]
+    d = res.decision
+    assert d.case == 2
+    # l_s below 1 cm: speed reduction on l_s is not available (Section 4.4.1).
+    assert d.window["length_start"] < 0.01
+    by = {a.strategy: a for a in d.alternatives}
+    assert "l_s" in by["speed_reduction_1"].error
+    # A pure delay would clear it but needs more than delta k_allow = 0.3 s.
+    delay = by["delay_at_start"]
+    assert delay.ok and delay.clear and not delay.admissible and delay.start_delay > 0.3
+    chosen = d.alternatives[d.chosen]
+    assert chosen.strategy.startswith(("path_modification", "detour_c2"))
+    assert chosen.start_delay <= 0.3 + 1e-9 and chosen.deviation > 0
+    # Category (2)'s C2 keeps r1 + r2 from robot 1's path; PM's deviation is at most d_act.
+    g = d.geometry
+    assert g is not None and 0 < chosen.deviation <= g["d_act"] + 1e-9
+
+
+def test_case_3_meets_its_deadline_by_a_path_change(resolved: dict) -> None:
+    d = resolved["case3_deadline"].decision
+    assert d.case == 3
+    chosen = d.alternatives[d.chosen]
+    assert chosen.arrival <= 6.5 + 1e-9 and chosen.deviation > 0
+    by = {a.strategy: a for a in d.alternatives}
+    assert not by["delay_at_start"].ok, "robot 1 settles beside robot 2's path: no wait helps"
+
+
+def test_case_4_the_other_robot_yields(resolved: dict) -> None:
+    res = resolved["case4_other_yields"]
+    first = res.attempts[0]
+    assert first.yielding == "robot2" and first.case == 4 and not first.solved and "case 4" in first.reason
+    assert res.decision.yielding == "robot1" and res.decision.case == 1
+
+
+def test_section_6_4_reproduced(resolved: dict) -> None:
+    res = resolved["section_6_4"]
+    d = res.decision
+    orig = res.original["robot2"].trajectories[0]
+    by = {a.strategy: a for a in d.alternatives}
+    delay, ts = by["delay_at_start"], by["speed_reduction_1"]
+    # The delay-only arrival is the original arrival plus k_e - k_1 (whole periods; 1e-9 s of rounding).
+    assert abs(delay.start_delay - d.window_delay) < 1e-9
+    assert abs(delay.arrival - (orig.duration + d.window_delay)) < 1e-9
+    # The thesis: k_1 = 0.60 s and a 0.14 s delay; ours is within one period.
+    assert abs(d.window_delay - 0.14) <= 0.01 + 1e-9
+    # TS avoids the box at every servo instant without waiting, and arrives later (conclusion (1)).
+    assert ts.ok and ts.clear and ts.start_delay == 0 and ts.arrival > delay.arrival
+    t = ts.trajectory.t
+    inside = (t >= 0.42) & (t <= 0.74) & (ts.trajectory.length >= 0.049) & (ts.trajectory.length <= 0.108)
+    assert not inside.any()
+    assert d.alternatives[d.chosen].strategy == "delay_at_start"
+
+
+def test_no_solution_is_an_answer(tmp_path: Path) -> None:
+    # The built-in cell with robot 2 held to its path: neither robot can wait it out.
+    text = (SCENARIOS / "two_pumas_table.toml").read_text().replace("may_change_path = true", "may_change_path = false")
+    path = tmp_path / "stuck.toml"
+    path.write_text(text)
+    res = resolution.resolve(workcell.load_scenario(path))
+    assert not res.solved and "no solution under these constraints" in res.reason
+    with pytest.raises(armduet.ConflictError):
+        res.require()
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "armduet.cli", "plan", str(path), "--out", str(out), "--no-plots"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 3, proc.stderr
+    assert "NO SOLUTION" in proc.stdout
+    data = json.loads((out / "decision.json").read_text())
+    assert data["solved"] is False and data["reason"]
+
+
+def test_plan_cli_writes_trajectories_decision_and_maps(tmp_path: Path) -> None:
+    out = tmp_path / "plan"
+    proc = subprocess.run([sys.executable, "-m", "armduet.cli", "plan", "case1_delay", "--out", str(out)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "case 1: robot2 yields by delay_at_start" in proc.stdout and "PASSED" in proc.stdout
+    for f in ("robot1.csv", "robot2.csv", "robot2.csv.json", "decision.json", "map_before.png", "map_after.svg"):
+        assert (out / f).exists(), f
+    data = json.loads((out / "decision.json").read_text())
+    robots = {r["name"]: r for r in data["workcell"]["robots"]}
+    assert robots["robot2"]["base_position_m"] == [0.0, 1.1, 0.0] and robots["robot2"]["sphere_radius_m"] == 0.1
+    assert data["decision"]["chosen"] == "delay_at_start" and data["check"]["passed"]
+    # The CSV round-trips and re-verifies.
+    back = armduet.read_csv(out / "robot2.csv")
+    assert back["q"].shape[1] == 6
+    sidecar = json.loads((out / "robot2.csv.json").read_text())
+    assert sidecar["start_time_s"] == pytest.approx(data["decision"]["alternatives"][1]["start_time"])
+
+
+def test_the_map_after_resolution_is_clear(resolved: dict) -> None:
+    maps = resolved["case1_delay"].maps()
+    before = maps["before"]["map"].check_curve(maps["before"]["curve"])
+    after = maps["after"]["map"].check_curve(maps["after"]["curve"])
+    assert before["touches"] and not after["touches"]
