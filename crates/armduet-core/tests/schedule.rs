@@ -2,7 +2,7 @@
 //! box, the cases of two moving robots, and seeded random conflicts.
 
 use armduet_core::collide::{Polyline, Track};
-use armduet_core::plan::{plan_line, plan_path, path_through, Method, Orientation, PlanOptions, Start, StraightLine, Trajectory};
+use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, StraightLine, Trajectory};
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
 use armduet_core::schedule::{resolve, AssumedWindows, Case, Mover, MovingRobot, Resolution, Rules, Strategy, Wait, Window};
@@ -96,7 +96,7 @@ impl Cell {
 }
 
 #[test]
-fn built_in_cell_resolves_by_time_scheduling_and_by_path_modification() {
+fn built_in_cell_resolves_by_passing_the_settled_robot() {
     let cell = Cell::new();
     let options = PlanOptions::thesis(0.01, Method::Optimal);
     let r1 = plan_line(&cell.puma, &thesis_line(), &options).unwrap();
@@ -109,15 +109,14 @@ fn built_in_cell_resolves_by_time_scheduling_and_by_path_modification() {
         (Rules { may_retime: true, may_change_path: true, ..Rules::default() }, "case 2"),
     ] {
         let res = resolve(&mover, &obstacle, &rules).unwrap();
-        eprintln!("{what}: {:?} {:?}", res.window, res.geometry);
-        for c in &res.candidates {
-            match &c.outcome {
-                Ok(p) => eprintln!("  {}: {:.2} s delay {:.2} margin {:.1} mm {:?}", c.strategy.name(), p.arrival, p.start_delay, p.assessment.margin * 1e3, p.inadmissible),
-                Err(e) => eprintln!("  {}: {e}", c.strategy.name()),
-            }
-        }
         assert!(res.conflict, "{what}");
         assert_sound(&res, what);
+        // Robot 1 ends beside robot 2's path: no wait clears it; only the
+        // via points around robot 1's settled sphere do.
+        let chosen = &res.candidates[res.chosen.unwrap()];
+        assert_eq!(chosen.strategy, Strategy::AroundSettled, "{what}");
+        let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();
+        assert!(delay.outcome.as_ref().is_err_and(|e| e.contains("settled")), "{what}: {:?}", delay.outcome.as_ref().err());
     }
 }
 
@@ -134,6 +133,106 @@ fn case_four_cannot_yield() {
     let res = resolve(&mover, &obstacle, &Rules { may_retime: false, may_change_path: false, ..Rules::default() }).unwrap();
     assert_eq!(res.case, Case::Four);
     assert!(res.chosen.is_none() && res.reason.as_deref().unwrap().contains("case 4"));
-    let _ = (plan_path::<Puma560>, path_through);
-    let _ = ChaCha8Rng::seed_from_u64(0).random::<f64>();
+}
+
+fn cases() -> usize {
+    std::env::var("ARMDUET_CONFLICT_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(300)
+}
+
+fn progress(label: &str, n: usize, total: usize) {
+    if n % 50 == 0 {
+        eprintln!("{label}: {n}/{total}");
+    }
+}
+
+/// A random straight line of `robot` (base pose `base`) through a point near
+/// `meet` (world): direction and lengths random, orientation (0, 90, 90) deg
+/// turned by up to 20 deg about each axis, in the base frame.
+fn line_through(rng: &mut ChaCha8Rng, base: &Pose, meet: &Vector3<f64>) -> StraightLine {
+    let dir = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize();
+    let offset = Vector3::new(rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05));
+    let a = meet + offset - dir * rng.random_range(0.15..0.35);
+    let b = meet + offset + dir * rng.random_range(0.15..0.35);
+    let inv = base.rotation.transpose();
+    let (pa, pb) = (inv * (a - base.position), inv * (b - base.position));
+    let e = |rng: &mut ChaCha8Rng| deg(rng.random_range(-20.0..20.0), 90.0 + rng.random_range(-20.0..0.0), 90.0 + rng.random_range(-20.0..20.0));
+    let (ea, eb) = (e(rng), e(rng));
+    StraightLine::new(pa, ea, pb, eb, Orientation::Euler).unwrap()
+}
+
+/// Seeded random two-robot conflicts: both lines pass near one meeting point
+/// and their planned trajectories collide (swept check). Each is resolved with
+/// random rules (cases 1-3, random start-delay limits and deadlines); the
+/// answer is a plan that is verified and clear by a swept check run here
+/// again, or a typed "no solution", never an error.
+#[test]
+fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
+    let cell = Cell::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(20261213);
+    // 20 ms: the same procedures as at 10 ms on half the set points.
+    let mut options = PlanOptions::thesis(0.02, Method::Optimal);
+    options.max_periods = 2_000;
+    let total = cases();
+    let (mut solved, mut unsolved, mut tries) = (0, 0, 0);
+    let mut by_strategy = std::collections::BTreeMap::<String, usize>::new();
+    let mut n = 0;
+    while n < total {
+        tries += 1;
+        assert!(tries < 40 * total, "too few conflicts among random lines ({n} in {tries})");
+        let meet = Vector3::new(rng.random_range(-0.25..0.25), rng.random_range(0.45..0.65), rng.random_range(0.15..0.5));
+        let l1 = line_through(&mut rng, &Pose::identity(), &meet);
+        let l2 = line_through(&mut rng, &cell.base2, &meet);
+        let (Ok(r1), Ok(r2)) = (plan_line(&cell.puma, &l1, &options), plan_line(&cell.puma, &l2, &options)) else {
+            continue;
+        };
+        let start2 = rng.random_range(0..10) as f64 * options.period;
+        let (track, path, dev) = cell.track(&r1, &Pose::identity(), 0.0);
+        let (track2, _, dev2) = cell.track(&r2, &cell.base2, start2);
+        let before = armduet_core::collide::detect_swept(&track, &track2, cell.r, cell.r, dev, dev2).unwrap();
+        if !before.collides() {
+            continue;
+        }
+        progress("random conflicts", n, total);
+        n += 1;
+        let obstacle = MovingRobot::new(track.clone(), path, cell.r, dev, cell.r, 1e-3).unwrap();
+        let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options: options.clone(), start_time: start2 };
+        let arrival = start2 + r2.summary.duration;
+        let rules = match n % 10 {
+            0..=4 => Rules { may_retime: true, may_change_path: false, ..Rules::default() },
+            5..=7 => Rules { may_retime: true, may_change_path: true, max_start_delay: Some(rng.random_range(0.0..1.0)), bisections: 4, ..Rules::default() },
+            _ => Rules { may_retime: false, may_change_path: true, deadline: Some(arrival + rng.random_range(0.0..3.0)), bisections: 4, ..Rules::default() },
+        };
+        let res = resolve(&mover, &obstacle, &rules).unwrap_or_else(|e| panic!("case {n}: resolve failed: {e}"));
+        assert!(res.conflict);
+        match res.chosen() {
+            None => {
+                unsolved += 1;
+                if std::env::var("ARMDUET_DEBUG").is_ok() { eprintln!("case {n} ({:?}): {}", res.case, res.reason.as_deref().unwrap_or("").chars().take(900).collect::<String>()); }
+                assert!(res.reason.as_deref().is_some_and(|r| r.starts_with("no solution under these constraints")), "case {n}: {:?}", res.reason);
+            }
+            Some(p) => {
+                solved += 1;
+                *by_strategy.entry(res.candidates[res.chosen.unwrap()].strategy.name()).or_default() += 1;
+                assert_sound(&res, &format!("case {n}"));
+                // Independently of the candidate's own assessment: the swept check again,
+                // from the chosen trajectory's set points and the deviation bound of its samples.
+                let (after, _, dev_after) = cell.track(&p.trajectory, &cell.base2, p.start_time);
+                let swept = armduet_core::collide::detect_swept(&track, &after, cell.r, cell.r, dev, dev_after).unwrap();
+                assert!(!swept.collides() && swept.min_margin >= 1e-3 - 1e-12, "case {n}: margin {}", swept.min_margin);
+                if let Some(allow) = rules.max_start_delay {
+                    assert!(p.start_delay <= allow + 1e-9);
+                }
+                if let Some(deadline) = rules.deadline {
+                    assert!(p.arrival <= deadline + 1e-9);
+                }
+                // The same start and end poses as before.
+                let (q0, q1) = (p.trajectory.q[0], *p.trajectory.q.last().unwrap());
+                assert!((q0 - r2.q[0]).norm() < 1e-12);
+                assert!((cell.puma.fk(&q1).position - l2.p1).norm() < 1e-9, "case {n}: ends elsewhere");
+            }
+        }
+    }
+    eprintln!("random conflicts: {solved} solved, {unsolved} without a solution, {tries} line pairs drawn; chosen: {by_strategy:?}");
+    // The positive path must be exercised too (about a third of these conflicts have a solution).
+    assert!(solved >= total / 5, "only {solved} of {total} solved");
 }
