@@ -24,3 +24,21 @@ def random_states(robot: armduet.Puma560) -> dict[str, np.ndarray]:
         "qd": rng.uniform(-2.0, 2.0, size=(n, 6)),
         "qdd": rng.uniform(-5.0, 5.0, size=(n, 6)),
     }
+
+
+@pytest.fixture(scope="session")
+def resolved_scenario():
+    """Plans and resolves a built-in scenario once per session (conflict
+    resolution replans many times; several test modules look at the same result)."""
+    from armduet import resolution, workcell
+
+    cache: dict = {}
+
+    def get(name: str):
+        if name not in cache:
+            cell = workcell.load_scenario(workcell.builtin_scenarios()[name])
+            plans = cell.plan_all()
+            cache[name] = (cell, plans, resolution.resolve(cell, plans))
+        return cache[name]
+
+    return get

@@ -22,14 +22,10 @@ SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 PATH_TOLERANCE = 1e-9
 
 
-def _resolve(name: str) -> resolution.Resolution:
-    return resolution.resolve(workcell.load_scenario(SCENARIOS / f"{name}.toml"))
-
-
 @pytest.fixture(scope="module")
-def resolved() -> dict[str, resolution.Resolution]:
+def resolved(resolved_scenario) -> dict[str, resolution.Resolution]:
     names = ["case1_delay", "case2_path_modification", "case3_deadline", "case4_other_yields", "section_6_4", "two_pumas_table"]
-    return {n: _resolve(n) for n in names}
+    return {n: resolved_scenario(n)[2] for n in names}
 
 
 def _world_centres(plan: workcell.TimedPlan) -> tuple[np.ndarray, float]:
