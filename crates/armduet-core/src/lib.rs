@@ -18,6 +18,7 @@
 //! ```
 
 pub mod collide;
+pub mod control;
 pub mod dh;
 pub mod dynamics;
 pub mod error;
