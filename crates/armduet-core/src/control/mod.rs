@@ -59,7 +59,7 @@ pub struct StepOutput {
 }
 
 /// A joint-torque controller stepped once per servo period.
-pub trait Controller: std::fmt::Debug + Send {
+pub trait Controller: std::fmt::Debug + Send + Sync {
     /// A short name ("adaptive", "feedforward", "pd", "computed_torque").
     fn name(&self) -> &'static str;
 

@@ -1,0 +1,287 @@
+//! `Controller` for Python: the core's adaptive controller (Chapter 5) and
+//! its baselines, stepped once per servo period with measured q, qdot.
+
+use armduet_core::control::{
+    self, ops, AdaptiveController, AdaptiveOptions, ComputedTorque, Controller, Feedforward, JointPd, SetPoint, StepOutput,
+};
+use armduet_core::error::Error;
+use armduet_core::limits::Joints;
+use armduet_core::prelude::*;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyAny, PyDict, PyList};
+
+use crate::convert::rows;
+use crate::errors::{IntoPyResult, InvalidInputError};
+use crate::robot::{PyPayload, PyPuma560};
+
+fn joints(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Joints> {
+    let r = rows(name, obj, 6)?;
+    if r.batch {
+        return Err(InvalidInputError::new_err(format!("{name} must have shape (6,), got a batch of {}", r.len())));
+    }
+    Ok(r.joints(0))
+}
+
+fn fixed<const N: usize>(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+    let r = rows(name, obj, N)?;
+    if r.batch {
+        return Err(InvalidInputError::new_err(format!("{name} must have shape ({N},)")));
+    }
+    let mut out = [0.0; N];
+    out.copy_from_slice(&r.data);
+    Ok(out)
+}
+
+#[derive(Debug)]
+enum Inner {
+    Adaptive(Box<AdaptiveController<Puma560>>),
+    Other(Box<dyn Controller>),
+}
+
+/// A joint-torque controller for one PUMA 560, stepped once per servo period.
+///
+/// ``kind``: "adaptive" (Chapter 5), "feedforward" (Newton-Euler torques of
+/// the set point), "pd" (feedforward plus joint PD, gains D_ii(q0) omega^2 and
+/// 2 zeta omega D_ii(q0)), "computed_torque" (D(q)(qdd_n + omega^2 e + 2 zeta
+/// omega e') + h + c). ``payload`` is what the controller believes the hand
+/// holds. Adaptive options (None: the core's defaults for the period):
+/// ``sigma`` (P(0) = sigma I), ``sigma_blocks`` ((s_F, s_G, s_E), overrides
+/// sigma), ``rho``, ``q`` (12 weights), ``r`` (6 weights),
+/// ``bias_in_control``, ``adapt``, ``trace_bound`` (<= 0: none).
+#[pyclass(module = "armduet._core", name = "Controller")]
+#[derive(Debug)]
+pub(crate) struct PyController {
+    inner: Inner,
+    last: Option<StepOutput>,
+}
+
+#[pymethods]
+impl PyController {
+    #[new]
+    #[pyo3(signature = (kind, period, robot = None, payload = None, *, q0 = None, omega = 20.0, zeta = 1.0,
+        sigma = None, sigma_blocks = None, rho = None, q = None, r = None, bias_in_control = true, adapt = true, trace_bound = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        kind: &str,
+        period: f64,
+        robot: Option<PyRef<'_, PyPuma560>>,
+        payload: Option<PyPayload>,
+        q0: Option<&Bound<'_, PyAny>>,
+        omega: f64,
+        zeta: f64,
+        sigma: Option<f64>,
+        sigma_blocks: Option<&Bound<'_, PyAny>>,
+        rho: Option<f64>,
+        q: Option<&Bound<'_, PyAny>>,
+        r: Option<&Bound<'_, PyAny>>,
+        bias_in_control: bool,
+        adapt: bool,
+        trace_bound: Option<f64>,
+    ) -> PyResult<Self> {
+        let arm = robot.map_or_else(Puma560::new, |r| r.core().clone());
+        let payload = payload.map_or_else(Payload::none, |p| p.inner);
+        let inner = match kind {
+            "adaptive" => {
+                let mut o = AdaptiveOptions::for_period(period);
+                o.payload = payload;
+                if let Some(s) = sigma {
+                    o.sigma = s;
+                    o.sigma_blocks = None;
+                }
+                if let Some(b) = sigma_blocks {
+                    o.sigma_blocks = Some(fixed::<3>("sigma_blocks", b)?);
+                }
+                if let Some(v) = rho {
+                    o.rho = v;
+                }
+                if let Some(v) = q {
+                    o.q = fixed::<12>("q", v)?;
+                }
+                if let Some(v) = r {
+                    o.r = fixed::<6>("r", v)?;
+                }
+                o.bias_in_control = bias_in_control;
+                o.adapt = adapt;
+                if let Some(b) = trace_bound {
+                    o.trace_bound = if b > 0.0 { Some(b) } else { None };
+                }
+                Inner::Adaptive(Box::new(AdaptiveController::new(arm, o).py()?))
+            }
+            "feedforward" => Inner::Other(Box::new(Feedforward::new(arm, payload))),
+            "pd" => {
+                let q0 = match q0 {
+                    Some(v) => joints("q0", v)?,
+                    None => return Err(InvalidInputError::new_err("kind 'pd' needs q0, the configuration its gains are tuned at")),
+                };
+                Inner::Other(Box::new(JointPd::tuned(arm, payload, &q0, omega, zeta).py()?))
+            }
+            "computed_torque" => Inner::Other(Box::new(ComputedTorque::new(arm, payload, omega, zeta).py()?)),
+            other => {
+                return Err(InvalidInputError::new_err(format!(
+                    "unknown controller kind {other:?}; expected adaptive, feedforward, pd or computed_torque"
+                )))
+            }
+        };
+        Ok(Self { inner, last: None })
+    }
+
+    /// The controller's kind.
+    #[getter]
+    fn name(&self) -> &'static str {
+        self.ctrl().name()
+    }
+
+    /// One control cycle: nominal set point (q_n, qd_n, qdd_n) of instant k
+    /// and measured q (rad), qd (rad/s); returns the torques (N m, shape (6,))
+    /// to hold until the next period, saturated by the torque envelope.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        q_n: &Bound<'py, PyAny>,
+        qd_n: &Bound<'py, PyAny>,
+        qdd_n: &Bound<'py, PyAny>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let sp = SetPoint { q: joints("q_n", q_n)?, qd: joints("qd_n", qd_n)?, qdd: joints("qdd_n", qdd_n)? };
+        let (q, qd) = (joints("q", q)?, joints("qd", qd)?);
+        let out = match &mut self.inner {
+            Inner::Adaptive(c) => c.step(&sp, &q, &qd),
+            Inner::Other(c) => c.step(&sp, &q, &qd),
+        }
+        .py()?;
+        self.last = Some(out);
+        Ok(out.torque.as_slice().to_vec().into_pyarray(py))
+    }
+
+    /// Nominal torques u_n of the latest step (N m).
+    fn nominal<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.last.map_or_else(|| vec![0.0; 6], |o| o.nominal.as_slice().to_vec()).into_pyarray(py)
+    }
+
+    /// Bit mask of the joints saturated at the latest step.
+    #[getter]
+    fn saturated(&self) -> u8 {
+        self.last.map_or(0, |o| o.saturated)
+    }
+
+    /// (F (12, 12), G (12, 6), E (12,)) of eq. (5.27), adaptive only.
+    fn estimates<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let c = self.adaptive()?;
+        let (f, g, e) = c.estimates();
+        let to2 = |rows: usize, cols: usize, get: &dyn Fn(usize, usize) -> f64| {
+            let v: Vec<Vec<f64>> = (0..rows).map(|i| (0..cols).map(|j| get(i, j)).collect()).collect();
+            PyArray2::from_vec2(py, &v)
+        };
+        Ok((to2(12, 12, &|i, j| f[(i, j)])?, to2(12, 6, &|i, j| g[(i, j)])?, e.as_slice().to_vec().into_pyarray(py)))
+    }
+
+    /// A-priori one-step prediction error of the identification at the latest step (12,).
+    fn prediction_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.adaptive()?.prediction_error().as_slice().to_vec().into_pyarray(py))
+    }
+
+    /// delta x of the latest step (12,): position (m), rotation vector (rad), v (m/s), Omega (rad/s).
+    fn state_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(self.adaptive()?.state_error().as_slice().to_vec().into_pyarray(py))
+    }
+
+    /// trace P(k) of the identification.
+    fn covariance_trace(&self) -> PyResult<f64> {
+        Ok(self.adaptive()?.covariance_trace())
+    }
+
+    /// Steps at which R + G^T Q G was not positive definite (correction 0 then).
+    #[getter]
+    fn ill_conditioned_steps(&self) -> usize {
+        match &self.inner {
+            Inner::Adaptive(c) => c.ill_conditioned_steps,
+            Inner::Other(_) => 0,
+        }
+    }
+
+    /// Forget the history; the next step starts the identification again.
+    fn reset(&mut self) {
+        match &mut self.inner {
+            Inner::Adaptive(c) => c.reset(),
+            Inner::Other(c) => c.reset(),
+        }
+        self.last = None;
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Controller({:?})", self.ctrl().name())
+    }
+}
+
+impl PyController {
+    fn ctrl(&self) -> &dyn Controller {
+        match &self.inner {
+            Inner::Adaptive(c) => c.as_ref(),
+            Inner::Other(c) => c.as_ref(),
+        }
+    }
+
+    fn adaptive(&self) -> PyResult<&AdaptiveController<Puma560>> {
+        match &self.inner {
+            Inner::Adaptive(c) => Ok(c),
+            Inner::Other(c) => Err(InvalidInputError::new_err(format!("the {} controller has no identification", c.name()))),
+        }
+    }
+}
+
+/// Nominal set points from planned joint positions q (N, 6) at period T (s):
+/// (q, qd, qdd), velocity and acceleration by central differences, at rest
+/// before the first and after the last point (see the core's
+/// ``reference_from_positions`` for why).
+#[pyfunction]
+pub(crate) fn control_reference<'py>(
+    py: Python<'py>,
+    q: &Bound<'py, PyAny>,
+    period: f64,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    if !(period.is_finite() && period > 0.0) {
+        return Err(crate::errors::to_py(
+            Error::InvalidParameter { name: "period".into(), detail: format!("must be finite and > 0, got {period}") },
+            None,
+        ));
+    }
+    let r = rows("q", q, 6)?;
+    if r.len() == 0 {
+        return Err(InvalidInputError::new_err("q has no set points"));
+    }
+    let qs: Vec<Joints> = (0..r.len()).map(|i| r.joints(i)).collect();
+    let sp = control::reference_from_positions(&qs, period);
+    let conv = |f: &dyn Fn(&SetPoint) -> Joints| -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let v: Vec<Vec<f64>> = sp.iter().map(|s| f(s).as_slice().to_vec()).collect();
+        Ok(PyArray2::from_vec2(py, &v)?)
+    };
+    Ok((conv(&|s| s.q)?, conv(&|s| s.qd)?, conv(&|s| s.qdd)?))
+}
+
+/// Operation counts of one feedback cycle beside the thesis's Table 5.1:
+/// {"armduet": [{stage, mul, add}], "table_5_1": [{stage, mul, add}]}.
+#[pyfunction]
+pub(crate) fn control_operation_counts(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    let ours = PyList::empty(py);
+    for c in ops::feedback_counts() {
+        let e = PyDict::new(py);
+        e.set_item("stage", c.stage)?;
+        e.set_item("mul", c.mul)?;
+        e.set_item("add", c.add)?;
+        ours.append(e)?;
+    }
+    let thesis = PyList::empty(py);
+    for (stage, mul, add) in ops::TABLE_5_1 {
+        let e = PyDict::new(py);
+        e.set_item("stage", stage)?;
+        e.set_item("mul", mul)?;
+        e.set_item("add", add)?;
+        thesis.append(e)?;
+    }
+    d.set_item("armduet", ours)?;
+    d.set_item("table_5_1", thesis)?;
+    Ok(d)
+}

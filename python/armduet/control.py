@@ -1,0 +1,296 @@
+"""Executing plans: the core's controllers (Chapter 5 and the baselines)
+closing the loop around an independent plant (MuJoCo), one controller per
+robot, every robot at once, with payloads the controllers are not told of.
+
+Units: SI and radians (m, rad, s, kg, N m); errors are reported in mm and
+deg where a key says so.
+
+The entry point :func:`simulate` takes any set of timed plans
+(:class:`ArmPlan`: joint arrays at period T, base pose, wrist-sphere radius,
+start time), so resolved plans from the conflict-resolution stage can be fed
+as they are. The controller is called every servo period T on the measured
+q, qd; MuJoCo steps finer (1 ms by default) in between.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+import armduet
+from armduet import _core
+from armduet.mujoco_plant import ArmSpec, MujocoPlant, core_payload
+
+CONTROLLERS = ("adaptive", "feedforward", "pd", "computed_torque")
+
+
+@dataclass
+class ArmPlan:
+    """One robot's timed plan: joint positions q (N, 6) (rad) at period T (s)
+    from ``start_time`` (s), optional planner velocities/accelerations (kept
+    for reference; the feedforward uses central differences of q), base position (m) and yaw (rad) in the world
+    frame, wrist-sphere radius (m)."""
+
+    name: str
+    q: NDArray[np.float64]
+    period: float
+    start_time: float = 0.0
+    qd: NDArray[np.float64] | None = None
+    qdd: NDArray[np.float64] | None = None
+    base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    base_yaw: float = 0.0
+    sphere_radius: float = 0.1
+
+    def __post_init__(self) -> None:
+        self.q = np.asarray(self.q, dtype=float)
+        if self.q.ndim != 2 or self.q.shape[1] != 6 or len(self.q) < 2:
+            raise armduet.InvalidInputError(f"plan {self.name}: q must have shape (N >= 2, 6), got {self.q.shape}")
+        if not np.all(np.isfinite(self.q)):
+            raise armduet.InvalidInputError(f"plan {self.name}: q has non-finite entries")
+        if not (math.isfinite(self.period) and self.period > 0):
+            raise armduet.ParameterError(f"plan {self.name}: period must be > 0 s, got {self.period}")
+        self.base_position = np.asarray(self.base_position, dtype=float)
+
+
+def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | None = None) -> list[ArmPlan]:
+    """ArmPlans from :meth:`armduet.workcell.Workcell.plan_all` output.
+    ``start_times`` overrides a robot's start (s), e.g. to delay it."""
+    out = []
+    for name, tp in plans.items():
+        if any(not hasattr(tr, "q") for tr in tp.trajectories):
+            raise armduet.ParameterError(f"robot {name}: a stationary robot has no joint plan to execute")
+        r = tp.robot
+        if abs(r.base_euler[0]) > 1e-12 or abs(r.base_euler[1]) > 1e-12:
+            raise armduet.ParameterError(f"robot {name}: only bases turned about z are simulated (gravity along -z)")
+        q = tp._joined("q", lambda _, traj: np.asarray(traj.q))
+        start = (start_times or {}).get(name, tp.start)
+        out.append(ArmPlan(name, q, tp.period, start, base_position=r.base_position, base_yaw=float(r.base_euler[2]),
+                           sphere_radius=r.sphere_radius))
+    return out
+
+
+@dataclass
+class RobotRun:
+    """What one robot did: per servo instant on the common grid."""
+
+    name: str
+    controller: str
+    t: NDArray[np.float64]
+    q: NDArray[np.float64]
+    qd: NDArray[np.float64]
+    q_n: NDArray[np.float64]
+    torque: NDArray[np.float64]
+    nominal: NDArray[np.float64]
+    position_error: NDArray[np.float64]  # m
+    orientation_error: NDArray[np.float64]  # rad
+    centres: NDArray[np.float64]  # world, measured
+    centres_n: NDArray[np.float64]  # world, planned
+    saturated: NDArray[np.int64]
+    prediction_error: NDArray[np.float64] | None = None  # (N, 12)
+    bias: NDArray[np.float64] | None = None  # E estimates (N, 12)
+    g_change: NDArray[np.float64] | None = None  # |G(k) - G(0)|_F / |G(0)|_F
+
+    def metrics(self, peak: NDArray[np.float64]) -> dict[str, Any]:
+        return {
+            "controller": self.controller,
+            "max_position_error_mm": float(self.position_error.max() * 1e3),
+            "rms_position_error_mm": float(np.sqrt(np.mean(self.position_error**2)) * 1e3),
+            "max_orientation_error_deg": float(np.degrees(self.orientation_error.max())),
+            "rms_orientation_error_deg": float(np.degrees(np.sqrt(np.mean(self.orientation_error**2)))),
+            "rms_torque_Nm": np.sqrt(np.mean(self.torque**2, axis=0)).tolist(),
+            "max_torque_over_peak": float(np.max(np.abs(self.torque) / peak)),
+            "saturated_periods": int(np.count_nonzero(self.saturated)),
+            "final_prediction_error_rms": None if self.prediction_error is None else float(
+                np.sqrt(np.mean(self.prediction_error[-20:] ** 2))),
+        }
+
+
+@dataclass
+class Simulation:
+    """All robots of one run with one controller kind."""
+
+    controller: str
+    period: float
+    payload_kg: float
+    pick_time: float
+    robots: list[RobotRun]
+    plan_clearance: float | None  # m: min over k of |c1 - c2| - r1 - r2, planned
+    executed_clearance: float | None  # m: the same, executed
+
+    def summary(self, peak: NDArray[np.float64]) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "controller": self.controller,
+            "period_s": self.period,
+            "payload_kg": self.payload_kg,
+            "pick_time_s": self.pick_time,
+            "robots": {r.name: r.metrics(peak) for r in self.robots},
+        }
+        if self.plan_clearance is not None:
+            err = sum(float(r.position_error.max()) for r in self.robots)
+            out["sphere_clearance"] = {
+                "plan_min_m": self.plan_clearance,
+                "executed_min_m": self.executed_clearance,
+                "sum_of_max_position_errors_m": err,
+                "bound_m": self.plan_clearance - err,
+                "holds": bool(self.executed_clearance >= self.plan_clearance - err - 1e-12),
+            }
+        return out
+
+
+def _yaw(angle: float) -> NDArray[np.float64]:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def _grid(plans: list[ArmPlan], hold: float) -> tuple[float, int, list[NDArray[np.float64]]]:
+    """Every plan on one servo grid from the earliest start: at rest at its
+    first set point before its start and at its last after its end."""
+    period = plans[0].period
+    for p in plans:
+        if abs(p.period - period) > 1e-12:
+            raise armduet.ParameterError(f"plan {p.name}: period {p.period} s differs from {period} s")
+    t0 = min(p.start_time for p in plans)
+    offsets = []
+    for p in plans:
+        k = (p.start_time - t0) / period
+        if abs(k - round(k)) > 1e-6:
+            raise armduet.ParameterError(f"plan {p.name}: start time {p.start_time} s is not on the {period} s grid")
+        offsets.append(int(round(k)))
+    n = max(o + len(p.q) for o, p in zip(offsets, plans)) + int(round(hold / period))
+    qs = []
+    for o, p in zip(offsets, plans):
+        q = np.empty((n, 6))
+        q[:o] = p.q[0]
+        q[o:o + len(p.q)] = p.q
+        q[o + len(p.q):] = p.q[-1]
+        qs.append(q)
+    return t0, n, qs
+
+
+def make_controller(kind: str, period: float, q0: NDArray[np.float64], robot: armduet.Puma560,
+                    payload: armduet.Payload | None, options: dict[str, Any] | None = None) -> Any:
+    """A core controller of ``kind`` (one of :data:`CONTROLLERS`). ``options``
+    go to :class:`armduet._core.Controller` (omega/zeta for the baselines,
+    sigma, sigma_blocks, rho, q, r, ... for the adaptive one)."""
+    opts = dict(options or {})
+    if kind not in CONTROLLERS:
+        raise armduet.InvalidInputError(f"unknown controller {kind!r}; expected one of {', '.join(CONTROLLERS)}")
+    if kind == "adaptive":
+        opts.pop("omega", None)
+        opts.pop("zeta", None)
+        return _core.Controller(kind, period, robot, payload, **opts)
+    keep = {k: v for k, v in opts.items() if k in ("omega", "zeta")}
+    return _core.Controller(kind, period, robot, payload, q0=q0, **keep)
+
+
+def simulate(
+    plans: list[ArmPlan],
+    controller: str = "adaptive",
+    *,
+    payload_kg: float = 2.5,
+    pick_time: float = 0.0,
+    nominal_payload_kg: float = 0.0,
+    noise_q: float = 0.0,
+    noise_qd: float = 0.0,
+    timestep: float = 1e-3,
+    hold: float = 0.2,
+    options: dict[str, Any] | None = None,
+    robot: armduet.Puma560 | None = None,
+    seed: int = 0,
+) -> Simulation:
+    """Runs every plan at once, each robot with its own ``controller``, on one
+    MuJoCo world holding all arms at their bases.
+
+    Each hand picks up ``payload_kg`` (a 3 cm sphere 5 cm along the hand's
+    approach axis) at ``pick_time`` (s from the earliest start); the
+    controllers believe it holds ``nominal_payload_kg`` throughout.
+    Set-point velocities and accelerations are central differences of the
+    planned q (``armduet._core.control_reference`` says why the planner's
+    backward differences are not used as feedforward). ``hold``: seconds simulated at the
+    final set point after the last plan ends. ``noise_q`` (rad), ``noise_qd``
+    (rad/s): Gaussian sensor noise.
+    """
+    if not plans:
+        raise armduet.InvalidInputError("simulate needs at least one plan")
+    robot = robot or armduet.Puma560()
+    period = plans[0].period
+    t0, n, qs = _grid(plans, hold)
+    specs = [ArmSpec(p.name, p.base_position, p.base_yaw) for p in plans]
+    plant = MujocoPlant(robot, specs, timestep=timestep, noise_q=noise_q, noise_qd=noise_qd, seed=seed)
+    refs = [_core.control_reference(q, period) for q in qs]
+    nominal = core_payload(nominal_payload_kg, specs[0]) if nominal_payload_kg > 0 else None
+    ctrls = [make_controller(controller, period, q[0], robot, nominal, options) for q in qs]
+    for i, q in enumerate(qs):
+        plant.set_state(i, q[0])
+    m = len(plans)
+    rec_q = np.zeros((m, n, 6))
+    rec_qd = np.zeros((m, n, 6))
+    rec_tau = np.zeros((m, n, 6))
+    rec_nom = np.zeros((m, n, 6))
+    rec_sat = np.zeros((m, n), dtype=np.int64)
+    adaptive = controller == "adaptive"
+    rec_pe = np.zeros((m, n, 12)) if adaptive else None
+    rec_e = np.zeros((m, n, 12)) if adaptive else None
+    rec_g = np.zeros((m, n)) if adaptive else None
+    g0 = [None] * m
+    picked = payload_kg <= 0
+    for k in range(n):
+        t = k * period
+        if not picked and t >= pick_time - 0.5 * period:
+            for i in range(m):
+                plant.set_payload(i, payload_kg)
+            picked = True
+        taus = []
+        for i in range(m):
+            q_n, qd_n, qdd_n = refs[i][0][k], refs[i][1][k], refs[i][2][k]
+            q, qd = plant.measure(i)
+            tau = ctrls[i].step(q_n, qd_n, qdd_n, q, qd)
+            rec_q[i, k], rec_qd[i, k] = plant.state(i)
+            rec_tau[i, k] = tau
+            rec_nom[i, k] = ctrls[i].nominal()
+            rec_sat[i, k] = ctrls[i].saturated
+            if adaptive:
+                rec_pe[i, k] = ctrls[i].prediction_error()
+                _, g, e = ctrls[i].estimates()
+                if g0[i] is None:
+                    g0[i] = g.copy()
+                rec_e[i, k] = e
+                rec_g[i, k] = np.linalg.norm(g - g0[i]) / np.linalg.norm(g0[i])
+            taus.append(tau)
+        plant.step(taus, period)
+    runs = []
+    tgrid = t0 + period * np.arange(n)
+    for i, p in enumerate(plans):
+        pose = robot.fk(rec_q[i], check_range=False)
+        pose_n = robot.fk(qs[i], check_range=False)
+        perr = np.linalg.norm(pose[:, :3, 3] - pose_n[:, :3, 3], axis=1)
+        rel = np.einsum("nij,nkj->nik", pose[:, :3, :3], pose_n[:, :3, :3])
+        oerr = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
+        rot = _yaw(p.base_yaw)
+        runs.append(RobotRun(
+            p.name, controller, tgrid, rec_q[i], rec_qd[i], qs[i], rec_tau[i], rec_nom[i], perr, oerr,
+            pose[:, :3, 3] @ rot.T + p.base_position, pose_n[:, :3, 3] @ rot.T + p.base_position, rec_sat[i],
+            None if rec_pe is None else rec_pe[i], None if rec_e is None else rec_e[i],
+            None if rec_g is None else rec_g[i]))
+    plan_c = exec_c = None
+    if m >= 2:
+        plan_c, exec_c = math.inf, math.inf
+        for a in range(m):
+            for b in range(a + 1, m):
+                rr = plans[a].sphere_radius + plans[b].sphere_radius
+                plan_c = min(plan_c, float(np.min(np.linalg.norm(runs[a].centres_n - runs[b].centres_n, axis=1)) - rr))
+                exec_c = min(exec_c, float(np.min(np.linalg.norm(runs[a].centres - runs[b].centres, axis=1)) - rr))
+    return Simulation(controller, period, payload_kg, pick_time, runs, plan_c, exec_c)
+
+
+def thesis_line_plan(period: float = 0.01, robot: armduet.Puma560 | None = None) -> ArmPlan:
+    """The thesis's line (Table 6.1) planned by the optimal method, as an ArmPlan."""
+    robot = robot or armduet.Puma560()
+    start = [-0.14, 0.56, 0.39, 0.0, math.radians(90), math.radians(90)]
+    end = [0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)]
+    traj = armduet.plan_line(robot, start, end, period=period)
+    return ArmPlan("robot1", np.asarray(traj.q), period)

@@ -1,0 +1,269 @@
+"""An independent plant: the PUMA 560 in MuJoCo, its model file generated from
+the core's own published parameters.
+
+The MJCF is written from :class:`armduet.Puma560`'s accessors (``dh``,
+``link_masses``, ``link_coms``, ``link_inertias``, ``reflected_inertias``,
+``gravity_vector``), so MuJoCo and the core describe the same arm but compute
+its dynamics with unrelated code (MuJoCo's CRBA / RNE on its own body tree).
+
+How the parameters are passed
+-----------------------------
+* Bodies. MuJoCo puts a hinge's axis in its own body frame. Body ``link{i}``
+  is therefore DH frame i-1 turned by q_i (F_{i-1} Rz(q_i)), its hinge is its
+  z axis through its origin, and the child body sits at the constant DH part
+  S_i = Tz(d_i) Tx(a_i) Rx(alpha_i): ``pos = (a_i, 0, d_i)``,
+  ``quat = Rx(alpha_i)``. Link i's centre of mass, given in DH frame i, is
+  mapped by S_i.
+* Inertias. The published inertias are diagonal in their DH frames; MuJoCo's
+  ``<inertial diaginertia=... quat=...>`` takes principal moments plus the
+  orientation of the principal axes in the body frame, here Rx(alpha_i). No
+  product of inertia is lost.
+* MuJoCo rejects inertias that violate the triangle inequality
+  (A + B >= C). Two published ones do (CAH94, kept as published in the core):
+  link 1 is (0, 0.35, 0) kg m^2 with mass 0, and link 3 is
+  (0.066, 0.086, 0.0125) kg m^2. Link 1 only ever turns about its y axis
+  (the joint-1 axis, a principal axis), so its moments about x and z never
+  act: they are set to 0.35 (no change in the dynamics at all), and its zero
+  mass to 1e-9 kg at its origin, on the joint-1 axis (no torque at any
+  joint). Link 3 is completed by the smallest change that makes it
+  physical, I_zz 0.0125 -> 0.020 kg m^2 (``LINK3_IZZ_FIX``): this plant
+  really differs from the controller's model there, one more model error
+  the controller is not told of. The cross-check in the tests recovers the
+  published link 3 exactly by linearity of the dynamics in the inertia
+  (two MuJoCo models, I_zz = 0.020 and 0.0275, extrapolated to 0.0125).
+* Rotor inertia G^2 J_m enters as the hinge's ``armature``, which MuJoCo adds
+  to the diagonal of its mass matrix exactly as the core does.
+* Friction is off in the core's default model and absent here; gravity is
+  the core's, along -z of the world (the bases are only turned about z).
+* The payload is a body welded to link 6 at the hand frame, with a sphere's
+  inertia; its mass and inertia are changed in ``model.body_mass`` /
+  ``model.body_inertia`` while running (MuJoCo reads them at every step), so
+  a pick-up mid-move is a change of the plant the controller is not told of.
+* There are no geoms, hence no contacts; torques are applied as generalised
+  forces (``qfrc_applied``), held over each servo period while MuJoCo steps
+  with its RK4 integrator at ``timestep`` (default 1 ms, 10 steps per 10 ms period).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+import armduet
+
+#: Link 3 I_zz passed to MuJoCo (kg m^2): the published 0.0125 violates
+#: 0.066 + 0.0125 >= 0.086; 0.086 - 0.066 = 0.020 is the least change that satisfies it.
+LINK3_IZZ_FIX = 0.020
+#: Link 1 mass passed to MuJoCo (kg), at its origin on the joint-1 axis (published: 0).
+LINK1_MASS_FIX = 1e-9
+
+
+def _quat_x(angle: float) -> tuple[float, float, float, float]:
+    """MuJoCo quaternion (w, x, y, z) of Rx(angle)."""
+    return (math.cos(angle / 2), math.sin(angle / 2), 0.0, 0.0)
+
+
+def _quat_z(angle: float) -> tuple[float, float, float, float]:
+    return (math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2))
+
+
+def _rx(angle: float) -> NDArray[np.float64]:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def _fmt(values: Any) -> str:
+    return " ".join(f"{float(v):.17g}" for v in np.ravel(values))
+
+
+@dataclass
+class ArmSpec:
+    """One arm in the MuJoCo world: a name, base position (m) and yaw (rad)
+    (rotation about the world z axis, so the core's gravity holds), the
+    payload's centre (m, hand frame) and sphere radius (m)."""
+
+    name: str
+    base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+    base_yaw: float = 0.0
+    payload_com: NDArray[np.float64] = field(default_factory=lambda: np.array([0.0, 0.0, 0.05]))
+    payload_radius: float = 0.03
+
+
+def payload_inertia(mass: float, radius: float) -> NDArray[np.float64]:
+    """Inertia (kg m^2) of a uniform sphere about its centre, as a 3x3 matrix."""
+    return np.eye(3) * 0.4 * mass * radius * radius
+
+
+def core_payload(mass: float, spec: ArmSpec) -> armduet.Payload:
+    """The same payload as the MuJoCo body, for the core (hand frame)."""
+    return armduet.Payload(mass, spec.payload_com, payload_inertia(mass, spec.payload_radius))
+
+
+def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX) -> str:
+    """The MJCF ``<body>`` tree of one arm (see the module docstring)."""
+    dh = np.asarray(robot.dh)
+    masses = np.asarray(robot.link_masses)
+    coms = np.asarray(robot.link_coms)
+    inertias = np.asarray(robot.link_inertias)
+    armature = np.asarray(robot.reflected_inertias) if robot.motor_inertia else np.zeros(6)
+    n = spec.name
+    lines = [f'<body name="{n}_base" pos="{_fmt(spec.base_position)}" quat="{_fmt(_quat_z(spec.base_yaw))}">']
+    indent = 1
+    for i in range(6):
+        a, alpha, d, offset = dh[i]
+        if offset != 0.0:
+            raise armduet.ParameterError(f"dh[{i + 1}].offset = {offset}: the MJCF writer assumes zero offsets")
+        if i == 0:
+            pos, quat = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)
+        else:
+            pa, palpha, pd, _ = dh[i - 1]
+            pos, quat = (pa, 0.0, pd), _quat_x(palpha)
+        diag = np.diag(inertias[i]).copy()
+        if np.count_nonzero(inertias[i] - np.diag(diag)):
+            raise armduet.ParameterError(f"link {i + 1} inertia has products of inertia; the writer expects diagonal inertias")
+        mass = masses[i]
+        if i == 0:
+            # The joint-1 axis is link 1's y axis: x and z moments never act.
+            diag = np.array([max(diag[0], diag[1]), diag[1], max(diag[2], diag[1])])
+            mass = max(mass, LINK1_MASS_FIX)
+        if i == 2:
+            diag[2] = link3_izz
+        com = np.array([a, 0.0, d]) + _rx(alpha) @ coms[i]
+        pad = "  " * indent
+        lines.append(f'{pad}<body name="{n}_link{i + 1}" pos="{_fmt(pos)}" quat="{_fmt(quat)}">')
+        lines.append(f'{pad}  <joint name="{n}_q{i + 1}" type="hinge" axis="0 0 1" pos="0 0 0" armature="{armature[i]:.17g}" damping="0" limited="false"/>')
+        lines.append(f'{pad}  <inertial pos="{_fmt(com)}" mass="{mass:.17g}" diaginertia="{_fmt(diag)}" quat="{_fmt(_quat_x(alpha))}"/>')
+        indent += 1
+    a6, alpha6, d6, _ = dh[5]
+    pad = "  " * indent
+    # The hand frame F_6 = body link6 * S_6; the payload is fixed there.
+    lines.append(f'{pad}<body name="{n}_payload" pos="{_fmt([a6, 0.0, d6])}" quat="{_fmt(_quat_x(alpha6))}">')
+    lines.append(f'{pad}  <inertial pos="{_fmt(spec.payload_com)}" mass="1" diaginertia="1e-3 1e-3 1e-3"/>')
+    lines.append(f"{pad}</body>")
+    for i in range(6, -1, -1):
+        lines.append("  " * i + "</body>")
+    return "\n".join(lines)
+
+
+def world_mjcf(robot: armduet.Puma560, arms: list[ArmSpec], timestep: float = 1e-3, link3_izz: float = LINK3_IZZ_FIX) -> str:
+    """A MuJoCo model with every arm of ``arms`` in one world."""
+    g = np.asarray(robot.gravity_vector)
+    bodies = "\n".join(arm_mjcf(robot, s, link3_izz) for s in arms)
+    return (
+        '<mujoco model="armduet">\n'
+        f'  <option timestep="{timestep:.17g}" integrator="RK4" gravity="{_fmt(g)}"/>\n'
+        "  <worldbody>\n" + bodies + "\n  </worldbody>\n</mujoco>\n"
+    )
+
+
+class MujocoPlant:
+    """One or more PUMA 560s simulated by MuJoCo.
+
+    ``step(torques, duration)`` holds each arm's torques (N m) for
+    ``duration`` (s) in MuJoCo steps of ``timestep``; ``measure(i)`` returns
+    arm i's (q, qd), with Gaussian noise of standard deviation ``noise_q``
+    (rad) and ``noise_qd`` (rad/s) when given; ``set_payload(i, mass)`` changes
+    the mass (kg) held by arm i's hand, unknown to any controller.
+    """
+
+    def __init__(
+        self,
+        robot: armduet.Puma560 | None = None,
+        arms: list[ArmSpec] | None = None,
+        timestep: float = 1e-3,
+        noise_q: float = 0.0,
+        noise_qd: float = 0.0,
+        seed: int = 0,
+        link3_izz: float = LINK3_IZZ_FIX,
+    ) -> None:
+        import mujoco  # the plant's only dependency; imported here so the package imports without it
+
+        self._mj = mujoco
+        self.robot = robot or armduet.Puma560()
+        self.arms = arms or [ArmSpec("arm")]
+        if not (math.isfinite(timestep) and timestep > 0):
+            raise armduet.ParameterError(f"timestep must be > 0 s, got {timestep}")
+        for name, v in (("noise_q", noise_q), ("noise_qd", noise_qd)):
+            if not (math.isfinite(v) and v >= 0):
+                raise armduet.ParameterError(f"{name} must be >= 0, got {v}")
+        self.xml = world_mjcf(self.robot, self.arms, timestep, link3_izz)
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        self.data = mujoco.MjData(self.model)
+        self.noise_q, self.noise_qd = noise_q, noise_qd
+        self._rng = np.random.default_rng(seed)
+        self._dofs = []
+        self._payload_body = []
+        for s in self.arms:
+            ids = [self.model.joint(f"{s.name}_q{j + 1}").dofadr[0] for j in range(6)]
+            self._dofs.append(np.array(ids))
+            self._payload_body.append(self.model.body(f"{s.name}_payload").id)
+        for i in range(len(self.arms)):
+            self.set_payload(i, 0.0)
+        mujoco.mj_forward(self.model, self.data)
+
+    @property
+    def timestep(self) -> float:
+        return float(self.model.opt.timestep)
+
+    def set_payload(self, arm: int, mass: float) -> None:
+        """Arm ``arm``'s hand holds ``mass`` kg from now on (sphere of the spec's radius)."""
+        if not (math.isfinite(mass) and mass >= 0):
+            raise armduet.ParameterError(f"payload mass must be >= 0 kg, got {mass}")
+        b = self._payload_body[arm]
+        self.model.body_mass[b] = mass
+        self.model.body_inertia[b] = np.diag(payload_inertia(mass, self.arms[arm].payload_radius))
+
+    def set_state(self, arm: int, q: ArrayLike, qd: ArrayLike | None = None) -> None:
+        d = self._dofs[arm]
+        self.data.qpos[d] = np.asarray(q, dtype=float)
+        self.data.qvel[d] = 0.0 if qd is None else np.asarray(qd, dtype=float)
+        self._mj.mj_forward(self.model, self.data)
+
+    def state(self, arm: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """True (q, qd) of arm ``arm``."""
+        d = self._dofs[arm]
+        return self.data.qpos[d].copy(), self.data.qvel[d].copy()
+
+    def measure(self, arm: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Measured (q, qd): the true state plus the sensor noise."""
+        q, qd = self.state(arm)
+        if self.noise_q > 0:
+            q = q + self._rng.normal(0.0, self.noise_q, 6)
+        if self.noise_qd > 0:
+            qd = qd + self._rng.normal(0.0, self.noise_qd, 6)
+        return q, qd
+
+    def step(self, torques: list[ArrayLike], duration: float) -> None:
+        """Hold ``torques[i]`` on arm i for ``duration`` s (a whole number of MuJoCo steps)."""
+        n = int(round(duration / self.timestep))
+        if n < 1 or abs(n * self.timestep - duration) > 1e-9 * max(1.0, duration):
+            raise armduet.ParameterError(
+                f"duration {duration} s is not a whole number of MuJoCo steps of {self.timestep} s"
+            )
+        self.data.qfrc_applied[:] = 0.0
+        for d, tau in zip(self._dofs, torques):
+            self.data.qfrc_applied[d] = np.asarray(tau, dtype=float)
+        for _ in range(n):
+            self._mj.mj_step(self.model, self.data)
+
+    def mass_matrix(self, arm: int, q: ArrayLike) -> NDArray[np.float64]:
+        """MuJoCo's joint-space inertia of arm ``arm`` at q (kg m^2), armature included."""
+        self.set_state(arm, q)
+        full = np.zeros((self.model.nv, self.model.nv))
+        self._mj.mj_fullM(self.model, self.data, full)
+        d = self._dofs[arm]
+        return full[np.ix_(d, d)]
+
+    def inverse_dynamics(self, arm: int, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> NDArray[np.float64]:
+        """MuJoCo's inverse dynamics (mj_inverse) of arm ``arm`` (N m)."""
+        d = self._dofs[arm]
+        self.data.qpos[d] = np.asarray(q, dtype=float)
+        self.data.qvel[d] = np.asarray(qd, dtype=float)
+        self.data.qacc[:] = 0.0
+        self.data.qacc[d] = np.asarray(qdd, dtype=float)
+        self._mj.mj_inverse(self.model, self.data)
+        return self.data.qfrc_inverse[d].copy()
