@@ -13,6 +13,7 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -116,6 +117,10 @@ def _build_parser() -> argparse.ArgumentParser:
     mp.add_argument("--out", default="map_out", help="output folder (default map_out)")
     mp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
     mp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
+
+    # --- simulate (issue 6: control) ---
+    _add_simulate_parser(sub)
+    # --- end simulate ---
 
     fk = sub.add_parser("fk", help="forward kinematics of one joint vector")
     fk.add_argument("q", nargs=6, type=float, metavar="Q", help="joint angles in degrees")
@@ -295,6 +300,49 @@ def _cmd_fk(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- simulate (issue 6: control) ---
+def _add_simulate_parser(sub: Any) -> None:
+    sim = sub.add_parser(
+        "simulate",
+        help="execute a scenario's plans on MuJoCo with the adaptive controller and/or the baselines",
+        description=(
+            "Plans every robot of SCENARIO.toml, then runs all robots at once on one MuJoCo world, each "
+            "with its own controller called every servo period on measured q, qd. Each hand picks up "
+            "--payload kg at --pick-time s, which no controller is told of. If the plans' wrist spheres "
+            "collide, the later robots are delayed until they do not. Writes tracking_<controller>.csv, "
+            "summary.json (errors, torque use, sphere clearances) and figures (errors, torques, estimates)."
+        ),
+    )
+    sim.add_argument("scenario", help="scenario TOML file, or a built-in name (e.g. two_pumas_apart)")
+    sim.add_argument("--out", default="simulate_out", help="output folder (default simulate_out)")
+    sim.add_argument("--controller", choices=["adaptive", "feedforward", "pd", "computed_torque", "all"],
+                     default="all", help="controller(s) to run (default all)")
+    sim.add_argument("--payload", type=float, default=2.5, metavar="KG", help="payload picked up, unknown (default 2.5)")
+    sim.add_argument("--pick-time", type=float, default=0.0, metavar="S", help="time of the pick-up (default 0)")
+    sim.add_argument("--noise", type=float, nargs=2, default=(0.0, 0.0), metavar=("Q_RAD", "QD_RAD_S"),
+                     help="standard deviations of the joint position and velocity sensor noise (default 0 0)")
+    sim.add_argument("--no-plots", action="store_true", help="skip the figures")
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from armduet import control
+
+    kinds = list(control.CONTROLLERS) if args.controller == "all" else [args.controller]
+    _, sims, info = control.run_scenario(args.scenario, kinds, payload_kg=args.payload, pick_time=args.pick_time,
+                                         noise_q=args.noise[0], noise_qd=args.noise[1])
+    files = control.write_outputs(sims, args.out, info, plots=not args.no_plots)
+    for s in sims:
+        for r in s.robots:
+            print(f"{s.controller:16s} {r.name}: max {r.position_error.max() * 1e3:.3f} mm, "
+                  f"{np.degrees(r.orientation_error.max()):.4f} deg")
+        if s.plan_clearance is not None:
+            print(f"{'':16s} sphere clearance: planned {s.plan_clearance * 100:.2f} cm, executed "
+                  f"{s.executed_clearance * 100:.2f} cm")
+    print(f"wrote {len(files)} files to {args.out}")
+    return 0
+# --- end simulate ---
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``armduet`` command; returns the exit status."""
     parser = _build_parser()
@@ -315,6 +363,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_ik(args)
         if args.command == "fk":
             return _cmd_fk(args)
+        if args.command == "simulate":  # issue 6: control
+            return _cmd_simulate(args)
     except armduet.Error as err:
         print(f"armduet {args.command}: {type(err).__name__}: {err}", file=sys.stderr)
         return 2

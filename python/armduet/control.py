@@ -294,3 +294,104 @@ def thesis_line_plan(period: float = 0.01, robot: armduet.Puma560 | None = None)
     end = [0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)]
     traj = armduet.plan_line(robot, start, end, period=period)
     return ArmPlan("robot1", np.asarray(traj.q), period)
+
+
+def clearance(plans: list[ArmPlan], robot: armduet.Puma560 | None = None) -> float:
+    """Smallest planned wrist-sphere clearance (m), min over k and pairs of
+    |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
+    robot = robot or armduet.Puma560()
+    _, _, qs = _grid(plans, 0.0)
+    centres = []
+    for p, q in zip(plans, qs):
+        c = robot.fk(q, check_range=False)[:, :3, 3]
+        centres.append(c @ _yaw(p.base_yaw).T + p.base_position)
+    best = math.inf
+    for a in range(len(plans)):
+        for b in range(a + 1, len(plans)):
+            d = np.linalg.norm(centres[a] - centres[b], axis=1) - plans[a].sphere_radius - plans[b].sphere_radius
+            best = min(best, float(d.min()))
+    return best
+
+
+def delay_until_clear(plans: list[ArmPlan], name: str, margin: float = 0.02, max_delay: float = 5.0,
+                      robot: armduet.Puma560 | None = None) -> float:
+    """The smallest start delay (s, whole periods) of plan ``name`` that keeps
+    every planned sphere clearance >= ``margin`` (m). A stand-in for the lead's
+    conflict resolution (issue 5), used only to make the built-in scenario
+    collision-free for execution tests."""
+    idx = [p.name for p in plans].index(name)
+    base = plans[idx].start_time
+    period = plans[idx].period
+    for k in range(int(round(max_delay / period)) + 1):
+        plans[idx].start_time = base + k * period
+        if clearance(plans, robot) >= margin:
+            return k * period
+    plans[idx].start_time = base
+    raise armduet.InfeasibleError(f"no delay of {name} up to {max_delay} s gives a clearance of {margin} m")
+
+
+def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, pick_time: float = 0.0,
+                 noise_q: float = 0.0, noise_qd: float = 0.0, delays: dict[str, float] | None = None,
+                 auto_delay: bool = True, options: dict[str, Any] | None = None) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
+    """Plans a scenario, makes it collision-free by delaying the later robots
+    when ``auto_delay`` and the plans collide (see :func:`delay_until_clear`),
+    and simulates it once per controller kind."""
+    from armduet import workcell
+
+    cell = workcell.load_scenario(workcell.scenario_path(path))
+    plans = plans_from_workcell(cell.plan_all())
+    info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
+    for name, d in (delays or {}).items():
+        p = next(p for p in plans if p.name == name)
+        p.start_time += d
+        info["delays_s"][name] = d
+    if auto_delay and len(plans) > 1 and clearance(plans) < 0.0:
+        for p in plans[1:]:
+            info["delays_s"][p.name] = delay_until_clear(plans, p.name)
+    info["planned_clearance_m"] = clearance(plans) if len(plans) > 1 else None
+    sims = [simulate(plans, c, payload_kg=payload_kg, pick_time=pick_time, noise_q=noise_q, noise_qd=noise_qd,
+                     options=options) for c in controllers]
+    return plans, sims, info
+
+
+def write_outputs(sims: list[Simulation], out_dir: str, info: dict[str, Any] | None = None,
+                  plots: bool = True) -> list[str]:
+    """tracking_<controller>.csv per run (one row per servo instant and robot),
+    summary.json (metrics, clearances, inputs) and, with ``plots``, figures
+    (errors over time, torques, estimates) as PNG and SVG."""
+    import csv
+    import json
+    from pathlib import Path
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
+    written = []
+    summary = {"inputs": info or {}, "runs": [s.summary(peak) for s in sims],
+               "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
+                          "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12"}
+    for s in sims:
+        path = out / f"tracking_{s.controller}.csv"
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["robot", "k", "t", "position_error", "orientation_error"]
+                       + [f"q{i}" for i in range(1, 7)] + [f"q_n{i}" for i in range(1, 7)]
+                       + [f"tau{i}" for i in range(1, 7)] + [f"tau_n{i}" for i in range(1, 7)]
+                       + ["saturated", "prediction_error_norm"] + [f"E{i}" for i in range(1, 13)])
+            for r in s.robots:
+                for k in range(len(r.t)):
+                    pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
+                    e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
+                    w.writerow([r.name, k, f"{r.t[k]:.6f}", f"{r.position_error[k]:.9g}", f"{r.orientation_error[k]:.9g}"]
+                               + [f"{v:.12g}" for v in r.q[k]] + [f"{v:.12g}" for v in r.q_n[k]]
+                               + [f"{v:.9g}" for v in r.torque[k]] + [f"{v:.9g}" for v in r.nominal[k]]
+                               + [int(r.saturated[k]), pe] + e)
+        written.append(str(path))
+    jpath = out / "summary.json"
+    jpath.write_text(json.dumps(summary, indent=2))
+    written.append(str(jpath))
+    if plots:
+        from armduet import control_plots
+
+        written += [str(p) for p in control_plots.tracking_figures(sims, out)]
+    return written
