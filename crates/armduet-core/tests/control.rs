@@ -1,0 +1,170 @@
+//! The Chapter 5 controller and its plant: RLS identities, the RK4 plant's
+//! energy, the model Jacobians against a simulated step, and closed-loop
+//! tracking of the thesis line with an unknown 2.5 kg payload.
+
+use armduet_core::control::linearize::{discretise, perturbation_jacobians};
+use armduet_core::control::plant::sphere_payload;
+use armduet_core::control::rls::Rls;
+use armduet_core::control::*;
+use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine};
+use armduet_core::prelude::*;
+use nalgebra::{SMatrix, SVector, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn thesis_reference(period: f64) -> Vec<SetPoint> {
+    let deg = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
+    let line = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0), Orientation::Euler).unwrap();
+    let traj = plan_line(&Puma560::new(), &line, &PlanOptions::thesis(period, Method::Optimal)).unwrap();
+    let mut q = traj.q.clone();
+    // 0.2 s at rest on the end pose, so the settling after the motion counts too.
+    q.extend(std::iter::repeat_n(*traj.q.last().unwrap(), 20));
+    reference_from_positions(&q, period)
+}
+
+#[test]
+fn rls_recovers_a_known_linear_system_exactly() {
+    // x(k+1) = F x + G u + E with 4 states, 2 inputs, excited by random inputs.
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let f = SMatrix::<f64, 4, 4>::from_fn(|_, _| rng.random_range(-0.4..0.4));
+    let g = SMatrix::<f64, 4, 2>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+    let e = SVector::<f64, 4>::from_fn(|_, _| rng.random_range(-0.1..0.1));
+    let mut rls = Rls::<7, 4>::new(SMatrix::zeros(), 1e8, 1.0);
+    let mut x = SVector::<f64, 4>::zeros();
+    for _ in 0..60 {
+        let u = SVector::<f64, 2>::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let next = f * x + g * u + e;
+        let mut phi = SVector::<f64, 7>::zeros();
+        phi.fixed_rows_mut::<4>(0).copy_from(&x);
+        phi.fixed_rows_mut::<2>(4).copy_from(&u);
+        phi[6] = 1.0;
+        rls.update(&phi, &next);
+        x = next;
+    }
+    let mut truth = SMatrix::<f64, 7, 4>::zeros();
+    truth.fixed_view_mut::<4, 4>(0, 0).copy_from(&f.transpose());
+    truth.fixed_view_mut::<2, 4>(4, 0).copy_from(&g.transpose());
+    truth.fixed_view_mut::<1, 4>(6, 0).copy_from(&e.transpose());
+    // With P(0) = 1e8 I the prior's pull is 1e-8 relative; noise-free data
+    // then pins theta to ~1e-8 (observed ~1e-10).
+    let err = (rls.theta - truth).abs().max();
+    assert!(err < 1e-7, "RLS error {err:e}");
+}
+
+#[test]
+fn rls_with_forgetting_tracks_a_parameter_change() {
+    // A scalar gain that jumps from 2 to 3: rho = 0.9 forgets the old value.
+    let estimate = |rho: f64| {
+        let mut rls = Rls::<1, 1>::new(SMatrix::zeros(), 1e3, rho);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for k in 0..200 {
+            let gain = if k < 100 { 2.0 } else { 3.0 };
+            let u: f64 = rng.random_range(-1.0..1.0);
+            rls.update(&SVector::from([u]), &SVector::from([gain * u]));
+        }
+        rls.theta[0]
+    };
+    // The old data keep a weight of about rho^100 = 2.7e-5 of the new: 1e-4.
+    assert!((estimate(0.9) - 3.0).abs() < 1e-4, "{}", estimate(0.9));
+    // Without forgetting, both halves count alike: the estimate sits between.
+    assert!((estimate(1.0) - 2.5).abs() < 0.2, "{}", estimate(1.0));
+}
+
+#[test]
+fn rk4_plant_conserves_energy_without_torque_or_gravity() {
+    let mut arm = Puma560::new();
+    arm.model.gravity = Vector3::zeros();
+    let mut plant = Rk4Plant::new(arm, Payload::none(), Joints::from([0.3, -0.8, 0.5, 0.2, 0.9, -0.4]));
+    plant.qd = Joints::from([0.8, -0.6, 1.0, 1.5, -1.2, 2.0]);
+    let e0 = plant.kinetic_energy();
+    for _ in 0..100 {
+        plant.advance(&Joints::zeros(), 0.01, 10).unwrap();
+    }
+    let drift = (plant.kinetic_energy() - e0).abs() / e0;
+    // RK4 at h = 1 ms over 1 s: local error ~ (h omega)^5 with joint rates of
+    // a few rad/s, global drift ~1e-9 relative; 1e-7 leaves a wide margin
+    // while a wrong sign in any Coriolis term shows up at ~1e-2.
+    assert!(drift < 1e-7, "relative energy drift {drift:e}");
+}
+
+#[test]
+fn model_jacobians_predict_a_simulated_step() {
+    // F(0), G(0) of eq. (5.34) against the plant's own step from a perturbed
+    // state: x(1) - x_n(1) ~ F dx + G du to first order.
+    let arm = Puma560::new();
+    let period = 0.01;
+    let reference = thesis_reference(period);
+    let k = 60;
+    let sp = reference[k];
+    let un = arm.inverse_dynamics(&sp.q, &sp.qd, &sp.qdd, &Payload::none());
+    let (a, b) = perturbation_jacobians(&arm, &sp, &un, &Payload::none()).unwrap();
+    let (f, g) = discretise(&a, &b, period);
+    let dq = Joints::from([1e-4, -2e-4, 1e-4, 3e-4, -2e-4, 1e-4]);
+    let dqd = Joints::from([1e-3, 2e-3, -1e-3, 2e-3, 1e-3, -3e-3]);
+    let du = Joints::from([0.5, -1.0, 0.3, 0.05, -0.04, 0.02]);
+    let step = |q: Joints, qd: Joints, u: Joints| {
+        let mut p = Rk4Plant::new(arm.clone(), Payload::none(), q);
+        p.qd = qd;
+        p.advance(&u, period, 20).unwrap();
+        CartesianState::measure(&arm, &p.q, &p.qd)
+    };
+    let nominal_next = step(sp.q, sp.qd, un);
+    let perturbed_next = step(sp.q + dq, sp.qd + dqd, un + du);
+    let actual = perturbed_next.minus(&nominal_next);
+    let x0 = CartesianState::measure(&arm, &(sp.q + dq), &(sp.qd + dqd)).minus(&CartesianState::measure(&arm, &sp.q, &sp.qd));
+    let predicted = f * x0 + g * du;
+    let scale = actual.norm();
+    // Second-order terms: |dq|^2 ~ 1e-7 against |dx| ~ 1e-3: 1 % of the
+    // step is ample for linearisation and the truncated series of (5.34).
+    assert!((predicted - actual).norm() < 1e-2 * scale, "predicted {predicted:?}\nactual {actual:?}");
+}
+
+fn run(controller: &mut dyn Controller, payload: Payload) -> RunRecord {
+    let reference = thesis_reference(0.01);
+    let mut plant = Rk4Plant::new(Puma560::new(), payload, reference[0].q);
+    run_closed_loop(&mut plant, controller, &reference, 0.01, 10, &[]).unwrap()
+}
+
+#[test]
+fn adaptive_tracks_the_thesis_line_with_an_unknown_payload() {
+    let puma = Puma560::new();
+    let payload = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
+    let mut adaptive = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();
+    let a = run(&mut adaptive, payload);
+    let mut ct = ComputedTorque::new(puma.clone(), Payload::none(), 20.0, 1.0).unwrap();
+    let c = run(&mut ct, payload);
+    // The targets at T = 10 ms: 1 mm, 0.1 deg (observed 0.49 mm, 0.062 deg).
+    assert!(a.max_position_error() < 1e-3, "max {} mm", a.max_position_error() * 1e3);
+    assert!(a.max_orientation_error().to_degrees() < 0.1, "max {} deg", a.max_orientation_error().to_degrees());
+    // And >= 2x lower RMS than computed torque on the nominal model (observed ~250x).
+    assert!(a.rms_position_error() * 2.0 < c.rms_position_error());
+    assert!(a.saturated.iter().all(|&m| m == 0));
+    // The identification's one-step prediction of the position rows ends
+    // well below the first period's disturbance (0.2 mm).
+    let pe = adaptive.prediction_error();
+    assert!(Vector3::new(pe[0], pe[1], pe[2]).norm() < 2e-5, "{pe:?}");
+}
+
+#[test]
+fn fixed_model_one_step_control_is_worse_than_adaptive() {
+    // The same law without identification (F(0), G(0), E = 0) cannot cancel the payload.
+    let puma = Puma560::new();
+    let payload = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
+    let mut fixed = AdaptiveController::new(puma.clone(), AdaptiveOptions { adapt: false, ..AdaptiveOptions::for_period(0.01) }).unwrap();
+    let mut adaptive = AdaptiveController::new(puma, AdaptiveOptions::for_period(0.01)).unwrap();
+    let f = run(&mut fixed, payload);
+    let a = run(&mut adaptive, payload);
+    assert!(a.rms_position_error() * 3.0 < f.rms_position_error(), "{} vs {}", a.rms_position_error(), f.rms_position_error());
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let puma = Puma560::new();
+    let mut c = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();
+    let sp = thesis_reference(0.01)[0];
+    let mut q = sp.q;
+    q[2] = f64::NAN;
+    assert!(matches!(c.step(&sp, &q, &Joints::zeros()), Err(Error::NonFinite { name: "q", index: 2, .. })));
+    let bad = AdaptiveOptions { rho: 1.5, ..AdaptiveOptions::for_period(0.01) };
+    assert!(matches!(AdaptiveController::new(puma, bad), Err(Error::InvalidParameter { .. })));
+}
