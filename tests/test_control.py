@@ -43,10 +43,11 @@ def test_identification_converges(runs):
     pe = np.linalg.norm(r.prediction_error[:, :3], axis=1)
     # The first prediction (k = 1) misses the payload's whole first-period
     # effect (0.20 mm); after the start-up (k >= 40) the position rows predict
-    # to 14 um RMS (observed), the rest being the motion's changing
-    # linearisation that rho = 0.98 keeps tracking: assert a tenfold drop.
+    # to 23 um RMS (observed; 14 um without the trace bound, which keeps the
+    # gain up to follow later changes), the rest being the motion's changing
+    # linearisation that rho = 0.98 keeps tracking: assert a fivefold drop.
     assert pe[1] > 1e-4
-    assert np.sqrt(np.mean(pe[40:] ** 2)) < 0.1 * pe[1], pe[40:].max()
+    assert np.sqrt(np.mean(pe[40:] ** 2)) < 0.2 * pe[1], pe[40:].max()
     # The bias estimate E absorbs the payload: its velocity rows are far from 0.
     assert np.abs(r.bias[-1, 6:9]).max() > 1e-3
 
@@ -117,3 +118,17 @@ def test_simulate_cli_writes_its_files(tmp_path):
     rows = (out / "tracking_adaptive.csv").read_text().splitlines()
     assert rows[0].startswith("robot,k,t,position_error")
     assert len(rows) > 300
+
+
+def test_example_03_prints_the_study():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "03_adaptive_control.py"
+    out = subprocess.run([sys.executable, str(path)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    first = next(line for line in out.stdout.splitlines() if line.startswith("| adaptive (defaults)"))
+    cells = [c.strip() for c in first.strip("|").split("|")]
+    assert float(cells[1]) <= 1.0 and float(cells[3]) <= 0.1
+    assert "Sensitivity to R" in out.stdout

@@ -60,7 +60,11 @@ impl AdaptiveOptions {
     /// rows and the bias free to move, the input matrix G(0) of the model
     /// trusted; on the thesis line with an unknown 2.5 kg payload this halves
     /// the start-up transient of P(0) = 1e3 I, see the sensitivity study),
-    /// rho = 0.98, Q weighting
+    /// rho = 0.98, trace P bounded by 1e4 (P(0) has trace 1.3e4, so the
+    /// bound is active from the start: P keeps a floor in the always-excited
+    /// bias direction and the identification stays fast enough to follow a
+    /// payload picked up mid-move; without it, max error 1.42 mm instead of
+    /// 0.64 mm for 2.5 kg picked at 0.8 s on the thesis line), Q weighting
     /// positions by 4 / T^2 against velocities by 1, R = 1e-9.
     ///
     /// Why these weights: for one coordinate with x(k+1) = (p + T v + T^2 a/2,
@@ -81,7 +85,7 @@ impl AdaptiveOptions {
             payload: Payload::none(),
             bias_in_control: true,
             adapt: true,
-            trace_bound: Some(1e6),
+            trace_bound: Some(1e4),
         }
     }
 
