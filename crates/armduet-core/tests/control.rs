@@ -18,7 +18,7 @@ fn thesis_reference(period: f64) -> Vec<SetPoint> {
     let traj = plan_line(&Puma560::new(), &line, &PlanOptions::thesis(period, Method::Optimal)).unwrap();
     let mut q = traj.q.clone();
     // 0.2 s at rest on the end pose, so the settling after the motion counts too.
-    q.extend(std::iter::repeat_n(*traj.q.last().unwrap(), 20));
+    q.extend(std::iter::repeat(*traj.q.last().unwrap()).take(20));
     reference_from_positions(&q, period)
 }
 

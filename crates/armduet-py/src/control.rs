@@ -33,6 +33,9 @@ fn fixed<const N: usize>(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult
     Ok(out)
 }
 
+/// Three numpy matrices (or a matrix pair and a vector) returned together.
+type Arrays3<'py, A, B, C> = (Bound<'py, A>, Bound<'py, B>, Bound<'py, C>);
+
 #[derive(Debug)]
 enum Inner {
     Adaptive(Box<AdaptiveController<Puma560>>),
@@ -167,7 +170,7 @@ impl PyController {
     }
 
     /// (F (12, 12), G (12, 6), E (12,)) of eq. (5.27), adaptive only.
-    fn estimates<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+    fn estimates<'py>(&self, py: Python<'py>) -> PyResult<Arrays3<'py, PyArray2<f64>, PyArray2<f64>, PyArray1<f64>>> {
         let c = self.adaptive()?;
         let (f, g, e) = c.estimates();
         let to2 = |rows: usize, cols: usize, get: &dyn Fn(usize, usize) -> f64| {
@@ -240,7 +243,7 @@ pub(crate) fn control_reference<'py>(
     py: Python<'py>,
     q: &Bound<'py, PyAny>,
     period: f64,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<Arrays3<'py, PyArray2<f64>, PyArray2<f64>, PyArray2<f64>>> {
     if !(period.is_finite() && period > 0.0) {
         return Err(crate::errors::to_py(
             Error::InvalidParameter { name: "period".into(), detail: format!("must be finite and > 0, got {period}") },
