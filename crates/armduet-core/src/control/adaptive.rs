@@ -71,7 +71,11 @@ impl AdaptiveOptions {
     /// v + T a), minimising q_p p(k+1)^2 + q_v v(k+1)^2 over the acceleration a
     /// gives a closed loop with eigenvalues 0 and (1 - r)/(1 + r), r = q_p T^2 / (4 q_v);
     /// q_p / q_v = 4 / T^2 makes r = 1, both eigenvalues 0 (deadbeat in two
-    /// periods). R only has to keep G^T Q G + R well conditioned: the
+    /// periods). The price is robustness to a wrong input matrix: with the
+    /// true G equal to g times the model's, that loop is stable only for
+    /// g < 1.34 (1.50 at half the position weight, 1.67 at a quarter), so a
+    /// nominal payload heavier than the real one (g > 1) is the hard case,
+    /// an unknown extra payload (g < 1) the easy one. R only has to keep G^T Q G + R well conditioned: the
     /// entries of G^T Q G are about q_v T^2 |J D^-1|^2 ~ 1e-4 here.
     pub fn for_period(period: f64) -> Self {
         let qp = 4.0 / (period * period);
