@@ -168,3 +168,56 @@ fn bad_input_is_a_typed_error() {
     let bad = AdaptiveOptions { rho: 1.5, ..AdaptiveOptions::for_period(0.01) };
     assert!(matches!(AdaptiveController::new(puma, bad), Err(Error::InvalidParameter { .. })));
 }
+
+/// Counts heap allocations made by the thread that sets `COUNTING`.
+struct CountingAlloc;
+
+static ALLOCATIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+thread_local! {
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+#[test]
+fn a_control_cycle_does_not_allocate() {
+    let puma = Puma560::new();
+    let reference = thesis_reference(0.01);
+    let mut plant = Rk4Plant::new(puma.clone(), sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03), reference[0].q);
+    let mut warm = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();
+    let rec = run_closed_loop(&mut plant, &mut warm, &reference, 0.01, 10, &[]).unwrap();
+    let mut controllers: Vec<Box<dyn Controller>> = vec![
+        Box::new(AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap()),
+        Box::new(Feedforward::new(puma.clone(), Payload::none())),
+        Box::new(JointPd::tuned(puma.clone(), Payload::none(), &reference[0].q, 20.0, 1.0).unwrap()),
+        Box::new(ComputedTorque::new(puma, Payload::none(), 20.0, 1.0).unwrap()),
+    ];
+    // The counter sees this thread's allocations (so the zeros below can fail).
+    COUNTING.with(|f| f.set(true));
+    std::hint::black_box(vec![1.0f64; 8]);
+    COUNTING.with(|f| f.set(false));
+    assert!(ALLOCATIONS.load(std::sync::atomic::Ordering::Relaxed) > 0);
+    for c in controllers.iter_mut() {
+        ALLOCATIONS.store(0, std::sync::atomic::Ordering::Relaxed);
+        COUNTING.with(|f| f.set(true));
+        // Every step, the first one (which starts the identification) included.
+        for k in 0..reference.len() {
+            std::hint::black_box(c.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
+        }
+        COUNTING.with(|f| f.set(false));
+        assert_eq!(ALLOCATIONS.load(std::sync::atomic::Ordering::Relaxed), 0, "{} allocated", c.name());
+    }
+}
