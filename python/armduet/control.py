@@ -104,8 +104,9 @@ class RobotRun:
             "rms_torque_Nm": np.sqrt(np.mean(self.torque**2, axis=0)).tolist(),
             "max_torque_over_peak": float(np.max(np.abs(self.torque) / peak)),
             "saturated_periods": int(np.count_nonzero(self.saturated)),
-            "final_prediction_error_rms": None if self.prediction_error is None else float(
-                np.sqrt(np.mean(self.prediction_error[-20:] ** 2))),
+            # RMS over the last 20 periods of the position rows' one-step prediction error (mm).
+            "final_prediction_error_position_mm": None if self.prediction_error is None else float(
+                np.sqrt(np.mean(np.sum(self.prediction_error[-20:, :3] ** 2, axis=1))) * 1e3),
         }
 
 
