@@ -25,6 +25,9 @@ __all__ = [
     "InfeasibleError",
     "ConflictError",
     "resolve_conflict",
+    "Controller",
+    "control_reference",
+    "control_operation_counts",
     "CollisionMap",
     "detect_spheres",
     "detect_swept",
@@ -425,3 +428,60 @@ def resolve_conflict(
     """Section 4.4 for one yielding robot against another robot's track (world, m, s) or assumed windows
     (t_start, t_end, length_start, length_end in s and m); every alternative planned, swept-checked and
     verified; "no solution" is an answer (chosen None, reason), not an exception."""
+
+# ----------------------------------------------------------------------------- control (control.rs)
+
+@final
+class Controller:
+    """A joint-torque controller for one PUMA 560, stepped once per servo period T (s): "adaptive"
+    (Chapter 5), "feedforward", "pd" or "computed_torque". ``payload`` is what it believes the hand holds."""
+
+    def __new__(
+        cls,
+        kind: str,
+        period: float,
+        robot: Puma560 | None = None,
+        payload: Payload | None = None,
+        *,
+        q0: ArrayLike | None = None,
+        omega: float = 20.0,
+        zeta: float = 1.0,
+        sigma: float | None = None,
+        sigma_blocks: ArrayLike | None = None,
+        rho: float | None = None,
+        q: ArrayLike | None = None,
+        r: ArrayLike | None = None,
+        bias_in_control: bool = True,
+        adapt: bool = True,
+        trace_bound: float | None = None,
+    ) -> Controller: ...
+    @property
+    def name(self) -> str:
+        """The controller's kind."""
+    def step(self, q_n: ArrayLike, qd_n: ArrayLike, qdd_n: ArrayLike, q: ArrayLike, qd: ArrayLike) -> NDArray[np.float64]:
+        """Torques (6,) N m for set point (q_n, qd_n, qdd_n) and measured (q, qd), rad and rad/s."""
+    def nominal(self) -> NDArray[np.float64]:
+        """The last step's nominal (feedforward) torques (6,) N m."""
+    @property
+    def saturated(self) -> int:
+        """Bit mask of the joints the torque envelope clipped in the last step."""
+    def estimates(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Adaptive only: the identified F (12, 12), G (12, 6) and bias E (12,)."""
+    def prediction_error(self) -> NDArray[np.float64]:
+        """Adaptive only: the one-step prediction error of the perturbation model (12,)."""
+    def state_error(self) -> NDArray[np.float64]:
+        """Adaptive only: the Cartesian state error (12,): m, rad, m/s, rad/s."""
+    def covariance_trace(self) -> float:
+        """Adaptive only: trace of the RLS covariance P."""
+    @property
+    def ill_conditioned_steps(self) -> int:
+        """Steps whose control solve was ill-conditioned."""
+    def reset(self) -> None:
+        """Back to the initial estimates and covariance."""
+
+def control_reference(q: ArrayLike, period: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Set-point q, qd, qdd (N, 6) for a planned q (N, 6) rad at period T (s), by central differences."""
+
+def control_operation_counts() -> dict[str, Any]:
+    """Multiplications and additions per stage of one control cycle, ours beside Table 5.1's."""
+

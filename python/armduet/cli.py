@@ -14,7 +14,6 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
