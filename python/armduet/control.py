@@ -314,41 +314,37 @@ def clearance(plans: list[ArmPlan], robot: armduet.Puma560 | None = None) -> flo
     return best
 
 
-def delay_until_clear(plans: list[ArmPlan], name: str, margin: float = 0.02, max_delay: float = 5.0,
-                      robot: armduet.Puma560 | None = None) -> float:
-    """The smallest start delay (s, whole periods) of plan ``name`` that keeps
-    every planned sphere clearance >= ``margin`` (m). A stand-in for the lead's
-    conflict resolution (issue 5), used only to make the built-in scenario
-    collision-free for execution tests."""
-    idx = [p.name for p in plans].index(name)
-    base = plans[idx].start_time
-    period = plans[idx].period
-    for k in range(int(round(max_delay / period)) + 1):
-        plans[idx].start_time = base + k * period
-        if clearance(plans, robot) >= margin:
-            return k * period
-    plans[idx].start_time = base
-    raise armduet.InfeasibleError(f"no delay of {name} up to {max_delay} s gives a clearance of {margin} m")
-
-
 def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, pick_time: float = 0.0,
                  noise_q: float = 0.0, noise_qd: float = 0.0, delays: dict[str, float] | None = None,
-                 auto_delay: bool = True, options: dict[str, Any] | None = None) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
-    """Plans a scenario, makes it collision-free by delaying the later robots
-    when ``auto_delay`` and the plans collide (see :func:`delay_until_clear`),
-    and simulates it once per controller kind."""
-    from armduet import workcell
+                 resolve: bool = True, options: dict[str, Any] | None = None) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
+    """Plans a scenario, resolves the conflict of its two robots when their
+    plans collide (:func:`armduet.resolution.resolve`, when ``resolve``), and
+    simulates the resulting plans once per controller kind. ``delays`` (s by
+    robot name) shift robots' starts further, after resolution.
+
+    Raises :class:`armduet.ConflictError` when the plans collide and no
+    resolution exists under the scenario's rules."""
+    from armduet import resolution, workcell
 
     cell = workcell.load_scenario(workcell.scenario_path(path))
-    plans = plans_from_workcell(cell.plan_all())
+    timed = cell.plan_all()
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
+    moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]
+    if resolve and (len(moving) == 2 or cell.resolve.windows):
+        res = resolution.resolve(cell, timed)
+        if res.attempts and res.attempts[0].conflict:
+            res.require()
+            d = res.decision
+            alt = d.alternatives[d.chosen]
+            info["resolution"] = {"yielding": d.yielding, "case": d.case, "strategy": alt.strategy,
+                                  "start_delay_s": alt.start_delay, "arrival_s": alt.arrival,
+                                  "planned_swept_margin_m": [p["swept_min_margin_m"] for p in res.check["pairs"]]}
+        timed = res.final
+    plans = plans_from_workcell(timed)
     for name, d in (delays or {}).items():
         p = next(p for p in plans if p.name == name)
         p.start_time += d
         info["delays_s"][name] = d
-    if auto_delay and len(plans) > 1 and clearance(plans) < 0.0:
-        for p in plans[1:]:
-            info["delays_s"][p.name] = delay_until_clear(plans, p.name)
     info["planned_clearance_m"] = clearance(plans) if len(plans) > 1 else None
     sims = [simulate(plans, c, payload_kg=payload_kg, pick_time=pick_time, noise_q=noise_q, noise_qd=noise_qd,
                      options=options) for c in controllers]

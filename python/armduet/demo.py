@@ -1,12 +1,19 @@
-"""``armduet demo``: the built-in thesis scenario, end to end as far as armduet goes today.
+"""``armduet demo``: the built-in thesis scenario, end to end.
 
 1. The robot model at the thesis start pose: every inverse-kinematics solution
    with its flags, the Jacobian's condition number and the gravity torques.
 2. The thesis line (Table 6.1) planned by both methods at T = 10 ms, each
    verified independently; trajectory files, summaries and Figs. 6.1-6.7.
 3. The built-in two-robot cell (``scenarios/two_pumas_table.toml``): both
-   robots planned, their wrist-sphere conflict detected and the collision
-   map (Section 4.3.3) written and plotted.
+   robots planned, their wrist-sphere conflict detected, the collision map
+   (Section 4.3.3), the conflict resolved (Section 4.4) and the result
+   verified again (verifier and swept check).
+4. Both robots executing the resolved plans on the MuJoCo plant under the
+   adaptive controller of Chapter 5 and under computed torque, each hand
+   picking up 2.5 kg the controllers are not told of; hand errors and the
+   wrist-sphere clearance during execution.
+5. The report: one self-contained HTML file with the figures, the thesis's
+   tables beside ours and the 3D view.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ import json
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -59,27 +67,90 @@ def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
         plots.joint_figures(traj, out / f"figures_{method}")
 
 
-def _two_robots(out: Path) -> None:
-    from armduet import plots, workcell
+def _two_robots(out: Path) -> tuple[Any, Any]:
+    from armduet import plots, resolution, workcell
 
     scenario = resources.files("armduet") / "scenarios" / "two_pumas_table.toml"
     cell = workcell.load_scenario(Path(str(scenario)))
-    rep = workcell.map_report(cell, "robot1", "robot2")
-    a, b = rep["plans"]
-    det = rep["detection"]
+    plans = cell.plan_all()
+    a, b = plans["robot1"], plans["robot2"]
+    det = workcell.detect(a, b)
+    cmap = workcell.collision_map(a, b)
+    curve = workcell.curve_on_grid(a, b)
     verified = all(t.summary()["verification"]["passed"] for plan in (a, b) for t in plan.trajectories)
     print(f"3. {cell.name}: robot1 {a.end - a.start:.2f} s, robot2 {b.end - b.start:.2f} s "
           f"(both verified: {'yes' if verified else 'NO'})")
     if det["collides"]:
         print(f"   their wrist spheres collide from t = {det['first_collision_time']:.2f} s to "
               f"{det['last_collision_time']:.2f} s (minimum margin {det['min_margin'] * 1e3:.0f} mm)")
-    for i, (ks, ke, ls, le) in enumerate(np.asarray(rep["map"].windows)):
+    for i, (ks, ke, ls, le) in enumerate(np.asarray(cmap.windows)):
         print(f"   collision map region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, "
               f"l_s = {ls * 100:.1f} cm, l_e = {le * 100:.1f} cm")
-    workcell.write_json(out / "map.json", {"workcell": cell.describe(), "map": rep["map"].to_dict(),
-                                           "curve_m": rep["curve"], "curve_check": rep["curve_check"]})
-    plots.collision_map_figure(rep["map"], cell.period, out, curve=rep["curve"], name="map",
+    workcell.write_json(out / "map.json", {"workcell": cell.describe(), "map": cmap.to_dict(),
+                                           "curve_m": curve, "curve_check": cmap.check_curve(curve)})
+    plots.collision_map_figure(cmap, cell.period, out, curve=curve, name="map",
                                title="Collision map: robot1 against the path of robot2")
+    res = resolution.resolve(cell, plans)
+    res.write(out / "plan")
+    from armduet.cli import _resolution_lines
+
+    print("   " + _resolution_lines(res).replace("\n", "\n   "))
+    return cell, res
+
+
+def _control(res: Any, out: Path) -> list[Any]:
+    from armduet import control
+
+    plans = control.plans_from_workcell(res.final)
+    sims = [control.simulate(plans, kind, payload_kg=2.5) for kind in ("adaptive", "computed_torque")]
+    control.write_outputs(sims, str(out / "control"), {"scenario": "two_pumas_table (resolved)", "payload_kg": 2.5})
+    print("4. Executing the resolved plans on MuJoCo (T = 10 ms), 2.5 kg picked up at the start, unknown to the controllers:")
+    for s in sims:
+        for r in s.robots:
+            print(f"   {s.controller:16s} {r.name}: hand error max {r.position_error.max() * 1e3:6.3f} mm, "
+                  f"{np.degrees(r.orientation_error.max()):6.4f} deg; RMS {np.sqrt(np.mean(r.position_error ** 2)) * 1e3:6.3f} mm")
+        if s.plan_clearance is not None:
+            print(f"   {'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
+                  f"{s.executed_clearance * 1e3:.2f} mm")
+    return sims
+
+
+def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
+    from armduet.report import write_scenario_report
+
+    d = res.decision
+
+    def extend(rep: Any) -> None:
+        if d is not None:
+            rep.add_section("Conflict resolution (Section 4.4)",
+                            f"{d.yielding} yields (case {d.case}); every alternative its rules admit was planned, "
+                            "verified and swept-checked; the earliest admissible arrival was kept.")
+            rows = [[a.strategy, a.ok, a.arrival, a.start_delay, a.deviation * 100 if a.ok else None,
+                     None if a.margin is None else a.margin * 1e3, a.admissible,
+                     (a.error or a.inadmissible or "")[:160]] for a in d.alternatives]
+            rep.add_table("Alternatives", ["strategy", "planned", "arrival (s)", "start delay (s)", "deviation (cm)",
+                                           "swept margin (mm)", "admissible", "why not"], rows,
+                          formats=[None, None, ".2f", ".2f", ".1f", ".2f", None, None])
+        if sims:
+            from armduet import control_plots
+
+            rep.add_section("Execution under control (Chapter 5)",
+                            "The resolved plans executed on the MuJoCo plant, each hand picking up 2.5 kg at the start "
+                            "that the controllers are not told of.")
+            rows = []
+            for s in sims:
+                for r in s.robots:
+                    rows.append([s.controller, r.name, r.position_error.max() * 1e3, np.sqrt(np.mean(r.position_error ** 2)) * 1e3,
+                                 np.degrees(r.orientation_error.max())])
+            rep.add_table("Hand tracking errors", ["controller", "robot", "max position (mm)", "RMS position (mm)",
+                                                   "max orientation (deg)"], rows, formats=[None, None, ".3f", ".3f", ".4f"])
+            for p in control_plots.tracking_figures(sims, out / "control"):
+                if p.suffix == ".svg" and p.stem.startswith("errors_"):
+                    rep.add_figure(p, f"Hand errors over time: {p.stem[len('errors_'):]}")
+
+    return write_scenario_report(cell, out, resolved=res.final if res.solved else None,
+                                 resolved_note=f"The plans after conflict resolution: {d.yielding} yields (case {d.case})."
+                                 if d is not None else "", hook=extend, quiet=True)
 
 
 def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Path = "armduet_demo") -> int:
@@ -90,6 +161,9 @@ def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Pat
     print(f"armduet {armduet.__version__}: the thesis scenario")
     _model(robot, pose_m_deg, payload_kg)
     _lines(robot, pose_m_deg, out)
-    _two_robots(out)
-    print(f"wrote trajectories, summaries, figures and the collision map to {out.resolve()}")
-    return 0
+    cell, res = _two_robots(out)
+    sims = _control(res, out) if res.solved else []
+    report = _report(cell, res, sims, out)
+    print(f"5. Report: {report.resolve()} (self-contained; open it in a browser)")
+    print(f"wrote trajectories, decisions, tracking data and figures to {out.resolve()}")
+    return 0 if res.solved and res.check["passed"] else 1
