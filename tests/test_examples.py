@@ -24,3 +24,22 @@ def test_01_thesis_line() -> None:
 def test_02_stationary_robot() -> None:
     text = run("02_stationary_robot.py")
     assert text.count(" yes ") == 6 and " NO " not in text
+
+
+def test_04_section_6_4(tmp_path: Path) -> None:
+    out = subprocess.run([sys.executable, str(EXAMPLES / "04_section_6_4.py"), str(tmp_path)], capture_output=True,
+                         text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert "TS curve inside the box at 0 servo instants; TS verified: True; delay verified: True" in text
+    assert "pure delay arrives earlier than speed reduction" in text
+    assert (tmp_path / "section_6_4_collision_map.svg").exists()
+
+
+def test_05_conflict_resolution(tmp_path: Path) -> None:
+    out = subprocess.run([sys.executable, str(EXAMPLES / "05_conflict_resolution.py"), str(tmp_path)], capture_output=True,
+                         text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.count("-> PASSED") == 2
+    assert "chosen: delay_at_start" in out.stdout and "chosen: path_modification" in out.stdout
+    assert (tmp_path / "case1_delay" / "decision.json").exists()
