@@ -27,8 +27,15 @@ def test_demo_runs_the_thesis_scenario(tmp_path: Path) -> None:
     assert "cond(J)" in out.stdout
     assert "optimal   162 set points, 1.61 s" in out.stdout and "verified yes" in out.stdout
     assert "collision map region 1" in out.stdout
-    for name in ("line_optimal.csv", "line_thesis_summary.json", "map.png", "figures_thesis/joint4.png"):
+    # End to end: the conflict resolved and re-checked, executed under control, the report written.
+    assert "case 2: robot2 yields by" in out.stdout and "PASSED" in out.stdout
+    assert "adaptive         robot1: hand error max" in out.stdout and "wrist-sphere clearance" in out.stdout
+    assert "5. Report:" in out.stdout
+    for name in ("line_optimal.csv", "line_thesis_summary.json", "map.png", "figures_thesis/joint4.png",
+                 "plan/decision.json", "plan/robot2.csv", "control/summary.json", "report.html"):
         assert (tmp_path / "demo" / name).exists(), name
+    html = (tmp_path / "demo" / "report.html").read_text()
+    assert "Conflict resolution (Section 4.4)" in html and "Hand tracking errors" in html
 
 
 def test_errors_exit_2_with_a_message() -> None:

@@ -191,3 +191,21 @@ def test_the_map_after_resolution_is_clear(resolved: dict) -> None:
     before = maps["before"]["map"].check_curve(maps["before"]["curve"])
     after = maps["after"]["map"].check_curve(maps["after"]["curve"])
     assert before["touches"] and not after["touches"]
+
+
+def test_the_report_shows_the_resolution_and_table_6_7(resolved: dict, tmp_path: Path) -> None:
+    from armduet.report import Report, sections
+
+    rep = Report("resolution")
+    sections.add_resolution(rep, resolved["section_6_4"])
+    sections.add_resolution(rep, resolved["case4_other_yields"])
+    rep.write(tmp_path / "r.html")
+    tables = {t["title"]: t for t in json.loads((tmp_path / "r.tables.json").read_text())}
+    t67 = next(t for title, t in tables.items() if title.startswith("Table 6.7"))
+    points = [r[0] for r in t67["rows"]]
+    # Procedure TS with l_s split once: two rest-to-rest segments, a break point in each.
+    assert points.count("Break point (ACC-DEC)") == 2 and points[-1] == "Final point"
+    # The thesis's first break point is at 0.42 s; ours within two periods.
+    assert abs(t67["rows"][1][-1] - 0.42) <= 0.02 + 1e-9 and t67["thesis"][1] is not None
+    # Case 4: both attempts are listed, robot 2's empty of alternatives but for the original plan.
+    assert any("robot1 yielding (case 1)" in title for title in tables)

@@ -371,12 +371,24 @@ def _resolution_lines(res: Any) -> str:
 
 # --- report (issue 7: the report and 3D view) -----------------------------------------------
 def _cmd_report(args: argparse.Namespace) -> int:
-    from armduet import workcell
-    from armduet.report import write_scenario_report
+    from armduet import resolution, workcell
+    from armduet.report import sections, write_scenario_report
 
     cell = workcell.load_scenario(workcell.scenario_path(args.scenario))
-    path = write_scenario_report(cell, args.out, moving=args.moving, other=args.other,
-                                 thesis_tables=not args.no_thesis_tables, quiet=True if args.quiet else None)
+    plans = cell.plan_all()
+    moving = [n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)]
+    res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) == 2 and len(moving) == 2)) else None
+    d = res.decision if res is not None else None
+
+    def extend(rep: Any) -> None:
+        if res is not None:
+            sections.add_resolution(rep, res)
+
+    resolved = res.final if res is not None and res.solved and d is not None and d.keeping is not None else None
+    note = f"The plans after conflict resolution: {d.yielding} yields (case {d.case})." if d is not None else ""
+    path = write_scenario_report(cell, args.out, moving=args.moving, other=args.other, resolved=resolved,
+                                 resolved_note=note, hook=extend, thesis_tables=not args.no_thesis_tables,
+                                 quiet=True if args.quiet else None)
     size = path.stat().st_size / 1e6
     print(f"{cell.name}: wrote {path} ({size:.1f} MB, self-contained; open it in a browser) and its figures in "
           f"{path.parent / 'figures'}")
@@ -433,13 +445,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     _, sims, info = control.run_scenario(args.scenario, kinds, payload_kg=args.payload, pick_time=args.pick_time,
                                          noise_q=args.noise[0], noise_qd=args.noise[1])
     files = control.write_outputs(sims, args.out, info, plots=not args.no_plots)
-    for s in sims:
-        for r in s.robots:
-            print(f"{s.controller:16s} {r.name}: max {r.position_error.max() * 1e3:.3f} mm, "
-                  f"{np.degrees(r.orientation_error.max()):.4f} deg")
-        if s.plan_clearance is not None:
-            print(f"{'':16s} sphere clearance: planned {s.plan_clearance * 100:.2f} cm, executed "
-                  f"{s.executed_clearance * 100:.2f} cm")
+    if "resolution" in info:
+        r = info["resolution"]
+        print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
+    print("\n".join(control.describe_runs(sims)))
     print(f"wrote {len(files)} files to {args.out}")
     return 0
 # --- end simulate ---

@@ -351,6 +351,21 @@ def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, 
     return plans, sims, info
 
 
+def describe_runs(sims: list[Simulation]) -> list[str]:
+    """One line per robot and controller (hand errors, max and RMS) and one per
+    run for the wrist-sphere clearance, planned and executed."""
+    lines = []
+    for s in sims:
+        for r in s.robots:
+            lines.append(f"{s.controller:16s} {r.name}: hand error max {r.position_error.max() * 1e3:6.3f} mm, "
+                         f"{np.degrees(r.orientation_error.max()):6.4f} deg; RMS "
+                         f"{np.sqrt(np.mean(r.position_error ** 2)) * 1e3:6.3f} mm")
+        if s.plan_clearance is not None:
+            lines.append(f"{'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
+                         f"{s.executed_clearance * 1e3:.2f} mm")
+    return lines
+
+
 def write_outputs(sims: list[Simulation], out_dir: str, info: dict[str, Any] | None = None,
                   plots: bool = True) -> list[str]:
     """tracking_<controller>.csv per run (one row per servo instant and robot),

@@ -105,32 +105,17 @@ def _control(res: Any, out: Path) -> list[Any]:
     sims = [control.simulate(plans, kind, payload_kg=2.5) for kind in ("adaptive", "computed_torque")]
     control.write_outputs(sims, str(out / "control"), {"scenario": "two_pumas_table (resolved)", "payload_kg": 2.5})
     print("4. Executing the resolved plans on MuJoCo (T = 10 ms), 2.5 kg picked up at the start, unknown to the controllers:")
-    for s in sims:
-        for r in s.robots:
-            print(f"   {s.controller:16s} {r.name}: hand error max {r.position_error.max() * 1e3:6.3f} mm, "
-                  f"{np.degrees(r.orientation_error.max()):6.4f} deg; RMS {np.sqrt(np.mean(r.position_error ** 2)) * 1e3:6.3f} mm")
-        if s.plan_clearance is not None:
-            print(f"   {'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
-                  f"{s.executed_clearance * 1e3:.2f} mm")
+    print("   " + "\n   ".join(control.describe_runs(sims)))
     return sims
 
 
 def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
-    from armduet.report import write_scenario_report
+    from armduet.report import sections, write_scenario_report
 
     d = res.decision
 
     def extend(rep: Any) -> None:
-        if d is not None:
-            rep.add_section("Conflict resolution (Section 4.4)",
-                            f"{d.yielding} yields (case {d.case}); every alternative its rules admit was planned, "
-                            "verified and swept-checked; the earliest admissible arrival was kept.")
-            rows = [[a.strategy, a.ok, a.arrival, a.start_delay, a.deviation * 100 if a.ok else None,
-                     None if a.margin is None else a.margin * 1e3, a.admissible,
-                     (a.error or a.inadmissible or "")[:160]] for a in d.alternatives]
-            rep.add_table("Alternatives", ["strategy", "planned", "arrival (s)", "start delay (s)", "deviation (cm)",
-                                           "swept margin (mm)", "admissible", "why not"], rows,
-                          formats=[None, None, ".2f", ".2f", ".1f", ".2f", None, None])
+        sections.add_resolution(rep, res)
         if sims:
             from armduet import control_plots
 

@@ -95,40 +95,37 @@ impl Cell {
     }
 }
 
-#[test]
-fn built_in_cell_resolves_by_passing_the_settled_robot() {
-    let cell = Cell::new();
+/// The built-in cell (`two_pumas_table`): robot 1 on the thesis line, robot 2
+/// reaching across the table; both optimal at 10 ms. Robot 2 yields.
+fn built_in_cell(cell: &Cell) -> (Trajectory, MovingRobot, PlanOptions) {
     let options = PlanOptions::thesis(0.01, Method::Optimal);
     let r1 = plan_line(&cell.puma, &thesis_line(), &options).unwrap();
     let line2 = StraightLine::new(Vector3::new(-0.25, 0.60, 0.36), deg(0.0, 90.0, 90.0), Vector3::new(0.20, 0.55, 0.46), deg(0.0, 90.0, 90.0), Orientation::Euler).unwrap();
     let r2 = plan_line(&cell.puma, &line2, &options).unwrap();
     let (track, path, dev) = cell.track(&r1, &Pose::identity(), 0.0);
-    let obstacle = MovingRobot::new(track, path, cell.r, dev, cell.r, 1e-3).unwrap();
-    let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options: options.clone(), start_time: 0.0 };
-    for (rules, what) in [
-        (Rules { may_retime: true, may_change_path: true, ..Rules::default() }, "case 2"),
-    ] {
-        let res = resolve(&mover, &obstacle, &rules).unwrap();
-        assert!(res.conflict, "{what}");
-        assert_sound(&res, what);
-        // Robot 1 ends beside robot 2's path: no wait clears it; only the
-        // via points around robot 1's settled sphere do.
-        let chosen = &res.candidates[res.chosen.unwrap()];
-        assert_eq!(chosen.strategy, Strategy::AroundSettled, "{what}");
-        let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();
-        assert!(delay.outcome.as_ref().is_err_and(|e| e.contains("settled")), "{what}: {:?}", delay.outcome.as_ref().err());
-    }
+    (r2, MovingRobot::new(track, path, cell.r, dev, cell.r, 1e-3).unwrap(), options)
+}
+
+#[test]
+fn built_in_cell_resolves_by_passing_the_settled_robot() {
+    let cell = Cell::new();
+    let (r2, obstacle, options) = built_in_cell(&cell);
+    let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options, start_time: 0.0 };
+    let res = resolve(&mover, &obstacle, &Rules { may_retime: true, may_change_path: true, ..Rules::default() }).unwrap();
+    assert!(res.conflict);
+    assert_sound(&res, "case 2");
+    // Robot 1 ends beside robot 2's path: no wait clears it; only the via
+    // points around robot 1's settled sphere do.
+    let chosen = &res.candidates[res.chosen.unwrap()];
+    assert_eq!(chosen.strategy, Strategy::AroundSettled);
+    let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();
+    assert!(delay.outcome.as_ref().is_err_and(|e| e.contains("settled")), "{:?}", delay.outcome.as_ref().err());
 }
 
 #[test]
 fn case_four_cannot_yield() {
     let cell = Cell::new();
-    let options = PlanOptions::thesis(0.01, Method::Optimal);
-    let r1 = plan_line(&cell.puma, &thesis_line(), &options).unwrap();
-    let line2 = StraightLine::new(Vector3::new(-0.25, 0.60, 0.36), deg(0.0, 90.0, 90.0), Vector3::new(0.20, 0.55, 0.46), deg(0.0, 90.0, 90.0), Orientation::Euler).unwrap();
-    let r2 = plan_line(&cell.puma, &line2, &options).unwrap();
-    let (track, path, dev) = cell.track(&r1, &Pose::identity(), 0.0);
-    let obstacle = MovingRobot::new(track, path, cell.r, dev, cell.r, 1e-3).unwrap();
+    let (r2, obstacle, options) = built_in_cell(&cell);
     let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options, start_time: 0.0 };
     let res = resolve(&mover, &obstacle, &Rules { may_retime: false, may_change_path: false, ..Rules::default() }).unwrap();
     assert_eq!(res.case, Case::Four);

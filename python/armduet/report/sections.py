@@ -181,6 +181,38 @@ def add_location_table(rep: Report, traj: Any, title: str, thesis: list[tuple[An
     return rows
 
 
+def add_resolution(rep: Report, res: Any) -> None:
+    """The conflict-resolution section of an :class:`armduet.resolution.Resolution`:
+    who yields and why, every alternative tried (arrival, delay, deviation,
+    swept margin, admissible or why not), and, for a scenario with assumed
+    windows (Section 6.4), the time-scheduled trajectory in the layout of
+    Table 6.7 beside the thesis's."""
+    d = res.decision if res.decision is not None else (res.attempts[0] if res.attempts else None)
+    if d is None or not d.conflict:
+        return
+    if res.solved:
+        text = (f"{d.yielding} yields (case {d.case}); every alternative its rules admit was planned, verified and "
+                "checked; the earliest admissible arrival was kept.")
+    else:
+        text = f"No collision-free plan under the constraints: {res.reason}"
+    rep.add_section("Conflict resolution (Section 4.4)", text)
+    for attempt in res.attempts:
+        rows = [[a.strategy, a.ok, a.arrival, a.start_delay, a.deviation * 100 if a.ok else None,
+                 None if a.margin is None else a.margin * 1e3, a.admissible, (a.error or a.inadmissible or "")[:160]]
+                for a in attempt.alternatives]
+        if rows:
+            rep.add_table(f"Alternatives with {attempt.yielding} yielding (case {attempt.case})",
+                          ["strategy", "planned", "arrival (s)", "start delay (s)", "deviation (cm)", "swept margin (mm)",
+                           "admissible", "why not"], rows, formats=[None, None, ".2f", ".2f", ".1f", ".2f", None, None])
+    ts = next((a for a in d.alternatives if a.strategy == "speed_reduction_1" and a.ok), None)
+    if res.cell.resolve.windows and ts is not None:
+        add_location_table(
+            rep, ts.trajectory, "Table 6.7: the time-scheduled trajectory (Procedure TS, l_s split once)",
+            thesis=TV.TABLE_6_7, start_time=ts.start_time,
+            note="Ours stops at rest 1 mm short of l_s and ends exactly at rest on the final pose; the thesis joins "
+                 "the two segments without a full stop and ends with the printed relaxation.")
+
+
 def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict[str, Any]:
     """Chapter 6 beside ours: the thesis line (Table 6.1) planned by the
     thesis's method from the thesis's branch at T = 10 ms; Table 6.3 (break
