@@ -209,3 +209,67 @@ def test_the_report_shows_the_resolution_and_table_6_7(resolved: dict, tmp_path:
     assert abs(t67["rows"][1][-1] - 0.42) <= 0.02 + 1e-9 and t67["thesis"][1] is not None
     # Case 4: both attempts are listed, robot 2's empty of alternatives but for the original plan.
     assert any("robot1 yielding (case 1)" in title for title in tables)
+
+
+SWEEP_THERE_AND_BACK = """
+[scenario]
+name = "robot 1 sweeps there and back across robot 2's path"
+period = 0.01
+
+[resolve]
+yield = "{mode}"
+
+[[robot]]
+name = "robot1"
+base = {{ position = [0.0, 0.0, 0.0], euler_deg = [0.0, 0.0, 0.0] }}
+sphere_radius = 0.10
+limits = "table_6_2"
+priority = 1
+[[robot.move]]
+start = [-0.35, 0.50, 0.30, 0.0, 90.0, 90.0]
+end = [0.35, 0.50, 0.30, 0.0, 90.0, 90.0]
+[[robot.move]]
+start = [0.35, 0.50, 0.30, 0.0, 90.0, 90.0]
+end = [-0.35, 0.50, 0.30, 0.0, 90.0, 90.0]
+
+[[robot]]
+name = "robot2"
+base = {{ position = [0.0, 1.1, 0.0], euler_deg = [0.0, 0.0, 180.0] }}
+sphere_radius = 0.10
+limits = "table_6_2"
+priority = 0
+[[robot.move]]
+start = [0.0, 0.60, 0.51, 0.0, 90.0, 90.0]
+end = [0.0, 0.60, 0.0, 0.0, 90.0, 90.0]
+"""
+
+
+@pytest.mark.parametrize("mode", ["priority", "auto"])
+def test_several_regions_several_segments_and_the_auto_mode(tmp_path: Path, mode: str) -> None:
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP_THERE_AND_BACK.format(mode=mode))
+    res = resolution.resolve(workcell.load_scenario(path))
+    assert res.solved, res.reason
+    before = res.maps()["before"]["map"]
+    # Robot 1 passes robot 2's path twice: two regions of the map.
+    assert len(before.windows) >= 2
+    _independent_check(res)
+    if mode == "auto":
+        # Robot 1 has two moves, so it cannot be the yielding robot; auto says so and keeps robot 2's plan.
+        assert [a.yielding for a in res.attempts] == ["robot1", "robot2"]
+        assert not res.attempts[0].solved and "2 moves" in res.attempts[0].reason
+        assert res.decision.yielding == "robot2"
+        assert res.decision.makespan == min(a.makespan for a in res.attempts)
+
+
+def test_execution_of_the_resolved_built_in_cell_keeps_the_margin(resolved: dict) -> None:
+    from armduet import control
+
+    res = resolved["two_pumas_table"]
+    sim = control.simulate(control.plans_from_workcell(res.final), "adaptive", payload_kg=2.5)
+    errs = [r.position_error.max() for r in sim.robots]
+    # Issue 6's targets at T = 10 ms with an unknown 2.5 kg payload: 1 mm and 0.1 deg.
+    assert max(errs) <= 1e-3 and max(np.degrees(r.orientation_error.max()) for r in sim.robots) <= 0.1
+    # The spheres never come closer than the planned clearance minus both tracking errors (1e-12 m: rounding).
+    assert sim.executed_clearance >= sim.plan_clearance - sum(errs) - 1e-12
+    assert sim.executed_clearance > 0

@@ -102,6 +102,11 @@ BAD = {
     "must be a unique non-empty string": None,
     "not valid TOML": "[scenario\nperiod = 0.01\n",
     "scenario.period: must be positive": None,
+    "may_change_path: must be true or false": None,
+    "max_start_delay \\(s\\): must be >= 0": None,
+    "\\[resolve\\].yield: must be \"priority\", \"auto\" or a robot's name": None,
+    "\\[resolve\\].windows\\[0\\]: needs t start <= end": None,
+    "\\[resolve\\].max_segments: must be an integer from 1 to 64": None,
 }
 
 
@@ -125,6 +130,11 @@ def _broken(message: str) -> str:
         "flags: must be \\[ARM, ELBOW, WRIST\\]": ("priority = 1\n", "priority = 1\nflags = [1, 2, 1]\n"),
         "must be a unique non-empty string": ('name = "robot2"', 'name = "robot1"'),
         "scenario.period: must be positive": ("period = 0.01", "period = -0.01"),
+        "may_change_path: must be true or false": ("may_change_path = true", 'may_change_path = "yes"'),
+        "max_start_delay \\(s\\): must be >= 0": ("may_change_path = true", "may_change_path = true\nmax_start_delay = -0.5"),
+        "\\[resolve\\].yield: must be \"priority\", \"auto\" or a robot's name": ("[scenario]", '[resolve]\nyield = "robot3"\n\n[scenario]'),
+        "\\[resolve\\].windows\\[0\\]: needs t start <= end": ("[scenario]", "[resolve]\nwindows = [{ t = [0.9, 0.4], length = [0.0, 0.1] }]\n\n[scenario]"),
+        "\\[resolve\\].max_segments: must be an integer from 1 to 64": ("[scenario]", "[resolve]\nmax_segments = 0\n\n[scenario]"),
     }
     old, new = edits[message]
     assert old in t, message
