@@ -67,7 +67,7 @@ def test_class_members_match_both_ways() -> None:
             assert "__len__" in _stub_names(node.body), name
 
 
-def test_stubtest_checks_every_signature() -> None:
+def test_stubtest_checks_every_signature(tmp_path: Path) -> None:
     try:
         import mypy  # noqa: F401
     except ImportError:
@@ -76,7 +76,15 @@ def test_stubtest_checks_every_signature() -> None:
         pytest.skip("mypy is not installed")
     pkg_root = Path(armduet.__file__).parent.parent
     cfg = Path(__file__).with_name("stubtest.ini")
-    env = dict(os.environ, PYTHONPATH=str(pkg_root) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    env = dict(os.environ)
+    cwd = tmp_path
+    if pkg_root.name != "site-packages":
+        # A source tree (PYTHONPATH=python): mypy searches the working folder first.
+        env["PYTHONPATH"] = str(pkg_root) + os.pathsep + os.environ.get("PYTHONPATH", "")
+        cwd = pkg_root
+    # Installed: run from an empty folder, since mypy takes every module in its
+    # working folder for user code (site-packages' typing_extensions.py would
+    # shadow the library's).
     out = subprocess.run([sys.executable, "-m", "mypy.stubtest", "armduet._core", "--mypy-config-file", str(cfg)],
-                         capture_output=True, text=True, cwd=pkg_root, env=env, timeout=300)
+                         capture_output=True, text=True, cwd=cwd, env=env, timeout=300)
     assert out.returncode == 0, out.stdout + out.stderr

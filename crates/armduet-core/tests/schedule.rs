@@ -162,16 +162,23 @@ fn line_through(rng: &mut ChaCha8Rng, base: &Pose, meet: &Vector3<f64>) -> Strai
 /// random rules (cases 1-3, random start-delay limits and deadlines); the
 /// answer is a plan that is verified and clear by a swept check run here
 /// again, or a typed "no solution", never an error.
-#[test]
-fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
+/// What one worker of the property test found.
+#[derive(Default)]
+struct Tally {
+    solved: usize,
+    unsolved: usize,
+    tries: usize,
+    by_strategy: std::collections::BTreeMap<String, usize>,
+}
+
+/// `total` seeded random conflicts (seed `seed`), each resolved and checked.
+fn random_conflicts(seed: u64, total: usize, label: &str) -> Tally {
     let cell = Cell::new();
-    let mut rng = ChaCha8Rng::seed_from_u64(20261213);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     // 20 ms: the same procedures as at 10 ms on half the set points.
     let mut options = PlanOptions::thesis(0.02, Method::Optimal);
     options.max_periods = 2_000;
-    let total = cases();
-    let (mut solved, mut unsolved, mut tries) = (0, 0, 0);
-    let mut by_strategy = std::collections::BTreeMap::<String, usize>::new();
+    let Tally { mut solved, mut unsolved, mut tries, mut by_strategy } = Tally::default();
     let mut n = 0;
     while n < total {
         tries += 1;
@@ -189,7 +196,7 @@ fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
         if !before.collides() {
             continue;
         }
-        progress("random conflicts", n, total);
+        progress(label, n, total);
         n += 1;
         let obstacle = MovingRobot::new(track.clone(), path, cell.r, dev, cell.r, 1e-3).unwrap();
         let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options: options.clone(), start_time: start2 };
@@ -229,7 +236,36 @@ fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
             }
         }
     }
-    eprintln!("random conflicts: {solved} solved, {unsolved} without a solution, {tries} line pairs drawn; chosen: {by_strategy:?}");
+    Tally { solved, unsolved, tries, by_strategy }
+}
+
+/// Seeded random two-robot conflicts, split over the machine's cores (each
+/// worker has its own seed, so the set of cases depends on the worker count
+/// only through which seeds run; with 2 workers it is fixed).
+#[test]
+fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
+    let total = cases();
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 4).min(total.max(1));
+    let tallies: Vec<Tally> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|w| {
+                let share = total / workers + usize::from(w < total % workers);
+                scope.spawn(move || random_conflicts(20261213 + w as u64, share, &format!("random conflicts, worker {w}")))
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("a worker panicked; its message is above")).collect()
+    });
+    let solved: usize = tallies.iter().map(|t| t.solved).sum();
+    let unsolved: usize = tallies.iter().map(|t| t.unsolved).sum();
+    let tries: usize = tallies.iter().map(|t| t.tries).sum();
+    let mut by_strategy = std::collections::BTreeMap::<String, usize>::new();
+    for t in &tallies {
+        for (k, v) in &t.by_strategy {
+            *by_strategy.entry(k.clone()).or_default() += v;
+        }
+    }
+    assert_eq!(solved + unsolved, total);
+    eprintln!("random conflicts: {solved} solved, {unsolved} without a solution, {tries} line pairs drawn ({workers} workers); chosen: {by_strategy:?}");
     // The positive path must be exercised too (about a third of these conflicts have a solution).
     assert!(solved >= total / 5, "only {solved} of {total} solved");
 }
