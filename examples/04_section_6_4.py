@@ -55,6 +55,26 @@ def main() -> int:
           f"delay verified: {delay.verified}")
     print(f"conclusion (1) of Section 6.4: pure delay arrives {'earlier' if delay.arrival < ts.arrival else 'LATER'} "
           f"than speed reduction on l_s ({delay.arrival:.2f} s vs {ts.arrival:.2f} s), as eq. (4.34) says")
+    # Conclusion (2), on our curves (Fig. 6.38): a region that the TS curve
+    # avoids but the original crosses. For a band of lengths [lo, hi], the
+    # box runs from when the original enters the band until just before the
+    # TS curve reaches it. Pure delay of the original must clear the box.
+    extra = ts.arrival - orig.duration
+    print(f"conclusion (2): regions the TS curve avoids; TS arrives {extra:.2f} s after the original")
+    verdicts = []
+    for label, lo, hi in (("C", 0.0669, 0.0911), ("D", 0.1329, 0.1532)):
+        t_orig = float(orig.t[np.argmax(orig.length >= lo)])
+        t_ts = float(ts.trajectory.t[np.argmax(ts.trajectory.length >= lo)])
+        box = (t_orig, t_ts - T, lo, hi)
+        sub = workcell.Workcell(cell.robots, cell.period, cell.name,
+                                workcell.ResolveSettings(windows=[box], max_segments=1))
+        alt = {a.strategy: a for a in resolution.resolve(sub, res.original).decision.alternatives}["delay_at_start"]
+        better = "delay" if alt.arrival < ts.arrival else "speed reduction"
+        verdicts.append(better)
+        print(f"  region {label}: lengths {lo * 100:.2f}-{hi * 100:.2f} cm during {box[0]:.2f}-{box[1]:.2f} s; pure delay "
+              f"{alt.start_delay:.2f} s arrives {alt.arrival:.2f} s, TS {ts.arrival:.2f} s: {better} is earlier")
+    print(f"  thesis: region C by delay 1.93 s < TS 1.97 s; region D by delay 2.03 s > TS 1.97 s; "
+          f"ours: C {verdicts[0]}, D {verdicts[1]}")
     # Fig. 6.30 in our numbers: the box and both curves.
     plt = plots._pyplot()
     from matplotlib.patches import Rectangle

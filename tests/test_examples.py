@@ -33,6 +33,8 @@ def test_04_section_6_4(tmp_path: Path) -> None:
     text = out.stdout
     assert "TS curve inside the box at 0 servo instants; TS verified: True; delay verified: True" in text
     assert "pure delay arrives earlier than speed reduction" in text
+    # Conclusion (2): for region C the thesis and we find the delay earlier.
+    assert "region C:" in text and text.split("region C:")[1].split("\n")[0].endswith("delay is earlier")
     assert (tmp_path / "section_6_4_collision_map.svg").exists()
 
 
