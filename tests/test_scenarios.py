@@ -29,7 +29,7 @@ def test_scenario_runs_and_verifies(name: str, resolved_scenario) -> None:
             v = traj.summary()["verification"]
             assert v["passed"], (name, v["violations"][:3])
     moving = [n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)]
-    if cell.resolve.windows or (len(plans) == 2 and len(moving) == 2):
+    if cell.resolve.windows or (len(plans) == 2 and moving):
         res = resolved_scenario(name)[2]
         assert res.solved, res.reason
         assert res.check["passed"], res.check

@@ -377,7 +377,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     cell = workcell.load_scenario(workcell.scenario_path(args.scenario))
     plans = cell.plan_all()
     moving = [n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)]
-    res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) == 2 and len(moving) == 2)) else None
+    res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) == 2 and moving)) else None
     d = res.decision if res is not None else None
 
     def extend(rep: Any) -> None:

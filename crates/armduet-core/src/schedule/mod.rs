@@ -572,7 +572,17 @@ pub fn resolve<A: Arm + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occupancy,
 
     // Time scheduling: in cases 1 and 2, and in case 3 when its deadline
     // leaves slack beyond the original arrival (judged against the deadline).
-    if rules.may_retime || rules.deadline.is_some_and(|d| d > original_arrival + 1e-9) {
+    // Against an obstacle that no longer moves, no timing can help.
+    let timing = rules.may_retime || rules.deadline.is_some_and(|d| d > original_arrival + 1e-9);
+    if timing && settle <= mover.start_time {
+        candidates.push(Candidate {
+            strategy: Strategy::DelayAtStart,
+            outcome: Err(format!(
+                "the other robot is at rest from {settle:.2} s, before this robot starts ({:.2} s): no timing avoids it, only a path change can",
+                mover.start_time
+            )),
+        });
+    } else if timing {
         // OM1: the original plan, later.
         candidates.push(Candidate { strategy: Strategy::DelayAtStart, outcome: ctx.timed(original, Wait::Start, None, None)? });
         // Procedure TS (and OM2, OM3): l_s in i segments, i = 1 .. δ4.
