@@ -36,7 +36,7 @@ fn assert_sound(r: &Resolution, what: &str) {
     assert!(p.admissible, "{what}: {:?}", p.inadmissible);
 }
 
-fn planned<'a>(r: &'a Resolution, strategy: Strategy) -> &'a armduet_core::schedule::Planned {
+fn planned(r: &Resolution, strategy: Strategy) -> &armduet_core::schedule::Planned {
     let c = r.candidates.iter().find(|c| c.strategy == strategy).unwrap_or_else(|| panic!("{strategy:?} not tried"));
     c.outcome.as_ref().unwrap_or_else(|e| panic!("{strategy:?}: {e}"))
 }
@@ -110,7 +110,7 @@ fn built_in_cell(cell: &Cell) -> (Trajectory, MovingRobot, PlanOptions) {
 fn built_in_cell_resolves_by_passing_the_settled_robot() {
     let cell = Cell::new();
     let (r2, obstacle, options) = built_in_cell(&cell);
-    let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options, start_time: 0.0 };
+    let mover = Mover { arm: &cell.puma, base: cell.base2, original: &r2, options, start_time: 0.0 };
     let res = resolve(&mover, &obstacle, &Rules { may_retime: true, may_change_path: true, ..Rules::default() }).unwrap();
     assert!(res.conflict);
     assert_sound(&res, "case 2");
@@ -126,7 +126,7 @@ fn built_in_cell_resolves_by_passing_the_settled_robot() {
 fn case_four_cannot_yield() {
     let cell = Cell::new();
     let (r2, obstacle, options) = built_in_cell(&cell);
-    let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options, start_time: 0.0 };
+    let mover = Mover { arm: &cell.puma, base: cell.base2, original: &r2, options, start_time: 0.0 };
     let res = resolve(&mover, &obstacle, &Rules { may_retime: false, may_change_path: false, ..Rules::default() }).unwrap();
     assert_eq!(res.case, Case::Four);
     assert!(res.chosen.is_none() && res.reason.as_deref().unwrap().contains("case 4"));
@@ -199,7 +199,7 @@ fn random_conflicts(seed: u64, total: usize, label: &str) -> Tally {
         progress(label, n, total);
         n += 1;
         let obstacle = MovingRobot::new(track.clone(), path, cell.r, dev, cell.r, 1e-3).unwrap();
-        let mover = Mover { arm: &cell.puma, base: cell.base2.clone(), original: &r2, options: options.clone(), start_time: start2 };
+        let mover = Mover { arm: &cell.puma, base: cell.base2, original: &r2, options: options.clone(), start_time: start2 };
         let arrival = start2 + r2.summary.duration;
         let rules = match n % 10 {
             0..=4 => Rules { may_retime: true, may_change_path: false, ..Rules::default() },

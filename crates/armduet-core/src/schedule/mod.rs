@@ -335,7 +335,7 @@ fn insert_rest<A: Arm + ?Sized>(arm: &A, traj: &Trajectory, options: &PlanOption
 
 /// The last rest set point at the corner that starts segment `segment` (>= 1).
 fn corner_rest(traj: &Trajectory, segment: usize) -> Option<usize> {
-    (1..traj.len()).filter(|&k| traj.segment[k] == segment && traj.phase[k] == Phase::Dwell).last()
+    (1..traj.len()).rev().find(|&k| traj.segment[k] == segment && traj.phase[k] == Phase::Dwell)
 }
 
 /// The waypoints (position, Euler angles; base frame) of `lines` with extra
@@ -822,6 +822,9 @@ fn around_settled<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, world: &[Vector3<f6
     }
 }
 
+/// Waypoints of the path through a via point (world) with the Euler angles of the original line at lambda_bar.
+type Through<'a> = dyn Fn(&Vector3<f64>, f64) -> Vec<(Vector3<f64>, Vector3<f64>)> + 'a;
+
 fn round3(v: &Vector3<f64>) -> [f64; 3] {
     [(v.x * 1e3).round() / 1e3, (v.y * 1e3).round() / 1e3, (v.z * 1e3).round() / 1e3]
 }
@@ -834,7 +837,7 @@ fn round3(v: &Vector3<f64>) -> [f64; 3] {
 fn procedure_pm<A: Arm + ?Sized>(
     ctx: &Context<'_, '_, A>,
     g: &DetourGeometry,
-    through: &dyn Fn(&Vector3<f64>, f64) -> Vec<(Vector3<f64>, Vector3<f64>)>,
+    through: &Through<'_>,
 ) -> Result<std::result::Result<Planned, String>> {
     // Without Δk_allow any delay is allowed that keeps the deadline (case 3).
     let allow = ctx.rules.max_start_delay.unwrap_or(f64::INFINITY);
