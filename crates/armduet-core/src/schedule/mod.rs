@@ -516,7 +516,7 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
 ///
 /// # Errors
 /// Invalid rules or geometry (not the absence of a solution).
-pub fn resolve<A: Arm + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occupancy, rules: &Rules) -> Result<Resolution> {
+pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occupancy, rules: &Rules) -> Result<Resolution> {
     rules.validate()?;
     let original = mover.original;
     if original.is_empty() {
@@ -573,73 +573,103 @@ pub fn resolve<A: Arm + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occupancy,
     // Time scheduling: in cases 1 and 2, and in case 3 when its deadline
     // leaves slack beyond the original arrival (judged against the deadline).
     // Against an obstacle that no longer moves, no timing can help.
-    let timing = rules.may_retime || rules.deadline.is_some_and(|d| d > original_arrival + 1e-9);
-    if timing && settle <= mover.start_time {
-        candidates.push(Candidate {
-            strategy: Strategy::DelayAtStart,
-            outcome: Err(format!(
-                "the other robot is at rest from {settle:.2} s, before this robot starts ({:.2} s): no timing avoids it, only a path change can",
-                mover.start_time
-            )),
-        });
-    } else if timing {
-        // OM1: the original plan, later.
-        candidates.push(Candidate { strategy: Strategy::DelayAtStart, outcome: ctx.timed(original, Wait::Start, None, None)? });
-        // Procedure TS (and OM2, OM3): l_s in i segments, i = 1 .. δ4.
-        match l_stop {
-            None => candidates.push(Candidate {
-                strategy: Strategy::SpeedReduction { segments: 1, wait: Wait::None },
-                outcome: Err(match window {
-                    Some(w) => format!(
-                        "l_s = {:.1} mm, below {:.0} mm: the collision region begins at the start of the path, so only a delay at the start avoids it (Section 4.4.1)",
-                        w.length_start * 1e3,
-                        L_S_ZERO * 1e3
-                    ),
-                    None => "no collision window on the path".into(),
+    // The families of alternatives are independent: time scheduling, the
+    // detour constructions of Section 4.4.2 (a thread per side) and the
+    // detour around the settled robot run at once. Their order in the
+    // result is fixed, whatever finishes first.
+    let timing_family = || -> Result<Vec<Candidate>> {
+        let mut out = Vec::new();
+        let timing = rules.may_retime || rules.deadline.is_some_and(|d| d > original_arrival + 1e-9);
+        if timing && settle <= mover.start_time {
+            out.push(Candidate {
+                strategy: Strategy::DelayAtStart,
+                outcome: Err(format!(
+                    "the other robot is at rest from {settle:.2} s, before this robot starts ({:.2} s): no timing avoids it, only a path change can",
+                    mover.start_time
+                )),
+            });
+        } else if timing {
+            // OM1: the original plan, later.
+            out.push(Candidate { strategy: Strategy::DelayAtStart, outcome: ctx.timed(original, Wait::Start, None, None)? });
+            // Procedure TS (and OM2, OM3): l_s in i segments, i = 1 .. δ4.
+            match l_stop {
+                None => out.push(Candidate {
+                    strategy: Strategy::SpeedReduction { segments: 1, wait: Wait::None },
+                    outcome: Err(match window {
+                        Some(w) => format!(
+                            "l_s = {:.1} mm, below {:.0} mm: the collision region begins at the start of the path, so only a delay at the start avoids it (Section 4.4.1)",
+                            w.length_start * 1e3,
+                            L_S_ZERO * 1e3
+                        ),
+                        None => "no collision window on the path".into(),
+                    }),
                 }),
-            }),
-            Some(stop) => {
-                // TS3-TS6: stop at the first i whose curve is clear; until
-                // then each i also gets the delays of OM2 and OM3.
-                for i in 1..=rules.max_segments {
-                    let cuts: Vec<f64> = (1..=i).map(|j| stop * j as f64 / i as f64).collect();
-                    let plan = ctx.replan(&split_at(&original.segments, &cuts));
-                    // The corner at l_s starts segment i of the split path.
-                    let ls_segment = i;
-                    let mut cleared = false;
-                    for wait in [Wait::None, Wait::Start, Wait::CollisionStart] {
-                        if cleared {
+                Some(stop) => {
+                    // TS3-TS6: stop at the first i whose curve is clear; until
+                    // then each i also gets the delays of OM2 and OM3.
+                    for i in 1..=rules.max_segments {
+                        let cuts: Vec<f64> = (1..=i).map(|j| stop * j as f64 / i as f64).collect();
+                        let plan = ctx.replan(&split_at(&original.segments, &cuts));
+                        // The corner at l_s starts segment i of the split path.
+                        let ls_segment = i;
+                        let mut cleared = false;
+                        for wait in [Wait::None, Wait::Start, Wait::CollisionStart] {
+                            if cleared {
+                                break;
+                            }
+                            let strategy = Strategy::SpeedReduction { segments: i, wait };
+                            let outcome = match &plan {
+                                Err(e) => Err(format!("no plan: {e}")),
+                                Ok(traj) => ctx.timed(traj, wait, corner_rest(traj, ls_segment), None)?,
+                            };
+                            cleared = wait == Wait::None && outcome.is_ok();
+                            out.push(Candidate { strategy, outcome });
+                        }
+                        if cleared || plan.is_err() {
                             break;
                         }
-                        let strategy = Strategy::SpeedReduction { segments: i, wait };
-                        let outcome = match &plan {
-                            Err(e) => Err(format!("no plan: {e}")),
-                            Ok(traj) => ctx.timed(traj, wait, corner_rest(traj, ls_segment), None)?,
-                        };
-                        cleared = wait == Wait::None && outcome.is_ok();
-                        candidates.push(Candidate { strategy, outcome });
-                    }
-                    if cleared || plan.is_err() {
-                        break;
                     }
                 }
             }
         }
-    }
 
-    let mut geometry = None;
-    if rules.may_change_path {
-        match occupancy.path() {
-            None => candidates.push(Candidate {
-                strategy: Strategy::Detour { mirrored: false },
-                outcome: Err("the obstacle is given as collision windows without a path; a detour needs the other robot's path".into()),
-            }),
-            Some(other) => {
-                geometry = modify_path(&ctx, other, &world, &base_sampled, window, &mut candidates)?;
-                candidates.push(Candidate { strategy: Strategy::AroundSettled, outcome: around_settled(&ctx, &world, &base_sampled)? });
-            }
+        Ok(out)
+    };
+    let path_family = || -> Result<(Vec<Candidate>, Option<DetourGeometry>)> {
+        let mut out = Vec::new();
+        if !rules.may_change_path {
+            return Ok((out, None));
         }
-    }
+        let geometry = match occupancy.path() {
+            None => {
+                out.push(Candidate {
+                    strategy: Strategy::Detour { mirrored: false },
+                    outcome: Err("the obstacle is given as collision windows without a path; a detour needs the other robot's path".into()),
+                });
+                None
+            }
+            Some(other) => modify_path(&ctx, other, &world, &base_sampled, window, &mut out)?,
+        };
+        Ok((out, geometry))
+    };
+    let settled_family = || -> Result<Vec<Candidate>> {
+        if !rules.may_change_path || occupancy.path().is_none() {
+            return Ok(Vec::new());
+        }
+        Ok(vec![Candidate { strategy: Strategy::AroundSettled, outcome: around_settled(&ctx, &world, &base_sampled)? }])
+    };
+    let (timed, paths, settled) = std::thread::scope(|scope| {
+        let paths = scope.spawn(path_family);
+        let settled = scope.spawn(settled_family);
+        let timed = timing_family();
+        let paths = paths.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        let settled = settled.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (timed, paths, settled)
+    });
+    candidates.extend(timed?);
+    let (found, geometry) = paths?;
+    candidates.extend(found);
+    candidates.extend(settled?);
 
     // The earliest admissible arrival; ties go to the smaller deviation.
     let mut chosen: Option<(usize, f64, f64)> = None;
@@ -708,7 +738,7 @@ fn first_window(windows: &[Window], lengths: &[f64], start: f64, period: f64) ->
 /// window (its first segment when there is none), against the obstacle's
 /// segment nearest to it.
 #[allow(clippy::too_many_arguments)]
-fn modify_path<A: Arm + ?Sized>(
+fn modify_path<A: Arm + Sync + ?Sized>(
     ctx: &Context<'_, '_, A>,
     other: &Polyline,
     world: &[Vector3<f64>],
@@ -752,15 +782,12 @@ fn modify_path<A: Arm + ?Sized>(
         wps.insert(seg + 1, (to_base(via), line.euler_at(lambda_bar)));
         wps
     };
-    let mut best_geometry: Option<DetourGeometry> = None;
-    for &side in sides {
+    // Each side of the construction is independent: one thread each.
+    let one_side = |side: f64| -> Result<(Vec<Candidate>, Option<DetourGeometry>)> {
         let strategy = Strategy::Detour { mirrored: side < 0.0 };
         let g = match detour_geometry(&a1, &b1, &a2, &b2, radius, side) {
             Ok(g) => g,
-            Err(e) => {
-                candidates.push(Candidate { strategy, outcome: Err(e.to_string()) });
-                continue;
-            }
+            Err(e) => return Ok((vec![Candidate { strategy, outcome: Err(e.to_string()) }], None)),
         };
         let plan = ctx.replan(&through(&g.c2, g.lambda_bar));
         let wait = if ctx.rules.may_retime || ctx.deadline.is_some() { Wait::Start } else { Wait::None };
@@ -768,14 +795,22 @@ fn modify_path<A: Arm + ?Sized>(
             Err(e) => Err(format!("no plan through C2 = {:?} m: {e}", round3(&g.c2))),
             Ok(traj) => ctx.timed(traj, wait, None, Some((g.c2, g.d_act)))?,
         };
-        candidates.push(Candidate { strategy, outcome });
-        if best_geometry.is_none() {
-            best_geometry = Some(g.clone());
-        }
+        let mut out = vec![Candidate { strategy, outcome }];
         // Procedure PM (category 3): the smallest Δd in (0, d_act] whose
         // required start delay is within Δk_allow (and the deadline).
-        if side > 0.0 || meets {
-            candidates.push(Candidate { strategy: Strategy::PathModification { mirrored: side < 0.0 }, outcome: procedure_pm(ctx, &g, &through)? });
+        out.push(Candidate { strategy: Strategy::PathModification { mirrored: side < 0.0 }, outcome: procedure_pm(ctx, &g, &through)? });
+        Ok((out, Some(g)))
+    };
+    let results: Vec<Result<(Vec<Candidate>, Option<DetourGeometry>)>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = sides.iter().map(|&side| scope.spawn(move || one_side(side))).collect();
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+    });
+    let mut best_geometry: Option<DetourGeometry> = None;
+    for r in results {
+        let (found, g) = r?;
+        candidates.extend(found);
+        if best_geometry.is_none() {
+            best_geometry = g;
         }
     }
     Ok(best_geometry)

@@ -63,8 +63,9 @@ pub struct Assessment {
     pub swept: Option<SweptDetection>,
 }
 
-/// What the yielding robot must avoid.
-pub trait Occupancy {
+/// What the yielding robot must avoid. `Sync`: the resolver judges
+/// alternatives on several threads at once.
+pub trait Occupancy: Sync {
     /// The collision windows on `path` (world), each enlarged by `pad` (m)
     /// of radius (for a robot; windows given directly are returned as they are).
     ///
