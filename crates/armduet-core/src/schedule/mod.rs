@@ -16,7 +16,10 @@
 //!   at l_s (OM3);
 //! - path modification (cases 2 and 3): the geometric detour via C2 of
 //!   eqs. (4.36)-(4.46) (category (2)), and Procedure PM's bisection on the
-//!   deviation Δd subject to an allowed start delay Δk_allow (category (3)).
+//!   deviation Δd subject to an allowed start delay Δk_allow (category (3));
+//! - beyond the thesis: when the other robot comes to rest where it blocks
+//!   the path, a wait for it and via points around its settled sphere
+//!   (Section 4.2's construction, Measure (2)).
 //!
 //! Every alternative is judged by the same test: the swept check between
 //! servo instants ([`crate::collide::detect_swept`], with chord-deviation
@@ -469,7 +472,8 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
         }
     }
 
-    /// Plans `waypoints` (or reuses `traj`) and finds the least wait of the given kind.
+    /// The least wait of the given kind (none, at the start, or at the rest
+    /// point `rest_at`) that makes `traj` clear, as a judged alternative.
     fn timed(&self, traj: &Trajectory, wait: Wait, rest_at: Option<usize>, via: Option<(Vector3<f64>, f64)>) -> Result<std::result::Result<Planned, String>> {
         let s = sampled(&self.mover.base, traj)?;
         let found = match wait {
