@@ -136,9 +136,11 @@ fn cases() -> usize {
     std::env::var("ARMDUET_CONFLICT_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(300)
 }
 
+/// Progress on stderr every tenth of the cases (`ARMDUET_QUIET` silences it).
 fn progress(label: &str, n: usize, total: usize) {
-    if n % 50 == 0 {
-        eprintln!("{label}: {n}/{total}");
+    let every = (total / 10).max(1);
+    if n > 0 && n % every == 0 && std::env::var("ARMDUET_QUIET").map_or(true, |v| v.is_empty() || v == "0") {
+        eprintln!("{label}: {n}/{total} cases");
     }
 }
 
