@@ -37,13 +37,15 @@ def _build_parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser(
         "demo",
-        help="run the built-in thesis scenario and print a summary",
+        help="run the built-in thesis scenario end to end and write the report",
         description=(
-            "The built-in thesis scenario: the robot model at the thesis start pose "
-            "(-0.14, 0.56, 0.39) m, (0, 90, 90) deg (IK solutions with flags, Jacobian "
-            "condition, gravity torques); the thesis line planned by both methods and "
-            "verified; the built-in two-robot cell's conflict and collision map. Writes "
-            "trajectories, summaries and figures to --out."
+            "The built-in thesis scenario, end to end: the robot model at the thesis start pose "
+            "(-0.14, 0.56, 0.39) m, (0, 90, 90) deg (IK solutions with flags, Jacobian condition, "
+            "gravity torques); the thesis line planned by both methods and verified; the built-in "
+            "two-robot cell planned, its conflict detected, mapped, resolved and checked again; the "
+            "resolved plans executed on MuJoCo under adaptive control and computed torque with an "
+            "unknown 2.5 kg payload; and the self-contained HTML report with its 3D view. Writes "
+            "everything to --out and exits 0 when the resolved plan passes its final check."
         ),
     )
     demo.add_argument(
