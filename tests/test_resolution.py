@@ -273,3 +273,53 @@ def test_execution_of_the_resolved_built_in_cell_keeps_the_margin(resolved: dict
     # The spheres never come closer than the planned clearance minus both tracking errors (1e-12 m: rounding).
     assert sim.executed_clearance >= sim.plan_clearance - sum(errs) - 1e-12
     assert sim.executed_clearance > 0
+
+
+def _with_robot2_key(tmp_path: Path, name: str, old: str, new: str) -> Path:
+    text = (SCENARIOS / f"{name}.toml").read_text()
+    assert old in text
+    path = tmp_path / f"{name}_edited.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def test_a_deadline_is_checked_even_without_a_conflict(tmp_path: Path) -> None:
+    # section_6_4 without its window has no conflict; its plan takes 1.84 s.
+    path = _with_robot2_key(tmp_path, "section_6_4", "may_retime = true", "may_retime = true\ndeadline = 1.0")
+    text = path.read_text().replace("windows = [{ t = [0.42, 0.74], length = [0.049, 0.108] }]",
+                                    "windows = [{ t = [3.0, 3.1], length = [0.30, 0.31] }]")
+    path.write_text(text)
+    res = resolution.resolve(workcell.load_scenario(path))
+    assert not res.attempts[0].conflict and not res.solved
+    assert "after the deadline 1.00 s" in res.reason
+
+
+def test_a_deadline_before_the_start_is_refused(tmp_path: Path) -> None:
+    path = _with_robot2_key(tmp_path, "case1_delay", "start = [0.0, 0.48, 0.55", "start_time = 2.0\nstart = [0.0, 0.48, 0.55")
+    path.write_text(path.read_text().replace("may_change_path = false", "may_change_path = false\ndeadline = 1.5"))
+    with pytest.raises(armduet.ParameterError, match="deadline.*not after the robot's start"):
+        resolution.resolve(workcell.load_scenario(path))
+
+
+def test_the_map_after_a_path_change_uses_the_new_path(resolved: dict) -> None:
+    maps = resolved["case2_path_modification"].maps()
+    after = maps["after"]["map"].check_curve(maps["after"]["curve"])
+    assert maps["before"]["map"].check_curve(maps["before"]["curve"])["enters"]
+    assert not after["touches"]
+    # The new path has the PM corner: one more vertex than the straight line.
+    assert len(resolved["case2_path_modification"].final["robot2"].path_vertices()) == 3
+
+
+def test_a_wait_at_ls_lands_at_ls_when_the_path_has_a_corner_before_it(tmp_path: Path) -> None:
+    # case1_delay with a collinear corner 5 cm into robot 2's path (l_s is 12.4 cm), and robot 1
+    # starting 0.9 s later so that the slower robot 2 still meets it.
+    path = _with_robot2_key(tmp_path, "case1_delay", "end = [0.0, 0.55, 0.25, 0.0, 90.0, 90.0]",
+                            "via = [[0.0, 0.4913, 0.5013, 0.0, 90.0, 90.0]]\nend = [0.0, 0.55, 0.25, 0.0, 90.0, 90.0]")
+    path.write_text(path.read_text().replace("start = [-0.35, 0.50, 0.25", "start_time = 0.9\nstart = [-0.35, 0.50, 0.25", 1))
+    d = resolution.resolve(workcell.load_scenario(path)).attempts[0]
+    ls = d.window["length_start"]
+    waits = [a for a in d.alternatives if a.strategy.endswith("_wait_at_ls") and a.ok and a.wait]
+    assert waits and ls > 0.06
+    for a in waits:
+        # 1 mm short of l_s (1e-9 m: rounding), not at the corner 5 cm in.
+        assert abs(a.wait_length - (ls - 1e-3)) < 1e-9, (a.strategy, a.wait_length, ls)

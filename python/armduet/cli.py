@@ -131,8 +131,9 @@ def _build_parser() -> argparse.ArgumentParser:
             "PM, via points around a settled robot), as its rules allow (may_retime, may_change_path, "
             "max_start_delay, deadline). Every alternative is verified and swept-checked; the earliest "
             "admissible arrival is kept. Writes one CSV per robot, decision.json (the workcell, every "
-            "alternative, the choice, the final check) and the collision maps before and after. Exit "
-            "status 0 when solved, 3 when no plan exists under the constraints (decision.json says why)."
+            "alternative, the choice, the final check) and, for two robots, the collision maps before and "
+            "after. Exit status 0 when solved and the final check passes, 3 when no plan exists under the "
+            "constraints (decision.json says why), 1 if the final check fails."
         ),
     )
     pl.add_argument("scenario", help="scenario TOML file, or the name of a built-in one (README lists them)")
@@ -334,8 +335,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     for name, plan in res.original.items():
         print(f"{cell.name}: {name} planned {plan.start:.2f}-{plan.end:.2f} s")
     print(_resolution_lines(res))
-    print(f"wrote {len(written)} files to {args.out} (decision.json, one CSV per robot, maps before/after)")
-    return 0 if res.solved else 3
+    maps = " and the maps before/after" if any(p.name.startswith("map_") for p in written) else ""
+    print(f"wrote decision.json, one CSV (with a .json sidecar) per moving robot{maps} to {args.out}")
+    if not res.solved:
+        return 3
+    return 0 if res.check["passed"] else 1
 
 
 def _resolution_lines(res: Any) -> str:
@@ -344,7 +348,8 @@ def _resolution_lines(res: Any) -> str:
     d = res.decision
     first = res.attempts[0] if res.attempts else None
     if first is not None and not first.conflict:
-        lines.append("no conflict: the planned trajectories are clear (swept check)")
+        lines.append("no conflict: the planned trajectories are clear (swept check)" if res.solved
+                     else f"NO SOLUTION under the constraints: {res.reason}")
     elif d is None:
         lines.append(f"NO SOLUTION under the constraints: {res.reason}")
     else:

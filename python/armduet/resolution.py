@@ -259,8 +259,10 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
     robot = cell.robot(yielding)
     plan = plans[yielding]
     if len(plan.trajectories) != 1 or isinstance(plan.trajectories[0], StandStill):
+        what = ("it stands still" if all(isinstance(t, StandStill) for t in plan.trajectories)
+                else f"it has {len(plan.trajectories)} moves")
         reason = (f"robot {yielding!r} cannot yield: conflict resolution changes a robot with one move (connected "
-                  f"segments allowed), and it has {len(plan.trajectories)} moves")
+                  f"segments allowed), and {what}")
         return Attempt(yielding, keeping, 0, True, None, None, [], None, reason, None)
     traj: Trajectory = plan.trajectories[0]
     settings = cell.resolve
@@ -294,7 +296,9 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
     if attempt.solved:
         alt = alternatives[attempt.chosen]
         new = dict(plans)
-        new[yielding] = TimedPlan(robot, [alt.trajectory], [alt.start_time], cell.period)
+        # The path may have changed: the map after resolution is drawn on the new one.
+        new[yielding] = TimedPlan(robot, [alt.trajectory], [alt.start_time], cell.period,
+                                  path_override=np.asarray(alt.trajectory.native.waypoints)[:, :3])
         attempt.plans = new
     return attempt
 
@@ -326,6 +330,20 @@ def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> d
     out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"])
     out["passed"] = out["collision_free"] and all(out["verified"].values())
     return out
+
+
+def _windows_clear(plan: TimedPlan, windows: list[tuple[float, float, float, float]]) -> bool:
+    """Step TS4 checked here, independently of the core: at every servo
+    instant on the plan's grid from the earliest window start to the latest
+    window end, the robot's (time, traveled length) lies in no closed window;
+    before its start it rests at length 0, after its end at its last length."""
+    lengths = plan.traveled_length()
+    t0 = min(min(w[0] for w in windows), plan.start)
+    t1 = max(max(w[1] for w in windows), plan.end)
+    k = np.arange(np.floor((t0 - plan.start) / plan.period) - 1, np.ceil((t1 - plan.start) / plan.period) + 2)
+    t = plan.start + k * plan.period
+    s = lengths[np.clip(k, 0, len(lengths) - 1).astype(int)]
+    return not any(np.any((t >= a) & (t <= b) & (s >= lo) & (s <= hi)) for a, b, lo, hi in windows)
 
 
 def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None) -> Resolution:
@@ -364,10 +382,10 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None) -> Resolu
     kept = min(solved, key=lambda i: attempts[i].makespan) if solved else None
     final = attempts[kept].plans if kept is not None else plans
     check = _check(cell, final, windows_mode)
-    if kept is not None and windows_mode:
-        alt = attempts[kept].alternatives[attempts[kept].chosen]
-        check["windows_clear"] = bool(alt.clear)
-        check["passed"] = check["passed"] and alt.clear
+    if windows_mode:
+        clear = _windows_clear(final[moving[0]], cell.resolve.windows)
+        check["windows_clear"] = clear
+        check["passed"] = check["passed"] and clear
     return Resolution(cell, plans, attempts, kept, check)
 
 

@@ -178,6 +178,9 @@ class TimedPlan:
     trajectories: list[Any]
     start_times: list[float]
     period: float
+    #: Corner positions (V, 3) in the base frame when the path is not the
+    #: robot's task as written (a path changed by conflict resolution).
+    path_override: NDArray[np.float64] | None = None
     _cache: dict[str, NDArray[np.float64]] = field(default_factory=dict, init=False, repr=False)
 
     def _joined(self, name: str, per_move: Any) -> NDArray[np.float64]:
@@ -214,12 +217,13 @@ class TimedPlan:
 
     def path_vertices(self) -> NDArray[np.float64]:
         """The task's path (all corner points) in the world frame, (V, 3)."""
+        corners = ([p for m in self.robot.moves for p in m.poses()] if self.path_override is None
+                   else list(self.path_override))
         verts = []
-        for m in self.robot.moves:
-            for p in m.poses():
-                w = self.robot.to_world(p[:3])[0]
-                if not verts or np.linalg.norm(w - verts[-1]) > 0:
-                    verts.append(w)
+        for p in corners:
+            w = self.robot.to_world(p[:3])[0]
+            if not verts or np.linalg.norm(w - verts[-1]) > 0:
+                verts.append(w)
         return np.array(verts)
 
     def traveled_length(self) -> NDArray[np.float64]:
@@ -557,6 +561,8 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
         _check_keys(w, {"t", "length"}, ww)
         t = _vector(_need(w, "t", ww), 2, f"{ww}.t (s)")
         length = _vector(_need(w, "length", ww), 2, f"{ww}.length (m)")
+        if max(abs(t[0]), abs(t[1])) > 3600.0:
+            raise ScenarioError(f"{ww}.t (s): must lie within +-3600 s (one hour) of the workcell clock, got {t.tolist()}")
         if t[0] > t[1] or length[0] > length[1] or length[0] < 0:
             raise ScenarioError(f"{ww}: needs t start <= end and 0 <= length start <= end, got t {t.tolist()} s, length {length.tolist()} m")
         settings.windows.append((float(t[0]), float(t[1]), float(length[0]), float(length[1])))

@@ -271,3 +271,52 @@ fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
     // The positive path must be exercised too (about a third of these conflicts have a solution).
     assert!(solved >= total / 5, "only {solved} of {total} solved");
 }
+
+/// The C2 construction keeps both legs r from robot 1's segment, also when
+/// half of that segment is a point (robot 1 at rest, or K1 at an end) and
+/// for skew lines; each seeded case either does or is refused (typed).
+#[test]
+fn c2_legs_keep_the_radius_from_robot_1s_path() {
+    use armduet_core::schedule::{detour_geometry, segment_closest};
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let r = 0.1;
+    let mut built = 0;
+    let v = |rng: &mut ChaCha8Rng, s: f64| Vector3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s));
+    for case in 0..3000 {
+        let a1 = v(&mut rng, 0.3);
+        // A third at rest, a third ending near robot 2's line, a third generic.
+        let b1 = match case % 3 {
+            0 => a1,
+            _ => a1 + v(&mut rng, 0.4),
+        };
+        let mid = if case % 3 == 1 { b1 } else { (a1 + b1) / 2.0 };
+        let dir = v(&mut rng, 1.0).normalize();
+        let a2 = mid + v(&mut rng, 0.05) - dir * rng.random_range(0.25..0.6);
+        let b2 = mid + v(&mut rng, 0.05) + dir * rng.random_range(0.25..0.6);
+        for side in [1.0, -1.0] {
+            if let Ok(g) = detour_geometry(&a1, &b1, &a2, &b2, r, side) {
+                built += 1;
+                let d = segment_closest(&a1, &b1, &a2, &g.c2).2.min(segment_closest(&a1, &b1, &g.c2, &b2).2);
+                // 1e-12 m: rounding of the closed-form distances.
+                assert!(d >= r - 1e-12, "case {case} side {side}: legs {d} m from robot 1's path, r = {r}");
+                assert!((g.via(g.d_act) - g.c2).norm() < 1e-12 && g.d_act > 0.0);
+            }
+        }
+    }
+    assert!(built > 1000, "only {built} constructions");
+}
+
+/// Waiting at the start inside a window is a contact (step TS4 before the start).
+#[test]
+fn a_wait_inside_an_assumed_window_is_not_clear() {
+    let puma = Puma560::new();
+    let options = thesis_options();
+    let original = plan_line(&puma, &thesis_line(), &options).unwrap();
+    // The robot rests at length 0 while it waits: a window over length 0 at 0.2-0.3 s blocks any wait.
+    let boxes = AssumedWindows::new(vec![Window { t_start: 0.2, t_end: 0.3, length_start: 0.0, length_end: 0.05 }]).unwrap();
+    let mover = Mover { arm: &puma, base: Pose::identity(), original: &original, options, start_time: 0.0 };
+    let res = resolve(&mover, &boxes, &Rules::default()).unwrap();
+    let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();
+    assert!(delay.outcome.is_err(), "{:?}", delay.outcome.as_ref().map(|p| p.start_delay));
+    assert!(res.chosen.is_none());
+}

@@ -62,7 +62,8 @@ fn candidate_dict<'py>(py: Python<'py>, c: &Candidate, options: &armduet_core::p
             d.set_item("via", p.via.map(|v| v3(&v.0)))?;
             d.set_item("deviation", p.via.map_or(0.0, |v| v.1))?;
             d.set_item("clear", p.assessment.clear)?;
-            d.set_item("margin", p.assessment.margin)?;
+            // Infinite when no instant falls in any window's time span: None, not inf, in the dict (and JSON).
+            d.set_item("margin", p.assessment.margin.is_finite().then_some(p.assessment.margin))?;
             d.set_item("first_contact", p.assessment.first_contact)?;
             d.set_item("min_distance", p.assessment.swept.as_ref().map(|s| s.min_distance))?;
             d.set_item("verified", p.trajectory.summary.verification.passed())?;

@@ -37,6 +37,9 @@ pub use trajectory::{Phase, Summary, ThesisReport, Trajectory};
 use line::BranchIk;
 use search::{at_rest, push, History, Oracle};
 
+/// The shortest servo period accepted (s).
+pub const MIN_PERIOD: f64 = 1e-4;
+
 /// Which planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
@@ -100,6 +103,14 @@ impl PlanOptions {
     pub fn validate(&self) -> Result<()> {
         if !(self.period > 0.0 && self.period.is_finite()) {
             return Err(Error::InvalidParameter { name: "period".into(), detail: format!("must be a positive number of seconds, got {}", self.period) });
+        }
+        // Below 0.1 ms the set-point count of any motion (and the finite
+        // differences' 1/T^3) leave the range this planner is built for.
+        if self.period < MIN_PERIOD {
+            return Err(Error::InvalidParameter {
+                name: "period".into(),
+                detail: format!("{} s is below the shortest supported servo period, {MIN_PERIOD} s", self.period),
+            });
         }
         self.limits.smoothness.validate()?;
         self.limits.payload.validate()?;

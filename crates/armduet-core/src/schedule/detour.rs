@@ -126,15 +126,14 @@ pub fn detour_geometry(a1: &Vector3<f64>, b1: &Vector3<f64>, a2: &Vector3<f64>, 
         }
     }
     let scale = (b2 - a2).norm();
-    // Eq. (4.41)-(4.43): DS2 = dist(A1K1, A2Q1(d)) = r1 + r2.
+    // Eq. (4.41)-(4.43): DS2 = dist(A1K1, A2Q1(d)) = r1 + r2. A half that is a
+    // single point (K1 at an end of A1B1, or a robot at rest) is a point
+    // obstacle; `segment_closest` treats it as one.
     let q_at = |d: f64| k1 + direction * d;
-    let d1 = if (k1 - a1).norm() < 1e-12 { 0.0 } else { invert(|d| segment_distance(a1, &k1, a2, &q_at(d)), radius, scale).ok_or_else(|| no_c2("d1"))? };
-    let d2 = if (k1 - b1).norm() < 1e-12 { 0.0 } else { invert(|d| segment_distance(b1, &k1, b2, &q_at(d)), radius, scale).ok_or_else(|| no_c2("d2"))? };
-    // Whichever half of robot 1's path is a single point has no constraint;
-    // the other then alone fixes the bulge.
-    let d_need = d1.max(d2).max(radius);
-    let q1 = q_at(if d1 > 0.0 { d1 } else { d_need });
-    let q2 = q_at(if d2 > 0.0 { d2 } else { d_need });
+    let d1 = invert(|d| segment_distance(a1, &k1, a2, &q_at(d)), radius, scale).ok_or_else(|| no_c2("d1"))?;
+    let d2 = invert(|d| segment_distance(b1, &k1, b2, &q_at(d)), radius, scale).ok_or_else(|| no_c2("d2"))?;
+    let q1 = q_at(d1);
+    let q2 = q_at(d2);
     // l1: A2 + s (Q1 - A2); l2: B2 + t (Q2 - B2); both in the plane of A2B2 and
     // K1K2, so they meet unless parallel. Least squares on the 3 x 2 system.
     let u = q1 - a2;
@@ -150,11 +149,26 @@ pub fn detour_geometry(a1: &Vector3<f64>, b1: &Vector3<f64>, a2: &Vector3<f64>, 
     if !(s > 0.0 && t > 0.0) {
         return Err(no_c2("l1 and l2 meet behind A2 or B2"));
     }
-    let c2 = a2 + u * s;
+    let mut c2 = a2 + u * s;
     let lambda_bar = ((c2 - a2).dot(&w) / w.dot(&w)).clamp(0.0, 1.0);
     let c2_bar = a2 + w * lambda_bar;
+    if !((c2 - c2_bar).norm() > 0.0) {
+        return Err(no_c2("C2 lies on A2B2"));
+    }
+    // The tangent construction is exact for lines in one plane; for skew
+    // lines the corner can cut into the cylinder a little. Push C2 out along
+    // C2 - C̄2 until both legs keep `radius` from A1B1 (5 % steps).
+    let clear = |c: &Vector3<f64>| segment_distance(a1, b1, a2, c).min(segment_distance(a1, b1, c, b2)) >= radius;
+    let mut grown = 0;
+    while !clear(&c2) {
+        grown += 1;
+        if grown > 200 {
+            return Err(no_c2("no corner point keeps both legs r1 + r2 from robot 1's path"));
+        }
+        c2 = c2_bar + (c2 - c2_bar) * 1.05;
+    }
     let d_act = (c2 - c2_bar).norm();
-    if !(d_act.is_finite() && d_act > 0.0 && (c2 - a2).norm() < 100.0 * scale.max(radius)) {
+    if !(d_act.is_finite() && (c2 - a2).norm() < 100.0 * scale.max(radius)) {
         return Err(no_c2("C2 is not a finite point beside A2B2"));
     }
     Ok(DetourGeometry { k1, k2, direction, d1, d2, c2, c2_bar, lambda_bar, d_act })

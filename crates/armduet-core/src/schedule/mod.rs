@@ -342,9 +342,12 @@ fn corner_rest(traj: &Trajectory, segment: usize) -> Option<usize> {
 }
 
 /// The waypoints (position, Euler angles; base frame) of `lines` with extra
-/// collinear corners at the traveled lengths `at` (m, increasing, inside the path).
-fn split_at(lines: &[StraightLine], at: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+/// collinear corners at the traveled lengths `at` (m, increasing, inside the
+/// path), and the waypoint index of each cut (the segment that starts there);
+/// a cut on an existing corner reuses it.
+fn split_at(lines: &[StraightLine], at: &[f64]) -> (Vec<(Vector3<f64>, Vector3<f64>)>, Vec<usize>) {
     let mut out = vec![(lines[0].p0, lines[0].euler0)];
+    let mut cut_index = Vec::with_capacity(at.len());
     let mut offset = 0.0;
     let mut cuts = at.iter().copied().peekable();
     for line in lines {
@@ -358,15 +361,20 @@ fn split_at(lines: &[StraightLine], at: &[f64]) -> Vec<(Vector3<f64>, Vector3<f6
                 let lam = (s - offset) / len;
                 out.push((line.p0 + (line.p1 - line.p0) * lam, line.euler_at(lam)));
             }
+            cut_index.push(out.len() - 1);
         }
         out.push((line.p1, line.euler1));
         offset += len;
+        if cuts.peek().is_some_and(|&s| (s - offset).abs() <= 1e-9) {
+            cuts.next();
+            cut_index.push(out.len() - 1);
+        }
     }
-    out
+    (out, cut_index)
 }
 
 fn waypoints_of(lines: &[StraightLine]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
-    split_at(lines, &[])
+    split_at(lines, &[]).0
 }
 
 /// Extra radius (m) of every geometric construction (C2, via points). The
@@ -379,6 +387,10 @@ const CONSTRUCTION_PAD: f64 = 1e-3;
 /// a wait at l_s are not tried: a rest-to-rest segment shorter than 1 cm
 /// buys no time, and the window's own padding is a few mm.
 pub const L_S_ZERO: f64 = 0.01;
+
+/// The longest wait searched (periods): 20,000, i.e. 200 s at 10 ms. Each
+/// candidate wait is a full swept check, so the search is quadratic in it.
+pub const MAX_WAIT_PERIODS: usize = 20_000;
 
 /// Everything [`resolve`] reuses while it tries alternatives.
 struct Context<'m, 'a, A: Arm + ?Sized> {
@@ -530,8 +542,19 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
     let case = rules.case();
     let original_arrival = mover.start_time + original.summary.duration;
     let deadline = rules.deadline.or(if rules.may_retime { None } else { Some(original_arrival) });
+    if let Some(d) = rules.deadline {
+        if d <= mover.start_time {
+            return Err(Error::InvalidParameter {
+                name: "deadline".into(),
+                detail: format!("{d} s is not after the robot's start at {} s", mover.start_time),
+            });
+        }
+    }
     let settle = occupancy.settles_at();
-    let max_delay = (((settle - mover.start_time) / period).ceil().max(0.0) as usize + 2).min(1_000_000);
+    // Waits are searched period by period up to the obstacle's settling
+    // time, and never beyond MAX_WAIT_PERIODS (a typed "no wait of up to ..."
+    // answer then, not an endless search).
+    let max_delay = (((settle - mover.start_time) / period).ceil().max(0.0) + 2.0).min(MAX_WAIT_PERIODS as f64) as usize;
     let mut options = mover.options.clone();
     // The robot stands at its original start: keep its joint vector.
     options.start = Start::Joints(original.q[0]);
@@ -545,7 +568,19 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
     let first = ctx.assess(&base_sampled, mover.start_time)?;
     let mut candidates = vec![Candidate { strategy: Strategy::Original, outcome: Ok(ctx.finish(original.clone(), 0, None, None, first.clone())) }];
     if first.clear {
-        return Ok(Resolution { case, conflict: false, window: None, window_delay: None, candidates, chosen: Some(0), reason: None, geometry: None });
+        // No conflict; the plan as it is must still meet the rules (a deadline).
+        let original_ok = candidates[0].outcome.as_ref().is_ok_and(|p| p.admissible);
+        let reason = candidates[0].outcome.as_ref().ok().and_then(|p| p.inadmissible.clone()).map(|why| format!("no conflict, but the plan itself {why}"));
+        return Ok(Resolution {
+            case,
+            conflict: false,
+            window: None,
+            window_delay: None,
+            candidates,
+            chosen: original_ok.then_some(0),
+            reason,
+            geometry: None,
+        });
     }
 
     // The path in the world and the window the original curve meets first.
@@ -613,9 +648,11 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
                     // then each i also gets the delays of OM2 and OM3.
                     for i in 1..=rules.max_segments {
                         let cuts: Vec<f64> = (1..=i).map(|j| stop * j as f64 / i as f64).collect();
-                        let plan = ctx.replan(&split_at(&original.segments, &cuts));
-                        // The corner at l_s starts segment i of the split path.
-                        let ls_segment = i;
+                        let (waypoints, cut_index) = split_at(&original.segments, &cuts);
+                        let plan = ctx.replan(&waypoints);
+                        // The corner at l_s starts the segment of the last cut
+                        // (corners of the original path before l_s count too).
+                        let ls_segment = *cut_index.last().expect("one cut at least");
                         let mut cleared = false;
                         for wait in [Wait::None, Wait::Start, Wait::CollisionStart] {
                             if cleared {

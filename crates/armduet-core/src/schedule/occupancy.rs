@@ -203,6 +203,9 @@ impl Occupancy for MovingRobot {
     }
 }
 
+/// The largest window time accepted (s): one hour of the workcell clock.
+pub const MAX_WINDOW_TIME: f64 = 3600.0;
+
 /// Collision windows given directly (the thesis's assumed box of Section 6.4).
 /// A motion is clear when no servo instant's (t, traveled length) lies in a
 /// closed window: the test of step TS4.
@@ -221,6 +224,15 @@ impl AssumedWindows {
         }
         for (i, w) in windows.iter().enumerate() {
             let finite = [w.t_start, w.t_end, w.length_start, w.length_end].iter().all(|v| v.is_finite());
+            if finite && (w.t_start.abs() > MAX_WINDOW_TIME || w.t_end.abs() > MAX_WINDOW_TIME) {
+                return Err(Error::InvalidParameter {
+                    name: format!("windows[{i}]"),
+                    detail: format!(
+                        "times {}..{} s reach beyond the supported +-{MAX_WINDOW_TIME} s (one hour) of the workcell clock",
+                        w.t_start, w.t_end
+                    ),
+                });
+            }
             if !finite || w.t_start > w.t_end || w.length_start > w.length_end || w.length_start < 0.0 {
                 return Err(Error::InvalidParameter {
                     name: format!("windows[{i}]"),
@@ -241,25 +253,52 @@ impl Occupancy for AssumedWindows {
     }
 
     fn assess(&self, motion: &Motion<'_>) -> Result<Assessment> {
+        // Step TS4 at every servo instant start + k T of the motion's grid,
+        // before its start too: the robot rests at its first length before
+        // it starts and at its last after it ends (closed forms for both).
+        let (n, t) = (motion.lengths.len(), motion.period);
+        let (first, last) = (motion.lengths[0], motion.lengths[n - 1]);
+        let t_last = motion.start + (n - 1) as f64 * t;
         let mut margin = f64::INFINITY;
-        let mut first_contact = None;
-        let n = motion.lengths.len();
-        // The robot rests at its last length after its end; check until every window is over.
-        let horizon = self.windows.iter().map(|w| w.t_end).fold(f64::NEG_INFINITY, f64::max);
-        let extra = (((horizon - motion.start) / motion.period).ceil().max(0.0) as usize + 1).saturating_sub(n);
-        for k in 0..n + extra {
-            let t = motion.start + k as f64 * motion.period;
-            let s = motion.lengths[k.min(n - 1)];
+        let mut first_contact: Option<f64> = None;
+        let mut note = |tc: f64, room: f64| {
+            margin = margin.min(room);
+            if room <= 0.0 {
+                first_contact = Some(first_contact.map_or(tc, |f: f64| f.min(tc)));
+            }
+        };
+        let room = |w: &Window, s: f64| {
+            if s < w.length_start {
+                w.length_start - s
+            } else if s > w.length_end {
+                s - w.length_end
+            } else {
+                -(s - w.length_start).min(w.length_end - s)
+            }
+        };
+        for w in &self.windows {
+            // Resting at the first length: instants start - j T, j >= 1, inside [t_start, t_end].
+            let j_max = ((motion.start - w.t_start) / t + 1e-9).floor();
+            let j_min = ((motion.start - w.t_end) / t - 1e-9).ceil().max(1.0);
+            if j_max >= j_min {
+                note(motion.start - j_max * t, room(w, first));
+            }
+            // Resting at the last length: instants t_last + j T, j >= 1.
+            let j_min = ((w.t_start - t_last) / t - 1e-9).ceil().max(1.0);
+            let j_max = ((w.t_end - t_last) / t + 1e-9).floor();
+            if j_max >= j_min {
+                note(t_last + j_min * t, room(w, last));
+            }
+        }
+        for (k, &s) in motion.lengths.iter().enumerate() {
+            let tk = motion.start + k as f64 * t;
             for w in &self.windows {
-                if w.t_start <= t && t <= w.t_end {
-                    let room = if s < w.length_start { w.length_start - s } else if s > w.length_end { s - w.length_end } else { -(s - w.length_start).min(w.length_end - s) };
-                    margin = margin.min(room);
-                    if w.contains(t, s) && first_contact.is_none() {
-                        first_contact = Some(t);
-                    }
+                if w.t_start <= tk && tk <= w.t_end {
+                    note(tk, room(w, s));
                 }
             }
         }
+        // A contact is a point in a closed window (room <= 0).
         Ok(Assessment { clear: first_contact.is_none(), margin, first_contact, swept: None })
     }
 
