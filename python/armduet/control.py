@@ -279,13 +279,22 @@ def simulate(
             None if rec_g is None else rec_g[i]))
     plan_c = exec_c = None
     if m >= 2:
-        plan_c, exec_c = math.inf, math.inf
-        for a in range(m):
-            for b in range(a + 1, m):
-                rr = plans[a].sphere_radius + plans[b].sphere_radius
-                plan_c = min(plan_c, float(np.min(np.linalg.norm(runs[a].centres_n - runs[b].centres_n, axis=1)) - rr))
-                exec_c = min(exec_c, float(np.min(np.linalg.norm(runs[a].centres - runs[b].centres, axis=1)) - rr))
+        radii = [p.sphere_radius for p in plans]
+        plan_c = _min_clearance([r.centres_n for r in runs], radii, period)
+        exec_c = _min_clearance([r.centres for r in runs], radii, period)
     return Simulation(controller, period, payload_kg, pick_time, runs, plan_c, exec_c)
+
+
+def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], period: float) -> float:
+    """Smallest |c_a - c_b| - r_a - r_b (m) over the servo instants of
+    centre rows that share one grid, over every pair: the core's
+    per-instant detection (:func:`armduet.collision.detect_spheres`)."""
+    from armduet import collision
+
+    return min(
+        float(collision.detect_spheres(centres[a], period, 0.0, centres[b], period, 0.0, radii[a], radii[b])["min_margin"])
+        for a in range(len(centres)) for b in range(a + 1, len(centres))
+    )
 
 
 def thesis_line_plan(period: float = 0.01, robot: armduet.Puma560 | None = None) -> ArmPlan:
@@ -302,16 +311,8 @@ def clearance(plans: list[ArmPlan], robot: armduet.Puma560 | None = None) -> flo
     |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
     robot = robot or armduet.Puma560()
     _, _, qs = _grid(plans, 0.0)
-    centres = []
-    for p, q in zip(plans, qs):
-        c = robot.fk(q, check_range=False)[:, :3, 3]
-        centres.append(c @ _yaw(p.base_yaw).T + p.base_position)
-    best = math.inf
-    for a in range(len(plans)):
-        for b in range(a + 1, len(plans)):
-            d = np.linalg.norm(centres[a] - centres[b], axis=1) - plans[a].sphere_radius - plans[b].sphere_radius
-            best = min(best, float(d.min()))
-    return best
+    centres = [robot.fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position for p, q in zip(plans, qs)]
+    return _min_clearance(centres, [p.sphere_radius for p in plans], plans[0].period)
 
 
 def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, pick_time: float = 0.0,

@@ -45,6 +45,17 @@ CSV_COLUMNS: list[tuple[str, str]] = (
 )
 
 
+def read_toml(path: Path, error: type[Exception], what: str) -> dict[str, Any]:
+    """The parsed TOML file at ``path``; a missing file or bad TOML raises
+    ``error`` with the path (``what`` names the kind of file)."""
+    try:
+        return tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise error(f"{path}: no such {what} file") from None
+    except tomllib.TOMLDecodeError as err:
+        raise error(f"{path}: not valid TOML: {err}") from None
+
+
 class LimitsError(_core.ParameterError):
     """A limits file or value is missing, malformed or non-positive (names the key)."""
 
@@ -98,13 +109,7 @@ class Limits:
             hand_angular_speed = 1 # optional, rad/s (deg/s when units = "deg")
         """
         path = Path(path)
-        try:
-            data = tomllib.loads(path.read_text())
-        except FileNotFoundError:
-            raise LimitsError(f"{path}: no such limits file") from None
-        except tomllib.TOMLDecodeError as err:
-            raise LimitsError(f"{path}: not valid TOML: {err}") from None
-        return cls.from_mapping(data, source=str(path))
+        return cls.from_mapping(read_toml(path, LimitsError, "limits"), source=str(path))
 
     @classmethod
     def from_mapping(cls, data: dict[str, Any], source: str = "limits") -> Limits:

@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -58,7 +57,7 @@ from numpy.typing import ArrayLike, NDArray
 
 import armduet
 from armduet import _core, collision
-from armduet.planning import Limits, LimitsError, Trajectory, plan_path
+from armduet.planning import Limits, LimitsError, Trajectory, plan_path, read_toml
 
 
 class ScenarioError(_core.ParameterError):
@@ -432,13 +431,7 @@ def scenario_path(name_or_path: str | Path) -> Path:
 def load_scenario(path: str | Path) -> Workcell:
     """Reads and validates a scenario TOML file (see the module docstring)."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ScenarioError(f"{path}: no such scenario file") from None
-    except tomllib.TOMLDecodeError as err:
-        raise ScenarioError(f"{path}: not valid TOML: {err}") from None
-    return scenario_from_mapping(data, str(path))
+    return scenario_from_mapping(read_toml(path, ScenarioError, "scenario"), str(path))
 
 
 def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Workcell:
