@@ -33,11 +33,10 @@ import platform
 import statistics
 import sys
 import time
-from typing import Callable
-
-import numpy as np
+from collections.abc import Callable
 
 import armduet
+import numpy as np
 from armduet import collision as col
 
 RADIUS = 0.1
@@ -116,7 +115,9 @@ def main() -> int:
     reps = args.repeats
 
     coal, coal_version = coal_setup()
-    print(f"armduet {armduet.__version__}, coal {coal_version}, numpy {np.__version__}, Python {sys.version.split()[0]}")
+    print(
+        f"armduet {armduet.__version__}, coal {coal_version}, numpy {np.__version__}, Python {sys.version.split()[0]}"
+    )
     print(f"{platform.machine()} {platform.processor() or platform.platform()}, {reps} timed runs per case")
     print()
 
@@ -136,17 +137,23 @@ def main() -> int:
         g = len(det["times"])
         assert g == n
         results[f"armduet_{n}"] = add(
-            f"armduet detect_spheres, {n} x {n} samples, same period (per pair)", g,
-            lambda: col.detect_spheres(pa, 0.01, 0.0, pb, 0.01, 0.0, RADIUS, RADIUS), r=r,
+            f"armduet detect_spheres, {n} x {n} samples, same period (per pair)",
+            g,
+            lambda: col.detect_spheres(pa, 0.01, 0.0, pb, 0.01, 0.0, RADIUS, RADIUS),
+            r=r,
         )
         g2 = len(col.detect_spheres(pa, 0.01, 0.0, pb, 0.013, 0.004, RADIUS, RADIUS)["times"])
         add(
-            f"armduet detect_spheres, {n} x {n}, 10 ms vs 13 ms + 4 ms (per pair, {g2} instants)", g2,
-            lambda: col.detect_spheres(pa, 0.01, 0.0, pb, 0.013, 0.004, RADIUS, RADIUS), r=r,
+            f"armduet detect_spheres, {n} x {n}, 10 ms vs 13 ms + 4 ms (per pair, {g2} instants)",
+            g2,
+            lambda: col.detect_spheres(pa, 0.01, 0.0, pb, 0.013, 0.004, RADIUS, RADIUS),
+            r=r,
         )
         add(
-            f"armduet detect_swept, {n} x {n}, same period (per sub-interval)", g - 1,
-            lambda: col.detect_swept(pa, 0.01, 0.0, pb, 0.01, 0.0, RADIUS, RADIUS, 1e-4, 1e-4), r=r,
+            f"armduet detect_swept, {n} x {n}, same period (per sub-interval)",
+            g - 1,
+            lambda: col.detect_swept(pa, 0.01, 0.0, pb, 0.01, 0.0, RADIUS, RADIUS, 1e-4, 1e-4),
+            r=r,
         )
         add(f"numpy norm(a - b), {n} pairs (per pair)", n, lambda: np.linalg.norm(pa - pb, axis=1), r=r)
         if coal is not None:
@@ -167,24 +174,50 @@ def main() -> int:
     c1, _ = straight(np.array([-0.1, 0.3, 0.4]), np.array([0.5, 0.7, 0.35]), 200)
     _, s2 = straight(np.array([0.4, 0.2, 0.3]), np.array([0.0, 0.8, 0.45]), 200)
     line2 = np.array([[0.4, 0.2, 0.3], [0.0, 0.8, 0.45]])
-    zig = np.array([[0.4, 0.2, 0.3], [0.3, 0.4, 0.35], [0.25, 0.5, 0.4], [0.15, 0.6, 0.38], [0.05, 0.7, 0.42], [0.0, 0.8, 0.45]])
+    zig = np.array(
+        [
+            [0.4, 0.2, 0.3],
+            [0.3, 0.4, 0.35],
+            [0.25, 0.5, 0.4],
+            [0.15, 0.6, 0.38],
+            [0.05, 0.7, 0.42],
+            [0.0, 0.8, 0.45],
+        ]
+    )
     cmap = col.collision_map(c1, line2, 0.2)
     chk = cmap.check_curve(s2)
     info = f"{len(cmap)} intervals, {len(cmap.regions)} region(s), {len(chk['contacts'])} curve contacts"
-    add("armduet collision_map, 200 set points vs a line", 1, lambda: col.collision_map(c1, line2, 0.2), unit="us")
     add(
-        "armduet collision_map + check_curve, 200 vs 200", 1,
-        lambda: col.collision_map(c1, line2, 0.2).check_curve(s2), unit="us",
+        "armduet collision_map, 200 set points vs a line",
+        1,
+        lambda: col.collision_map(c1, line2, 0.2),
+        unit="us",
     )
     add(
-        "armduet collision_map + intervals + windows arrays", 1,
-        lambda: (lambda m: (m.intervals, m.windows))(col.collision_map(c1, line2, 0.2)), unit="us",
+        "armduet collision_map + check_curve, 200 vs 200",
+        1,
+        lambda: col.collision_map(c1, line2, 0.2).check_curve(s2),
+        unit="us",
     )
-    add("armduet collision_map, 200 set points vs 5 segments", 1, lambda: col.collision_map(c1, zig, 0.2), unit="us")
+    add(
+        "armduet collision_map + intervals + windows arrays",
+        1,
+        lambda: (lambda m: (m.intervals, m.windows))(col.collision_map(c1, line2, 0.2)),
+        unit="us",
+    )
+    add(
+        "armduet collision_map, 200 set points vs 5 segments",
+        1,
+        lambda: col.collision_map(c1, zig, 0.2),
+        unit="us",
+    )
     add("armduet CollisionMap.to_dict (JSON-ready)", 1, lambda: cmap.to_dict(), unit="us")
     add(
-        "armduet stationary_detour, Measure (1), d = 5 mm", 1,
-        lambda: col.stationary_detour([-0.5, 0.5, 0.4], [0.5, 0.5, 0.4], [0.0, 0.55, 0.42], 0.2, "curve", 0.005),
+        "armduet stationary_detour, Measure (1), d = 5 mm",
+        1,
+        lambda: col.stationary_detour(
+            [-0.5, 0.5, 0.4], [0.5, 0.5, 0.4], [0.0, 0.55, 0.42], 0.2, "curve", 0.005
+        ),
         unit="us",
     )
 

@@ -36,12 +36,11 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import armduet
 import numpy as np
 
-import armduet
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from test_crosscheck import pinocchio_model  # noqa: E402  (one model builder for tests and bench)
+from test_crosscheck import pinocchio_model
 
 RTB_CONFIGS = [a + e + w for a in "lr" for e in "ud" for w in "nf"]
 
@@ -72,10 +71,18 @@ def cpu_model() -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--states", type=int, default=10_000, help="states per armduet batch call (default 10,000)")
-    parser.add_argument("--repeats", type=int, default=7, help="runs per figure; the best is kept (default 7)")
-    parser.add_argument("--peer-states", type=int, default=1000, help="states for the per-call loops (default 1,000)")
-    parser.add_argument("--rtb-states", type=int, default=200, help="states for Robotics Toolbox's loops (default 200)")
+    parser.add_argument(
+        "--states", type=int, default=10_000, help="states per armduet batch call (default 10,000)"
+    )
+    parser.add_argument(
+        "--repeats", type=int, default=7, help="runs per figure; the best is kept (default 7)"
+    )
+    parser.add_argument(
+        "--peer-states", type=int, default=1000, help="states for the per-call loops (default 1,000)"
+    )
+    parser.add_argument(
+        "--rtb-states", type=int, default=200, help="states for Robotics Toolbox's loops (default 200)"
+    )
     args = parser.parse_args()
 
     import pinocchio as pin
@@ -150,7 +157,9 @@ def main() -> None:
         "fk": per_state_us(lambda: [tb.fkine(x) for x in qt], n_rtb, reps),
         "ik_branches": per_state_us(rtb_ik_all, n_ik_rtb, reps),
         "jacobian": per_state_us(lambda: [tb.jacob0(x) for x in qt], n_rtb, reps),
-        "inverse_dynamics": per_state_us(lambda: [tb.rne(a, b, c) for a, b, c in zip(qt, qdt, qddt)], n_rtb, reps),
+        "inverse_dynamics": per_state_us(
+            lambda: [tb.rne(a, b, c) for a, b, c in zip(qt, qdt, qddt)], n_rtb, reps
+        ),
         "mass_matrix": per_state_us(lambda: [tb.inertia(x) for x in qt], n_rtb, reps),
     }
     q_all = q + offset

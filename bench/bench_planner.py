@@ -52,9 +52,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 import armduet
+import numpy as np
 
 START = np.array([-0.14, 0.56, 0.39, 0.0, math.radians(90), math.radians(90)])
 END = np.array([0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)])
@@ -118,8 +117,16 @@ def ik_path(robot: armduet.Puma560, q_start: np.ndarray, n: int) -> np.ndarray:
 def git_commit() -> str:
     try:
         root = Path(__file__).resolve().parents[1]
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True, text=True, check=True).stdout.strip()
+        sha = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=root,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
         return sha + (" (with uncommitted changes)" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
@@ -138,8 +145,12 @@ def cpu_model() -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--period", type=float, default=0.01, help="servo period T (s); default 0.01")
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs per planner (best is kept); default 3")
-    parser.add_argument("--gridpoints", type=int, default=300, help="TOPP-RA gridpoints and IK samples; default 300")
+    parser.add_argument(
+        "--repeats", type=int, default=3, help="timed runs per planner (best is kept); default 3"
+    )
+    parser.add_argument(
+        "--gridpoints", type=int, default=300, help="TOPP-RA gridpoints and IK samples; default 300"
+    )
     parser.add_argument("--json", type=Path, help="also write the results to this file")
     args = parser.parse_args()
 
@@ -172,13 +183,31 @@ def main() -> int:
 
     rows: list[dict[str, Any]] = []
 
-    def record(name: str, plan_s: float, duration: float, q: np.ndarray, note: str, wall_s: float | None = None, extra_s: float | None = None) -> None:
+    def record(
+        name: str,
+        plan_s: float,
+        duration: float,
+        q: np.ndarray,
+        note: str,
+        wall_s: float | None = None,
+        extra_s: float | None = None,
+    ) -> None:
         vr, ar, jr = difference_ratios(q, T, limits)
-        rows.append({
-            "planner": name, "plan_ms": plan_s * 1e3, "wall_ms": None if wall_s is None else wall_s * 1e3,
-            "extra_ms": None if extra_s is None else extra_s * 1e3, "duration_s": duration, "samples": len(q),
-            "line_dev_mm": line_deviation_mm(robot, q), "v_ratio": vr, "a_ratio": ar, "jerk_ratio": jr, "note": note,
-        })
+        rows.append(
+            {
+                "planner": name,
+                "plan_ms": plan_s * 1e3,
+                "wall_ms": None if wall_s is None else wall_s * 1e3,
+                "extra_ms": None if extra_s is None else extra_s * 1e3,
+                "duration_s": duration,
+                "samples": len(q),
+                "line_dev_mm": line_deviation_mm(robot, q),
+                "v_ratio": vr,
+                "a_ratio": ar,
+                "jerk_ratio": jr,
+                "note": note,
+            }
+        )
 
     # armduet, both methods.
     trajs = {}
@@ -196,10 +225,12 @@ def main() -> int:
         trajs[method] = tr
         jerk_native = float(np.max(np.abs(tr.jerk) / limits.jerk))
         on_line = np.array([p != "relaxation" for p in tr.phase])
-        note = (f"{s['set_points']} set points, verified {s['verification']['passed']}, "
-                f"{s['relaxation_points']} relaxation points, line dev without them "
-                f"{line_deviation_mm(robot, tr.q[on_line]):.2g} mm, own jerk ratio {jerk_native:.3f}, "
-                f"q_start {np.round(np.degrees(tr.q[0]), 2).tolist()} deg")
+        note = (
+            f"{s['set_points']} set points, verified {s['verification']['passed']}, "
+            f"{s['relaxation_points']} relaxation points, line dev without them "
+            f"{line_deviation_mm(robot, tr.q[on_line]):.2g} mm, own jerk ratio {jerk_native:.3f}, "
+            f"q_start {np.round(np.degrees(tr.q[0]), 2).tolist()} deg"
+        )
         record(f"armduet {method}", core, tr.duration, tr.q, note, wall_s=wall)
     q_start, q_end = trajs["optimal"].q[0], trajs["optimal"].q[-1]
 
@@ -217,7 +248,9 @@ def main() -> int:
             toppra.constraint.JointVelocityConstraint(np.column_stack([-vb, vb])),
             toppra.constraint.JointAccelerationConstraint(np.column_stack([-ab, ab])),
         ]
-        instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=np.linspace(0.0, 1.0, n), solver_wrapper="seidel")
+        instance = toppra.algorithm.TOPPRA(
+            constraints, path, gridpoints=np.linspace(0.0, 1.0, n), solver_wrapper="seidel"
+        )
         return instance.compute_trajectory(0.0, 0.0)
 
     solve_s, jt = best_of(solve, args.repeats)
@@ -225,9 +258,14 @@ def main() -> int:
         print("TOPP-RA found no parametrisation", file=sys.stderr)
     else:
         ts = sample_times(jt.duration, T)
-        record("TOPP-RA", solve_s, float(jt.duration), jt(ts),
-               f"{n} gridpoints, seidel, velocity + acceleration only; path (IK + spline) {path_s * 1e3:.1f} ms extra",
-               extra_s=path_s)
+        record(
+            "TOPP-RA",
+            solve_s,
+            float(jt.duration),
+            jt(ts),
+            f"{n} gridpoints, seidel, velocity + acceleration only; path (IK + spline) {path_s * 1e3:.1f} ms extra",
+            extra_s=path_s,
+        )
 
     # Ruckig, joint space, rest to rest, jerk-limited.
     def ruckig_plan() -> Any:
@@ -254,21 +292,29 @@ def main() -> int:
 
     ref_opt = rows[1]
     ref_th = rows[0]
-    head = (f"{'planner':<17} {'plan ms':>9} {'/ optimal':>9} {'/ thesis':>9} {'wall ms':>9} "
-            f"{'duration s':>10} {'/ optimal':>9} {'line dev mm':>11} {'v ratio':>8} {'a ratio':>8} {'jerk ratio':>10}")
+    head = (
+        f"{'planner':<17} {'plan ms':>9} {'/ optimal':>9} {'/ thesis':>9} {'wall ms':>9} "
+        f"{'duration s':>10} {'/ optimal':>9} {'line dev mm':>11} {'v ratio':>8} {'a ratio':>8} {'jerk ratio':>10}"
+    )
     print(head)
     for r in rows:
         wall = "" if r["wall_ms"] is None else f"{r['wall_ms']:.2f}"
-        print(f"{r['planner']:<17} {r['plan_ms']:>9.3f} {r['plan_ms'] / ref_opt['plan_ms']:>9.3g} "
-              f"{r['plan_ms'] / ref_th['plan_ms']:>9.3g} {wall:>9} {r['duration_s']:>10.3f} "
-              f"{r['duration_s'] / ref_opt['duration_s']:>9.3f} {r['line_dev_mm']:>11.3g} {r['v_ratio']:>8.3f} "
-              f"{r['a_ratio']:>8.3f} {r['jerk_ratio']:>10.3f}")
+        print(
+            f"{r['planner']:<17} {r['plan_ms']:>9.3f} {r['plan_ms'] / ref_opt['plan_ms']:>9.3g} "
+            f"{r['plan_ms'] / ref_th['plan_ms']:>9.3g} {wall:>9} {r['duration_s']:>10.3f} "
+            f"{r['duration_s'] / ref_opt['duration_s']:>9.3f} {r['line_dev_mm']:>11.3g} {r['v_ratio']:>8.3f} "
+            f"{r['a_ratio']:>8.3f} {r['jerk_ratio']:>10.3f}"
+        )
     print()
     for r in rows:
         print(f"{r['planner']}: {r['note']}")
-    print("\nratios: '/ optimal' and '/ thesis' divide by armduet's; v/a/jerk ratio = max |finite difference| / bound (> 1 breaks it)")
+    print(
+        "\nratios: '/ optimal' and '/ thesis' divide by armduet's; v/a/jerk ratio = max |finite difference| / bound (> 1 breaks it)"
+    )
     if args.json:
-        args.json.write_text(json.dumps({"versions": versions, "commit": git_commit(), "period_s": T, "rows": rows}, indent=2))
+        args.json.write_text(
+            json.dumps({"versions": versions, "commit": git_commit(), "period_s": T, "rows": rows}, indent=2)
+        )
     return 0
 
 

@@ -29,10 +29,9 @@ import platform
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
-
-import numpy as np
+from typing import Any
 
 import armduet
 from armduet import resolution, workcell
@@ -54,15 +53,22 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
-    print(f"armduet {armduet.__version__}, Python {sys.version.split()[0]}, {platform.machine()}; "
-          f"{args.repeats} repeats, median (best)")
-    print(f"{'scenario':28s} {'plan':>14s} {'map':>14s} {'resolve':>16s} {'check':>14s} {'total':>14s}  decision")
+    print(
+        f"armduet {armduet.__version__}, Python {sys.version.split()[0]}, {platform.machine()}; "
+        f"{args.repeats} repeats, median (best)"
+    )
+    print(
+        f"{'scenario':28s} {'plan':>14s} {'map':>14s} {'resolve':>16s} {'check':>14s} {'total':>14s}  decision"
+    )
     for name in ("case1_delay", "case2_path_modification"):
         cell = workcell.load_scenario(SCENARIOS / f"{name}.toml")
         a, b = (r.name for r in cell.robots)
         plan_t = timed(lambda: cell.plan_all(), args.repeats)
         plans = plan_t[2]
-        map_t = timed(lambda: (workcell.detect(plans[a], plans[b]), workcell.collision_map(plans[a], plans[b])), args.repeats)
+        map_t = timed(
+            lambda: (workcell.detect(plans[a], plans[b]), workcell.collision_map(plans[a], plans[b])),
+            args.repeats,
+        )
         res_t = timed(lambda: resolution.resolve(cell, plans), args.repeats)
         res = res_t[2]
         check_t = timed(lambda: resolution._check(cell, res.final, False), args.repeats)
@@ -70,13 +76,17 @@ def main() -> int:
         best = plan_t[1] + map_t[1] + res_t[1] + check_t[1]
         d = res.decision
         alt = d.alternatives[d.chosen]
-        cell_s = lambda t: f"{t[0] * 1e3:7.1f} ({t[1] * 1e3:5.1f})"  # noqa: E731
-        print(f"{name:28s} {cell_s(plan_t)} {cell_s(map_t)} {res_t[0] * 1e3:8.1f} ({res_t[1] * 1e3:6.1f}) {cell_s(check_t)} "
-              f"{med * 1e3:7.1f} ({best * 1e3:5.1f})  {alt.strategy}, {len(d.alternatives) - 1} alternatives, ms")
+        cell_s = lambda t: f"{t[0] * 1e3:7.1f} ({t[1] * 1e3:5.1f})"
+        print(
+            f"{name:28s} {cell_s(plan_t)} {cell_s(map_t)} {res_t[0] * 1e3:8.1f} ({res_t[1] * 1e3:6.1f}) {cell_s(check_t)} "
+            f"{med * 1e3:7.1f} ({best * 1e3:5.1f})  {alt.strategy}, {len(d.alternatives) - 1} alternatives, ms"
+        )
         per = {}
         for alt_ in d.alternatives[1:]:
             per[alt_.strategy] = alt_.ok
-        print(f"  {name}: {sum(per.values())} of {len(per)} alternatives planned and verified; chosen arrives at {alt.arrival:.2f} s")
+        print(
+            f"  {name}: {sum(per.values())} of {len(per)} alternatives planned and verified; chosen arrives at {alt.arrival:.2f} s"
+        )
     return 0
 
 

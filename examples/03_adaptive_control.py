@@ -16,7 +16,6 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-
 from armduet.control import simulate, thesis_line_plan
 
 PEAK = np.array([97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
@@ -27,9 +26,11 @@ def row(label: str, **kw: Any) -> dict[str, Any]:
     controller = kw.pop("controller", "adaptive")
     s = simulate([PLAN], controller, **kw)
     m = s.robots[0].metrics(PEAK)
-    print(f"| {label:52s} | {m['max_position_error_mm']:9.3f} | {m['rms_position_error_mm']:8.3f} | "
-          f"{m['max_orientation_error_deg']:8.4f} | {m['rms_orientation_error_deg']:8.4f} | "
-          f"{m['max_torque_over_peak']:5.2f} | {m['saturated_periods']:3d} |")
+    print(
+        f"| {label:52s} | {m['max_position_error_mm']:9.3f} | {m['rms_position_error_mm']:8.3f} | "
+        f"{m['max_orientation_error_deg']:8.4f} | {m['rms_orientation_error_deg']:8.4f} | "
+        f"{m['max_torque_over_peak']:5.2f} | {m['saturated_periods']:3d} |"
+    )
     return m
 
 
@@ -60,12 +61,26 @@ def main() -> None:
     row("0 -> 2.5 kg picked up mid-move at 0.8 s", pick_time=0.8)
     row("  same, no bound on trace P", pick_time=0.8, options={"trace_bound": 0.0})
     row("  same, P(0) = diag(1e3, 0.1, 1e3)", pick_time=0.8, options={"sigma_blocks": [1e3, 0.1, 1e3]})
-    row("  same, computed_torque omega = 60", pick_time=0.8, controller="computed_torque", options={"omega": 60.0})
+    row(
+        "  same, computed_torque omega = 60",
+        pick_time=0.8,
+        controller="computed_torque",
+        options={"omega": 60.0},
+    )
     row("wrong nominal payload: believes 2.5 kg, holds none", payload_kg=0.0, nominal_payload_kg=2.5)
-    row("  same, P(0) = diag(1e3, 0.1, 1e3)", payload_kg=0.0, nominal_payload_kg=2.5,
-        options={"sigma_blocks": [1e3, 0.1, 1e3]})
-    row("  same, computed_torque omega = 60", payload_kg=0.0, nominal_payload_kg=2.5, controller="computed_torque",
-        options={"omega": 60.0})
+    row(
+        "  same, P(0) = diag(1e3, 0.1, 1e3)",
+        payload_kg=0.0,
+        nominal_payload_kg=2.5,
+        options={"sigma_blocks": [1e3, 0.1, 1e3]},
+    )
+    row(
+        "  same, computed_torque omega = 60",
+        payload_kg=0.0,
+        nominal_payload_kg=2.5,
+        controller="computed_torque",
+        options={"omega": 60.0},
+    )
     row("no payload, nominal model (plant: link 3 I_zz fix only)", payload_kg=0.0)
     row("2.5 kg at the start, sensor noise 1e-5 rad, 1e-3 rad/s", noise_q=1e-5, noise_qd=1e-3)
     row("0 -> 2.5 kg at 0.8 s with the same noise", pick_time=0.8, noise_q=1e-5, noise_qd=1e-3)
@@ -76,8 +91,15 @@ def main() -> None:
         row(f"sigma = {s:g}", options={"sigma": s})
         row("  same, 2.5 kg picked at 0.8 s", pick_time=0.8, options={"sigma": s})
     header("Sensitivity to P(0) = diag(s_F I, s_G I, s_E), default (1e3, 1e-3, 1e3)")
-    for blocks in ((1e3, 1e-6, 1e3), (1e3, 1e-3, 1e3), (1e3, 1e-1, 1e3), (1e3, 1e0, 1e3), (1e0, 1e-3, 1e0),
-                   (1e-3, 1e-3, 1e3), (1e6, 1e-3, 1e6)):
+    for blocks in (
+        (1e3, 1e-6, 1e3),
+        (1e3, 1e-3, 1e3),
+        (1e3, 1e-1, 1e3),
+        (1e3, 1e0, 1e3),
+        (1e0, 1e-3, 1e0),
+        (1e-3, 1e-3, 1e3),
+        (1e6, 1e-3, 1e6),
+    ):
         label = f"(s_F, s_G, s_E) = ({blocks[0]:g}, {blocks[1]:g}, {blocks[2]:g})"
         row(label, options={"sigma_blocks": list(blocks)})
         row("  same, 2.5 kg picked at 0.8 s", pick_time=0.8, options={"sigma_blocks": list(blocks)})

@@ -10,7 +10,9 @@ import armduet
 
 
 def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "armduet.cli", *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-m", "armduet.cli", *args], capture_output=True, text=True, timeout=300, cwd=cwd
+    )
 
 
 def test_help_and_version() -> None:
@@ -31,8 +33,16 @@ def test_demo_runs_the_thesis_scenario(tmp_path: Path) -> None:
     assert "case 2: robot2 yields by" in out.stdout and "PASSED" in out.stdout
     assert "adaptive         robot1: hand error max" in out.stdout and "wrist-sphere clearance" in out.stdout
     assert "5. Report:" in out.stdout
-    for name in ("line_optimal.csv", "line_thesis_summary.json", "map.png", "figures_thesis/joint4.png",
-                 "plan/decision.json", "plan/robot2.csv", "control/summary.json", "report.html"):
+    for name in (
+        "line_optimal.csv",
+        "line_thesis_summary.json",
+        "map.png",
+        "figures_thesis/joint4.png",
+        "plan/decision.json",
+        "plan/robot2.csv",
+        "control/summary.json",
+        "report.html",
+    ):
         assert (tmp_path / "demo" / name).exists(), name
     html = (tmp_path / "demo" / "report.html").read_text()
     assert "Conflict resolution (Section 4.4)" in html and "Hand tracking errors" in html

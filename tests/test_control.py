@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import json
 
+import armduet
 import numpy as np
 import pytest
-
-import armduet
 from armduet import _core
 from armduet.cli import main
 from armduet.control import CONTROLLERS, simulate, thesis_line_plan
-from armduet.mujoco_plant import MujocoPlant, core_payload, ArmSpec
+from armduet.mujoco_plant import ArmSpec, MujocoPlant, core_payload
 
 PEAK = np.array([97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
 
@@ -106,12 +105,29 @@ def test_controller_errors_are_typed():
 
 def test_simulate_cli_writes_its_files(tmp_path):
     out = tmp_path / "sim"
-    rc = main(["simulate", "two_pumas_apart", "--out", str(out), "--controller", "adaptive", "--payload", "1.0",
-               "--pick-time", "0.3"])
+    rc = main(
+        [
+            "simulate",
+            "two_pumas_apart",
+            "--out",
+            str(out),
+            "--controller",
+            "adaptive",
+            "--payload",
+            "1.0",
+            "--pick-time",
+            "0.3",
+        ]
+    )
     assert rc == 0
     names = {p.name for p in out.iterdir()}
-    assert {"summary.json", "tracking_adaptive.csv", "errors_robot1.png", "torques_robot2_adaptive.png",
-            "estimates_robot1.png"} <= names
+    assert {
+        "summary.json",
+        "tracking_adaptive.csv",
+        "errors_robot1.png",
+        "torques_robot2_adaptive.png",
+        "estimates_robot1.png",
+    } <= names
     summary = json.loads((out / "summary.json").read_text())
     run = summary["runs"][0]
     assert run["pick_time_s"] == 0.3 and run["robots"]["robot1"]["max_position_error_mm"] < 1.0

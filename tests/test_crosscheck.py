@@ -32,12 +32,11 @@ hand frame rotated 180 deg about z and moved back by d6.
 
 from __future__ import annotations
 
+import armduet
 import numpy as np
 import pinocchio as pin
 import pytest
 import roboticstoolbox as rtb
-
-import armduet
 
 # Rounding bounds. Torques reach about 100 N m and each side evaluates a
 # recursion of a few hundred floating-point operations, so rounding alone
@@ -77,7 +76,11 @@ def _rx(t: float) -> np.ndarray:
 
 def _dh_tail(a: float, alpha: float, d: float, offset: float) -> pin.SE3:
     """Frame i in joint i's frame: Rz(offset) Tz(d) Tx(a) Rx(alpha)."""
-    return pin.SE3(_rz(offset), np.zeros(3)) * pin.SE3(np.eye(3), np.array([a, 0.0, d])) * pin.SE3(_rx(alpha), np.zeros(3))
+    return (
+        pin.SE3(_rz(offset), np.zeros(3))
+        * pin.SE3(np.eye(3), np.array([a, 0.0, d]))
+        * pin.SE3(_rx(alpha), np.zeros(3))
+    )
 
 
 def pinocchio_model(robot: armduet.Puma560, payload: armduet.Payload | None = None) -> tuple[pin.Model, int]:
@@ -155,7 +158,9 @@ def test_dynamics_match_pinocchio(
         assert np.max(np.abs(ours["tau"] - robot.inverse_dynamics(q, qd, qdd))) > 1.0
 
 
-def test_rotor_inertia_is_pinocchio_armature(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_rotor_inertia_is_pinocchio_armature(
+    robot: armduet.Puma560, random_states: dict[str, np.ndarray]
+) -> None:
     """Without rotor inertia armduet matches pinocchio with zero armature."""
     bare = armduet.Puma560(motor_inertia=False)
     model, _ = pinocchio_model(bare)
@@ -249,7 +254,9 @@ def _gravity_error_bound(robot: armduet.Puma560, tb: rtb.DHRobot) -> np.ndarray:
     return g * np.array([0.0, beyond_a2, beyond_a3, 0.0, 0.0, 0.0]) + rounding
 
 
-def test_toolbox_mapping_is_exact_with_our_lengths(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_toolbox_mapping_is_exact_with_our_lengths(
+    robot: armduet.Puma560, random_states: dict[str, np.ndarray]
+) -> None:
     """With our lengths the toolbox describes the same arm: FK, gravity and D(q) agree to rounding."""
     tb = _toolbox_with_lengths(**_thesis_lengths(robot))
     q = random_states["q"]

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import armduet
 import numpy as np
 import pytest
-
-import armduet
 
 
 def test_nan_and_inf_are_named(robot: armduet.Puma560) -> None:
@@ -33,7 +32,10 @@ def test_wrong_shapes(robot: armduet.Puma560) -> None:
 def test_out_of_range_joint_names_joint_value_and_limit(robot: armduet.Puma560) -> None:
     q = np.zeros(6)
     q[4] = np.radians(120.0)
-    with pytest.raises(armduet.JointLimitError, match=r"joint 5 position \[rad\] is 2\.094395, outside \[-1\.745329, 1\.745329\]"):
+    with pytest.raises(
+        armduet.JointLimitError,
+        match=r"joint 5 position \[rad\] is 2\.094395, outside \[-1\.745329, 1\.745329\]",
+    ):
         robot.fk(q)
     # Opting out is explicit.
     assert robot.fk(q, check_range=False).shape == (4, 4)

@@ -27,8 +27,12 @@ def test_02_stationary_robot() -> None:
 
 
 def test_04_section_6_4(tmp_path: Path) -> None:
-    out = subprocess.run([sys.executable, str(EXAMPLES / "04_section_6_4.py"), str(tmp_path)], capture_output=True,
-                         text=True, timeout=600)
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "04_section_6_4.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr
     text = out.stdout
     assert "TS curve inside the box at 0 servo instants; TS verified: True; delay verified: True" in text
@@ -39,8 +43,12 @@ def test_04_section_6_4(tmp_path: Path) -> None:
 
 
 def test_05_conflict_resolution(tmp_path: Path) -> None:
-    out = subprocess.run([sys.executable, str(EXAMPLES / "05_conflict_resolution.py"), str(tmp_path)], capture_output=True,
-                         text=True, timeout=600)
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "05_conflict_resolution.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.count("-> PASSED") == 2
     assert "chosen: delay_at_start" in out.stdout and "chosen: path_modification" in out.stdout

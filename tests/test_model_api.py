@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import armduet
 import numpy as np
 import pytest
-
-import armduet
 
 THESIS_START = armduet.pose_from_euler_deg([-0.14, 0.56, 0.39], [0, 90, 90])
 # The thesis names this in-range solution of its start pose (deg, two decimals).
@@ -43,7 +42,9 @@ def test_batch_matches_single(robot: armduet.Puma560, random_states: dict[str, n
     jac = robot.jacobian(q)
     tau = robot.inverse_dynamics(q, qd, qdd)
     mm = robot.mass_matrix(q)
-    assert fk.shape == (50, 4, 4) and jac.shape == (50, 6, 6) and tau.shape == (50, 6) and mm.shape == (50, 6, 6)
+    assert (
+        fk.shape == (50, 4, 4) and jac.shape == (50, 6, 6) and tau.shape == (50, 6) and mm.shape == (50, 6, 6)
+    )
     for i in range(0, 50, 7):
         # Bitwise equal: the batch runs the same core function per row.
         assert np.array_equal(fk[i], robot.fk(q[i]))
@@ -89,7 +90,9 @@ def test_parameters_are_readable(robot: armduet.Puma560) -> None:
     assert np.allclose(np.degrees(robot.joint_limits[5]), [-268, 268])
     env = robot.torque_envelope
     assert np.allclose(env["peak"], [97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
-    assert np.allclose(robot.reflected_inertias, np.array(robot.motor_inertias) * np.array(robot.gear_ratios) ** 2)
+    assert np.allclose(
+        robot.reflected_inertias, np.array(robot.motor_inertias) * np.array(robot.gear_ratios) ** 2
+    )
 
 
 def test_torque_envelope_is_settable() -> None:
@@ -112,7 +115,9 @@ def test_euler_helpers() -> None:
     assert np.allclose(armduet.euler_deg(THESIS_START), [0, 90, 90], atol=1e-12)
 
 
-def test_non_contiguous_input_reads_the_same(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_non_contiguous_input_reads_the_same(
+    robot: armduet.Puma560, random_states: dict[str, np.ndarray]
+) -> None:
     q = random_states["q"][:20]
     fortran = np.asfortranarray(q)
     strided = np.repeat(q, 2, axis=0)[::2]

@@ -7,10 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import armduet
 import numpy as np
 import pytest
-
-import armduet
 
 START = np.array([-0.14, 0.56, 0.39, *np.radians([0, 90, 90])])
 END = np.array([0.0, 0.44, 0.48, *np.radians([30, 60, 60])])
@@ -49,7 +48,9 @@ def test_optimal_thesis_line(robot: armduet.Puma560, optimal: armduet.Trajectory
     j = np.diff(a, axis=0) / t
     for arr, bound, n in ((v, lim.velocity, 1), (a, lim.acceleration, 2), (j, lim.jerk, 3)):
         assert np.all(np.abs(arr) <= bound * (1 + 1e-9) + 2**n * 1e-13 / t**n)
-    np.testing.assert_allclose(np.degrees(optimal.q[0]), [-57.83, -99.07, 6.91, 86.57, 32.23, 94.05], atol=0.005)
+    np.testing.assert_allclose(
+        np.degrees(optimal.q[0]), [-57.83, -99.07, 6.91, 86.57, 32.23, 94.05], atol=0.005
+    )
 
 
 def test_arrays_and_summary(optimal: armduet.Trajectory) -> None:
@@ -58,7 +59,14 @@ def test_arrays_and_summary(optimal: armduet.Trajectory) -> None:
     assert optimal.k[0] == 0 and optimal.t[-1] == pytest.approx((n - 1) * 0.01)
     assert set(optimal.phase) <= {"acceleration", "deceleration", "relaxation", "dwell"}
     s = optimal.summary()
-    for key in ("duration_s", "break_points", "relaxation_points", "verification", "compute_time_s", "inputs"):
+    for key in (
+        "duration_s",
+        "break_points",
+        "relaxation_points",
+        "verification",
+        "compute_time_s",
+        "inputs",
+    ):
         assert key in s
     usage = s["verification"]["usage"]
     assert len(usage) == 6 and all("jerk" in u for u in usage)
@@ -146,8 +154,10 @@ def test_planning_errors(robot: armduet.Puma560) -> None:
 
 def test_limits_files(tmp_path: Path) -> None:
     good = tmp_path / "limits.toml"
-    good.write_text('units = "deg"\nvelocity = [100, 95, 100, 150, 130, 110]\nacceleration = [45, 40, 75, 70, 90, 80]\n'
-                    'jerk = [700, 500, 2100, 4000, 2100, 8100]\ntorque = false\n')
+    good.write_text(
+        'units = "deg"\nvelocity = [100, 95, 100, 150, 130, 110]\nacceleration = [45, 40, 75, 70, 90, 80]\n'
+        "jerk = [700, 500, 2100, 4000, 2100, 8100]\ntorque = false\n"
+    )
     lim = armduet.Limits.from_file(good)
     np.testing.assert_allclose(lim.jerk, armduet.Limits.table_6_2().jerk)
     cases = {
@@ -166,18 +176,48 @@ def test_limits_files(tmp_path: Path) -> None:
 
 
 def cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "armduet.cli", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "armduet.cli", *args], capture_output=True, text=True, cwd=cwd, timeout=300
+    )
 
 
 def test_cli_line_check_and_plots(tmp_path: Path) -> None:
-    out = cli("line", "--start", "-0.14", "0.56", "0.39", "0", "90", "90", "--end", "0", "0.44", "0.48", "30", "60", "60",
-              "--method", "thesis", "--out", "t.csv", "--summary", "s.json", "--plot", "figs", cwd=tmp_path)
+    out = cli(
+        "line",
+        "--start",
+        "-0.14",
+        "0.56",
+        "0.39",
+        "0",
+        "90",
+        "90",
+        "--end",
+        "0",
+        "0.44",
+        "0.48",
+        "30",
+        "60",
+        "60",
+        "--method",
+        "thesis",
+        "--out",
+        "t.csv",
+        "--summary",
+        "s.json",
+        "--plot",
+        "figs",
+        cwd=tmp_path,
+    )
     assert out.returncode == 0, out.stdout + out.stderr
     assert "verified: yes" in out.stdout
     summary = json.loads((tmp_path / "s.json").read_text())
     assert summary["method"] == "thesis" and summary["inputs"]["period_s"] == 0.01
     header = (tmp_path / "t.csv").read_text().splitlines()[0].split(",")
-    assert header[:4] == ["k", "t", "lambda", "length"] and "tau6" in header and header[-2:] == ["phase", "segment"]
+    assert (
+        header[:4] == ["k", "t", "lambda", "length"]
+        and "tau6" in header
+        and header[-2:] == ["phase", "segment"]
+    )
     units = json.loads((tmp_path / "t.csv.json").read_text())["columns"]
     assert units["q1"] == "rad" and units["tau1"] == "N m"
     for name in ("joint1.png", "joint6.svg", "traveled_length.png"):
@@ -198,10 +238,45 @@ def test_cli_line_check_and_plots(tmp_path: Path) -> None:
 
 
 def test_cli_errors_name_the_problem(tmp_path: Path) -> None:
-    out = cli("line", "--start", "-0.14", "0.56", "0.39", "0", "90", "90", "--end", "1.5", "0", "0.4", "0", "0", "0", cwd=tmp_path)
+    out = cli(
+        "line",
+        "--start",
+        "-0.14",
+        "0.56",
+        "0.39",
+        "0",
+        "90",
+        "90",
+        "--end",
+        "1.5",
+        "0",
+        "0.4",
+        "0",
+        "0",
+        "0",
+        cwd=tmp_path,
+    )
     assert out.returncode == 2 and "UnreachableError" in out.stderr
-    out = cli("line", "--start", "-0.14", "0.56", "0.39", "0", "90", "90", "--end", "0", "0.44", "0.48", "30", "60", "60",
-              "--limits", "missing.toml", cwd=tmp_path)
+    out = cli(
+        "line",
+        "--start",
+        "-0.14",
+        "0.56",
+        "0.39",
+        "0",
+        "90",
+        "90",
+        "--end",
+        "0",
+        "0.44",
+        "0.48",
+        "30",
+        "60",
+        "60",
+        "--limits",
+        "missing.toml",
+        cwd=tmp_path,
+    )
     assert out.returncode == 2 and "no such limits file" in out.stderr
 
 
@@ -212,7 +287,9 @@ def test_infeasible_thesis_plan_names_joint_and_bound() -> None:
     env = weak.torque_envelope
     weak.set_torque_envelope(env["peak"], env["stall"], env["no_load_speed"] * 0.2)
     limits = armduet.Limits.table_6_2(torque=True)
-    with pytest.raises(armduet.InfeasibleError, match=r"lambda = 0\.\d+ \(k = \d+\): a step of .* violates joint \d torque"):
+    with pytest.raises(
+        armduet.InfeasibleError, match=r"lambda = 0\.\d+ \(k = \d+\): a step of .* violates joint \d torque"
+    ):
         armduet.plan_line(weak, START, END, method="thesis", limits=limits)
     # The minimum-time planner slows down instead, and stays within the envelope.
     tr = armduet.plan_line(weak, START, END, limits=limits)

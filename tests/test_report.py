@@ -11,14 +11,12 @@ import re
 import tomllib
 from pathlib import Path
 
+import armduet
 import numpy as np
 import pytest
-
-import armduet
 from armduet import workcell
 from armduet.progress import Progress, progress, quiet_by_default
-from armduet.report import Report, dh_points, scene_from_plans, scenario_report
-from armduet.report import sections, thesis_values
+from armduet.report import Report, dh_points, scenario_report, scene_from_plans, sections, thesis_values
 from armduet.report.scene import run_from_plans
 
 SCENARIO = workcell.scenario_path("two_pumas_table")
@@ -63,7 +61,7 @@ def test_scene_spheres_are_the_planned_centres_and_collide_where_detection_says(
         c = plan.centres()
         # The viewer's last link point is the wrist-sphere centre of workcell.TimedPlan.
         assert np.abs(run.points[name][: len(c), -1] - c).max() < 1e-12
-        rest = run.points[name][len(c):, -1]
+        rest = run.points[name][len(c) :, -1]
         assert len(rest) == 0 or np.abs(rest - c[-1]).max() < 1e-12  # rests after its end
     assert len(run.times) == max(len(p.centres()) for p in plans.values())
     det = workcell.detect(plans["robot1"], plans["robot2"])
@@ -71,7 +69,9 @@ def test_scene_spheres_are_the_planned_centres_and_collide_where_detection_says(
     assert np.allclose(det["times"], run.times)
     assert np.array_equal(run.colliding, det["distances"] < det["radius_sum"])
     hit = np.flatnonzero(run.colliding)
-    assert (run.times[hit[0]], run.times[hit[-1]]) == pytest.approx((det["first_collision_time"], det["last_collision_time"]))
+    assert (run.times[hit[0]], run.times[hit[-1]]) == pytest.approx(
+        (det["first_collision_time"], det["last_collision_time"])
+    )
     data = scene.to_json()
     assert json.loads(json.dumps(data))["runs"][0]["colliding"].count(1) == len(hit)
 
@@ -86,11 +86,23 @@ def test_decimation_keeps_every_colliding_instant_and_both_ends(plans: dict) -> 
 
 def test_location_rows_follow_the_planner(plans: dict) -> None:
     robot = armduet.Puma560()
-    traj = armduet.plan_line(robot, sections.THESIS_START, sections.THESIS_END, period=0.01, method="thesis",
-                             flags=sections.THESIS_FLAGS)
+    traj = armduet.plan_line(
+        robot,
+        sections.THESIS_START,
+        sections.THESIS_END,
+        period=0.01,
+        method="thesis",
+        flags=sections.THESIS_FLAGS,
+    )
     s = traj.summary()
     rows = {r[0]: r for r in sections.location_rows(traj)}
-    assert list(rows) == ["Initial point", "Break point (ACC-DEC)", "Final search point", "Relaxed point", "Final point"]
+    assert list(rows) == [
+        "Initial point",
+        "Break point (ACC-DEC)",
+        "Final search point",
+        "Relaxed point",
+        "Final point",
+    ]
     bp = s["break_points"][0]
     assert rows["Break point (ACC-DEC)"][7] == pytest.approx(bp * 0.01)
     fsp = s["thesis"][0]["final_search_point"]
@@ -117,7 +129,9 @@ def written(cell: workcell.Workcell, tmp_path_factory: pytest.TempPathFactory) -
     far = copy.deepcopy(data)
     far["robot"][1]["base"]["position"] = [0.0, 1.6, 0.0]
     resolved = workcell.scenario_from_mapping(far, "test").plan_all()
-    rep = scenario_report(cell, resolved=resolved, resolved_note="Test stand-in for a resolved plan.", quiet=True)
+    rep = scenario_report(
+        cell, resolved=resolved, resolved_note="Test stand-in for a resolved plan.", quiet=True
+    )
     return rep.write(tmp_path_factory.mktemp("rep") / "report.html")
 
 
@@ -136,9 +150,18 @@ def test_report_is_one_self_contained_file_with_figures_beside_it(written: Path)
     figs = sorted((written.parent / "figures").iterdir())
     stems = {p.stem for p in figs}
     assert {p.suffix for p in figs} == {".png", ".svg"}
-    assert all((written.parent / "figures" / f"{s}.png").exists() and (written.parent / "figures" / f"{s}.svg").exists()
-               for s in stems)
-    for must in ("collision_map_before", "collision_map_after", "robot1_joint1", "robot2_traveled_length", "robot1_torques"):
+    assert all(
+        (written.parent / "figures" / f"{s}.png").exists()
+        and (written.parent / "figures" / f"{s}.svg").exists()
+        for s in stems
+    )
+    for must in (
+        "collision_map_before",
+        "collision_map_after",
+        "robot1_joint1",
+        "robot2_traveled_length",
+        "robot1_torques",
+    ):
         assert must in stems
     assert len(srcs) == len(stems)
     scene = json.loads(re.search(r'id="armduet-scene-data">(.*?)</script>', text, re.S).group(1))
@@ -154,8 +177,14 @@ def test_thesis_tables_hold_ours_and_the_thesis_values(written: Path) -> None:
     assert theirs84 == [True, *thesis_values.TABLE_6_3[84]]
     assert ours84[1] is True and not rows[83][0][1]  # 84 is the first reachable break point, as in the thesis
     # Ours: the planner's own numbers for the chosen break point.
-    s = armduet.plan_line(armduet.Puma560(), sections.THESIS_START, sections.THESIS_END, period=0.01, method="thesis",
-                          flags=sections.THESIS_FLAGS).summary()
+    s = armduet.plan_line(
+        armduet.Puma560(),
+        sections.THESIS_START,
+        sections.THESIS_END,
+        period=0.01,
+        method="thesis",
+        flags=sections.THESIS_FLAGS,
+    ).summary()
     fsp = s["thesis"][0]["final_search_point"]
     assert ours84[2] == pytest.approx(fsp["position_error_mm"])
     t64 = tables["Table 6.4: effects of various break points on the final search point"]

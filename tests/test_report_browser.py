@@ -65,15 +65,31 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
 
     errors: list[str] = []
     requests: list[str] = []
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+    ]
     with sync_playwright() as pw:
         ctx = pw.chromium.launch_persistent_context(
-            str(tmp_path / "profile"), executable_path=CHROMIUM, headless=True, args=flags,
-            viewport={"width": 1200, "height": 900}, offline=True)
+            str(tmp_path / "profile"),
+            executable_path=CHROMIUM,
+            headless=True,
+            args=flags,
+            viewport={"width": 1200, "height": 900},
+            offline=True,
+        )
         try:
             page = ctx.new_page()
-            page.on("console", lambda m: errors.append(f"console {m.type}: {m.text}") if m.type == "error" else None)
+            page.on(
+                "console",
+                lambda m: errors.append(f"console {m.type}: {m.text}") if m.type == "error" else None,
+            )
             page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
             page.on("request", lambda r: requests.append(r.url))
             page.goto(report.as_uri())
@@ -86,7 +102,9 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
             for name, t in (("start", 0.0), ("collision", 1.07), ("late", 1.6)):
                 page.evaluate(f"window.armduetView.setTime({t})")
                 shots[name] = canvas.screenshot(path=str(tmp_path / f"view_{name}.png"))
-            assert page.evaluate("window.armduetView.state().colliding") is True  # 1.6 s: still colliding (last 1.61 s)
+            assert (
+                page.evaluate("window.armduetView.state().colliding") is True
+            )  # 1.6 s: still colliding (last 1.61 s)
             page.evaluate("window.armduetView.setTime(1.07)")
             assert page.evaluate("window.armduetView.state().colliding") is True
             # The slider itself, as a user moves it: keyboard on the focused range input.
@@ -117,9 +135,11 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
     changed = np.abs(start - collision).max(axis=2) > 0.1
     # The arms move by tens of cm between 0 and 1.07 s: thousands of pixels change.
     assert changed.sum() > 2000, changed.sum()
+
     # Red spheres (the original plan's collision) at 1.07 s, none at 0 s.
     def red(img: np.ndarray) -> int:
         return int(((img[..., 0] > 0.75) & (img[..., 1] < 0.45) & (img[..., 2] < 0.45)).sum())
+
     assert red(collision) > red(start) + 1000, (red(collision), red(start))
     assert (np.abs(_pixels(home) - _pixels(moved)).max(axis=2) > 0.1).sum() > 2000
     assert ticks == 1  # one colliding interval, 0.74-1.61 s

@@ -10,10 +10,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import armduet
 import numpy as np
 import pytest
-
-import armduet
 from armduet import resolution, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
@@ -24,7 +23,14 @@ PATH_TOLERANCE = 1e-9
 
 @pytest.fixture(scope="module")
 def resolved(resolved_scenario) -> dict[str, resolution.Resolution]:
-    names = ["case1_delay", "case2_path_modification", "case3_deadline", "case4_other_yields", "section_6_4", "two_pumas_table"]
+    names = [
+        "case1_delay",
+        "case2_path_modification",
+        "case3_deadline",
+        "case4_other_yields",
+        "section_6_4",
+        "two_pumas_table",
+    ]
     return {n: resolved_scenario(n)[2] for n in names}
 
 
@@ -57,8 +63,14 @@ def _independent_check(res: resolution.Resolution) -> None:
         for traj in plan.trajectories:
             if isinstance(traj, workcell.StandStill):
                 continue
-            rep = armduet.check(plan.robot.model, traj.q, period=traj.period, limits=traj.limits,
-                                waypoints=traj.native.waypoints, off_path=[p == "relaxation" for p in traj.phase])
+            rep = armduet.check(
+                plan.robot.model,
+                traj.q,
+                period=traj.period,
+                limits=traj.limits,
+                waypoints=traj.native.waypoints,
+                off_path=[p == "relaxation" for p in traj.phase],
+            )
             assert rep["passed"], (name, rep["violations"][:3])
             assert rep["max_line_deviation_m"] <= PATH_TOLERANCE
     names = list(res.final)
@@ -72,7 +84,10 @@ def _independent_check(res: resolution.Resolution) -> None:
         assert res.check["collision_free"] and res.check["passed"]
 
 
-@pytest.mark.parametrize("name", ["case1_delay", "case2_path_modification", "case3_deadline", "case4_other_yields", "two_pumas_table"])
+@pytest.mark.parametrize(
+    "name",
+    ["case1_delay", "case2_path_modification", "case3_deadline", "case4_other_yields", "two_pumas_table"],
+)
 def test_conflicts_are_resolved_and_independently_clear(resolved: dict, name: str) -> None:
     res = resolved[name]
     assert res.attempts[0].conflict, "the scenario must start with a conflict"
@@ -151,7 +166,11 @@ def test_section_6_4_reproduced(resolved: dict) -> None:
 
 def test_no_solution_is_an_answer(tmp_path: Path) -> None:
     # The built-in cell with robot 2 held to its path: neither robot can wait it out.
-    text = (SCENARIOS / "two_pumas_table.toml").read_text().replace("may_change_path = true", "may_change_path = false")
+    text = (
+        (SCENARIOS / "two_pumas_table.toml")
+        .read_text()
+        .replace("may_change_path = true", "may_change_path = false")
+    )
     path = tmp_path / "stuck.toml"
     path.write_text(text)
     res = resolution.resolve(workcell.load_scenario(path))
@@ -159,8 +178,11 @@ def test_no_solution_is_an_answer(tmp_path: Path) -> None:
     with pytest.raises(armduet.ConflictError):
         res.require()
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "armduet.cli", "plan", str(path), "--out", str(out), "--no-plots"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "armduet.cli", "plan", str(path), "--out", str(out), "--no-plots"],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 3, proc.stderr
     assert "NO SOLUTION" in proc.stdout
     data = json.loads((out / "decision.json").read_text())
@@ -169,15 +191,27 @@ def test_no_solution_is_an_answer(tmp_path: Path) -> None:
 
 def test_plan_cli_writes_trajectories_decision_and_maps(tmp_path: Path) -> None:
     out = tmp_path / "plan"
-    proc = subprocess.run([sys.executable, "-m", "armduet.cli", "plan", "case1_delay", "--out", str(out)],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "armduet.cli", "plan", "case1_delay", "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "case 1: robot2 yields by delay_at_start" in proc.stdout and "PASSED" in proc.stdout
-    for f in ("robot1.csv", "robot2.csv", "robot2.csv.json", "decision.json", "map_before.png", "map_after.svg"):
+    for f in (
+        "robot1.csv",
+        "robot2.csv",
+        "robot2.csv.json",
+        "decision.json",
+        "map_before.png",
+        "map_after.svg",
+    ):
         assert (out / f).exists(), f
     data = json.loads((out / "decision.json").read_text())
     robots = {r["name"]: r for r in data["workcell"]["robots"]}
-    assert robots["robot2"]["base_position_m"] == [0.0, 1.1, 0.0] and robots["robot2"]["sphere_radius_m"] == 0.1
+    assert (
+        robots["robot2"]["base_position_m"] == [0.0, 1.1, 0.0] and robots["robot2"]["sphere_radius_m"] == 0.1
+    )
     assert data["decision"]["chosen"] == "delay_at_start" and data["check"]["passed"]
     # The CSV round-trips and re-verifies.
     back = armduet.read_csv(out / "robot2.csv")
@@ -286,8 +320,10 @@ def _with_robot2_key(tmp_path: Path, name: str, old: str, new: str) -> Path:
 def test_a_deadline_is_checked_even_without_a_conflict(tmp_path: Path) -> None:
     # section_6_4 without its window has no conflict; its plan takes 1.84 s.
     path = _with_robot2_key(tmp_path, "section_6_4", "may_retime = true", "may_retime = true\ndeadline = 1.0")
-    text = path.read_text().replace("windows = [{ t = [0.42, 0.74], length = [0.049, 0.108] }]",
-                                    "windows = [{ t = [3.0, 3.1], length = [0.30, 0.31] }]")
+    text = path.read_text().replace(
+        "windows = [{ t = [0.42, 0.74], length = [0.049, 0.108] }]",
+        "windows = [{ t = [3.0, 3.1], length = [0.30, 0.31] }]",
+    )
     path.write_text(text)
     res = resolution.resolve(workcell.load_scenario(path))
     assert not res.attempts[0].conflict and not res.solved
@@ -295,8 +331,12 @@ def test_a_deadline_is_checked_even_without_a_conflict(tmp_path: Path) -> None:
 
 
 def test_a_deadline_before_the_start_is_refused(tmp_path: Path) -> None:
-    path = _with_robot2_key(tmp_path, "case1_delay", "start = [0.0, 0.48, 0.55", "start_time = 2.0\nstart = [0.0, 0.48, 0.55")
-    path.write_text(path.read_text().replace("may_change_path = false", "may_change_path = false\ndeadline = 1.5"))
+    path = _with_robot2_key(
+        tmp_path, "case1_delay", "start = [0.0, 0.48, 0.55", "start_time = 2.0\nstart = [0.0, 0.48, 0.55"
+    )
+    path.write_text(
+        path.read_text().replace("may_change_path = false", "may_change_path = false\ndeadline = 1.5")
+    )
     with pytest.raises(armduet.ParameterError, match="deadline.*not after the robot's start"):
         resolution.resolve(workcell.load_scenario(path))
 
@@ -313,9 +353,17 @@ def test_the_map_after_a_path_change_uses_the_new_path(resolved: dict) -> None:
 def test_a_wait_at_ls_lands_at_ls_when_the_path_has_a_corner_before_it(tmp_path: Path) -> None:
     # case1_delay with a collinear corner 5 cm into robot 2's path (l_s is 12.4 cm), and robot 1
     # starting 0.9 s later so that the slower robot 2 still meets it.
-    path = _with_robot2_key(tmp_path, "case1_delay", "end = [0.0, 0.55, 0.25, 0.0, 90.0, 90.0]",
-                            "via = [[0.0, 0.4913, 0.5013, 0.0, 90.0, 90.0]]\nend = [0.0, 0.55, 0.25, 0.0, 90.0, 90.0]")
-    path.write_text(path.read_text().replace("start = [-0.35, 0.50, 0.25", "start_time = 0.9\nstart = [-0.35, 0.50, 0.25", 1))
+    path = _with_robot2_key(
+        tmp_path,
+        "case1_delay",
+        "end = [0.0, 0.55, 0.25, 0.0, 90.0, 90.0]",
+        "via = [[0.0, 0.4913, 0.5013, 0.0, 90.0, 90.0]]\nend = [0.0, 0.55, 0.25, 0.0, 90.0, 90.0]",
+    )
+    path.write_text(
+        path.read_text().replace(
+            "start = [-0.35, 0.50, 0.25", "start_time = 0.9\nstart = [-0.35, 0.50, 0.25", 1
+        )
+    )
     d = resolution.resolve(workcell.load_scenario(path)).attempts[0]
     ls = d.window["length_start"]
     waits = [a for a in d.alternatives if a.strategy.endswith("_wait_at_ls") and a.ok and a.wait]

@@ -6,15 +6,24 @@ final check passes."""
 from __future__ import annotations
 
 import pytest
-
 from armduet import workcell
 
 NAMES = sorted(workcell.builtin_scenarios())
 
 
 def test_the_chapter_6_and_two_robot_scenarios_are_all_there() -> None:
-    expected = {"table_6_1_line", "section_6_2_eslt", "section_6_3_connected", "section_6_4", "case1_delay",
-                "case2_path_modification", "case3_deadline", "case4_other_yields", "stationary_robot", "two_pumas_table"}
+    expected = {
+        "table_6_1_line",
+        "section_6_2_eslt",
+        "section_6_3_connected",
+        "section_6_4",
+        "case1_delay",
+        "case2_path_modification",
+        "case3_deadline",
+        "case4_other_yields",
+        "stationary_robot",
+        "two_pumas_table",
+    }
     assert expected <= set(NAMES)
 
 
@@ -28,7 +37,9 @@ def test_scenario_runs_and_verifies(name: str, resolved_scenario) -> None:
                 continue
             v = traj.summary()["verification"]
             assert v["passed"], (name, v["violations"][:3])
-    moving = [n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)]
+    moving = [
+        n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
+    ]
     if cell.resolve.windows or (len(plans) == 2 and moving):
         res = resolved_scenario(name)[2]
         assert res.solved, res.reason

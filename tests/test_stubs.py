@@ -10,9 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 import armduet
+import pytest
 from armduet import _core
 
 STUB = Path(armduet.__file__).with_name("_core.pyi")
@@ -47,8 +46,11 @@ def test_module_names_match_both_ways() -> None:
 
 def test_stub_all_is_the_runtime_all() -> None:
     tree = _stub_tree()
-    stub_all = next(ast.literal_eval(n.value) for n in tree.body
-                    if isinstance(n, ast.Assign) and any(getattr(t, "id", "") == "__all__" for t in n.targets))
+    stub_all = next(
+        ast.literal_eval(n.value)
+        for n in tree.body
+        if isinstance(n, ast.Assign) and any(getattr(t, "id", "") == "__all__" for t in n.targets)
+    )
     assert sorted(stub_all) == sorted(_core.__all__)
 
 
@@ -85,6 +87,12 @@ def test_stubtest_checks_every_signature(tmp_path: Path) -> None:
     # Installed: run from an empty folder, since mypy takes every module in its
     # working folder for user code (site-packages' typing_extensions.py would
     # shadow the library's).
-    out = subprocess.run([sys.executable, "-m", "mypy.stubtest", "armduet._core", "--mypy-config-file", str(cfg)],
-                         capture_output=True, text=True, cwd=cwd, env=env, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "armduet._core", "--mypy-config-file", str(cfg)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stdout + out.stderr

@@ -32,8 +32,8 @@ from armduet._core import (
     euler_rate_map,
     rotation_from_euler,
 )
-from armduet.poses import pose_from_euler, pose_from_euler_deg, euler_deg
 from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
+from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
 
 __all__ = [
     "ConflictError",

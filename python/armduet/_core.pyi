@@ -92,7 +92,9 @@ class Payload:
     """A load held rigidly by the hand: mass (kg), centre of mass (m, hand
     frame), inertia about the centre of mass (kg m^2, hand-frame axes)."""
 
-    def __new__(cls, mass: float, com: ArrayLike | None = None, inertia: ArrayLike | None = None) -> Payload: ...
+    def __new__(
+        cls, mass: float, com: ArrayLike | None = None, inertia: ArrayLike | None = None
+    ) -> Payload: ...
     @property
     def mass(self) -> float:
         """Mass (kg)."""
@@ -131,11 +133,21 @@ class Puma560:
     """The thesis's PUMA 560 (Appendix A geometry, CAH94 inertias, AKB86 /
     Corke 1996 torque envelope). SI units and radians."""
 
-    def __new__(cls, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Puma560: ...
+    def __new__(
+        cls, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81
+    ) -> Puma560: ...
     def fk(self, q: ArrayLike, *, check_range: bool = True) -> _F:
         """Hand pose(s) in the base frame: (4, 4) or (N, 4, 4); q in rad."""
-    def ik(self, pose: ArrayLike, *, arm: int | None = None, elbow: int | None = None, wrist: int | None = None,
-           nearest: ArrayLike | None = None, ignore_ranges: bool = False) -> list[IkSolution]:
+    def ik(
+        self,
+        pose: ArrayLike,
+        *,
+        arm: int | None = None,
+        elbow: int | None = None,
+        wrist: int | None = None,
+        nearest: ArrayLike | None = None,
+        ignore_ranges: bool = False,
+    ) -> list[IkSolution]:
         """Every in-range solution of one (4, 4) pose (m), filtered by flags, nearest-first to ``nearest`` (rad)."""
     def ik_branches(self, pose: ArrayLike) -> tuple[_F, NDArray[np.int8]]:
         """All eight branches of (4, 4) or (N, 4, 4) poses: q (8, 6) or (N, 8, 6) rad, flags (8, 3)."""
@@ -145,17 +157,33 @@ class Puma560:
         """Geometric Jacobian (v; Omega) at the hand origin, base frame, eq. (2.6): (6, 6) or (N, 6, 6)."""
     def jdot_qdot(self, q: ArrayLike, qd: ArrayLike, *, check_range: bool = True) -> _F:
         """Jdot(q, qd) qd (m/s^2, rad/s^2), eq. (2.7): (6,) or (N, 6)."""
-    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, payload: Payload | None = None,
-                         check_range: bool = True) -> _F:
+    def inverse_dynamics(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        *,
+        payload: Payload | None = None,
+        check_range: bool = True,
+    ) -> _F:
         """Joint torques (N m) by Newton-Euler for q (rad), qd (rad/s), qdd (rad/s^2)."""
     def mass_matrix(self, q: ArrayLike, *, payload: Payload | None = None, check_range: bool = True) -> _F:
         """Inertia matrix D(q) (kg m^2), eq. (3.20): (6, 6) or (N, 6, 6)."""
     def gravity(self, q: ArrayLike, *, payload: Payload | None = None, check_range: bool = True) -> _F:
         """Gravity torques c(q) (N m): (6,) or (N, 6)."""
-    def coriolis(self, q: ArrayLike, qd: ArrayLike, *, payload: Payload | None = None, check_range: bool = True) -> _F:
+    def coriolis(
+        self, q: ArrayLike, qd: ArrayLike, *, payload: Payload | None = None, check_range: bool = True
+    ) -> _F:
         """Coriolis and centrifugal torques h(q, qd) (N m): (6,) or (N, 6)."""
-    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, payload: Payload | None = None,
-                         check_range: bool = True) -> _F:
+    def forward_dynamics(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        tau: ArrayLike,
+        *,
+        payload: Payload | None = None,
+        check_range: bool = True,
+    ) -> _F:
         """Joint accelerations (rad/s^2) for applied torques tau (N m)."""
     def torque_limits(self, q: ArrayLike, qd: ArrayLike) -> tuple[_F, _F]:
         """(tau_min, tau_max) (N m) at (q, qd), eq. (3.23)."""
@@ -369,13 +397,30 @@ class CollisionMap:
     def to_dict(self) -> dict[str, Any]:
         """The map as JSON-ready data (m, instants)."""
 
-def detect_spheres(centres_a: ArrayLike, period_a: float, start_a: float, centres_b: ArrayLike, period_b: float,
-                   start_b: float, radius_a: float, radius_b: float) -> dict[str, Any]:
+def detect_spheres(
+    centres_a: ArrayLike,
+    period_a: float,
+    start_a: float,
+    centres_b: ArrayLike,
+    period_b: float,
+    start_b: float,
+    radius_a: float,
+    radius_b: float,
+) -> dict[str, Any]:
     """Wrist-sphere distances (m) at every instant (s) of the two tracks' common grid; collisions, margins."""
 
-def detect_swept(centres_a: ArrayLike, period_a: float, start_a: float, centres_b: ArrayLike, period_b: float,
-                 start_b: float, radius_a: float, radius_b: float, deviation_a: float = 0.0,
-                 deviation_b: float = 0.0) -> dict[str, Any]:
+def detect_swept(
+    centres_a: ArrayLike,
+    period_a: float,
+    start_a: float,
+    centres_b: ArrayLike,
+    period_b: float,
+    start_b: float,
+    radius_a: float,
+    radius_b: float,
+    deviation_a: float = 0.0,
+    deviation_b: float = 0.0,
+) -> dict[str, Any]:
     """The continuous check between instants with chord-deviation allowances (m)."""
 
 def chord_deviation(period: float, max_accel: float) -> float:
@@ -387,12 +432,20 @@ def chord_deviation_from_samples(period: float, accelerations: ArrayLike, max_je
 def collision_map(centres: ArrayLike, path_vertices: ArrayLike, radius_sum: float) -> CollisionMap:
     """The map of robot 1's centres (K+1, 3) m against robot 2's path (V, 3) m for r1 + r2 (m)."""
 
-def stationary_crossing(start: ArrayLike, end: ArrayLike, centre: ArrayLike, radius_sum: float,
-                        side: ArrayLike | None = None) -> dict[str, Any] | None:
+def stationary_crossing(
+    start: ArrayLike, end: ArrayLike, centre: ArrayLike, radius_sum: float, side: ArrayLike | None = None
+) -> dict[str, Any] | None:
     """Where a line (m) crosses the pseudo-sphere (m) about a resting centre, eqs. (4.5)-(4.11); None if it misses."""
 
-def stationary_detour(start: ArrayLike, end: ArrayLike, centre: ArrayLike, radius_sum: float, measure: str,
-                      allowable: float, side: ArrayLike | None = None) -> dict[str, Any]:
+def stationary_detour(
+    start: ArrayLike,
+    end: ArrayLike,
+    centre: ArrayLike,
+    radius_sum: float,
+    measure: str,
+    allowable: float,
+    side: ArrayLike | None = None,
+) -> dict[str, Any]:
     """Via points (m) around a resting sphere by Measure (1) "curve" or (2) "path" within ``allowable`` (m)."""
 
 def via_count(measure: str, phi: float, radius_sum: float, allowable: float) -> int:
@@ -458,7 +511,9 @@ class Controller:
     @property
     def name(self) -> str:
         """The controller's kind."""
-    def step(self, q_n: ArrayLike, qd_n: ArrayLike, qdd_n: ArrayLike, q: ArrayLike, qd: ArrayLike) -> NDArray[np.float64]:
+    def step(
+        self, q_n: ArrayLike, qd_n: ArrayLike, qdd_n: ArrayLike, q: ArrayLike, qd: ArrayLike
+    ) -> NDArray[np.float64]:
         """Torques (6,) N m for set point (q_n, qd_n, qdd_n) and measured (q, qd), rad and rad/s."""
     def nominal(self) -> NDArray[np.float64]:
         """The last step's nominal (feedforward) torques (6,) N m."""
@@ -479,9 +534,10 @@ class Controller:
     def reset(self) -> None:
         """Back to the initial estimates and covariance."""
 
-def control_reference(q: ArrayLike, period: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+def control_reference(
+    q: ArrayLike, period: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Set-point q, qd, qdd (N, 6) for a planned q (N, 6) rad at period T (s), by central differences."""
 
 def control_operation_counts() -> dict[str, Any]:
     """Multiplications and additions per stage of one control cycle, ours beside Table 5.1's."""
-

@@ -12,8 +12,8 @@ import dataclasses
 import json
 import sys
 from collections.abc import Sequence
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -56,12 +56,21 @@ def _build_parser() -> argparse.ArgumentParser:
         default=THESIS_START,
         help="hand pose: metres, then Euler angles in degrees (default: the thesis start pose)",
     )
-    demo.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)")
-    demo.add_argument("--out", default="armduet_demo", help="folder for the files it writes (default armduet_demo)")
+    demo.add_argument(
+        "--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)"
+    )
+    demo.add_argument(
+        "--out", default="armduet_demo", help="folder for the files it writes (default armduet_demo)"
+    )
 
     ik = sub.add_parser("ik", help="inverse kinematics of one hand pose")
-    ik.add_argument("pose", nargs=6, type=float, metavar=("X", "Y", "Z", "ALPHA", "BETA", "GAMMA"),
-                    help="metres, then Euler angles in degrees")
+    ik.add_argument(
+        "pose",
+        nargs=6,
+        type=float,
+        metavar=("X", "Y", "Z", "ALPHA", "BETA", "GAMMA"),
+        help="metres, then Euler angles in degrees",
+    )
     ik.add_argument("--all", action="store_true", help="include solutions outside the joint ranges")
 
     pose_args = dict(nargs=6, type=float, metavar=("X", "Y", "Z", "ALPHA", "BETA", "GAMMA"))
@@ -78,9 +87,13 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     line.add_argument("--start", required=True, help="start pose", **pose_args)
     line.add_argument("--end", required=True, help="end pose", **pose_args)
-    line.add_argument("--via", action="append", default=[], help="corner pose, repeatable (connected segments)", **pose_args)
+    line.add_argument(
+        "--via", action="append", default=[], help="corner pose, repeatable (connected segments)", **pose_args
+    )
     _add_plan_options(line)
-    line.add_argument("--out", metavar="CSV", help="write the set points (SI units; units and inputs in CSV.json)")
+    line.add_argument(
+        "--out", metavar="CSV", help="write the set points (SI units; units and inputs in CSV.json)"
+    )
     line.add_argument("--summary", metavar="JSON", help="write the summary")
     line.add_argument("--plot", metavar="DIR", help="write Figs. 6.1-6.7 style plots (PNG and SVG)")
 
@@ -99,7 +112,9 @@ def _build_parser() -> argparse.ArgumentParser:
     chk.add_argument("--end", help="end pose", **pose_args)
     chk.add_argument("--via", action="append", default=None, help="corner pose, repeatable", **pose_args)
     chk.add_argument("--period", type=float, help="servo period (s); default: from the t column")
-    chk.add_argument("--limits", metavar="TOML", help="limits file (see README); default: recorded, else Table 6.2")
+    chk.add_argument(
+        "--limits", metavar="TOML", help="limits file (see README); default: recorded, else Table 6.2"
+    )
     chk.add_argument("--torque", action="store_true", default=None, help="check the torque envelope")
     chk.add_argument("--payload", type=float, metavar="KG", help="point mass at the hand origin (kg)")
 
@@ -114,8 +129,11 @@ def _build_parser() -> argparse.ArgumentParser:
             "sphere radii), map.npz and map.png/svg to --out."
         ),
     )
-    mp.add_argument("scenario", help="scenario TOML file (see README), or the name of a built-in one "
-                    "(two_pumas_table, stationary_robot)")
+    mp.add_argument(
+        "scenario",
+        help="scenario TOML file (see README), or the name of a built-in one "
+        "(two_pumas_table, stationary_robot)",
+    )
     mp.add_argument("--out", default="map_out", help="output folder (default map_out)")
     mp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
     mp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
@@ -153,7 +171,9 @@ def _build_parser() -> argparse.ArgumentParser:
             "arms. Figures are also written as PNG and SVG to DIR/figures."
         ),
     )
-    rp.add_argument("scenario", help="scenario TOML file, or a built-in name (two_pumas_table, stationary_robot)")
+    rp.add_argument(
+        "scenario", help="scenario TOML file, or a built-in name (two_pumas_table, stationary_robot)"
+    )
     rp.add_argument("--out", default="armduet_report", help="output folder (default armduet_report)")
     rp.add_argument("--moving", help="robot whose timed trajectory is mapped (default: the first robot)")
     rp.add_argument("--other", help="robot whose path is mapped (default: the second robot)")
@@ -172,17 +192,38 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--period", type=float, default=0.01, help="servo period T in seconds (default 0.01)")
-    p.add_argument("--method", choices=["optimal", "thesis"], default="optimal",
-                   help="optimal: fewest periods (default); thesis: Chapter 3's FW/BW/BR/MFW/ESLT")
-    p.add_argument("--limits", metavar="TOML", help="limits file (see README); default: Table 6.2, torque off")
+    p.add_argument(
+        "--method",
+        choices=["optimal", "thesis"],
+        default="optimal",
+        help="optimal: fewest periods (default); thesis: Chapter 3's FW/BW/BR/MFW/ESLT",
+    )
+    p.add_argument(
+        "--limits", metavar="TOML", help="limits file (see README); default: Table 6.2, torque off"
+    )
     p.add_argument("--torque", action="store_true", help="apply the robot's torque envelope (eq. 3.23)")
-    p.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)")
-    p.add_argument("--relaxation", choices=["stop", "spline", "printed"], default="stop",
-                   help="thesis method: relaxation after the final search point (default stop)")
-    p.add_argument("--orientation", choices=["euler", "slerp"], default="euler",
-                   help="orientation interpolation (default euler, eq. 3.2)")
-    p.add_argument("--flags", nargs=3, type=int, metavar=("ARM", "ELBOW", "WRIST"),
-                   help="configuration flags (+1/-1); default: the fastest in-range branch")
+    p.add_argument(
+        "--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)"
+    )
+    p.add_argument(
+        "--relaxation",
+        choices=["stop", "spline", "printed"],
+        default="stop",
+        help="thesis method: relaxation after the final search point (default stop)",
+    )
+    p.add_argument(
+        "--orientation",
+        choices=["euler", "slerp"],
+        default="euler",
+        help="orientation interpolation (default euler, eq. 3.2)",
+    )
+    p.add_argument(
+        "--flags",
+        nargs=3,
+        type=int,
+        metavar=("ARM", "ELBOW", "WRIST"),
+        help="configuration flags (+1/-1); default: the fastest in-range branch",
+    )
 
 
 def _pose_rad(values: list[float]) -> np.ndarray:
@@ -203,22 +244,35 @@ def _cmd_line(args: argparse.Namespace) -> int:
     payload = armduet.Payload(args.payload) if args.payload > 0 else None
     poses = [_pose_rad(args.start), *(_pose_rad(v) for v in args.via), _pose_rad(args.end)]
     traj = armduet.plan_path(
-        robot, poses, period=args.period, limits=limits, method=args.method, payload=payload,
-        orientation=args.orientation, relaxation=args.relaxation,
+        robot,
+        poses,
+        period=args.period,
+        limits=limits,
+        method=args.method,
+        payload=payload,
+        orientation=args.orientation,
+        relaxation=args.relaxation,
         flags=tuple(args.flags) if args.flags else None,
     )
     s = traj.summary()
     ver = s["verification"]
     arm, elbow, wrist = s["configuration"]
     print(f"{s['method']} plan: {s['set_points']} set points, {s['duration_s']:.3f} s at T = {args.period} s")
-    print(f"configuration ARM={arm:+d} ELBOW={elbow:+d} WRIST={wrist:+d}, start q = "
-          + " ".join(f"{v:.2f}" for v in s["q_start_deg"]) + " deg")
-    print(f"break points {s['break_points']}, relaxation points {s['relaxation_points']}, "
-          f"max distance from the line {ver['max_line_deviation_m']:.2e} m, compute {s['compute_time_s'] * 1e3:.1f} ms")
+    print(
+        f"configuration ARM={arm:+d} ELBOW={elbow:+d} WRIST={wrist:+d}, start q = "
+        + " ".join(f"{v:.2f}" for v in s["q_start_deg"])
+        + " deg"
+    )
+    print(
+        f"break points {s['break_points']}, relaxation points {s['relaxation_points']}, "
+        f"max distance from the line {ver['max_line_deviation_m']:.2e} m, compute {s['compute_time_s'] * 1e3:.1f} ms"
+    )
     for th in s["thesis"]:
         back = th["backward_points"]
-        print(f"thesis: forward search points {th['forward_points']}, backward {back if back is not None else '-'}, "
-              f"ESLT {'yes' if th['eslt'] else 'no'}, relaxation points used {th['relaxation_used']}")
+        print(
+            f"thesis: forward search points {th['forward_points']}, backward {back if back is not None else '-'}, "
+            f"ESLT {'yes' if th['eslt'] else 'no'}, relaxation points used {th['relaxation_used']}"
+        )
     print(f"verified: {'yes' if ver['passed'] else 'NO'} ({len(ver['violations'])} violations)")
     for v in ver["violations"][:20]:
         print("  " + v["message"])
@@ -257,20 +311,30 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if args.torque:
         limits = dataclasses.replace(limits, torque=True)
     t = data["t"]
-    period = args.period if args.period else (rec.get("period_s") or (float(t[1] - t[0]) if len(t) > 1 else None))
+    period = (
+        args.period if args.period else (rec.get("period_s") or (float(t[1] - t[0]) if len(t) > 1 else None))
+    )
     if not period:
         raise armduet.InvalidInputError("give --period")
     mass = args.payload if args.payload is not None else ((rec.get("payload") or {}).get("mass") or 0.0)
     payload = armduet.Payload(mass) if mass > 0 else None
     report = armduet.check(
-        robot, data["q"], period=period, limits=limits, waypoints=waypoints,
-        orientation=rec.get("orientation", "euler"), payload=payload,
-        off_path=[p == "relaxation" for p in data["phase"]], rest_after=rec.get("rest_after", True),
+        robot,
+        data["q"],
+        period=period,
+        limits=limits,
+        waypoints=waypoints,
+        orientation=rec.get("orientation", "euler"),
+        payload=payload,
+        off_path=[p == "relaxation" for p in data["phase"]],
+        rest_after=rec.get("rest_after", True),
     )
     n = len(data["q"])
     if report["passed"]:
-        print(f"{args.csv}: {n} set points pass every check (max distance from the line "
-              f"{report['max_line_deviation_m']:.2e} m, orientation {report['max_orientation_error_rad']:.2e} rad)")
+        print(
+            f"{args.csv}: {n} set points pass every check (max distance from the line "
+            f"{report['max_line_deviation_m']:.2e} m, orientation {report['max_orientation_error_rad']:.2e} rad)"
+        )
         return 0
     print(f"{args.csv}: {len(report['violations'])} violation(s) in {n} set points:")
     for v in report["violations"]:
@@ -305,22 +369,46 @@ def _cmd_map(args: argparse.Namespace) -> int:
         "curve_check": check,
     }
     workcell.write_json(out / "map.json", data)
-    np.savez(out / "map.npz", intervals=np.asarray(cmap.intervals), windows=np.asarray(cmap.windows), curve=rep["curve"],
-             times=det["times"], distances=det["distances"], centres_moving=a.centres(), centres_other=b.centres())
-    plots.collision_map_figure(cmap, cell.period, out, curve=rep["curve"], name="map",
-                               title=f"Collision map: {moving} against the path of {other}")
-    print(f"{cell.name}: {moving} {a.end - a.start:.2f} s, {other} {b.end - b.start:.2f} s at T = {cell.period} s")
+    np.savez(
+        out / "map.npz",
+        intervals=np.asarray(cmap.intervals),
+        windows=np.asarray(cmap.windows),
+        curve=rep["curve"],
+        times=det["times"],
+        distances=det["distances"],
+        centres_moving=a.centres(),
+        centres_other=b.centres(),
+    )
+    plots.collision_map_figure(
+        cmap,
+        cell.period,
+        out,
+        curve=rep["curve"],
+        name="map",
+        title=f"Collision map: {moving} against the path of {other}",
+    )
+    print(
+        f"{cell.name}: {moving} {a.end - a.start:.2f} s, {other} {b.end - b.start:.2f} s at T = {cell.period} s"
+    )
     if det["collides"]:
-        print(f"original trajectories collide from t = {det['first_collision_time']:.2f} s to {det['last_collision_time']:.2f} s; "
-              f"minimum margin {det['min_margin'] * 1e3:.1f} mm")
+        print(
+            f"original trajectories collide from t = {det['first_collision_time']:.2f} s to {det['last_collision_time']:.2f} s; "
+            f"minimum margin {det['min_margin'] * 1e3:.1f} mm"
+        )
     else:
-        print(f"no collision at servo instants; minimum margin {det['min_margin'] * 1e3:.1f} mm; swept margin "
-              f"{det['swept']['min_margin'] * 1e3:.1f} mm")
+        print(
+            f"no collision at servo instants; minimum margin {det['min_margin'] * 1e3:.1f} mm; swept margin "
+            f"{det['swept']['min_margin'] * 1e3:.1f} mm"
+        )
     for i, (ks, ke, ls, le) in enumerate(np.asarray(cmap.windows)):
-        print(f"region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, l_s = {ls * 100:.2f} cm, l_e = {le * 100:.2f} cm")
+        print(
+            f"region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, l_s = {ls * 100:.2f} cm, l_e = {le * 100:.2f} cm"
+        )
     if check["touches"]:
-        print(f"{other}'s curve {'enters' if check['enters'] else 'touches'} a region first at k = {check['first_contact_k']} "
-              f"(t = {check['first_contact_k'] * cell.period:.2f} s), length {check['first_contact_length'] * 100:.2f} cm")
+        print(
+            f"{other}'s curve {'enters' if check['enters'] else 'touches'} a region first at k = {check['first_contact_k']} "
+            f"(t = {check['first_contact_k'] * cell.period:.2f} s), length {check['first_contact_length'] * 100:.2f} cm"
+        )
     print(f"wrote {out}/map.json, map.npz, map.png, map.svg")
     return 0
 
@@ -348,8 +436,11 @@ def _resolution_lines(res: Any) -> str:
     d = res.decision
     first = res.attempts[0] if res.attempts else None
     if first is not None and not first.conflict:
-        lines.append("no conflict: the planned trajectories are clear (swept check)" if res.solved
-                     else f"NO SOLUTION under the constraints: {res.reason}")
+        lines.append(
+            "no conflict: the planned trajectories are clear (swept check)"
+            if res.solved
+            else f"NO SOLUTION under the constraints: {res.reason}"
+        )
     elif d is None:
         lines.append(f"NO SOLUTION under the constraints: {res.reason}")
     else:
@@ -362,17 +453,28 @@ def _resolution_lines(res: Any) -> str:
             extra.append(f"wait {alt.wait:.2f} s at {alt.wait_length * 100:.1f} cm")
         if alt.deviation:
             extra.append(f"path deviation {alt.deviation * 100:.1f} cm")
-        lines.append(f"case {d.case}: {d.yielding} yields by {how}" + (f" ({', '.join(extra)})" if extra else "")
-                     + f"; arrives {alt.arrival:.2f} s; makespan {d.makespan:.2f} s")
+        lines.append(
+            f"case {d.case}: {d.yielding} yields by {how}"
+            + (f" ({', '.join(extra)})" if extra else "")
+            + f"; arrives {alt.arrival:.2f} s; makespan {d.makespan:.2f} s"
+        )
         ok = [a for a in d.alternatives[1:] if a.ok]
-        lines.append("alternatives: " + ", ".join(f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}"
-                                                   for a in ok))
+        lines.append(
+            "alternatives: "
+            + ", ".join(
+                f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}" for a in ok
+            )
+        )
     chk = res.check
     for pair in chk["pairs"]:
-        lines.append(f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
-                     f"closest {pair['swept_min_distance_m'] * 1e3:.1f} mm at {pair['swept_min_distance_time_s']:.2f} s; "
-                     f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}")
+        lines.append(
+            f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
+            f"closest {pair['swept_min_distance_m'] * 1e3:.1f} mm at {pair['swept_min_distance_time_s']:.2f} s; "
+            f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}"
+        )
     return "\n".join(lines)
+
+
 # --- end plan -------------------------------------------------------------------------------
 
 
@@ -383,7 +485,9 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
     cell = workcell.load_scenario(workcell.scenario_path(args.scenario))
     plans = cell.plan_all()
-    moving = [n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)]
+    moving = [
+        n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
+    ]
     res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) == 2 and moving)) else None
     d = res.decision if res is not None else None
 
@@ -391,15 +495,31 @@ def _cmd_report(args: argparse.Namespace) -> int:
         if res is not None:
             sections.add_resolution(rep, res)
 
-    resolved = res.final if res is not None and res.solved and d is not None and d.keeping is not None else None
-    note = f"The plans after conflict resolution: {d.yielding} yields (case {d.case})." if d is not None else ""
-    path = write_scenario_report(cell, args.out, moving=args.moving, other=args.other, resolved=resolved,
-                                 resolved_note=note, hook=extend, thesis_tables=not args.no_thesis_tables,
-                                 quiet=True if args.quiet else None)
+    resolved = (
+        res.final if res is not None and res.solved and d is not None and d.keeping is not None else None
+    )
+    note = (
+        f"The plans after conflict resolution: {d.yielding} yields (case {d.case})." if d is not None else ""
+    )
+    path = write_scenario_report(
+        cell,
+        args.out,
+        moving=args.moving,
+        other=args.other,
+        resolved=resolved,
+        resolved_note=note,
+        hook=extend,
+        thesis_tables=not args.no_thesis_tables,
+        quiet=True if args.quiet else None,
+    )
     size = path.stat().st_size / 1e6
-    print(f"{cell.name}: wrote {path} ({size:.1f} MB, self-contained; open it in a browser) and its figures in "
-          f"{path.parent / 'figures'}")
+    print(
+        f"{cell.name}: wrote {path} ({size:.1f} MB, self-contained; open it in a browser) and its figures in "
+        f"{path.parent / 'figures'}"
+    )
     return 0
+
+
 # --- end report -----------------------------------------------------------------------------
 
 
@@ -436,12 +556,26 @@ def _add_simulate_parser(sub: Any) -> None:
     )
     sim.add_argument("scenario", help="scenario TOML file, or a built-in name (e.g. two_pumas_apart)")
     sim.add_argument("--out", default="simulate_out", help="output folder (default simulate_out)")
-    sim.add_argument("--controller", choices=["adaptive", "feedforward", "pd", "computed_torque", "all"],
-                     default="all", help="controller(s) to run (default all)")
-    sim.add_argument("--payload", type=float, default=2.5, metavar="KG", help="payload picked up, unknown (default 2.5)")
-    sim.add_argument("--pick-time", type=float, default=0.0, metavar="S", help="time of the pick-up (default 0)")
-    sim.add_argument("--noise", type=float, nargs=2, default=(0.0, 0.0), metavar=("Q_RAD", "QD_RAD_S"),
-                     help="standard deviations of the joint position and velocity sensor noise (default 0 0)")
+    sim.add_argument(
+        "--controller",
+        choices=["adaptive", "feedforward", "pd", "computed_torque", "all"],
+        default="all",
+        help="controller(s) to run (default all)",
+    )
+    sim.add_argument(
+        "--payload", type=float, default=2.5, metavar="KG", help="payload picked up, unknown (default 2.5)"
+    )
+    sim.add_argument(
+        "--pick-time", type=float, default=0.0, metavar="S", help="time of the pick-up (default 0)"
+    )
+    sim.add_argument(
+        "--noise",
+        type=float,
+        nargs=2,
+        default=(0.0, 0.0),
+        metavar=("Q_RAD", "QD_RAD_S"),
+        help="standard deviations of the joint position and velocity sensor noise (default 0 0)",
+    )
     sim.add_argument("--no-plots", action="store_true", help="skip the figures")
 
 
@@ -449,8 +583,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from armduet import control
 
     kinds = list(control.CONTROLLERS) if args.controller == "all" else [args.controller]
-    _, sims, info = control.run_scenario(args.scenario, kinds, payload_kg=args.payload, pick_time=args.pick_time,
-                                         noise_q=args.noise[0], noise_qd=args.noise[1])
+    _, sims, info = control.run_scenario(
+        args.scenario,
+        kinds,
+        payload_kg=args.payload,
+        pick_time=args.pick_time,
+        noise_q=args.noise[0],
+        noise_qd=args.noise[1],
+    )
     files = control.write_outputs(sims, args.out, info, plots=not args.no_plots)
     if "resolution" in info:
         r = info["resolution"]
@@ -458,6 +598,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     print("\n".join(control.describe_runs(sims)))
     print(f"wrote {len(files)} files to {args.out}")
     return 0
+
+
 # --- end simulate ---
 
 

@@ -95,4 +95,3 @@ def point_at_length(vertices: ArrayLike, lengths: ArrayLike) -> NDArray[np.float
     seg = cum[j + 1] - cum[j]
     lam = np.divide(s - cum[j], seg, out=np.zeros_like(s), where=seg > 0)
     return v[j] + (v[j + 1] - v[j]) * lam[..., None]
-

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 import armduet
 from armduet import _core
@@ -48,7 +48,9 @@ class ArmPlan:
     def __post_init__(self) -> None:
         self.q = np.asarray(self.q, dtype=float)
         if self.q.ndim != 2 or self.q.shape[1] != 6 or len(self.q) < 2:
-            raise armduet.InvalidInputError(f"plan {self.name}: q must have shape (N >= 2, 6), got {self.q.shape}")
+            raise armduet.InvalidInputError(
+                f"plan {self.name}: q must have shape (N >= 2, 6), got {self.q.shape}"
+            )
         if not np.all(np.isfinite(self.q)):
             raise armduet.InvalidInputError(f"plan {self.name}: q has non-finite entries")
         if not (math.isfinite(self.period) and self.period > 0):
@@ -65,11 +67,22 @@ def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | N
             raise armduet.ParameterError(f"robot {name}: a stationary robot has no joint plan to execute")
         r = tp.robot
         if abs(r.base_euler[0]) > 1e-12 or abs(r.base_euler[1]) > 1e-12:
-            raise armduet.ParameterError(f"robot {name}: only bases turned about z are simulated (gravity along -z)")
+            raise armduet.ParameterError(
+                f"robot {name}: only bases turned about z are simulated (gravity along -z)"
+            )
         q = tp._joined("q", lambda _, traj: np.asarray(traj.q))
         start = (start_times or {}).get(name, tp.start)
-        out.append(ArmPlan(name, q, tp.period, start, base_position=r.base_position, base_yaw=float(r.base_euler[2]),
-                           sphere_radius=r.sphere_radius))
+        out.append(
+            ArmPlan(
+                name,
+                q,
+                tp.period,
+                start,
+                base_position=r.base_position,
+                base_yaw=float(r.base_euler[2]),
+                sphere_radius=r.sphere_radius,
+            )
+        )
     return out
 
 
@@ -105,8 +118,9 @@ class RobotRun:
             "max_torque_over_peak": float(np.max(np.abs(self.torque) / peak)),
             "saturated_periods": int(np.count_nonzero(self.saturated)),
             # RMS over the last 20 periods of the position rows' one-step prediction error (mm).
-            "final_prediction_error_position_mm": None if self.prediction_error is None else float(
-                np.sqrt(np.mean(np.sum(self.prediction_error[-20:, :3] ** 2, axis=1))) * 1e3),
+            "final_prediction_error_position_mm": None
+            if self.prediction_error is None
+            else float(np.sqrt(np.mean(np.sum(self.prediction_error[-20:, :3] ** 2, axis=1))) * 1e3),
         }
 
 
@@ -159,27 +173,37 @@ def _grid(plans: list[ArmPlan], hold: float) -> tuple[float, int, list[NDArray[n
     for p in plans:
         k = (p.start_time - t0) / period
         if abs(k - round(k)) > 1e-6:
-            raise armduet.ParameterError(f"plan {p.name}: start time {p.start_time} s is not on the {period} s grid")
+            raise armduet.ParameterError(
+                f"plan {p.name}: start time {p.start_time} s is not on the {period} s grid"
+            )
         offsets.append(int(round(k)))
     n = max(o + len(p.q) for o, p in zip(offsets, plans)) + int(round(hold / period))
     qs = []
     for o, p in zip(offsets, plans):
         q = np.empty((n, 6))
         q[:o] = p.q[0]
-        q[o:o + len(p.q)] = p.q
-        q[o + len(p.q):] = p.q[-1]
+        q[o : o + len(p.q)] = p.q
+        q[o + len(p.q) :] = p.q[-1]
         qs.append(q)
     return t0, n, qs
 
 
-def make_controller(kind: str, period: float, q0: NDArray[np.float64], robot: armduet.Puma560,
-                    payload: armduet.Payload | None, options: dict[str, Any] | None = None) -> Any:
+def make_controller(
+    kind: str,
+    period: float,
+    q0: NDArray[np.float64],
+    robot: armduet.Puma560,
+    payload: armduet.Payload | None,
+    options: dict[str, Any] | None = None,
+) -> Any:
     """A core controller of ``kind`` (one of :data:`CONTROLLERS`). ``options``
     go to :class:`armduet._core.Controller` (omega/zeta for the baselines,
     sigma, sigma_blocks, rho, q, r, ... for the adaptive one)."""
     opts = dict(options or {})
     if kind not in CONTROLLERS:
-        raise armduet.InvalidInputError(f"unknown controller {kind!r}; expected one of {', '.join(CONTROLLERS)}")
+        raise armduet.InvalidInputError(
+            f"unknown controller {kind!r}; expected one of {', '.join(CONTROLLERS)}"
+        )
     if kind == "adaptive":
         opts.pop("omega", None)
         opts.pop("zeta", None)
@@ -272,11 +296,26 @@ def simulate(
         rel = np.einsum("nij,nkj->nik", pose[:, :3, :3], pose_n[:, :3, :3])
         oerr = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
         rot = _yaw(p.base_yaw)
-        runs.append(RobotRun(
-            p.name, controller, tgrid, rec_q[i], rec_qd[i], qs[i], rec_tau[i], rec_nom[i], perr, oerr,
-            pose[:, :3, 3] @ rot.T + p.base_position, pose_n[:, :3, 3] @ rot.T + p.base_position, rec_sat[i],
-            None if rec_pe is None else rec_pe[i], None if rec_e is None else rec_e[i],
-            None if rec_g is None else rec_g[i]))
+        runs.append(
+            RobotRun(
+                p.name,
+                controller,
+                tgrid,
+                rec_q[i],
+                rec_qd[i],
+                qs[i],
+                rec_tau[i],
+                rec_nom[i],
+                perr,
+                oerr,
+                pose[:, :3, 3] @ rot.T + p.base_position,
+                pose_n[:, :3, 3] @ rot.T + p.base_position,
+                rec_sat[i],
+                None if rec_pe is None else rec_pe[i],
+                None if rec_e is None else rec_e[i],
+                None if rec_g is None else rec_g[i],
+            )
+        )
     plan_c = exec_c = None
     if m >= 2:
         radii = [p.sphere_radius for p in plans]
@@ -292,8 +331,13 @@ def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], perio
     from armduet import collision
 
     return min(
-        float(collision.detect_spheres(centres[a], period, 0.0, centres[b], period, 0.0, radii[a], radii[b])["min_margin"])
-        for a in range(len(centres)) for b in range(a + 1, len(centres))
+        float(
+            collision.detect_spheres(centres[a], period, 0.0, centres[b], period, 0.0, radii[a], radii[b])[
+                "min_margin"
+            ]
+        )
+        for a in range(len(centres))
+        for b in range(a + 1, len(centres))
     )
 
 
@@ -311,13 +355,25 @@ def clearance(plans: list[ArmPlan], robot: armduet.Puma560 | None = None) -> flo
     |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
     robot = robot or armduet.Puma560()
     _, _, qs = _grid(plans, 0.0)
-    centres = [robot.fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position for p, q in zip(plans, qs)]
+    centres = [
+        robot.fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position
+        for p, q in zip(plans, qs)
+    ]
     return _min_clearance(centres, [p.sphere_radius for p in plans], plans[0].period)
 
 
-def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, pick_time: float = 0.0,
-                 noise_q: float = 0.0, noise_qd: float = 0.0, delays: dict[str, float] | None = None,
-                 resolve: bool = True, options: dict[str, Any] | None = None) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
+def run_scenario(
+    path: str,
+    controllers: list[str],
+    *,
+    payload_kg: float = 2.5,
+    pick_time: float = 0.0,
+    noise_q: float = 0.0,
+    noise_qd: float = 0.0,
+    delays: dict[str, float] | None = None,
+    resolve: bool = True,
+    options: dict[str, Any] | None = None,
+) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
     """Plans a scenario, resolves the conflict of its two robots when their
     plans collide (:func:`armduet.resolution.resolve`, when ``resolve``), and
     simulates the resulting plans once per controller kind. ``delays`` (s by
@@ -337,9 +393,14 @@ def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, 
             res.require()
             d = res.decision
             alt = d.alternatives[d.chosen]
-            info["resolution"] = {"yielding": d.yielding, "case": d.case, "strategy": alt.strategy,
-                                  "start_delay_s": alt.start_delay, "arrival_s": alt.arrival,
-                                  "planned_swept_margin_m": [p["swept_min_margin_m"] for p in res.check["pairs"]]}
+            info["resolution"] = {
+                "yielding": d.yielding,
+                "case": d.case,
+                "strategy": alt.strategy,
+                "start_delay_s": alt.start_delay,
+                "arrival_s": alt.arrival,
+                "planned_swept_margin_m": [p["swept_min_margin_m"] for p in res.check["pairs"]],
+            }
         timed = res.final
     plans = plans_from_workcell(timed)
     for name, d in (delays or {}).items():
@@ -347,8 +408,18 @@ def run_scenario(path: str, controllers: list[str], *, payload_kg: float = 2.5, 
         p.start_time += d
         info["delays_s"][name] = d
     info["planned_clearance_m"] = clearance(plans) if len(plans) > 1 else None
-    sims = [simulate(plans, c, payload_kg=payload_kg, pick_time=pick_time, noise_q=noise_q, noise_qd=noise_qd,
-                     options=options) for c in controllers]
+    sims = [
+        simulate(
+            plans,
+            c,
+            payload_kg=payload_kg,
+            pick_time=pick_time,
+            noise_q=noise_q,
+            noise_qd=noise_qd,
+            options=options,
+        )
+        for c in controllers
+    ]
     return plans, sims, info
 
 
@@ -358,17 +429,22 @@ def describe_runs(sims: list[Simulation]) -> list[str]:
     lines = []
     for s in sims:
         for r in s.robots:
-            lines.append(f"{s.controller:16s} {r.name}: hand error max {r.position_error.max() * 1e3:6.3f} mm, "
-                         f"{np.degrees(r.orientation_error.max()):6.4f} deg; RMS "
-                         f"{np.sqrt(np.mean(r.position_error ** 2)) * 1e3:6.3f} mm")
+            lines.append(
+                f"{s.controller:16s} {r.name}: hand error max {r.position_error.max() * 1e3:6.3f} mm, "
+                f"{np.degrees(r.orientation_error.max()):6.4f} deg; RMS "
+                f"{np.sqrt(np.mean(r.position_error**2)) * 1e3:6.3f} mm"
+            )
         if s.plan_clearance is not None:
-            lines.append(f"{'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
-                         f"{s.executed_clearance * 1e3:.2f} mm")
+            lines.append(
+                f"{'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
+                f"{s.executed_clearance * 1e3:.2f} mm"
+            )
     return lines
 
 
-def write_outputs(sims: list[Simulation], out_dir: str, info: dict[str, Any] | None = None,
-                  plots: bool = True) -> list[str]:
+def write_outputs(
+    sims: list[Simulation], out_dir: str, info: dict[str, Any] | None = None, plots: bool = True
+) -> list[str]:
     """tracking_<controller>.csv per run (one row per servo instant and robot),
     summary.json (metrics, clearances, inputs) and, with ``plots``, figures
     (errors over time, torques, estimates) as PNG and SVG."""
@@ -380,25 +456,44 @@ def write_outputs(sims: list[Simulation], out_dir: str, info: dict[str, Any] | N
     out.mkdir(parents=True, exist_ok=True)
     peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
     written = []
-    summary = {"inputs": info or {}, "runs": [s.summary(peak) for s in sims],
-               "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
-                          "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12"}
+    summary = {
+        "inputs": info or {},
+        "runs": [s.summary(peak) for s in sims],
+        "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
+        "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12",
+    }
     for s in sims:
         path = out / f"tracking_{s.controller}.csv"
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["robot", "k", "t", "position_error", "orientation_error"]
-                       + [f"q{i}" for i in range(1, 7)] + [f"q_n{i}" for i in range(1, 7)]
-                       + [f"tau{i}" for i in range(1, 7)] + [f"tau_n{i}" for i in range(1, 7)]
-                       + ["saturated", "prediction_error_norm"] + [f"E{i}" for i in range(1, 13)])
+            w.writerow(
+                ["robot", "k", "t", "position_error", "orientation_error"]
+                + [f"q{i}" for i in range(1, 7)]
+                + [f"q_n{i}" for i in range(1, 7)]
+                + [f"tau{i}" for i in range(1, 7)]
+                + [f"tau_n{i}" for i in range(1, 7)]
+                + ["saturated", "prediction_error_norm"]
+                + [f"E{i}" for i in range(1, 13)]
+            )
             for r in s.robots:
                 for k in range(len(r.t)):
                     pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
                     e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
-                    w.writerow([r.name, k, f"{r.t[k]:.6f}", f"{r.position_error[k]:.9g}", f"{r.orientation_error[k]:.9g}"]
-                               + [f"{v:.12g}" for v in r.q[k]] + [f"{v:.12g}" for v in r.q_n[k]]
-                               + [f"{v:.9g}" for v in r.torque[k]] + [f"{v:.9g}" for v in r.nominal[k]]
-                               + [int(r.saturated[k]), pe] + e)
+                    w.writerow(
+                        [
+                            r.name,
+                            k,
+                            f"{r.t[k]:.6f}",
+                            f"{r.position_error[k]:.9g}",
+                            f"{r.orientation_error[k]:.9g}",
+                        ]
+                        + [f"{v:.12g}" for v in r.q[k]]
+                        + [f"{v:.12g}" for v in r.q_n[k]]
+                        + [f"{v:.9g}" for v in r.torque[k]]
+                        + [f"{v:.9g}" for v in r.nominal[k]]
+                        + [int(r.saturated[k]), pe]
+                        + e
+                    )
         written.append(str(path))
     jpath = out / "summary.json"
     jpath.write_text(json.dumps(summary, indent=2))

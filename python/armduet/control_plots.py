@@ -26,7 +26,9 @@ def tracking_figures(sims: list[Any], out_dir: str | Path) -> list[Path]:
         axes[0].set_ylabel("hand position error (mm)")
         axes[1].set_ylabel("orientation error (deg)")
         axes[1].set_xlabel("time (s)")
-        axes[0].set_title(f"{name}: tracking errors ({sims[0].payload_kg:g} kg picked at {sims[0].pick_time:g} s, unknown)")
+        axes[0].set_title(
+            f"{name}: tracking errors ({sims[0].payload_kg:g} kg picked at {sims[0].pick_time:g} s, unknown)"
+        )
         for ax in axes:
             ax.grid(alpha=0.3, which="both")
             ax.legend(fontsize=8)
@@ -48,8 +50,16 @@ def tracking_figures(sims: list[Any], out_dir: str | Path) -> list[Path]:
             if r.prediction_error is not None:
                 fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
                 pe = r.prediction_error
-                axes[0].semilogy(r.t[1:], np.maximum(np.linalg.norm(pe[1:, :3], axis=1) * 1e3, 1e-9), label="position rows (mm)")
-                axes[0].semilogy(r.t[1:], np.maximum(np.linalg.norm(pe[1:, 6:9], axis=1) * 1e3, 1e-9), label="velocity rows (mm/s)")
+                axes[0].semilogy(
+                    r.t[1:],
+                    np.maximum(np.linalg.norm(pe[1:, :3], axis=1) * 1e3, 1e-9),
+                    label="position rows (mm)",
+                )
+                axes[0].semilogy(
+                    r.t[1:],
+                    np.maximum(np.linalg.norm(pe[1:, 6:9], axis=1) * 1e3, 1e-9),
+                    label="velocity rows (mm/s)",
+                )
                 axes[0].set_ylabel("one-step prediction error")
                 axes[0].legend(fontsize=8)
                 for j in range(6, 12):

@@ -35,18 +35,29 @@ def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: floa
     pose = armduet.pose_from_euler_deg(pose_m_deg[:3], pose_m_deg[3:])
     payload = armduet.Payload(payload_kg) if payload_kg > 0 else None
     x, y, z, a, b, g = pose_m_deg
-    print(f"1. {robot.name} model at p = ({x}, {y}, {z}) m, (alpha, beta, gamma) = ({a}, {b}, {g}) deg"
-          + (f", payload {payload_kg} kg" if payload else ""))
+    print(
+        f"1. {robot.name} model at p = ({x}, {y}, {z}) m, (alpha, beta, gamma) = ({a}, {b}, {g}) deg"
+        + (f", payload {payload_kg} kg" if payload else "")
+    )
     solutions = robot.ik(pose)
     print(f"   {len(solutions)} in-range inverse-kinematics solution(s) (joint angles in deg):")
     header = "   ARM ELBOW WRIST" + "".join(f"{'q' + str(i + 1):>9}" for i in range(6))
-    print(header + "   cond(J)" + "".join(f"{'c' + str(i + 1):>9}" for i in range(6)) + "  (gravity torques, N m)")
+    print(
+        header
+        + "   cond(J)"
+        + "".join(f"{'c' + str(i + 1):>9}" for i in range(6))
+        + "  (gravity torques, N m)"
+    )
     for s in solutions:
         cond = np.linalg.cond(robot.jacobian(s.q))
         c = robot.gravity(s.q, payload=payload)
         c = np.where(np.abs(c) < 5e-4, 0.0, c)  # print no "-0.000"
-        print(f"   {s.arm:+3d} {s.elbow:+5d} {s.wrist:+5d}" + "".join(f"{v:9.2f}" for v in np.degrees(s.q))
-              + f"{cond:10.2f}" + "".join(f"{v:9.3f}" for v in c))
+        print(
+            f"   {s.arm:+3d} {s.elbow:+5d} {s.wrist:+5d}"
+            + "".join(f"{v:9.2f}" for v in np.degrees(s.q))
+            + f"{cond:10.2f}"
+            + "".join(f"{v:9.3f}" for v in c)
+        )
 
 
 def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
@@ -59,9 +70,11 @@ def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
         traj = armduet.plan_line(robot, s_rad, e_rad, period=0.01, method=method)
         s = traj.summary()
         ver = s["verification"]
-        print(f"   {method:8s} {s['set_points']:4d} set points, {s['duration_s']:.2f} s, break points {s['break_points']}, "
-              f"relaxation points {s['relaxation_points']}, verified {'yes' if ver['passed'] else 'NO'}, "
-              f"max distance from the line {ver['max_line_deviation_m']:.1e} m, {s['compute_time_s'] * 1e3:.0f} ms")
+        print(
+            f"   {method:8s} {s['set_points']:4d} set points, {s['duration_s']:.2f} s, break points {s['break_points']}, "
+            f"relaxation points {s['relaxation_points']}, verified {'yes' if ver['passed'] else 'NO'}, "
+            f"max distance from the line {ver['max_line_deviation_m']:.1e} m, {s['compute_time_s'] * 1e3:.0f} ms"
+        )
         traj.to_csv(out / f"line_{method}.csv")
         (out / f"line_{method}_summary.json").write_text(json.dumps(s, indent=2))
         plots.joint_figures(traj, out / f"figures_{method}")
@@ -78,18 +91,37 @@ def _two_robots(out: Path) -> tuple[Any, Any]:
     cmap = workcell.collision_map(a, b)
     curve = workcell.curve_on_grid(a, b)
     verified = all(t.summary()["verification"]["passed"] for plan in (a, b) for t in plan.trajectories)
-    print(f"3. {cell.name}: robot1 {a.end - a.start:.2f} s, robot2 {b.end - b.start:.2f} s "
-          f"(both verified: {'yes' if verified else 'NO'})")
+    print(
+        f"3. {cell.name}: robot1 {a.end - a.start:.2f} s, robot2 {b.end - b.start:.2f} s "
+        f"(both verified: {'yes' if verified else 'NO'})"
+    )
     if det["collides"]:
-        print(f"   their wrist spheres collide from t = {det['first_collision_time']:.2f} s to "
-              f"{det['last_collision_time']:.2f} s (minimum margin {det['min_margin'] * 1e3:.0f} mm)")
+        print(
+            f"   their wrist spheres collide from t = {det['first_collision_time']:.2f} s to "
+            f"{det['last_collision_time']:.2f} s (minimum margin {det['min_margin'] * 1e3:.0f} mm)"
+        )
     for i, (ks, ke, ls, le) in enumerate(np.asarray(cmap.windows)):
-        print(f"   collision map region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, "
-              f"l_s = {ls * 100:.1f} cm, l_e = {le * 100:.1f} cm")
-    workcell.write_json(out / "map.json", {"workcell": cell.describe(), "map": cmap.to_dict(),
-                                           "curve_m": curve, "curve_check": cmap.check_curve(curve)})
-    plots.collision_map_figure(cmap, cell.period, out, curve=curve, name="map",
-                               title="Collision map: robot1 against the path of robot2")
+        print(
+            f"   collision map region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, "
+            f"l_s = {ls * 100:.1f} cm, l_e = {le * 100:.1f} cm"
+        )
+    workcell.write_json(
+        out / "map.json",
+        {
+            "workcell": cell.describe(),
+            "map": cmap.to_dict(),
+            "curve_m": curve,
+            "curve_check": cmap.check_curve(curve),
+        },
+    )
+    plots.collision_map_figure(
+        cmap,
+        cell.period,
+        out,
+        curve=curve,
+        name="map",
+        title="Collision map: robot1 against the path of robot2",
+    )
     res = resolution.resolve(cell, plans)
     res.write(out / "plan")
     from armduet.cli import _resolution_lines
@@ -103,8 +135,12 @@ def _control(res: Any, out: Path) -> list[Any]:
 
     plans = control.plans_from_workcell(res.final)
     sims = [control.simulate(plans, kind, payload_kg=2.5) for kind in ("adaptive", "computed_torque")]
-    control.write_outputs(sims, str(out / "control"), {"scenario": "two_pumas_table (resolved)", "payload_kg": 2.5})
-    print("4. Executing the resolved plans on MuJoCo (T = 10 ms), 2.5 kg picked up at the start, unknown to the controllers:")
+    control.write_outputs(
+        sims, str(out / "control"), {"scenario": "two_pumas_table (resolved)", "payload_kg": 2.5}
+    )
+    print(
+        "4. Executing the resolved plans on MuJoCo (T = 10 ms), 2.5 kg picked up at the start, unknown to the controllers:"
+    )
     print("   " + "\n   ".join(control.describe_runs(sims)))
     return sims
 
@@ -119,23 +155,43 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
         if sims:
             from armduet import control_plots
 
-            rep.add_section("Execution under control (Chapter 5)",
-                            "The resolved plans executed on the MuJoCo plant, each hand picking up 2.5 kg at the start "
-                            "that the controllers are not told of.")
+            rep.add_section(
+                "Execution under control (Chapter 5)",
+                "The resolved plans executed on the MuJoCo plant, each hand picking up 2.5 kg at the start "
+                "that the controllers are not told of.",
+            )
             rows = []
             for s in sims:
                 for r in s.robots:
-                    rows.append([s.controller, r.name, r.position_error.max() * 1e3, np.sqrt(np.mean(r.position_error ** 2)) * 1e3,
-                                 np.degrees(r.orientation_error.max())])
-            rep.add_table("Hand tracking errors", ["controller", "robot", "max position (mm)", "RMS position (mm)",
-                                                   "max orientation (deg)"], rows, formats=[None, None, ".3f", ".3f", ".4f"])
+                    rows.append(
+                        [
+                            s.controller,
+                            r.name,
+                            r.position_error.max() * 1e3,
+                            np.sqrt(np.mean(r.position_error**2)) * 1e3,
+                            np.degrees(r.orientation_error.max()),
+                        ]
+                    )
+            rep.add_table(
+                "Hand tracking errors",
+                ["controller", "robot", "max position (mm)", "RMS position (mm)", "max orientation (deg)"],
+                rows,
+                formats=[None, None, ".3f", ".3f", ".4f"],
+            )
             for p in control_plots.tracking_figures(sims, out / "control"):
                 if p.suffix == ".svg" and p.stem.startswith("errors_"):
-                    rep.add_figure(p, f"Hand errors over time: {p.stem[len('errors_'):]}")
+                    rep.add_figure(p, f"Hand errors over time: {p.stem[len('errors_') :]}")
 
-    return write_scenario_report(cell, out, resolved=res.final if res.solved else None,
-                                 resolved_note=f"The plans after conflict resolution: {d.yielding} yields (case {d.case})."
-                                 if d is not None else "", hook=extend, quiet=True)
+    return write_scenario_report(
+        cell,
+        out,
+        resolved=res.final if res.solved else None,
+        resolved_note=f"The plans after conflict resolution: {d.yielding} yields (case {d.case})."
+        if d is not None
+        else "",
+        hook=extend,
+        quiet=True,
+    )
 
 
 def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Path = "armduet_demo") -> int:

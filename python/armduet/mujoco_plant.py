@@ -116,7 +116,9 @@ def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ
     for i in range(6):
         a, alpha, d, offset = dh[i]
         if offset != 0.0:
-            raise armduet.ParameterError(f"dh[{i + 1}].offset = {offset}: the MJCF writer assumes zero offsets")
+            raise armduet.ParameterError(
+                f"dh[{i + 1}].offset = {offset}: the MJCF writer assumes zero offsets"
+            )
         if i == 0:
             pos, quat = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)
         else:
@@ -124,7 +126,9 @@ def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ
             pos, quat = (pa, 0.0, pd), _quat_x(palpha)
         diag = np.diag(inertias[i]).copy()
         if np.count_nonzero(inertias[i] - np.diag(diag)):
-            raise armduet.ParameterError(f"link {i + 1} inertia has products of inertia; the writer expects diagonal inertias")
+            raise armduet.ParameterError(
+                f"link {i + 1} inertia has products of inertia; the writer expects diagonal inertias"
+            )
         mass = masses[i]
         if i == 0:
             # The joint-1 axis is link 1's y axis: x and z moments never act.
@@ -135,8 +139,12 @@ def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ
         com = np.array([a, 0.0, d]) + _rx(alpha) @ coms[i]
         pad = "  " * indent
         lines.append(f'{pad}<body name="{n}_link{i + 1}" pos="{_fmt(pos)}" quat="{_fmt(quat)}">')
-        lines.append(f'{pad}  <joint name="{n}_q{i + 1}" type="hinge" axis="0 0 1" pos="0 0 0" armature="{armature[i]:.17g}" damping="0" limited="false"/>')
-        lines.append(f'{pad}  <inertial pos="{_fmt(com)}" mass="{mass:.17g}" diaginertia="{_fmt(diag)}" quat="{_fmt(_quat_x(alpha))}"/>')
+        lines.append(
+            f'{pad}  <joint name="{n}_q{i + 1}" type="hinge" axis="0 0 1" pos="0 0 0" armature="{armature[i]:.17g}" damping="0" limited="false"/>'
+        )
+        lines.append(
+            f'{pad}  <inertial pos="{_fmt(com)}" mass="{mass:.17g}" diaginertia="{_fmt(diag)}" quat="{_fmt(_quat_x(alpha))}"/>'
+        )
         indent += 1
     a6, alpha6, d6, _ = dh[5]
     pad = "  " * indent
@@ -149,7 +157,9 @@ def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ
     return "\n".join(lines)
 
 
-def world_mjcf(robot: armduet.Puma560, arms: list[ArmSpec], timestep: float = 1e-3, link3_izz: float = LINK3_IZZ_FIX) -> str:
+def world_mjcf(
+    robot: armduet.Puma560, arms: list[ArmSpec], timestep: float = 1e-3, link3_izz: float = LINK3_IZZ_FIX
+) -> str:
     """A MuJoCo model with every arm of ``arms`` in one world."""
     g = np.asarray(robot.gravity_vector)
     bodies = "\n".join(arm_mjcf(robot, s, link3_izz) for s in arms)

@@ -128,7 +128,11 @@ class Limits:
         values = {}
         for key in ("velocity", "acceleration", "jerk"):
             v = data[key]
-            if not isinstance(v, list) or len(v) != 6 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            if (
+                not isinstance(v, list)
+                or len(v) != 6
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+            ):
                 raise LimitsError(f"{source}: {key} must be a list of 6 numbers, got {v!r}")
             for i, x in enumerate(v):
                 if not (math.isfinite(x) and x > 0):
@@ -170,7 +174,9 @@ def as_waypoint(pose: ArrayLike) -> NDArray[np.float64]:
         return a
     if a.shape == (4, 4):
         return np.concatenate([a[:3, 3], euler_from_rotation(a[:3, :3])])
-    raise _core.InvalidInputError(f"a pose must be (x, y, z, alpha, beta, gamma) or a 4x4 matrix, got shape {a.shape}")
+    raise _core.InvalidInputError(
+        f"a pose must be (x, y, z, alpha, beta, gamma) or a 4x4 matrix, got shape {a.shape}"
+    )
 
 
 @dataclass
@@ -240,7 +246,11 @@ class Trajectory:
             "limits": self.limits.to_dict(),
             "payload": None
             if self.payload is None
-            else {"mass": self.payload.mass, "com": self.payload.com.tolist(), "inertia": self.payload.inertia.tolist()},
+            else {
+                "mass": self.payload.mass,
+                "com": self.payload.com.tolist(),
+                "inertia": self.payload.inertia.tolist(),
+            },
         }
 
     def to_csv(self, path: str | Path) -> Path:
@@ -250,9 +260,21 @@ class Trajectory:
         path = Path(path)
         tmp = path.with_name(path.name + ".tmp")
         blocks = [
-            self.k[:, None], self.t[:, None], self.lam[:, None], self.length[:, None],
-            self.p, self.euler, self.v, self.omega, self.vdot, self.omegadot,
-            self.q, self.qd, self.qdd, self.jerk, self.tau,
+            self.k[:, None],
+            self.t[:, None],
+            self.lam[:, None],
+            self.length[:, None],
+            self.p,
+            self.euler,
+            self.v,
+            self.omega,
+            self.vdot,
+            self.omegadot,
+            self.q,
+            self.qd,
+            self.qdd,
+            self.jerk,
+            self.tau,
         ]
         numeric = np.hstack(blocks)
         with tmp.open("w", newline="") as f:
@@ -332,8 +354,19 @@ def plan_line(
     Raises :class:`armduet.Error` subclasses: ``UnreachableError``,
     ``ParameterError``, and ``InfeasibleError``/``PathError`` (see README).
     """
-    return plan_path(robot, [start, end], period=period, limits=limits, method=method, payload=payload,
-                     orientation=orientation, relaxation=relaxation, flags=flags, q_start=q_start, tuning=tuning)
+    return plan_path(
+        robot,
+        [start, end],
+        period=period,
+        limits=limits,
+        method=method,
+        payload=payload,
+        orientation=orientation,
+        relaxation=relaxation,
+        flags=flags,
+        q_start=q_start,
+        tuning=tuning,
+    )
 
 
 def plan_path(
@@ -353,8 +386,19 @@ def plan_path(
     """Connected straight lines through ``poses`` with a stop at each corner
     (Section 6.3). Arguments as :func:`plan_line`."""
     waypoints = np.vstack([as_waypoint(p) for p in poses])
-    return _plan(robot, waypoints, period=period, limits=limits, method=method, payload=payload,
-                 orientation=orientation, relaxation=relaxation, flags=flags, q_start=q_start, tuning=tuning)
+    return _plan(
+        robot,
+        waypoints,
+        period=period,
+        limits=limits,
+        method=method,
+        payload=payload,
+        orientation=orientation,
+        relaxation=relaxation,
+        flags=flags,
+        q_start=q_start,
+        tuning=tuning,
+    )
 
 
 def check(

@@ -58,7 +58,9 @@ def joint_figures(traj: Any, out_dir: str | Path, label: str = "") -> list[Path]
                 ax.legend(loc="best", fontsize=8)
             ax.set_ylabel(name)
             ax.grid(alpha=0.3)
-        axes[0].set_title(f"Joint {i + 1} trajectory of the straight line (servo time {period_ms:g} ms){label}")
+        axes[0].set_title(
+            f"Joint {i + 1} trajectory of the straight line (servo time {period_ms:g} ms){label}"
+        )
         axes[-1].set_xlabel("time (s)")
         paths += _save(fig, out, f"joint{i + 1}")
         plt.close(fig)
@@ -73,8 +75,15 @@ def joint_figures(traj: Any, out_dir: str | Path, label: str = "") -> list[Path]
     return paths
 
 
-def collision_map_figure(cmap: Any, period: float, out_dir: str | Path, curve: Any = None, name: str = "collision_map",
-                         title: str = "Collision map", start: float = 0.0) -> list[Path]:
+def collision_map_figure(
+    cmap: Any,
+    period: float,
+    out_dir: str | Path,
+    curve: Any = None,
+    name: str = "collision_map",
+    title: str = "Collision map",
+    start: float = 0.0,
+) -> list[Path]:
     """The collision map (Figs. 4.6-4.16, 6.29): servo time of robot 1 on the
     horizontal axis, traveled length of robot 2's path (cm) on the vertical;
     each instant's colliding interval(s) shaded, each region's window
@@ -88,13 +97,32 @@ def collision_map_figure(cmap: Any, period: float, out_dir: str | Path, curve: A
     iv = np.asarray(cmap.intervals)
     if len(iv):
         t = start + iv[:, 0] * period
-        ax.vlines(t, iv[:, 1] * 100, iv[:, 2] * 100, color="C3", alpha=0.35, lw=max(0.5, 300 / max(len(iv), 1)))
+        ax.vlines(
+            t, iv[:, 1] * 100, iv[:, 2] * 100, color="C3", alpha=0.35, lw=max(0.5, 300 / max(len(iv), 1))
+        )
     for i, (ks, ke, ls, le) in enumerate(np.asarray(cmap.windows)):
-        ax.add_patch(Rectangle((start + ks * period, ls * 100), (ke - ks) * period, (le - ls) * 100,
-                               fill=False, ec="C3", lw=1.2, ls="--", label="window" if i == 0 else None))
+        ax.add_patch(
+            Rectangle(
+                (start + ks * period, ls * 100),
+                (ke - ks) * period,
+                (le - ls) * 100,
+                fill=False,
+                ec="C3",
+                lw=1.2,
+                ls="--",
+                label="window" if i == 0 else None,
+            )
+        )
     if curve is not None:
         curve = np.asarray(curve)
-        ax.plot(start + np.arange(len(curve)) * period, curve * 100, "-", color="C0", lw=1.5, label="robot 2 traveled length")
+        ax.plot(
+            start + np.arange(len(curve)) * period,
+            curve * 100,
+            "-",
+            color="C0",
+            lw=1.5,
+            label="robot 2 traveled length",
+        )
     ax.set_xlabel("servo time of robot 1 (s)")
     ax.set_ylabel("traveled length of robot 2 (cm)")
     ax.set_ylim(0, max(cmap.path_length * 100, 1e-6) * 1.02)

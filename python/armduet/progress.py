@@ -37,8 +37,15 @@ class Progress:
     ``total``: number of steps (None when unknown). ``quiet``: None decides
     by :func:`quiet_by_default`. ``interval``: least time (s) between redraws."""
 
-    def __init__(self, total: int | None, label: str, *, quiet: bool | None = None, stream: IO[str] | None = None,
-                 interval: float = 0.2) -> None:
+    def __init__(
+        self,
+        total: int | None,
+        label: str,
+        *,
+        quiet: bool | None = None,
+        stream: IO[str] | None = None,
+        interval: float = 0.2,
+    ) -> None:
         self.total = total
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
@@ -91,7 +98,9 @@ class Progress:
             self._shown = False
 
 
-def progress(items: Iterable[T], label: str, total: int | None = None, *, quiet: bool | None = None) -> Iterator[T]:
+def progress(
+    items: Iterable[T], label: str, total: int | None = None, *, quiet: bool | None = None
+) -> Iterator[T]:
     """Yields ``items`` while showing a :class:`Progress` line on stderr."""
     if total is None and hasattr(items, "__len__"):
         total = len(items)  # type: ignore[arg-type]

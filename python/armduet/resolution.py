@@ -34,10 +34,8 @@ from armduet.workcell import (
     collision_map,
     curve_on_grid,
     detect,
-    to_jsonable,
     write_json,
 )
-
 
 # No collision-free plan under the constraints; raised by the core for a
 # construction that does not exist, and by :meth:`Resolution.require`.
@@ -77,9 +75,27 @@ class Alternative:
     inadmissible: str | None = None
 
     def describe(self) -> dict[str, Any]:
-        d = {k: getattr(self, k) for k in ("strategy", "ok", "error", "start_time", "start_delay", "wait", "wait_length",
-                                            "arrival", "via", "deviation", "clear", "margin", "min_distance", "verified",
-                                            "admissible", "inadmissible")}
+        d = {
+            k: getattr(self, k)
+            for k in (
+                "strategy",
+                "ok",
+                "error",
+                "start_time",
+                "start_delay",
+                "wait",
+                "wait_length",
+                "arrival",
+                "via",
+                "deviation",
+                "clear",
+                "margin",
+                "min_distance",
+                "verified",
+                "admissible",
+                "inadmissible",
+            )
+        }
         d["units"] = "s, m (world frame)"
         if self.trajectory is not None:
             d["duration"] = self.trajectory.duration
@@ -159,7 +175,10 @@ class Resolution:
     def reason(self) -> str | None:
         if self.solved:
             return None
-        return "; ".join(f"with {a.yielding!r} yielding: {a.reason}" for a in self.attempts) or "no robot may yield"
+        return (
+            "; ".join(f"with {a.yielding!r} yielding: {a.reason}" for a in self.attempts)
+            or "no robot may yield"
+        )
 
     def require(self) -> Resolution:
         """Self, or :class:`ConflictError` when there is no solution."""
@@ -203,7 +222,9 @@ class Resolution:
                 sidecar = out / f"{name}{suffix}.csv.json"
                 meta = __import__("json").loads(sidecar.read_text())
                 meta["start_time_s"] = start
-                meta["note"] = "t is the time within the move; the move starts at start_time_s on the workcell clock"
+                meta["note"] = (
+                    "t is the time within the move; the move starts at start_time_s on the workcell clock"
+                )
                 write_json(sidecar, meta)
         decision = out / "decision.json"
         tmp = decision.with_name("decision.json.tmp")
@@ -224,8 +245,12 @@ class Resolution:
         out = {}
         for label, plans in (("before", self.original), ("after", self.final)):
             keep, move = plans[d.keeping], plans[d.yielding]
-            out[label] = {"map": collision_map(keep, move), "curve": curve_on_grid(keep, move), "start": keep.start,
-                          "period": keep.period}
+            out[label] = {
+                "map": collision_map(keep, move),
+                "curve": curve_on_grid(keep, move),
+                "start": keep.start,
+                "period": keep.period,
+            }
         return out
 
     def map_figures(self, out: Path) -> list[Path]:
@@ -233,9 +258,18 @@ class Resolution:
 
         paths: list[Path] = []
         for label, m in self.maps().items():
-            title = f"Collision map {label} resolution ({self.decision.yielding if self.decision else ''} yields)"
-            paths += plots.collision_map_figure(m["map"], m["period"], out, curve=m["curve"], name=f"map_{label}",
-                                                title=title, start=m["start"])
+            title = (
+                f"Collision map {label} resolution ({self.decision.yielding if self.decision else ''} yields)"
+            )
+            paths += plots.collision_map_figure(
+                m["map"],
+                m["period"],
+                out,
+                curve=m["curve"],
+                name=f"map_{label}",
+                title=title,
+                start=m["start"],
+            )
         return paths
 
 
@@ -259,18 +293,31 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
     robot = cell.robot(yielding)
     plan = plans[yielding]
     if len(plan.trajectories) != 1 or isinstance(plan.trajectories[0], StandStill):
-        what = ("it stands still" if all(isinstance(t, StandStill) for t in plan.trajectories)
-                else f"it has {len(plan.trajectories)} moves")
-        reason = (f"robot {yielding!r} cannot yield: conflict resolution changes a robot with one move (connected "
-                  f"segments allowed), and {what}")
+        what = (
+            "it stands still"
+            if all(isinstance(t, StandStill) for t in plan.trajectories)
+            else f"it has {len(plan.trajectories)} moves"
+        )
+        reason = (
+            f"robot {yielding!r} cannot yield: conflict resolution changes a robot with one move (connected "
+            f"segments allowed), and {what}"
+        )
         return Attempt(yielding, keeping, 0, True, None, None, [], None, reason, None)
     traj: Trajectory = plan.trajectories[0]
     settings = cell.resolve
     kwargs: dict[str, Any] = dict(
-        base_position=robot.base_position, base_rotation=robot.base_rotation, start_time=plan.start, radius=robot.sphere_radius,
-        clearance=settings.clearance, may_retime=robot.may_retime, may_change_path=robot.may_change_path,
-        max_start_delay=robot.max_start_delay, deadline=robot.deadline, max_segments=settings.max_segments,
-        bisections=settings.bisections, detour_allowance=settings.detour_allowance,
+        base_position=robot.base_position,
+        base_rotation=robot.base_rotation,
+        start_time=plan.start,
+        radius=robot.sphere_radius,
+        clearance=settings.clearance,
+        may_retime=robot.may_retime,
+        may_change_path=robot.may_change_path,
+        max_start_delay=robot.max_start_delay,
+        deadline=robot.deadline,
+        max_segments=settings.max_segments,
+        bisections=settings.bisections,
+        detour_allowance=settings.detour_allowance,
     )
     if keeping is None:
         kwargs["windows"] = settings.windows
@@ -278,8 +325,11 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
         other = plans[keeping]
         acc = [t.vdot for t in other.trajectories]
         kwargs.update(
-            obstacle_centres=other.centres(), obstacle_period=other.period, obstacle_start=other.start,
-            obstacle_path=other.path_vertices(), obstacle_radius=cell.robot(keeping).sphere_radius,
+            obstacle_centres=other.centres(),
+            obstacle_period=other.period,
+            obstacle_start=other.start,
+            obstacle_path=other.path_vertices(),
+            obstacle_radius=cell.robot(keeping).sphere_radius,
             obstacle_deviation=_chord_deviation(other.period, np.vstack(acc)),
         )
     raw = _core.resolve_conflict(robot.model, traj.native, **kwargs)
@@ -288,17 +338,44 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
         native = c.pop("trajectory", None)
         wrapped = None
         if native is not None:
-            wrapped = Trajectory(native, np.asarray(native.waypoints), traj.limits, traj.orientation, traj.payload,
-                                 traj.robot_name, traj.method, traj.relaxation)
-        alternatives.append(Alternative(trajectory=wrapped, **{k: c.get(k) for k in c if k in Alternative.__dataclass_fields__}))
-    attempt = Attempt(yielding, keeping, raw["case"], raw["conflict"], raw["window"], raw["window_delay"], alternatives,
-                      raw["chosen"], raw["reason"], raw["geometry"])
+            wrapped = Trajectory(
+                native,
+                np.asarray(native.waypoints),
+                traj.limits,
+                traj.orientation,
+                traj.payload,
+                traj.robot_name,
+                traj.method,
+                traj.relaxation,
+            )
+        alternatives.append(
+            Alternative(
+                trajectory=wrapped, **{k: c.get(k) for k in c if k in Alternative.__dataclass_fields__}
+            )
+        )
+    attempt = Attempt(
+        yielding,
+        keeping,
+        raw["case"],
+        raw["conflict"],
+        raw["window"],
+        raw["window_delay"],
+        alternatives,
+        raw["chosen"],
+        raw["reason"],
+        raw["geometry"],
+    )
     if attempt.solved:
         alt = alternatives[attempt.chosen]
         new = dict(plans)
         # The path may have changed: the map after resolution is drawn on the new one.
-        new[yielding] = TimedPlan(robot, [alt.trajectory], [alt.start_time], cell.period,
-                                  path_override=np.asarray(alt.trajectory.native.waypoints)[:, :3])
+        new[yielding] = TimedPlan(
+            robot,
+            [alt.trajectory],
+            [alt.start_time],
+            cell.period,
+            path_override=np.asarray(alt.trajectory.native.waypoints)[:, :3],
+        )
         attempt.plans = new
     return attempt
 
@@ -313,19 +390,21 @@ def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> d
         )
     names = list(plans)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             det = detect(plans[a], plans[b])
             sw = det["swept"]
-            out["pairs"].append({
-                "robots": [a, b],
-                "collides_at_instants": bool(det["collides"]),
-                "min_margin_at_instants_m": det["min_margin"],
-                "swept_collides": bool(sw["collides"]),
-                "swept_min_margin_m": sw["min_margin"],
-                "swept_min_distance_m": sw["min_distance"],
-                "swept_min_distance_time_s": sw["min_distance_time"],
-                "chord_deviation_m": det["chord_deviation_m"],
-            })
+            out["pairs"].append(
+                {
+                    "robots": [a, b],
+                    "collides_at_instants": bool(det["collides"]),
+                    "min_margin_at_instants_m": det["min_margin"],
+                    "swept_collides": bool(sw["collides"]),
+                    "swept_min_margin_m": sw["min_margin"],
+                    "swept_min_distance_m": sw["min_distance"],
+                    "swept_min_distance_time_s": sw["min_distance_time"],
+                    "chord_deviation_m": det["chord_deviation_m"],
+                }
+            )
     out["windows_only"] = windows_mode
     out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"])
     out["passed"] = out["collision_free"] and all(out["verified"].values())
@@ -361,15 +440,23 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None) -> Resolu
     windows_mode = bool(cell.resolve.windows)
     if windows_mode:
         if len(moving) != 1:
-            raise ScenarioError(f"{cell.name}: [resolve].windows is for a scenario with one moving robot; it has {len(moving)}")
+            raise ScenarioError(
+                f"{cell.name}: [resolve].windows is for a scenario with one moving robot; it has {len(moving)}"
+            )
         order: list[tuple[str, str | None]] = [(moving[0], None)]
     else:
         if len(moving) > 2 or len(plans) > 2:
-            raise ScenarioError(f"{cell.name}: conflict resolution handles two robots; the workcell has {len(plans)}")
+            raise ScenarioError(
+                f"{cell.name}: conflict resolution handles two robots; the workcell has {len(plans)}"
+            )
         if len(plans) < 2:
-            raise ScenarioError(f"{cell.name}: conflict resolution needs two robots (or [resolve].windows for one)")
+            raise ScenarioError(
+                f"{cell.name}: conflict resolution needs two robots (or [resolve].windows for one)"
+            )
         names = list(plans)
-        order = [(n, next(m for m in names if m != n)) for n in _order(cell, [n for n in names if n in moving])]
+        order = [
+            (n, next(m for m in names if m != n)) for n in _order(cell, [n for n in names if n in moving])
+        ]
     attempts: list[Attempt] = []
     for yielding, keeping in order:
         attempt = _attempt(cell, plans, yielding, keeping)

@@ -216,8 +216,11 @@ class TimedPlan:
 
     def path_vertices(self) -> NDArray[np.float64]:
         """The task's path (all corner points) in the world frame, (V, 3)."""
-        corners = ([p for m in self.robot.moves for p in m.poses()] if self.path_override is None
-                   else list(self.path_override))
+        corners = (
+            [p for m in self.robot.moves for p in m.poses()]
+            if self.path_override is None
+            else list(self.path_override)
+        )
         verts = []
         for p in corners:
             w = self.robot.to_world(p[:3])[0]
@@ -229,8 +232,10 @@ class TimedPlan:
         """Traveled length along the task's path (m) at every sample of
         :meth:`centres`: each trajectory's own traveled length (computed by the
         planner), offset by the lengths of the moves before it."""
-        move_lengths = [float(np.sum(np.linalg.norm(np.diff([p[:3] for p in m.poses()], axis=0), axis=1)))
-                        for m in self.robot.moves]
+        move_lengths = [
+            float(np.sum(np.linalg.norm(np.diff([p[:3] for p in m.poses()], axis=0), axis=1)))
+            for m in self.robot.moves
+        ]
         offsets = np.concatenate([[0.0], np.cumsum(move_lengths)])
         return self._joined("length", lambda i, traj: offsets[i] + np.asarray(traj.length))
 
@@ -261,9 +266,14 @@ class ResolveSettings:
     windows: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def describe(self) -> dict[str, Any]:
-        return {"yield": self.yield_mode, "clearance_m": self.clearance, "max_segments": self.max_segments,
-                "bisections": self.bisections, "detour_allowance_m": self.detour_allowance,
-                "windows": [{"t_s": [w[0], w[1]], "length_m": [w[2], w[3]]} for w in self.windows]}
+        return {
+            "yield": self.yield_mode,
+            "clearance_m": self.clearance,
+            "max_segments": self.max_segments,
+            "bisections": self.bisections,
+            "detour_allowance_m": self.detour_allowance,
+            "windows": [{"t_s": [w[0], w[1]], "length_m": [w[2], w[3]]} for w in self.windows],
+        }
 
 
 @dataclass
@@ -284,8 +294,12 @@ class Workcell:
 
     def describe(self) -> dict[str, Any]:
         """The workcell as recorded in every output (base poses, sphere radii, tasks)."""
-        return {"name": self.name, "period_s": self.period, "robots": [r.describe() for r in self.robots],
-                "resolve": self.resolve.describe()}
+        return {
+            "name": self.name,
+            "period_s": self.period,
+            "robots": [r.describe() for r in self.robots],
+            "resolve": self.resolve.describe(),
+        }
 
     def validate(self, source: str | None = None) -> None:
         """Checks that every pose is reachable and that no two spheres overlap
@@ -301,14 +315,21 @@ class Workcell:
     def _validate(self) -> None:
         for r in self.robots:
             for i, m in enumerate(r.moves):
-                for which, pose in (("start", m.start), ("end", m.end), *((f"via[{j}]", v) for j, v in enumerate(m.via))):
+                for which, pose in (
+                    ("start", m.start),
+                    ("end", m.end),
+                    *((f"via[{j}]", v) for j, v in enumerate(m.via)),
+                ):
                     try:
                         r.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]))
                     except armduet.Error as err:
                         raise ScenarioError(f"robot {r.name!r} move {i + 1} {which}: {err}") from None
         for a_i, a in enumerate(self.robots):
-            for b in self.robots[a_i + 1:]:
-                for label, pa, pb in (("start", a.moves[0].start, b.moves[0].start), ("final", a.moves[-1].end, b.moves[-1].end)):
+            for b in self.robots[a_i + 1 :]:
+                for label, pa, pb in (
+                    ("start", a.moves[0].start, b.moves[0].start),
+                    ("final", a.moves[-1].end, b.moves[-1].end),
+                ):
                     ca = a.to_world(pa[:3])[0]
                     cb = b.to_world(pb[:3])[0]
                     d = float(np.linalg.norm(ca - cb))
@@ -333,8 +354,15 @@ class Workcell:
                 trajs.append(StandStill(m.start[None, :3], self.period))
                 starts.append(start)
                 continue
-            tr = plan_path(r.model, m.poses(), period=self.period, limits=r.limits, method=r.method,
-                           payload=r.payload(), flags=r.flags)
+            tr = plan_path(
+                r.model,
+                m.poses(),
+                period=self.period,
+                limits=r.limits,
+                method=r.method,
+                payload=r.payload(),
+                flags=r.flags,
+            )
             trajs.append(tr)
             starts.append(start)
             t = start + tr.duration
@@ -351,10 +379,22 @@ def detect(a: TimedPlan, b: TimedPlan) -> dict[str, Any]:
     margin (:func:`armduet.collision.detect_spheres`), plus the swept check
     between instants with chord-deviation bounds from each plan's hand accelerations."""
     ca, cb = a.centres(), b.centres()
-    at = collision.detect_spheres(ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius)
+    at = collision.detect_spheres(
+        ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius
+    )
     dev = [_chord_deviation(plan.period, np.vstack([t.vdot for t in plan.trajectories])) for plan in (a, b)]
-    swept = collision.detect_swept(ca, a.period, a.start, cb, b.period, b.start, a.robot.sphere_radius, b.robot.sphere_radius,
-                                   deviation_a=dev[0], deviation_b=dev[1])
+    swept = collision.detect_swept(
+        ca,
+        a.period,
+        a.start,
+        cb,
+        b.period,
+        b.start,
+        a.robot.sphere_radius,
+        b.robot.sphere_radius,
+        deviation_a=dev[0],
+        deviation_b=dev[1],
+    )
     at["swept"] = swept
     at["chord_deviation_m"] = dev
     return at
@@ -364,7 +404,9 @@ def collision_map(moving: TimedPlan, other: TimedPlan) -> collision.CollisionMap
     """The collision map (Section 4.3.3) of ``moving``'s timed trajectory
     against ``other``'s path: at every servo instant of ``moving``, the
     traveled-length intervals of ``other``'s path within r1 + r2 (eq. 4.29)."""
-    return collision.collision_map(moving.centres(), other.path_vertices(), moving.robot.sphere_radius + other.robot.sphere_radius)
+    return collision.collision_map(
+        moving.centres(), other.path_vertices(), moving.robot.sphere_radius + other.robot.sphere_radius
+    )
 
 
 def curve_on_grid(moving: TimedPlan, other: TimedPlan) -> NDArray[np.float64]:
@@ -439,7 +481,9 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
     _check_keys(data, {"scenario", "robot", "resolve", "simulate"}, source)
     sc = _need(data, "scenario", source)
     _check_keys(sc, {"name", "period", "description"}, f"{source}: [scenario]")
-    period = _number(_need(sc, "period", f"{source}: [scenario]"), f"{source}: scenario.period", positive=True)
+    period = _number(
+        _need(sc, "period", f"{source}: [scenario]"), f"{source}: scenario.period", positive=True
+    )
     robots_raw = _need(data, "robot", source)
     if not isinstance(robots_raw, list) or not robots_raw:
         raise ScenarioError(f"{source}: [[robot]] must list at least one robot")
@@ -447,8 +491,26 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
     names: set[str] = set()
     for i, rr in enumerate(robots_raw):
         where = f"{source}: robot[{i}]"
-        _check_keys(rr, {"name", "model", "base", "sphere_radius", "limits", "payload_kg", "method", "flags", "priority", "move",
-                         "may_retime", "may_change_path", "max_start_delay", "deadline"}, where)
+        _check_keys(
+            rr,
+            {
+                "name",
+                "model",
+                "base",
+                "sphere_radius",
+                "limits",
+                "payload_kg",
+                "method",
+                "flags",
+                "priority",
+                "move",
+                "may_retime",
+                "may_change_path",
+                "max_start_delay",
+                "deadline",
+            },
+            where,
+        )
         name = _need(rr, "name", where)
         if not isinstance(name, str) or not name or name in names:
             raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {name!r}")
@@ -459,7 +521,9 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             raise ScenarioError(f"{where}.model: only 'puma560' is built in, got {model!r}")
         base = _need(rr, "base", where)
         if not isinstance(base, dict):
-            raise ScenarioError(f"{where}.base: must be a table with position (m) and euler_deg, got {base!r}")
+            raise ScenarioError(
+                f"{where}.base: must be a table with position (m) and euler_deg, got {base!r}"
+            )
         _check_keys(base, {"position", "euler_deg"}, f"{where}.base")
         base_p = _vector(_need(base, "position", f"{where}.base"), 3, f"{where}.base.position (m)")
         base_e = np.radians(_vector(_need(base, "euler_deg", f"{where}.base"), 3, f"{where}.base.euler_deg"))
@@ -471,7 +535,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             elif isinstance(lim, dict):
                 limits = Limits.from_mapping(lim, source=f"{where}.limits")
             else:
-                raise ScenarioError(f"{where}.limits: must be \"table_6_2\" or a table of limits, got {lim!r}")
+                raise ScenarioError(f'{where}.limits: must be "table_6_2" or a table of limits, got {lim!r}')
         except LimitsError as err:
             raise ScenarioError(str(err)) from None
         payload = _number(rr.get("payload_kg", 0.0), f"{where}.payload_kg", nonneg=True)
@@ -497,16 +561,20 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             if not isinstance(via, list):
                 raise ScenarioError(f"{mw}.via: must be a list of poses")
             st = mm.get("start_time")
-            moves.append(Move(
-                _pose(_need(mm, "start", mw), f"{mw}.start"),
-                _pose(_need(mm, "end", mw), f"{mw}.end"),
-                [_pose(v, f"{mw}.via[{k}]") for k, v in enumerate(via)],
-                None if st is None else _number(st, f"{mw}.start_time (s)", nonneg=True),
-            ))
+            moves.append(
+                Move(
+                    _pose(_need(mm, "start", mw), f"{mw}.start"),
+                    _pose(_need(mm, "end", mw), f"{mw}.end"),
+                    [_pose(v, f"{mw}.via[{k}]") for k, v in enumerate(via)],
+                    None if st is None else _number(st, f"{mw}.start_time (s)", nonneg=True),
+                )
+            )
         for j in range(1, len(moves)):
             gap = float(np.linalg.norm(moves[j].start[:3] - moves[j - 1].end[:3]))
             if gap > 1e-9:
-                raise ScenarioError(f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)")
+                raise ScenarioError(
+                    f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)"
+                )
         rules: dict[str, Any] = {}
         for key in ("may_retime", "may_change_path"):
             if key in rr:
@@ -514,11 +582,20 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                     raise ScenarioError(f"{where}.{key}: must be true or false, got {rr[key]!r}")
                 rules[key] = rr[key]
         if "max_start_delay" in rr:
-            rules["max_start_delay"] = _number(rr["max_start_delay"], f"{where}.max_start_delay (s)", nonneg=True)
+            rules["max_start_delay"] = _number(
+                rr["max_start_delay"], f"{where}.max_start_delay (s)", nonneg=True
+            )
         if "deadline" in rr:
             rules["deadline"] = _number(rr["deadline"], f"{where}.deadline (s)", positive=True)
-        robots.append(Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority, **rules))
-    cell = Workcell(robots, period, sc.get("name", Path(source).stem), _resolve_settings(data.get("resolve", {}), source, {r.name for r in robots}))
+        robots.append(
+            Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority, **rules)
+        )
+    cell = Workcell(
+        robots,
+        period,
+        sc.get("name", Path(source).stem),
+        _resolve_settings(data.get("resolve", {}), source, {r.name for r in robots}),
+    )
     cell.validate(source)
     return cell
 
@@ -527,12 +604,16 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
     where = f"{source}: [resolve]"
     if not isinstance(raw, dict):
         raise ScenarioError(f"{where}: must be a table, got {raw!r}")
-    _check_keys(raw, {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows"}, where)
+    _check_keys(
+        raw, {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows"}, where
+    )
     settings = ResolveSettings()
     if "yield" in raw:
         mode = raw["yield"]
         if not isinstance(mode, str) or (mode not in ("priority", "auto") and mode not in names):
-            raise ScenarioError(f"{where}.yield: must be \"priority\", \"auto\" or a robot's name ({sorted(names)}), got {mode!r}")
+            raise ScenarioError(
+                f'{where}.yield: must be "priority", "auto" or a robot\'s name ({sorted(names)}), got {mode!r}'
+            )
         settings.yield_mode = mode
     if "clearance" in raw:
         settings.clearance = _number(raw["clearance"], f"{where}.clearance (m)", nonneg=True)
@@ -543,21 +624,31 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
                 raise ScenarioError(f"{where}.{key}: must be an integer from 1 to {hi}, got {v!r}")
             setattr(settings, key, v)
     if "detour_allowance" in raw:
-        settings.detour_allowance = _number(raw["detour_allowance"], f"{where}.detour_allowance (m)", positive=True)
+        settings.detour_allowance = _number(
+            raw["detour_allowance"], f"{where}.detour_allowance (m)", positive=True
+        )
     windows = raw.get("windows", [])
     if not isinstance(windows, list):
-        raise ScenarioError(f"{where}.windows: must be a list of {{ t = [start, end], length = [start, end] }}")
+        raise ScenarioError(
+            f"{where}.windows: must be a list of {{ t = [start, end], length = [start, end] }}"
+        )
     for i, w in enumerate(windows):
         ww = f"{where}.windows[{i}]"
         if not isinstance(w, dict):
-            raise ScenarioError(f"{ww}: must be a table {{ t = [start, end], length = [start, end] }}, got {w!r}")
+            raise ScenarioError(
+                f"{ww}: must be a table {{ t = [start, end], length = [start, end] }}, got {w!r}"
+            )
         _check_keys(w, {"t", "length"}, ww)
         t = _vector(_need(w, "t", ww), 2, f"{ww}.t (s)")
         length = _vector(_need(w, "length", ww), 2, f"{ww}.length (m)")
         if max(abs(t[0]), abs(t[1])) > 3600.0:
-            raise ScenarioError(f"{ww}.t (s): must lie within +-3600 s (one hour) of the workcell clock, got {t.tolist()}")
+            raise ScenarioError(
+                f"{ww}.t (s): must lie within +-3600 s (one hour) of the workcell clock, got {t.tolist()}"
+            )
         if t[0] > t[1] or length[0] > length[1] or length[0] < 0:
-            raise ScenarioError(f"{ww}: needs t start <= end and 0 <= length start <= end, got t {t.tolist()} s, length {length.tolist()} m")
+            raise ScenarioError(
+                f"{ww}: needs t start <= end and 0 <= length start <= end, got t {t.tolist()} s, length {length.tolist()} m"
+            )
         settings.windows.append((float(t[0]), float(t[1]), float(length[0]), float(length[1])))
     return settings
 
@@ -594,7 +685,9 @@ def write_json(path: str | Path, data: Any) -> None:
 # ----------------------------------------------------------------------------- stationary robot (Section 4.2)
 
 
-def detour_poses(start: NDArray[np.float64], end: NDArray[np.float64], points: NDArray[np.float64]) -> list[NDArray[np.float64]]:
+def detour_poses(
+    start: NDArray[np.float64], end: NDArray[np.float64], points: NDArray[np.float64]
+) -> list[NDArray[np.float64]]:
     """Full poses for a detour's corner points: positions from ``points``, Euler
     angles interpolated from ``start`` to ``end`` by the fraction of the
     detour's length travelled (so the orientation still arrives with the position)."""
@@ -633,19 +726,39 @@ def avoid_stationary(
     centre_world = np.asarray(obstacle_world, dtype=float)
     centre_base = (centre_world - robot.base_position) @ robot.base_rotation
     radius_sum = robot.sphere_radius + obstacle_radius
-    detour = collision.stationary_detour(move.start[:3], move.end[:3], centre_base, radius_sum + clearance, measure, allowable)
+    detour = collision.stationary_detour(
+        move.start[:3], move.end[:3], centre_base, radius_sum + clearance, measure, allowable
+    )
     if not detour["crosses"]:
         poses = move.poses()
     else:
         poses = detour_poses(move.start, move.end, detour["points"])
-    traj = plan_path(robot.model, poses, period=period, limits=robot.limits, method=robot.method,
-                     payload=robot.payload(), flags=robot.flags)
+    traj = plan_path(
+        robot.model,
+        poses,
+        period=period,
+        limits=robot.limits,
+        method=robot.method,
+        payload=robot.payload(),
+        flags=robot.flags,
+    )
     centres = robot.to_world(traj.p)
     dev = _chord_deviation(period, traj.vdot)
-    swept = collision.detect_swept(centres, period, 0.0, centre_world[None, :], period, 0.0,
-                                   robot.sphere_radius, obstacle_radius, deviation_a=dev, deviation_b=0.0)
-    at_instants = collision.detect_spheres(centres, period, 0.0, centre_world[None, :], period, 0.0,
-                                           robot.sphere_radius, obstacle_radius)
+    swept = collision.detect_swept(
+        centres,
+        period,
+        0.0,
+        centre_world[None, :],
+        period,
+        0.0,
+        robot.sphere_radius,
+        obstacle_radius,
+        deviation_a=dev,
+        deviation_b=0.0,
+    )
+    at_instants = collision.detect_spheres(
+        centres, period, 0.0, centre_world[None, :], period, 0.0, robot.sphere_radius, obstacle_radius
+    )
     return {
         "measure": measure,
         "allowable_m": allowable,
@@ -657,7 +770,11 @@ def avoid_stationary(
         "verified": traj.summary()["verification"]["passed"],
         "min_margin_at_instants_m": at_instants["min_margin"],
         "swept": swept,
-        "obstacle": {"centre_world_m": centre_world.tolist(), "radius_m": obstacle_radius, "radius_sum_m": radius_sum,
-                     "clearance_m": clearance},
+        "obstacle": {
+            "centre_world_m": centre_world.tolist(),
+            "radius_m": obstacle_radius,
+            "radius_sum_m": radius_sum,
+            "clearance_m": clearance,
+        },
         "robot": robot.describe(),
     }

@@ -42,12 +42,7 @@ fn time<T>(passes: usize, mut f: impl FnMut() -> T) -> (f64, f64, f64) {
 
 fn report(name: &str, unit: &str, per: f64, (mean, best, worst): (f64, f64, f64)) {
     let s = |x: f64| x / per * if unit == "us" { 1e6 } else { 1e9 };
-    println!(
-        "{name:<58} mean {:>9.3} {unit}  best {:>9.3} {unit}  worst {:>9.3} {unit}",
-        s(mean),
-        s(best),
-        s(worst)
-    );
+    println!("{name:<58} mean {:>9.3} {unit}  best {:>9.3} {unit}  worst {:>9.3} {unit}", s(mean), s(best), s(worst));
 }
 
 /// A straight line sampled at n set points with a smooth accelerate/decelerate law.

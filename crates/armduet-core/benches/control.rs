@@ -45,7 +45,14 @@ fn time(n: usize, passes: usize, mut f: impl FnMut(usize)) -> (f64, f64, f64) {
 fn main() {
     let passes = std::env::var("ARMDUET_BENCH_PASSES").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_PASSES);
     let deg = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0), Orientation::Euler).unwrap();
+    let line = StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(0.0, 0.44, 0.48),
+        deg(30.0, 60.0, 60.0),
+        Orientation::Euler,
+    )
+    .unwrap();
     let puma = Puma560::new();
     let traj = plan_line(&puma, &line, &PlanOptions::thesis(0.01, Method::Optimal)).unwrap();
     let mut qs = traj.q.clone();
@@ -64,34 +71,54 @@ fn main() {
         black_box(adaptive.step(black_box(&reference[k]), black_box(&rec.q[k]), black_box(&rec.qd[k])).unwrap());
     });
     show("adaptive: full step (all stages)", full);
-    show("  feedforward u_n (Newton-Euler)", time(n, passes, |k| {
-        let sp = black_box(&reference[k]);
-        black_box(puma.inverse_dynamics(&sp.q, &sp.qd, &sp.qdd, &Payload::none()));
-    }));
-    show("  state: measured + nominal (2 FK, 2 J)", time(n, passes, |k| {
-        let a = CartesianState::measure(&puma, black_box(&rec.q[k]), black_box(&rec.qd[k]));
-        let b = CartesianState::measure(&puma, black_box(&reference[k].q), black_box(&reference[k].qd));
-        black_box(a.minus(&b));
-    }));
+    show(
+        "  feedforward u_n (Newton-Euler)",
+        time(n, passes, |k| {
+            let sp = black_box(&reference[k]);
+            black_box(puma.inverse_dynamics(&sp.q, &sp.qd, &sp.qdd, &Payload::none()));
+        }),
+    );
+    show(
+        "  state: measured + nominal (2 FK, 2 J)",
+        time(n, passes, |k| {
+            let a = CartesianState::measure(&puma, black_box(&rec.q[k]), black_box(&rec.qd[k]));
+            let b = CartesianState::measure(&puma, black_box(&reference[k].q), black_box(&reference[k].qd));
+            black_box(a.minus(&b));
+        }),
+    );
     let mut rls = Rls::<19, 12>::new(SMatrix::zeros(), 1e3, 0.98);
     rls.trace_bound = Some(1e6);
-    let phis: Vec<SVector<f64, 19>> = (0..n).map(|k| SVector::from_fn(|i, _| ((k * 19 + i) as f64 * 0.37).sin() * 1e-2)).collect();
-    let ys: Vec<SVector<f64, 12>> = (0..n).map(|k| SVector::from_fn(|i, _| ((k * 12 + i) as f64 * 0.21).cos() * 1e-3)).collect();
-    show("  identification, eq. (5.32), 12 rows", time(n, passes, |k| {
-        black_box(rls.update(black_box(&phis[k]), black_box(&ys[k])));
-    }));
+    let phis: Vec<SVector<f64, 19>> =
+        (0..n).map(|k| SVector::from_fn(|i, _| ((k * 19 + i) as f64 * 0.37).sin() * 1e-2)).collect();
+    let ys: Vec<SVector<f64, 12>> =
+        (0..n).map(|k| SVector::from_fn(|i, _| ((k * 12 + i) as f64 * 0.21).cos() * 1e-3)).collect();
+    show(
+        "  identification, eq. (5.32), 12 rows",
+        time(n, passes, |k| {
+            black_box(rls.update(black_box(&phis[k]), black_box(&ys[k])));
+        }),
+    );
     let mut ff = Feedforward::new(puma.clone(), Payload::none());
-    show("baseline: feedforward step", time(n, passes, |k| {
-        black_box(ff.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
-    }));
+    show(
+        "baseline: feedforward step",
+        time(n, passes, |k| {
+            black_box(ff.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
+        }),
+    );
     let mut pd = JointPd::tuned(puma.clone(), Payload::none(), &reference[0].q, 20.0, 1.0).unwrap();
-    show("baseline: joint PD step", time(n, passes, |k| {
-        black_box(pd.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
-    }));
+    show(
+        "baseline: joint PD step",
+        time(n, passes, |k| {
+            black_box(pd.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
+        }),
+    );
     let mut ct = ComputedTorque::new(puma.clone(), Payload::none(), 20.0, 1.0).unwrap();
-    show("baseline: computed torque step", time(n, passes, |k| {
-        black_box(ct.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
-    }));
+    show(
+        "baseline: computed torque step",
+        time(n, passes, |k| {
+            black_box(ct.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
+        }),
+    );
     println!("target <= 10 us per robot; thesis Table 5.2: 17.8 ms on a PDP-11/45 -> ratio {:.0}x", 17.8e6 / full.0);
     println!("operation counts (n = 6): this implementation's feedback stages beside Table 5.1");
     for c in feedback_counts() {

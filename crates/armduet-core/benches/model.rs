@@ -40,13 +40,7 @@ fn states(puma: &Puma560) -> Vec<State> {
             let qd = Joints::from_fn(|_, _| rng.random_range(-2.0..2.0));
             let qdd = Joints::from_fn(|_, _| rng.random_range(-5.0..5.0));
             let tau = Joints::from_fn(|_, _| rng.random_range(-50.0..50.0));
-            State {
-                q,
-                qd,
-                qdd,
-                tau,
-                pose: puma.fk(&q),
-            }
+            State { q, qd, qdd, tau, pose: puma.fk(&q) }
         })
         .collect()
 }
@@ -74,19 +68,14 @@ fn time<T>(data: &[State], passes: usize, f: impl Fn(&State) -> T) -> (f64, f64,
 }
 
 fn main() {
-    let passes = std::env::var("ARMDUET_BENCH_PASSES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(DEFAULT_PASSES);
+    let passes = std::env::var("ARMDUET_BENCH_PASSES").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_PASSES);
     let puma = Puma560::new();
     let data = states(&puma);
     let none = Payload::none();
     let load = Payload {
         mass: 2.5,
         com: [0.012, -0.021, 0.055].into(),
-        inertia: Matrix3::new(
-            0.012, 0.001, -0.0005, 0.001, 0.015, 0.0008, -0.0005, 0.0008, 0.009,
-        ),
+        inertia: Matrix3::new(0.012, 0.001, -0.0005, 0.001, 0.015, 0.0008, -0.0005, 0.0008, 0.009),
     };
     let query = IkQuery::default();
 
@@ -96,51 +85,18 @@ fn main() {
         let avg: Vec<&str> = load.split_whitespace().take(3).collect();
         println!("load average before the run: {}", avg.join(" "));
     }
-    println!(
-        "{:<30} {:>10} {:>10} {:>10}",
-        "operation", "mean", "best pass", "worst pass"
-    );
+    println!("{:<30} {:>10} {:>10} {:>10}", "operation", "mean", "best pass", "worst pass");
     let row = |name: &str, (mean, best, worst): (f64, f64, f64)| {
         println!("{name:<30} {mean:>10.1} {best:>10.1} {worst:>10.1}")
     };
     row("fk", time(&data, passes, |s| puma.fk(&s.q)));
-    row(
-        "ik_branches (all 8)",
-        time(&data, passes, |s| puma.ik_branches(&s.pose, None)),
-    );
-    row(
-        "ik (in range, sorted)",
-        time(&data, passes, |s| puma.ik(&s.pose, &query)),
-    );
+    row("ik_branches (all 8)", time(&data, passes, |s| puma.ik_branches(&s.pose, None)));
+    row("ik (in range, sorted)", time(&data, passes, |s| puma.ik(&s.pose, &query)));
     row("jacobian", time(&data, passes, |s| puma.jacobian(&s.q)));
-    row(
-        "jdot_qdot",
-        time(&data, passes, |s| puma.jdot_qdot(&s.q, &s.qd)),
-    );
-    row(
-        "inverse_dynamics (RNE)",
-        time(&data, passes, |s| {
-            puma.inverse_dynamics(&s.q, &s.qd, &s.qdd, &none)
-        }),
-    );
-    row(
-        "inverse_dynamics, payload",
-        time(&data, passes, |s| {
-            puma.inverse_dynamics(&s.q, &s.qd, &s.qdd, &load)
-        }),
-    );
-    row(
-        "gravity",
-        time(&data, passes, |s| puma.gravity(&s.q, &none)),
-    );
-    row(
-        "mass_matrix",
-        time(&data, passes, |s| puma.mass_matrix(&s.q, &none)),
-    );
-    row(
-        "forward_dynamics",
-        time(&data, passes, |s| {
-            puma.forward_dynamics(&s.q, &s.qd, &s.tau, &none)
-        }),
-    );
+    row("jdot_qdot", time(&data, passes, |s| puma.jdot_qdot(&s.q, &s.qd)));
+    row("inverse_dynamics (RNE)", time(&data, passes, |s| puma.inverse_dynamics(&s.q, &s.qd, &s.qdd, &none)));
+    row("inverse_dynamics, payload", time(&data, passes, |s| puma.inverse_dynamics(&s.q, &s.qd, &s.qdd, &load)));
+    row("gravity", time(&data, passes, |s| puma.gravity(&s.q, &none)));
+    row("mass_matrix", time(&data, passes, |s| puma.mass_matrix(&s.q, &none)));
+    row("forward_dynamics", time(&data, passes, |s| puma.forward_dynamics(&s.q, &s.qd, &s.tau, &none)));
 }

@@ -79,8 +79,14 @@ const DEFAULT_REPEATS: usize = 10;
 
 fn thesis_line() -> StraightLine {
     let d = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), d(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), d(30.0, 60.0, 60.0), Orientation::Euler)
-        .expect("the thesis line is finite")
+    StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        d(0.0, 90.0, 90.0),
+        Vector3::new(0.0, 0.44, 0.48),
+        d(30.0, 60.0, 60.0),
+        Orientation::Euler,
+    )
+    .expect("the thesis line is finite")
 }
 
 fn options(period: f64, method: Method, start: Start) -> PlanOptions {
@@ -125,7 +131,8 @@ fn describe(t: &Trajectory) -> String {
 }
 
 fn main() {
-    let repeats = std::env::var("ARMDUET_PLAN_REPEATS").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_REPEATS).max(1);
+    let repeats =
+        std::env::var("ARMDUET_PLAN_REPEATS").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_REPEATS).max(1);
     let puma = Puma560::new();
     let line = thesis_line();
     let flags = Start::Flags(Configuration::new(1, 1, 1));
@@ -182,8 +189,13 @@ fn main() {
 
     println!();
     println!("Memory against set points (flags 1,1,1): peak = most heap in use during the call above what was in use before it;");
-    println!("held = heap still held by the returned Trajectory; arrays = its per-set-point Vecs from their capacities");
-    println!("{:<8} {:>5} {:>10} {:>12} {:>12} {:>12} {:>14}", "method", "T ms", "set points", "peak bytes", "held bytes", "arrays bytes", "arrays / point");
+    println!(
+        "held = heap still held by the returned Trajectory; arrays = its per-set-point Vecs from their capacities"
+    );
+    println!(
+        "{:<8} {:>5} {:>10} {:>12} {:>12} {:>12} {:>14}",
+        "method", "T ms", "set points", "peak bytes", "held bytes", "arrays bytes", "arrays / point"
+    );
     for method in [Method::Thesis, Method::Optimal] {
         for period in [0.020, 0.010, 0.005] {
             let o = options(period, method, flags);

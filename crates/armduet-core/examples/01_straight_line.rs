@@ -43,7 +43,10 @@ fn main() {
                     println!("   {v}");
                 }
                 for r in &s.thesis {
-                    println!("   FW {} / BW {:?}, break points {:?}, ESLT {}, relaxation used {}", r.forward_points, r.backward_points, r.break_points, r.eslt, r.relaxation_used);
+                    println!(
+                        "   FW {} / BW {:?}, break points {:?}, ESLT {}, relaxation used {}",
+                        r.forward_points, r.backward_points, r.break_points, r.eslt, r.relaxation_used
+                    );
                     for p in &r.passes {
                         println!("     {p}");
                     }

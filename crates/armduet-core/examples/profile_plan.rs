@@ -9,13 +9,25 @@ fn main() {
     let method = if args.get(1).is_some_and(|a| a == "optimal") { Method::Optimal } else { Method::Thesis };
     let repeats: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5);
     let d = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), d(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), d(30.0, 60.0, 60.0), Orientation::Euler).unwrap();
+    let line = StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        d(0.0, 90.0, 90.0),
+        Vector3::new(0.0, 0.44, 0.48),
+        d(30.0, 60.0, 60.0),
+        Orientation::Euler,
+    )
+    .unwrap();
     let puma = Puma560::new();
     let mut o = PlanOptions::thesis(0.01, method);
     o.start = Start::Flags(Configuration::new(1, 1, 1));
     for _ in 0..repeats {
         let t0 = Instant::now();
         let tr = plan_line(&puma, &line, &o).unwrap();
-        println!("{method:?}: {:.1} ms (compute {:.1} ms), {} points", t0.elapsed().as_secs_f64() * 1e3, tr.summary.compute_time * 1e3, tr.len());
+        println!(
+            "{method:?}: {:.1} ms (compute {:.1} ms), {} points",
+            t0.elapsed().as_secs_f64() * 1e3,
+            tr.summary.compute_time * 1e3,
+            tr.len()
+        );
     }
 }

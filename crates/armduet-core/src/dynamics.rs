@@ -53,10 +53,8 @@ impl LinkInertia {
     /// # Errors
     /// [`Error::InvalidParameter`] naming `what` and the defect.
     pub fn validate(&self, what: &str) -> Result<()> {
-        let all: Vec<f64> = std::iter::once(self.mass)
-            .chain(self.com.iter().copied())
-            .chain(self.inertia.iter().copied())
-            .collect();
+        let all: Vec<f64> =
+            std::iter::once(self.mass).chain(self.com.iter().copied()).chain(self.inertia.iter().copied()).collect();
         if let Some(v) = all.iter().find(|v| !v.is_finite()) {
             return Err(Error::InvalidParameter { name: what.to_string(), detail: format!("contains {v}") });
         }
@@ -197,9 +195,7 @@ impl RigidBodyModel {
             if !d.gear_ratio.is_finite() || non_negative.iter().any(|v| !v.is_finite() || *v < 0.0) {
                 return Err(Error::InvalidParameter {
                     name: format!("drives[{}]", i + 1),
-                    detail: format!(
-                        "gear ratio must be finite, rotor inertia and friction finite and >= 0; got {d:?}"
-                    ),
+                    detail: format!("gear ratio must be finite, rotor inertia and friction finite and >= 0; got {d:?}"),
                 });
             }
         }

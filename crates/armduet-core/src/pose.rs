@@ -43,14 +43,9 @@ impl Pose {
         }
         let last = m[3];
         if last[0] != 0.0 || last[1] != 0.0 || last[2] != 0.0 || last[3] != 1.0 {
-            return Err(Error::NotARotation {
-                name,
-                detail: format!("last row is {last:?}, not [0, 0, 0, 1]"),
-            });
+            return Err(Error::NotARotation { name, detail: format!("last row is {last:?}, not [0, 0, 0, 1]") });
         }
-        let rotation = Matrix3::new(
-            m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2],
-        );
+        let rotation = Matrix3::new(m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2]);
         check_rotation(name, &rotation)?;
         Ok(Self { position: Vector3::new(m[0][3], m[1][3], m[2][3]), rotation })
     }
@@ -69,10 +64,7 @@ impl Pose {
 
     /// Composition `self * other` (other expressed in self's frame).
     pub fn compose(&self, other: &Pose) -> Pose {
-        Pose {
-            position: self.position + self.rotation * other.position,
-            rotation: self.rotation * other.rotation,
-        }
+        Pose { position: self.position + self.rotation * other.position, rotation: self.rotation * other.rotation }
     }
 
     /// The inverse pose.
@@ -97,9 +89,7 @@ pub fn check_rotation(name: &'static str, r: &Matrix3<f64>) -> Result<()> {
     if defect > ROTATION_DEFECT || (det - 1.0).abs() > ROTATION_DEFECT {
         return Err(Error::NotARotation {
             name,
-            detail: format!(
-                "max |R^T R - I| = {defect:.3e}, det R = {det:.12} (tolerance {ROTATION_DEFECT:.0e})"
-            ),
+            detail: format!("max |R^T R - I| = {defect:.3e}, det R = {det:.12} (tolerance {ROTATION_DEFECT:.0e})"),
         });
     }
     Ok(())
@@ -208,17 +198,7 @@ pub fn euler_rate_map(euler: Vector3<f64>) -> Result<Matrix3<f64>> {
     }
     let (sg, cg) = euler.z.sin_cos();
     let sec = 1.0 / cb;
-    Ok(Matrix3::new(
-        cg * sec,
-        sg * sec,
-        0.0,
-        -sg,
-        cg,
-        0.0,
-        cg * sb * sec,
-        sg * sb * sec,
-        1.0,
-    ))
+    Ok(Matrix3::new(cg * sec, sg * sec, 0.0, -sg, cg, 0.0, cg * sb * sec, sg * sb * sec, 1.0))
 }
 
 /// The rotation vector (axis times angle, rad) that takes `from` to `to`,
@@ -284,10 +264,7 @@ mod tests {
         let m = euler_rate_map(e).unwrap();
         let prod = m * angular_velocity_map(e);
         assert!((prod - Matrix3::identity()).abs().max() < 1e-14);
-        assert!(matches!(
-            euler_rate_map(Vector3::new(0.0, FRAC_PI_2, FRAC_PI_2)),
-            Err(Error::Singular { .. })
-        ));
+        assert!(matches!(euler_rate_map(Vector3::new(0.0, FRAC_PI_2, FRAC_PI_2)), Err(Error::Singular { .. })));
     }
 
     #[test]

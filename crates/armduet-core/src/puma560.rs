@@ -35,9 +35,7 @@ pub const RANGE_MAX_DEG: [f64; 6] = [160.0, 45.0, 225.0, 170.0, 100.0, 268.0];
 pub fn thesis_chain() -> DhChain {
     use std::f64::consts::FRAC_PI_2 as H;
     let l = |a: f64, alpha: f64, d: f64| DhLink { a, alpha, d, offset: 0.0 };
-    DhChain {
-        links: [l(0.0, -H, 0.0), l(A2, 0.0, D2), l(A3, H, 0.0), l(0.0, -H, D4), l(0.0, H, 0.0), l(0.0, 0.0, D6)],
-    }
+    DhChain { links: [l(0.0, -H, 0.0), l(A2, 0.0, D2), l(A3, H, 0.0), l(0.0, -H, D4), l(0.0, H, 0.0), l(0.0, 0.0, D6)] }
 }
 
 /// Link inertial parameters in this model's link frames.
@@ -142,8 +140,7 @@ impl Puma560 {
                 friction: false,
                 gravity: Vector3::new(0.0, 0.0, -GRAVITY),
             },
-            ranges: JointRanges::from_degrees(RANGE_MIN_DEG, RANGE_MAX_DEG)
-                .expect("Appendix A ranges are ordered"),
+            ranges: JointRanges::from_degrees(RANGE_MIN_DEG, RANGE_MAX_DEG).expect("Appendix A ranges are ordered"),
             envelope: default_envelope(),
         }
     }

@@ -229,12 +229,8 @@ pub trait Arm: fmt::Debug + Send + Sync {
             return Err(Error::NoSolution { detail: format!("asked for {wanted}; {why}") });
         }
         match query.nearest {
-            Some(reference) => {
-                out.sort_by(|a, b| (a.q - reference).norm().total_cmp(&(b.q - reference).norm()))
-            }
-            None => out.sort_by(|a, b| {
-                b.config.cmp(&a.config).then(a.q[5].total_cmp(&b.q[5]))
-            }),
+            Some(reference) => out.sort_by(|a, b| (a.q - reference).norm().total_cmp(&(b.q - reference).norm())),
+            None => out.sort_by(|a, b| b.config.cmp(&a.config).then(a.q[5].total_cmp(&b.q[5]))),
         }
         Ok(out)
     }

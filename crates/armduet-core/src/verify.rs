@@ -91,7 +91,15 @@ pub struct Violation {
 impl fmt::Display for Violation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.joint {
-            Some(j) => write!(f, "k={} joint {}: {} = {:.9e} exceeds {:.9e}", self.k, j + 1, self.bound, self.value, self.limit),
+            Some(j) => write!(
+                f,
+                "k={} joint {}: {} = {:.9e} exceeds {:.9e}",
+                self.k,
+                j + 1,
+                self.bound,
+                self.value,
+                self.limit
+            ),
             None => write!(f, "k={}: {} = {:.9e} exceeds {:.9e}", self.k, self.bound, self.value, self.limit),
         }
     }
@@ -166,7 +174,12 @@ fn record(u: &mut Usage, ratio: f64, k: usize) {
 }
 
 /// Where on the path a hand pose lies: (segment, lambda, distance, orientation error).
-fn locate(path: &[StraightLine], from_segment: usize, p: &Vector3<f64>, r: &nalgebra::Matrix3<f64>) -> (usize, f64, f64, f64) {
+fn locate(
+    path: &[StraightLine],
+    from_segment: usize,
+    p: &Vector3<f64>,
+    r: &nalgebra::Matrix3<f64>,
+) -> (usize, f64, f64, f64) {
     let mut best = (from_segment, 0.0, f64::INFINITY, f64::INFINITY);
     for (s, line) in path.iter().enumerate().skip(from_segment) {
         let (dist, mut lambda) = line.distance(p);
@@ -300,7 +313,13 @@ pub fn verify<A: Arm + ?Sized>(arm: &A, qs: &[Joints], checks: &Checks) -> Repor
             violations.push(Violation { k, joint: None, bound: Bound::Line, value: dist, limit: LINE_TOLERANCE });
         }
         if rot > ORIENTATION_TOLERANCE {
-            violations.push(Violation { k, joint: None, bound: Bound::Orientation, value: rot, limit: ORIENTATION_TOLERANCE });
+            violations.push(Violation {
+                k,
+                joint: None,
+                bound: Bound::Orientation,
+                value: rot,
+                limit: ORIENTATION_TOLERANCE,
+            });
         }
         if let Some((ls, ll)) = last {
             // Progress may not go back: by more than the position noise along the line.
@@ -313,7 +332,9 @@ pub fn verify<A: Arm + ?Sized>(arm: &A, qs: &[Joints], checks: &Checks) -> Repor
         segment = s;
         last = Some((s, lambda));
     }
-    if let (Some(first), Some(lastq), Some(start), Some(end)) = (qs.first(), qs.last(), checks.path.first(), checks.path.last()) {
+    if let (Some(first), Some(lastq), Some(start), Some(end)) =
+        (qs.first(), qs.last(), checks.path.first(), checks.path.last())
+    {
         for (k, q, line_pose) in [(0, first, start.pose_at(0.0)), (qs.len() - 1, lastq, end.pose_at(1.0))] {
             if checks.off_path.get(k).copied().unwrap_or(false) {
                 continue;
@@ -325,7 +346,13 @@ pub fn verify<A: Arm + ?Sized>(arm: &A, qs: &[Joints], checks: &Checks) -> Repor
                 violations.push(Violation { k, joint: None, bound: Bound::Endpoint, value: dp, limit: LINE_TOLERANCE });
             }
             if dr > ORIENTATION_TOLERANCE {
-                violations.push(Violation { k, joint: None, bound: Bound::Endpoint, value: dr, limit: ORIENTATION_TOLERANCE });
+                violations.push(Violation {
+                    k,
+                    joint: None,
+                    bound: Bound::Endpoint,
+                    value: dr,
+                    limit: ORIENTATION_TOLERANCE,
+                });
             }
         }
     }

@@ -38,8 +38,7 @@ fn scale() -> usize {
 
 fn unit(rng: &mut ChaCha8Rng) -> V3 {
     loop {
-        let v =
-            V3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let v = V3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
         let n = v.norm();
         if n > 0.1 && n <= 1.0 {
             return v / n;
@@ -199,8 +198,7 @@ fn common_grid_is_the_union_of_sample_times_with_rest_outside() {
 #[test]
 fn detection_reports_first_last_colliding_instants_and_min_margin() {
     // Dyadic positions so that the distances are exact: x = (i - 10) / 8.
-    let a = Track::new((0..21).map(|i| V3::new((i as f64 - 10.0) * 0.125, 0.0, 0.0)).collect(), 0.01, 0.0)
-        .unwrap();
+    let a = Track::new((0..21).map(|i| V3::new((i as f64 - 10.0) * 0.125, 0.0, 0.0)).collect(), 0.01, 0.0).unwrap();
     let b = Track::new(vec![V3::zeros()], 0.01, 0.0).unwrap();
     let det = detect(&a, &b, 0.125, 0.25).unwrap();
     // |x| < 0.375 at i = 8..=12; i = 7 and 13 touch (margin 0), not a collision.
@@ -231,8 +229,7 @@ fn swept_check_finds_a_collision_only_between_servo_instants() {
     // Two moving spheres, different periods and offsets, passing each other
     // head on between every pair of samples of either track.
     let a = Track::new((0..3).map(|i| V3::new(-1.0 + i as f64, 0.0, 0.0)).collect(), 0.010, 0.0).unwrap();
-    let b =
-        Track::new((0..4).map(|i| V3::new(1.2 - 0.8 * i as f64, 0.02, 0.0)).collect(), 0.008, 0.001).unwrap();
+    let b = Track::new((0..4).map(|i| V3::new(1.2 - 0.8 * i as f64, 0.02, 0.0)).collect(), 0.008, 0.001).unwrap();
     let det = detect(&a, &b, 0.03, 0.03).unwrap();
     assert!(!det.collides(), "{:?}", det.distances);
     let sw = detect_swept(&a, &b, 0.03, 0.03, 0.0, 0.0).unwrap();
@@ -323,11 +320,10 @@ fn swept_check_agrees_with_sampling_1000_times_finer() {
             found += 1;
         }
     }
-    eprintln!("swept vs 1000x sampling: {found} colliding, {clear} clear, {short_misses} contacts shorter than the sampling");
-    assert!(
-        found >= 80 && clear >= 80,
-        "found {found}, clear {clear}: the draw does not cover both outcomes"
+    eprintln!(
+        "swept vs 1000x sampling: {found} colliding, {clear} clear, {short_misses} contacts shorter than the sampling"
     );
+    assert!(found >= 80 && clear >= 80, "found {found}, clear {clear}: the draw does not cover both outcomes");
     assert!(short_misses <= 2, "{short_misses} contacts shorter than the sampling");
 }
 
@@ -517,10 +513,7 @@ fn collision_map_matches_brute_force_on_random_line_pairs() {
                     (Some(m), Some(b)) => {
                         let err = (m.0 - b.0).abs().max((m.1 - b.1).abs());
                         worst = worst.max(err);
-                        assert!(
-                            err <= TOL,
-                            "{kind:?} {variant} k {k}: map {m:?} brute {b:?} differ by {err:e}"
-                        );
+                        assert!(err <= TOL, "{kind:?} {variant} k {k}: map {m:?} brute {b:?} differ by {err:e}");
                         // Near tangency: plain f64 roots would be off by more than TOL here.
                         if m.1 - m.0 < 1e-6 {
                             touching += 1;
@@ -552,16 +545,10 @@ fn collision_map_matches_brute_force_on_random_line_pairs() {
             }
             if !tie_here {
                 let regions = map.regions();
-                assert_eq!(
-                    regions.len(),
-                    runs.len(),
-                    "{kind:?} {variant}: regions {regions:?} runs {runs:?}"
-                );
+                assert_eq!(regions.len(), runs.len(), "{kind:?} {variant}: regions {regions:?} runs {runs:?}");
                 for (g, run) in regions.iter().zip(&runs) {
                     assert_eq!((g.k_start, g.k_end), (run.0, run.1), "{kind:?} {variant}");
-                    assert!(
-                        (g.length_start / l - run.2).abs() <= TOL && (g.length_end / l - run.3).abs() <= TOL
-                    );
+                    assert!((g.length_start / l - run.2).abs() <= TOL && (g.length_end / l - run.3).abs() <= TOL);
                 }
             }
             if !runs.is_empty() {
@@ -635,10 +622,7 @@ fn collision_map_of_polylines_matches_brute_force_and_merges_at_vertices() {
             let got = map.intervals_at(k);
             assert_eq!(got.len(), want.len(), "case {case} k {k}: map {got:?} brute {want:?}");
             for (g, w) in got.iter().zip(&want) {
-                assert!(
-                    (g.lo - w.0).abs() <= 1e-9 * l && (g.hi - w.1).abs() <= 1e-9 * l,
-                    "case {case} k {k}"
-                );
+                assert!((g.lo - w.0).abs() <= 1e-9 * l && (g.hi - w.1).abs() <= 1e-9 * l, "case {case} k {k}");
                 let inner = path.cumulative_lengths()[1..path.cumulative_lengths().len() - 1]
                     .iter()
                     .any(|&s| g.lo < s - 1e-9 && s + 1e-9 < g.hi);
@@ -658,12 +642,8 @@ fn collision_map_regions_follow_continuous_connectivity() {
     // intervals at k = 1 and 2 are disjoint in length: still one region (the
     // sublevel set within a step is convex).
     let path = Polyline::line(V3::new(0.0, 0.0, 0.0), V3::new(2.0, 0.0, 0.0)).unwrap();
-    let centres = vec![
-        V3::new(0.0, 0.5, 0.0),
-        V3::new(0.5, 0.05, 0.0),
-        V3::new(1.0, -0.05, 0.0),
-        V3::new(1.5, -0.5, 0.0),
-    ];
+    let centres =
+        vec![V3::new(0.0, 0.5, 0.0), V3::new(0.5, 0.05, 0.0), V3::new(1.0, -0.05, 0.0), V3::new(1.5, -0.5, 0.0)];
     let map = CollisionMap::new(&centres, &path, r).unwrap();
     let (i1, i2) = (map.intervals_at(1)[0], map.intervals_at(2)[0]);
     assert!(i1.hi < i2.lo, "{i1:?} {i2:?}");
@@ -672,8 +652,7 @@ fn collision_map_regions_follow_continuous_connectivity() {
 
     // A V: two arms meeting at (1, 1, 0). Robot 1 jumps from the first arm to
     // the second far below the vertex: two regions. Passing through the vertex: one.
-    let v =
-        Polyline::new(vec![V3::new(0.0, 0.0, 0.0), V3::new(1.0, 1.0, 0.0), V3::new(2.0, 0.0, 0.0)]).unwrap();
+    let v = Polyline::new(vec![V3::new(0.0, 0.0, 0.0), V3::new(1.0, 1.0, 0.0), V3::new(2.0, 0.0, 0.0)]).unwrap();
     let low = vec![V3::new(0.3, 0.3, 0.05), V3::new(1.7, 0.3, 0.05)];
     let map = CollisionMap::new(&low, &v, r).unwrap();
     assert_eq!(map.regions().len(), 2, "{:?}", map.regions());
@@ -722,8 +701,7 @@ fn curve_check_reports_first_contact_touching_and_entering() {
     let path = Polyline::line(V3::new(0.0, 0.0, 0.0), V3::new(1.0, 0.0, 0.0)).unwrap();
     // Robot 1 descends onto the middle of the path and leaves again: its
     // centre is 0.05 + 0.03 |k - 10| m above it, within 0.1 m at k = 9..=11.
-    let centres: Vec<V3> =
-        (0..=20).map(|k| V3::new(0.5, 0.05 + 0.03 * (k as f64 - 10.0).abs(), 0.0)).collect();
+    let centres: Vec<V3> = (0..=20).map(|k| V3::new(0.5, 0.05 + 0.03 * (k as f64 - 10.0).abs(), 0.0)).collect();
     let map = CollisionMap::new(&centres, &path, 0.1).unwrap();
     assert_eq!(map.regions().len(), 1);
     let region = map.regions()[0];
@@ -804,18 +782,12 @@ fn stationary_detours_stay_outside_and_match_eqs_4_20_and_4_25() {
         let problem = StationaryProblem { start: w, end: z, centre: q, radius_sum: r, side: None };
         let cr = problem.crossing().unwrap().expect("the line crosses the sphere");
         // A and B on the sphere and on the line.
-        assert!(
-            ((cr.a - q).norm() - r).abs() < 1e-12 && ((cr.b - q).norm() - r).abs() < 1e-12,
-            "case {case}"
-        );
+        assert!(((cr.a - q).norm() - r).abs() < 1e-12 && ((cr.b - q).norm() - r).abs() < 1e-12, "case {case}");
         assert!(seg_dist(&cr.a, &w, &z) < 1e-12 && seg_dist(&cr.b, &w, &z) < 1e-12);
         let phi = (cr.a - q).cross(&(cr.b - q)).norm().atan2((cr.a - q).dot(&(cr.b - q)));
         assert!((phi - cr.phi).abs() < 1e-9 || h == 0.0, "case {case}: phi {} vs {phi}", cr.phi);
         // Tangential planes (eqs. 4.7, 4.8) touch at A and B; C lies on both and on TP_Q.
-        assert!(
-            cr.plane_a.signed_distance(&cr.a).abs() < 1e-12
-                && cr.plane_b.signed_distance(&cr.b).abs() < 1e-12
-        );
+        assert!(cr.plane_a.signed_distance(&cr.a).abs() < 1e-12 && cr.plane_b.signed_distance(&cr.b).abs() < 1e-12);
         assert!(cr.plane_a.signed_distance(&q) < 0.0);
         if let Some(c) = cr.tangent_meet {
             let scale = (c - q).norm();
@@ -871,9 +843,7 @@ fn stationary_detours_stay_outside_and_match_eqs_4_20_and_4_25() {
             }
             // Deviation from the reference path W-A, arc A-B, B-Z, both ways, sampled.
             let reference_dist = |x: &V3| {
-                seg_dist(x, &w, &cr.a)
-                    .min(seg_dist(x, &cr.b, &z))
-                    .min(arc_dist(x, &q, r, &cr.a, &cr.normal, cr.phi))
+                seg_dist(x, &w, &cr.a).min(seg_dist(x, &cr.b, &z)).min(arc_dist(x, &q, r, &cr.a, &cr.normal, cr.phi))
             };
             let bound = match measure {
                 Measure::CurveDeviation => r * (sec - 1.0),
@@ -889,10 +859,7 @@ fn stationary_detours_stay_outside_and_match_eqs_4_20_and_4_25() {
                 let t = i as f64 / 400.0;
                 let ua = (cr.a - q).normalize();
                 let x = q + (ua * (t * cr.phi).cos() + cr.normal.cross(&ua) * (t * cr.phi).sin()) * r;
-                assert!(
-                    polyline_dist(&x, &det.points) <= bound * (1.0 + 1e-9) + 1e-12,
-                    "case {case} {measure:?}: arc"
-                );
+                assert!(polyline_dist(&x, &det.points) <= bound * (1.0 + 1e-9) + 1e-12, "case {case} {measure:?}: arc");
             }
         }
         // Measure (2) never needs more via points (Section 4.2.4).
@@ -939,15 +906,11 @@ fn stationary_line_through_the_centre() {
     let side = StationaryProblem { side: Some(V3::new(0.0, -1.0, 0.0)), ..problem };
     let det = side.detour(Measure::CurveDeviation, d).unwrap();
     assert!(det.via_points.iter().all(|v| v.y < q.y));
-    assert!(matches!(
-        problem.detour_with_count(Measure::CurveDeviation, d, 1),
-        Err(Error::InvalidParameter { .. })
-    ));
+    assert!(matches!(problem.detour_with_count(Measure::CurveDeviation, d, 1), Err(Error::InvalidParameter { .. })));
     let two = problem.detour_with_count(Measure::CurveDeviation, d, 2).unwrap();
     assert!((two.via_points[0] - q).norm() > r);
     // A line along z through the centre: the default hint is parallel; another axis is used.
-    let vertical =
-        StationaryProblem { start: q - V3::new(0.0, 0.0, 1.0), end: q + V3::new(0.0, 0.0, 1.0), ..problem };
+    let vertical = StationaryProblem { start: q - V3::new(0.0, 0.0, 1.0), end: q + V3::new(0.0, 0.0, 1.0), ..problem };
     let det = vertical.detour(Measure::PathDeviation, d).unwrap();
     for s in det.points.windows(2) {
         assert!(seg_dist(&q, &s[0], &s[1]) >= r * (1.0 - 1e-12));
@@ -1030,10 +993,7 @@ fn bad_inputs_are_errors_with_numbers() {
         Err(Error::NonFinite { index, .. }) => assert_eq!(index, 4),
         other => panic!("{other:?}"),
     }
-    assert!(matches!(
-        Track::new(vec![V3::new(1e300, 0.0, 0.0)], 0.01, 0.0),
-        Err(Error::InvalidParameter { .. })
-    ));
+    assert!(matches!(Track::new(vec![V3::new(1e300, 0.0, 0.0)], 0.01, 0.0), Err(Error::InvalidParameter { .. })));
     let t = Track::new(ok.clone(), 0.01, 0.0).unwrap();
     assert!(matches!(detect(&t, &t, -0.1, 0.1), Err(Error::InvalidParameter { .. })));
     assert!(matches!(detect_swept(&t, &t, 0.1, 0.1, f64::NAN, 0.0), Err(Error::NonFinite { .. })));
@@ -1041,10 +1001,7 @@ fn bad_inputs_are_errors_with_numbers() {
     let path = Polyline::new(ok.clone()).unwrap();
     assert!(matches!(CollisionMap::new(&[], &path, 0.1), Err(Error::InvalidParameter { .. })));
     assert!(matches!(CollisionMap::new(&ok, &path, 0.0), Err(Error::InvalidParameter { .. })));
-    assert!(matches!(
-        CollisionMap::new(&[V3::new(f64::NAN, 0.0, 0.0)], &path, 0.1),
-        Err(Error::NonFinite { .. })
-    ));
+    assert!(matches!(CollisionMap::new(&[V3::new(f64::NAN, 0.0, 0.0)], &path, 0.1), Err(Error::NonFinite { .. })));
     let map = CollisionMap::new(&ok, &path, 0.1).unwrap();
     assert!(matches!(map.check_curve(&[]), Err(Error::InvalidParameter { .. })));
     assert!(matches!(map.check_curve(&[0.0, f64::NAN]), Err(Error::NonFinite { .. })));
@@ -1053,13 +1010,7 @@ fn bad_inputs_are_errors_with_numbers() {
         point_segment_distance(&V3::new(f64::NAN, 0.0, 0.0), &ok[0], &ok[1]),
         Err(Error::NonFinite { .. })
     ));
-    let p = StationaryProblem {
-        start: ok[0],
-        end: ok[1],
-        centre: V3::new(0.5, 1.0, 0.0),
-        radius_sum: 0.5,
-        side: None,
-    };
+    let p = StationaryProblem { start: ok[0], end: ok[1], centre: V3::new(0.5, 1.0, 0.0), radius_sum: 0.5, side: None };
     assert!(matches!(p.detour(Measure::CurveDeviation, 0.0), Err(Error::InvalidParameter { .. })));
     assert!(matches!(p.detour(Measure::CurveDeviation, f64::NAN), Err(Error::NonFinite { .. })));
     // A message carries the numbers.

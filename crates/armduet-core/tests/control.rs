@@ -14,7 +14,14 @@ use rand_chacha::ChaCha8Rng;
 
 fn thesis_reference(period: f64) -> Vec<SetPoint> {
     let deg = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0), Orientation::Euler).unwrap();
+    let line = StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(0.0, 0.44, 0.48),
+        deg(30.0, 60.0, 60.0),
+        Orientation::Euler,
+    )
+    .unwrap();
     let traj = plan_line(&Puma560::new(), &line, &PlanOptions::thesis(period, Method::Optimal)).unwrap();
     let mut q = traj.q.clone();
     // 0.2 s at rest on the end pose, so the settling after the motion counts too.
@@ -111,7 +118,8 @@ fn model_jacobians_predict_a_simulated_step() {
     let nominal_next = step(sp.q, sp.qd, un);
     let perturbed_next = step(sp.q + dq, sp.qd + dqd, un + du);
     let actual = perturbed_next.minus(&nominal_next);
-    let x0 = CartesianState::measure(&arm, &(sp.q + dq), &(sp.qd + dqd)).minus(&CartesianState::measure(&arm, &sp.q, &sp.qd));
+    let x0 = CartesianState::measure(&arm, &(sp.q + dq), &(sp.qd + dqd))
+        .minus(&CartesianState::measure(&arm, &sp.q, &sp.qd));
     let predicted = f * x0 + g * du;
     let scale = actual.norm();
     // Second-order terms: |dq|^2 ~ 1e-7 against |dx| ~ 1e-3: 1 % of the
@@ -150,11 +158,18 @@ fn fixed_model_one_step_control_is_worse_than_adaptive() {
     // The same law without identification (F(0), G(0), E = 0) cannot cancel the payload.
     let puma = Puma560::new();
     let payload = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
-    let mut fixed = AdaptiveController::new(puma.clone(), AdaptiveOptions { adapt: false, ..AdaptiveOptions::for_period(0.01) }).unwrap();
+    let mut fixed =
+        AdaptiveController::new(puma.clone(), AdaptiveOptions { adapt: false, ..AdaptiveOptions::for_period(0.01) })
+            .unwrap();
     let mut adaptive = AdaptiveController::new(puma, AdaptiveOptions::for_period(0.01)).unwrap();
     let f = run(&mut fixed, payload);
     let a = run(&mut adaptive, payload);
-    assert!(a.rms_position_error() * 3.0 < f.rms_position_error(), "{} vs {}", a.rms_position_error(), f.rms_position_error());
+    assert!(
+        a.rms_position_error() * 3.0 < f.rms_position_error(),
+        "{} vs {}",
+        a.rms_position_error(),
+        f.rms_position_error()
+    );
 }
 
 #[test]
@@ -196,7 +211,8 @@ static GLOBAL: CountingAlloc = CountingAlloc;
 fn a_control_cycle_does_not_allocate() {
     let puma = Puma560::new();
     let reference = thesis_reference(0.01);
-    let mut plant = Rk4Plant::new(puma.clone(), sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03), reference[0].q);
+    let mut plant =
+        Rk4Plant::new(puma.clone(), sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03), reference[0].q);
     let mut warm = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();
     let rec = run_closed_loop(&mut plant, &mut warm, &reference, 0.01, 10, &[]).unwrap();
     let mut controllers: Vec<Box<dyn Controller>> = vec![

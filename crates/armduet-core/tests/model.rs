@@ -79,15 +79,11 @@ fn ik_round_trip_recovers_q_and_every_solution_reaches_the_target() {
 #[test]
 fn thesis_start_pose_has_the_named_solution() {
     let puma = Puma560::new();
-    let start = Pose::from_euler(
-        Vector3::new(-0.14, 0.56, 0.39),
-        Vector3::new(0.0, 90f64.to_radians(), 90f64.to_radians()),
-    );
+    let start =
+        Pose::from_euler(Vector3::new(-0.14, 0.56, 0.39), Vector3::new(0.0, 90f64.to_radians(), 90f64.to_radians()));
     let sols = puma.ik(&start, &IkQuery::default()).unwrap();
     let want = [-57.83, -99.07, 6.91, 86.57, 32.23, 94.05];
-    let found = sols.iter().any(|s| {
-        s.q.iter().zip(want).all(|(q, w)| (q.to_degrees() - w).abs() < 0.005 + 1e-9)
-    });
+    let found = sols.iter().any(|s| s.q.iter().zip(want).all(|(q, w)| (q.to_degrees() - w).abs() < 0.005 + 1e-9));
     let listing: Vec<String> = sols
         .iter()
         .map(|s| format!("{} {:?}", s.config, s.q.iter().map(|v| v.to_degrees()).collect::<Vec<_>>()))
@@ -225,7 +221,9 @@ fn dynamics_identities() {
         assert!(eig.min() > 0.0, "D not positive definite: {eig:?}");
         // Skew symmetry: qd^T h = 1/2 qd^T Ddot qd, Ddot by Richardson-extrapolated
         // central differences along qd (error O(step^4) ~ 1e-16, rounding ~ 1e-12).
-        let ddot = |step: f64| (puma.mass_matrix(&(q + qd * step), &load) - puma.mass_matrix(&(q - qd * step), &load)) / (2.0 * step);
+        let ddot = |step: f64| {
+            (puma.mass_matrix(&(q + qd * step), &load) - puma.mass_matrix(&(q - qd * step), &load)) / (2.0 * step)
+        };
         let s = 1e-3;
         let ddot = (ddot(s / 2.0) * 4.0 - ddot(s)) / 3.0;
         let lhs = qd.dot(&h);

@@ -3,7 +3,9 @@
 
 use armduet_core::dynamics::Payload;
 use armduet_core::error::Error;
-use armduet_core::plan::{self, path_through, plan_line, plan_path, Method, Orientation, PlanOptions, Start, StraightLine};
+use armduet_core::plan::{
+    self, path_through, plan_line, plan_path, Method, Orientation, PlanOptions, Start, StraightLine,
+};
 use armduet_core::prelude::*;
 use armduet_core::verify::{LINE_TOLERANCE, ORIENTATION_TOLERANCE};
 use nalgebra::Vector3;
@@ -16,7 +18,14 @@ fn deg(a: f64, b: f64, c: f64) -> Vector3<f64> {
 
 /// Table 6.1's line.
 fn thesis_line() -> StraightLine {
-    StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0), Orientation::Euler).unwrap()
+    StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(0.0, 0.44, 0.48),
+        deg(30.0, 60.0, 60.0),
+        Orientation::Euler,
+    )
+    .unwrap()
 }
 
 /// The in-range configuration the issue names for the thesis line (deg).
@@ -131,12 +140,31 @@ fn section_6_3_connected_segments() {
 fn typed_errors_for_impossible_requests() {
     let puma = Puma560::new();
     // An unreachable end is refused before any branch is followed.
-    let far = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(1.5, 0.0, 0.4), deg(0.0, 90.0, 90.0), Orientation::Euler).unwrap();
-    assert!(matches!(plan_line(&puma, &far, &PlanOptions::thesis(0.01, Method::Optimal)), Err(Error::Unreachable { .. })));
+    let far = StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(1.5, 0.0, 0.4),
+        deg(0.0, 90.0, 90.0),
+        Orientation::Euler,
+    )
+    .unwrap();
+    assert!(matches!(
+        plan_line(&puma, &far, &PlanOptions::thesis(0.01, Method::Optimal)),
+        Err(Error::Unreachable { .. })
+    ));
     // Both ends reachable, the line through the shoulder-offset cylinder: a path error at the lambda where it fails.
-    let through = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(0.14, -0.56, 0.39), deg(0.0, 90.0, 90.0), Orientation::Euler).unwrap();
+    let through = StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(0.14, -0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Orientation::Euler,
+    )
+    .unwrap();
     match plan_line(&puma, &through, &PlanOptions::thesis(0.01, Method::Optimal)) {
-        Err(Error::Path { lambda, detail, .. }) => assert!(lambda > 0.2 && lambda < 0.5 && detail.contains("shoulder"), "{lambda} {detail}"),
+        Err(Error::Path { lambda, detail, .. }) => {
+            assert!(lambda > 0.2 && lambda < 0.5 && detail.contains("shoulder"), "{lambda} {detail}")
+        }
         other => panic!("{other:?}"),
     }
     let mut options = PlanOptions::thesis(0.0, Method::Optimal);
@@ -169,7 +197,8 @@ fn random_line(rng: &mut ChaCha8Rng, puma: &Puma560) -> StraightLine {
     let q = Joints::from_fn(|i, _| rng.random_range(r.min[i]..r.max[i]));
     let start = puma.fk(&q);
     let e0 = start.euler();
-    let dir = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize();
+    let dir =
+        Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize();
     let p1 = start.position + dir * rng.random_range(0.05..0.4);
     let e1 = e0 + Vector3::new(rng.random_range(-0.7..0.7), rng.random_range(-0.3..0.3), rng.random_range(-0.7..0.7));
     let e1 = Vector3::new(e1.x, e1.y.clamp(-1.5, 1.5), e1.z);
@@ -193,7 +222,14 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
             let clock = std::time::Instant::now();
             let result = plan_line(&puma, &line, &PlanOptions::thesis(period, method));
             if std::env::var("ARMDUET_PLAN_TIMES").is_ok() {
-                eprintln!("case {n} {method:?} T={period}: {:.0} ms {}", clock.elapsed().as_secs_f64() * 1e3, match &result { Ok(t) => format!("{} points", t.len()), Err(e) => format!("{e}").chars().take(80).collect() });
+                eprintln!(
+                    "case {n} {method:?} T={period}: {:.0} ms {}",
+                    clock.elapsed().as_secs_f64() * 1e3,
+                    match &result {
+                        Ok(t) => format!("{} points", t.len()),
+                        Err(e) => format!("{e}").chars().take(80).collect(),
+                    }
+                );
             }
             match result {
                 Ok(traj) => {
@@ -205,12 +241,18 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
                     assert!(scale > 0.0 && scale < 1.0, "case {n}: scale {scale}");
                     let mut slower = PlanOptions::thesis(period, method);
                     slower.limits.smoothness = slower.limits.smoothness.time_scaled(scale);
-                    let traj = plan_line(&puma, &line, &slower).unwrap_or_else(|e| panic!("case {n} at scale {scale}: {e}"));
+                    let traj =
+                        plan_line(&puma, &line, &slower).unwrap_or_else(|e| panic!("case {n} at scale {scale}: {e}"));
                     assert_verified(&traj, &format!("case {n} {method:?} scaled {scale}"));
                     scaled += 1;
                     refused += 1;
                 }
-                Err(Error::Path { .. } | Error::Infeasible { .. } | Error::Unreachable { .. } | Error::NoSolution { .. }) => refused += 1,
+                Err(
+                    Error::Path { .. }
+                    | Error::Infeasible { .. }
+                    | Error::Unreachable { .. }
+                    | Error::NoSolution { .. },
+                ) => refused += 1,
                 Err(other) => panic!("case {n} {method:?}: unexpected error {other:?}"),
             }
         }

@@ -5,7 +5,9 @@ use armduet_core::collide::{Polyline, Track};
 use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, StraightLine, Trajectory};
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
-use armduet_core::schedule::{resolve, AssumedWindows, Case, Mover, MovingRobot, Resolution, Rules, Strategy, Wait, Window};
+use armduet_core::schedule::{
+    resolve, AssumedWindows, Case, Mover, MovingRobot, Resolution, Rules, Strategy, Wait, Window,
+};
 use armduet_core::verify::LINE_TOLERANCE;
 use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
@@ -16,7 +18,14 @@ fn deg(a: f64, b: f64, c: f64) -> Vector3<f64> {
 }
 
 fn thesis_line() -> StraightLine {
-    StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0), Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0), Orientation::Euler).unwrap()
+    StraightLine::new(
+        Vector3::new(-0.14, 0.56, 0.39),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(0.0, 0.44, 0.48),
+        deg(30.0, 60.0, 60.0),
+        Orientation::Euler,
+    )
+    .unwrap()
 }
 
 fn thesis_options() -> PlanOptions {
@@ -29,7 +38,12 @@ fn thesis_options() -> PlanOptions {
 fn assert_sound(r: &Resolution, what: &str) {
     let p = r.chosen().unwrap_or_else(|| panic!("{what}: no solution: {:?}", r.reason));
     let v = &p.trajectory.summary.verification;
-    assert!(v.passed(), "{what}: {} violations, first {:?}", v.violations.len(), v.violations.first().map(|x| x.to_string()));
+    assert!(
+        v.passed(),
+        "{what}: {} violations, first {:?}",
+        v.violations.len(),
+        v.violations.first().map(|x| x.to_string())
+    );
     // 1e-9 m: the verifier's path tolerance (set points are exactly on their lines).
     assert!(v.max_line_deviation <= LINE_TOLERANCE, "{what}: {} m off the path", v.max_line_deviation);
     assert!(p.assessment.clear && p.assessment.margin >= 0.0, "{what}: {:?}", p.assessment);
@@ -46,8 +60,11 @@ fn section_6_4_with_its_assumed_box() {
     let puma = Puma560::new();
     let options = thesis_options();
     let original = plan_line(&puma, &thesis_line(), &options).unwrap();
-    let boxes = AssumedWindows::new(vec![Window { t_start: 0.42, t_end: 0.74, length_start: 0.049, length_end: 0.108 }]).unwrap();
-    let mover = Mover { arm: &puma, base: Pose::identity(), original: &original, options: options.clone(), start_time: 0.0 };
+    let boxes =
+        AssumedWindows::new(vec![Window { t_start: 0.42, t_end: 0.74, length_start: 0.049, length_end: 0.108 }])
+            .unwrap();
+    let mover =
+        Mover { arm: &puma, base: Pose::identity(), original: &original, options: options.clone(), start_time: 0.0 };
     let rules = Rules { may_retime: true, may_change_path: false, ..Rules::default() };
     let r = resolve(&mover, &boxes, &rules).unwrap();
     assert_eq!(r.case, Case::One);
@@ -100,7 +117,14 @@ impl Cell {
 fn built_in_cell(cell: &Cell) -> (Trajectory, MovingRobot, PlanOptions) {
     let options = PlanOptions::thesis(0.01, Method::Optimal);
     let r1 = plan_line(&cell.puma, &thesis_line(), &options).unwrap();
-    let line2 = StraightLine::new(Vector3::new(-0.25, 0.60, 0.36), deg(0.0, 90.0, 90.0), Vector3::new(0.20, 0.55, 0.46), deg(0.0, 90.0, 90.0), Orientation::Euler).unwrap();
+    let line2 = StraightLine::new(
+        Vector3::new(-0.25, 0.60, 0.36),
+        deg(0.0, 90.0, 90.0),
+        Vector3::new(0.20, 0.55, 0.46),
+        deg(0.0, 90.0, 90.0),
+        Orientation::Euler,
+    )
+    .unwrap();
     let r2 = plan_line(&cell.puma, &line2, &options).unwrap();
     let (track, path, dev) = cell.track(&r1, &Pose::identity(), 0.0);
     (r2, MovingRobot::new(track, path, cell.r, dev, cell.r, 1e-3).unwrap(), options)
@@ -111,7 +135,8 @@ fn built_in_cell_resolves_by_passing_the_settled_robot() {
     let cell = Cell::new();
     let (r2, obstacle, options) = built_in_cell(&cell);
     let mover = Mover { arm: &cell.puma, base: cell.base2, original: &r2, options, start_time: 0.0 };
-    let res = resolve(&mover, &obstacle, &Rules { may_retime: true, may_change_path: true, ..Rules::default() }).unwrap();
+    let res =
+        resolve(&mover, &obstacle, &Rules { may_retime: true, may_change_path: true, ..Rules::default() }).unwrap();
     assert!(res.conflict);
     assert_sound(&res, "case 2");
     // Robot 1 ends beside robot 2's path: no wait clears it; only the via
@@ -127,7 +152,8 @@ fn case_four_cannot_yield() {
     let cell = Cell::new();
     let (r2, obstacle, options) = built_in_cell(&cell);
     let mover = Mover { arm: &cell.puma, base: cell.base2, original: &r2, options, start_time: 0.0 };
-    let res = resolve(&mover, &obstacle, &Rules { may_retime: false, may_change_path: false, ..Rules::default() }).unwrap();
+    let res =
+        resolve(&mover, &obstacle, &Rules { may_retime: false, may_change_path: false, ..Rules::default() }).unwrap();
     assert_eq!(res.case, Case::Four);
     assert!(res.chosen.is_none() && res.reason.as_deref().unwrap().contains("case 4"));
 }
@@ -148,13 +174,17 @@ fn progress(label: &str, n: usize, total: usize) {
 /// `meet` (world): direction and lengths random, orientation (0, 90, 90) deg
 /// turned by up to 20 deg about each axis, in the base frame.
 fn line_through(rng: &mut ChaCha8Rng, base: &Pose, meet: &Vector3<f64>) -> StraightLine {
-    let dir = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize();
-    let offset = Vector3::new(rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05));
+    let dir =
+        Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize();
+    let offset =
+        Vector3::new(rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05));
     let a = meet + offset - dir * rng.random_range(0.15..0.35);
     let b = meet + offset + dir * rng.random_range(0.15..0.35);
     let inv = base.rotation.transpose();
     let (pa, pb) = (inv * (a - base.position), inv * (b - base.position));
-    let e = |rng: &mut ChaCha8Rng| deg(rng.random_range(-20.0..20.0), 90.0 + rng.random_range(-20.0..0.0), 90.0 + rng.random_range(-20.0..20.0));
+    let e = |rng: &mut ChaCha8Rng| {
+        deg(rng.random_range(-20.0..20.0), 90.0 + rng.random_range(-20.0..0.0), 90.0 + rng.random_range(-20.0..20.0))
+    };
     let (ea, eb) = (e(rng), e(rng));
     StraightLine::new(pa, ea, pb, eb, Orientation::Euler).unwrap()
 }
@@ -185,7 +215,8 @@ fn random_conflicts(seed: u64, total: usize, label: &str) -> Tally {
     while n < total {
         tries += 1;
         assert!(tries < 40 * total, "too few conflicts among random lines ({n} in {tries})");
-        let meet = Vector3::new(rng.random_range(-0.25..0.25), rng.random_range(0.45..0.65), rng.random_range(0.15..0.5));
+        let meet =
+            Vector3::new(rng.random_range(-0.25..0.25), rng.random_range(0.45..0.65), rng.random_range(0.15..0.5));
         let l1 = line_through(&mut rng, &Pose::identity(), &meet);
         let l2 = line_through(&mut rng, &cell.base2, &meet);
         let (Ok(r1), Ok(r2)) = (plan_line(&cell.puma, &l1, &options), plan_line(&cell.puma, &l2, &options)) else {
@@ -201,20 +232,43 @@ fn random_conflicts(seed: u64, total: usize, label: &str) -> Tally {
         progress(label, n, total);
         n += 1;
         let obstacle = MovingRobot::new(track.clone(), path, cell.r, dev, cell.r, 1e-3).unwrap();
-        let mover = Mover { arm: &cell.puma, base: cell.base2, original: &r2, options: options.clone(), start_time: start2 };
+        let mover =
+            Mover { arm: &cell.puma, base: cell.base2, original: &r2, options: options.clone(), start_time: start2 };
         let arrival = start2 + r2.summary.duration;
         let rules = match n % 10 {
             0..=4 => Rules { may_retime: true, may_change_path: false, ..Rules::default() },
-            5..=7 => Rules { may_retime: true, may_change_path: true, max_start_delay: Some(rng.random_range(0.0..1.0)), bisections: 4, ..Rules::default() },
-            _ => Rules { may_retime: false, may_change_path: true, deadline: Some(arrival + rng.random_range(0.0..3.0)), bisections: 4, ..Rules::default() },
+            5..=7 => Rules {
+                may_retime: true,
+                may_change_path: true,
+                max_start_delay: Some(rng.random_range(0.0..1.0)),
+                bisections: 4,
+                ..Rules::default()
+            },
+            _ => Rules {
+                may_retime: false,
+                may_change_path: true,
+                deadline: Some(arrival + rng.random_range(0.0..3.0)),
+                bisections: 4,
+                ..Rules::default()
+            },
         };
         let res = resolve(&mover, &obstacle, &rules).unwrap_or_else(|e| panic!("case {n}: resolve failed: {e}"));
         assert!(res.conflict);
         match res.chosen() {
             None => {
                 unsolved += 1;
-                if std::env::var("ARMDUET_DEBUG").is_ok() { eprintln!("case {n} ({:?}): {}", res.case, res.reason.as_deref().unwrap_or("").chars().take(900).collect::<String>()); }
-                assert!(res.reason.as_deref().is_some_and(|r| r.starts_with("no solution under these constraints")), "case {n}: {:?}", res.reason);
+                if std::env::var("ARMDUET_DEBUG").is_ok() {
+                    eprintln!(
+                        "case {n} ({:?}): {}",
+                        res.case,
+                        res.reason.as_deref().unwrap_or("").chars().take(900).collect::<String>()
+                    );
+                }
+                assert!(
+                    res.reason.as_deref().is_some_and(|r| r.starts_with("no solution under these constraints")),
+                    "case {n}: {:?}",
+                    res.reason
+                );
             }
             Some(p) => {
                 solved += 1;
@@ -223,7 +277,8 @@ fn random_conflicts(seed: u64, total: usize, label: &str) -> Tally {
                 // Independently of the candidate's own assessment: the swept check again,
                 // from the chosen trajectory's set points and the deviation bound of its samples.
                 let (after, _, dev_after) = cell.track(&p.trajectory, &cell.base2, p.start_time);
-                let swept = armduet_core::collide::detect_swept(&track, &after, cell.r, cell.r, dev, dev_after).unwrap();
+                let swept =
+                    armduet_core::collide::detect_swept(&track, &after, cell.r, cell.r, dev, dev_after).unwrap();
                 assert!(!swept.collides() && swept.min_margin >= 1e-3 - 1e-12, "case {n}: margin {}", swept.min_margin);
                 if let Some(allow) = rules.max_start_delay {
                     assert!(p.start_delay <= allow + 1e-9);
@@ -252,7 +307,9 @@ fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
         let handles: Vec<_> = (0..workers)
             .map(|w| {
                 let share = total / workers + usize::from(w < total % workers);
-                scope.spawn(move || random_conflicts(20261213 + w as u64, share, &format!("random conflicts, worker {w}")))
+                scope.spawn(move || {
+                    random_conflicts(20261213 + w as u64, share, &format!("random conflicts, worker {w}"))
+                })
             })
             .collect();
         handles.into_iter().map(|h| h.join().expect("a worker panicked; its message is above")).collect()
@@ -281,7 +338,9 @@ fn c2_legs_keep_the_radius_from_robot_1s_path() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let r = 0.1;
     let mut built = 0;
-    let v = |rng: &mut ChaCha8Rng, s: f64| Vector3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s));
+    let v = |rng: &mut ChaCha8Rng, s: f64| {
+        Vector3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s))
+    };
     for case in 0..3000 {
         let a1 = v(&mut rng, 0.3);
         // A third at rest, a third ending near robot 2's line, a third generic.
@@ -313,7 +372,8 @@ fn a_wait_inside_an_assumed_window_is_not_clear() {
     let options = thesis_options();
     let original = plan_line(&puma, &thesis_line(), &options).unwrap();
     // The robot rests at length 0 while it waits: a window over length 0 at 0.2-0.3 s blocks any wait.
-    let boxes = AssumedWindows::new(vec![Window { t_start: 0.2, t_end: 0.3, length_start: 0.0, length_end: 0.05 }]).unwrap();
+    let boxes =
+        AssumedWindows::new(vec![Window { t_start: 0.2, t_end: 0.3, length_start: 0.0, length_end: 0.05 }]).unwrap();
     let mover = Mover { arm: &puma, base: Pose::identity(), original: &original, options, start_time: 0.0 };
     let res = resolve(&mover, &boxes, &Rules::default()).unwrap();
     let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();

@@ -6,7 +6,9 @@
 //!
 //! Units: m, s, rad. Point sets are numpy arrays of shape (N, 3).
 
-use armduet_core::collide::stationary::{corner_angle as core_corner_angle, via_count_curve_deviation, via_count_path_deviation};
+use armduet_core::collide::stationary::{
+    corner_angle as core_corner_angle, via_count_curve_deviation, via_count_path_deviation,
+};
 use armduet_core::collide::{
     chord_deviation as core_chord_deviation, chord_deviation_from_samples as core_chord_from_samples, detect,
     detect_swept as core_detect_swept, CollisionMap, Crossing, Detour, Measure, Plane, Polyline, StationaryProblem,
@@ -218,7 +220,11 @@ pub(crate) fn chord_deviation(period: f64, max_accel: f64) -> PyResult<f64> {
 /// (m/s^3, >= 0) limiting how far the acceleration exceeds its samples in
 /// between; max_jerk = 0 trusts the samples as the supremum.
 #[pyfunction]
-pub(crate) fn chord_deviation_from_samples(period: f64, accelerations: &Bound<'_, PyAny>, max_jerk: f64) -> PyResult<f64> {
+pub(crate) fn chord_deviation_from_samples(
+    period: f64,
+    accelerations: &Bound<'_, PyAny>,
+    max_jerk: f64,
+) -> PyResult<f64> {
     let acc = points("accelerations", accelerations)?;
     core_chord_from_samples(period, &acc, max_jerk).map_err(|e| renamed(e, &[]))
 }
@@ -271,8 +277,7 @@ impl PyCollisionMap {
     #[getter]
     fn windows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
         let r = self.inner.regions();
-        let data =
-            r.iter().flat_map(|w| [w.k_start as f64, w.k_end as f64, w.length_start, w.length_end]).collect();
+        let data = r.iter().flat_map(|w| [w.k_start as f64, w.k_end as f64, w.length_start, w.length_end]).collect();
         output(py, true, r.len(), &[4], data)
     }
 

@@ -2,7 +2,8 @@
 //! its baselines, stepped once per servo period with measured q, qdot.
 
 use armduet_core::control::{
-    self, ops, AdaptiveController, AdaptiveOptions, ComputedTorque, Controller, Feedforward, JointPd, SetPoint, StepOutput,
+    self, ops, AdaptiveController, AdaptiveOptions, ComputedTorque, Controller, Feedforward, JointPd, SetPoint,
+    StepOutput,
 };
 use armduet_core::error::Error;
 use armduet_core::limits::Joints;
@@ -115,7 +116,11 @@ impl PyController {
             "pd" => {
                 let q0 = match q0 {
                     Some(v) => joints("q0", v)?,
-                    None => return Err(InvalidInputError::new_err("kind 'pd' needs q0, the configuration its gains are tuned at")),
+                    None => {
+                        return Err(InvalidInputError::new_err(
+                            "kind 'pd' needs q0, the configuration its gains are tuned at",
+                        ))
+                    }
                 };
                 Inner::Other(Box::new(JointPd::tuned(arm, payload, &q0, omega, zeta).py()?))
             }
@@ -229,7 +234,9 @@ impl PyController {
     fn adaptive(&self) -> PyResult<&AdaptiveController<Puma560>> {
         match &self.inner {
             Inner::Adaptive(c) => Ok(c),
-            Inner::Other(c) => Err(InvalidInputError::new_err(format!("the {} controller has no identification", c.name()))),
+            Inner::Other(c) => {
+                Err(InvalidInputError::new_err(format!("the {} controller has no identification", c.name())))
+            }
         }
     }
 }

@@ -10,7 +10,6 @@ use pyo3::prelude::*;
 
 use crate::errors::{IntoPyResult, InvalidInputError};
 
-
 /// Any array-like as a float64 array (lists and integer arrays are converted).
 pub(crate) fn array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'py, f64>>() {
@@ -49,9 +48,7 @@ pub(crate) fn rows(name: &'static str, obj: &Bound<'_, PyAny>, k: usize) -> PyRe
         [n] if *n == k => false,
         [_, m] if *m == k => true,
         _ => {
-            return Err(InvalidInputError::new_err(format!(
-                "{name} has shape {shape:?}; expected ({k},) or (N, {k})"
-            )))
+            return Err(InvalidInputError::new_err(format!("{name} has shape {shape:?}; expected ({k},) or (N, {k})")))
         }
     };
     // A C-contiguous array is copied in one go; others element by element.
@@ -86,7 +83,13 @@ pub(crate) fn same_layout(names: &[&str], sets: &[&Rows]) -> PyResult<()> {
 }
 
 /// Builds an output of shape (item...) or (N, item...).
-pub(crate) fn output<'py>(py: Python<'py>, batch: bool, n: usize, item: &[usize], data: Vec<f64>) -> Bound<'py, PyArrayDyn<f64>> {
+pub(crate) fn output<'py>(
+    py: Python<'py>,
+    batch: bool,
+    n: usize,
+    item: &[usize],
+    data: Vec<f64>,
+) -> Bound<'py, PyArrayDyn<f64>> {
     let mut shape = Vec::with_capacity(item.len() + 1);
     if batch {
         shape.push(n);
@@ -125,17 +128,15 @@ pub(crate) fn poses(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec
         [4, 4] => false,
         [_, 4, 4] => true,
         _ => {
-            return Err(InvalidInputError::new_err(format!(
-                "{name} has shape {shape:?}; expected (4, 4) or (N, 4, 4)"
-            )))
+            return Err(InvalidInputError::new_err(format!("{name} has shape {shape:?}; expected (4, 4) or (N, 4, 4)")))
         }
     };
     let data: Vec<f64> = v.iter().copied().collect();
     let mut out = Vec::with_capacity(data.len() / 16);
     for (i, chunk) in data.chunks_exact(16).enumerate() {
         let m: [[f64; 4]; 4] = std::array::from_fn(|r| std::array::from_fn(|c| chunk[r * 4 + c]));
-        let pose = Pose::from_homogeneous(name, &m)
-            .map_err(|e| crate::errors::to_py(e, batch.then(|| format!("row {i}"))))?;
+        let pose =
+            Pose::from_homogeneous(name, &m).map_err(|e| crate::errors::to_py(e, batch.then(|| format!("row {i}"))))?;
         out.push(pose);
     }
     Ok((out, batch))

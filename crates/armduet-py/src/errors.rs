@@ -10,12 +10,32 @@ create_exception!(armduet, ArmduetError, PyException, "Base class of every armdu
 create_exception!(armduet, InvalidInputError, ArmduetError, "An argument is NaN/infinite or has the wrong shape.");
 create_exception!(armduet, JointLimitError, ArmduetError, "A joint value is outside its allowed range.");
 create_exception!(armduet, UnreachableError, ArmduetError, "A pose lies outside the arm's workspace.");
-create_exception!(armduet, NoSolutionError, ArmduetError, "A reachable pose has no solution with the requested flags or ranges.");
+create_exception!(
+    armduet,
+    NoSolutionError,
+    ArmduetError,
+    "A reachable pose has no solution with the requested flags or ranges."
+);
 create_exception!(armduet, SingularError, ArmduetError, "A map is singular where it was evaluated.");
 create_exception!(armduet, ParameterError, ArmduetError, "Model or limit parameters are invalid.");
-create_exception!(armduet, PathError, ArmduetError, "A path leaves the workspace or a joint range, crosses a singularity, or needs a branch change.");
-create_exception!(armduet, InfeasibleError, ArmduetError, "No trajectory meets the bounds (a planner's answer, not a crash).");
-create_exception!(armduet, ConflictError, ArmduetError, "No collision-free plan exists under the given constraints (an answer, not a crash).");
+create_exception!(
+    armduet,
+    PathError,
+    ArmduetError,
+    "A path leaves the workspace or a joint range, crosses a singularity, or needs a branch change."
+);
+create_exception!(
+    armduet,
+    InfeasibleError,
+    ArmduetError,
+    "No trajectory meets the bounds (a planner's answer, not a crash)."
+);
+create_exception!(
+    armduet,
+    ConflictError,
+    ArmduetError,
+    "No collision-free plan exists under the given constraints (an answer, not a crash)."
+);
 
 /// Maps a core error to its Python exception, prefixing `context` (e.g. "row 3").
 pub(crate) fn to_py(err: Error, context: Option<String>) -> PyErr {

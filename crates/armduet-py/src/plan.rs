@@ -23,8 +23,16 @@ fn joints6(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Joints> {
     Ok(r.joints(0))
 }
 
-fn bounds(velocity: &Bound<'_, PyAny>, acceleration: &Bound<'_, PyAny>, jerk: &Bound<'_, PyAny>) -> PyResult<SmoothnessBounds> {
-    let b = SmoothnessBounds { velocity: joints6("velocity", velocity)?, acceleration: joints6("acceleration", acceleration)?, jerk: joints6("jerk", jerk)? };
+fn bounds(
+    velocity: &Bound<'_, PyAny>,
+    acceleration: &Bound<'_, PyAny>,
+    jerk: &Bound<'_, PyAny>,
+) -> PyResult<SmoothnessBounds> {
+    let b = SmoothnessBounds {
+        velocity: joints6("velocity", velocity)?,
+        acceleration: joints6("acceleration", acceleration)?,
+        jerk: joints6("jerk", jerk)?,
+    };
     b.validate().py()?;
     Ok(b)
 }
@@ -33,12 +41,16 @@ fn bounds(velocity: &Bound<'_, PyAny>, acceleration: &Bound<'_, PyAny>, jerk: &B
 fn lines_of(waypoints: &Bound<'_, PyAny>, orientation: &str) -> PyResult<Vec<StraightLine>> {
     let w = rows("waypoints", waypoints, 6)?;
     if !w.batch || w.len() < 2 {
-        return Err(InvalidInputError::new_err("waypoints must have shape (N, 6) with N >= 2: rows (x, y, z, alpha, beta, gamma) in m and rad"));
+        return Err(InvalidInputError::new_err(
+            "waypoints must have shape (N, 6) with N >= 2: rows (x, y, z, alpha, beta, gamma) in m and rad",
+        ));
     }
     let orientation = match orientation {
         "euler" => Orientation::Euler,
         "slerp" => Orientation::Slerp,
-        other => return Err(InvalidInputError::new_err(format!("orientation must be 'euler' or 'slerp', got {other:?}"))),
+        other => {
+            return Err(InvalidInputError::new_err(format!("orientation must be 'euler' or 'slerp', got {other:?}")))
+        }
     };
     let poses: Vec<(Vector3<f64>, Vector3<f64>)> = (0..w.len())
         .map(|i| {
@@ -281,7 +293,10 @@ fn summary_dict<'py>(py: Python<'py>, s: &plan::Summary) -> PyResult<Bound<'py, 
     d.set_item("q_start_deg", deg6(&s.q_start))?;
     d.set_item("break_points", s.break_points.clone())?;
     d.set_item("relaxation_points", s.relaxation_points)?;
-    d.set_item("verification", report_dict(py, &s.verification, s.verification.usage.iter().any(|u| u[3].peak_ratio > 0.0))?)?;
+    d.set_item(
+        "verification",
+        report_dict(py, &s.verification, s.verification.usage.iter().any(|u| u[3].peak_ratio > 0.0))?,
+    )?;
     let corner = PyList::empty(py);
     for (p, r) in &s.corner_errors {
         corner.append((p, r.to_degrees()))?;
@@ -365,13 +380,19 @@ pub(crate) fn plan_path(
     let method = match method {
         "optimal" => Method::Optimal,
         "thesis" => Method::Thesis,
-        other => return Err(InvalidInputError::new_err(format!("method must be 'optimal' or 'thesis', got {other:?}"))),
+        other => {
+            return Err(InvalidInputError::new_err(format!("method must be 'optimal' or 'thesis', got {other:?}")))
+        }
     };
     let relaxation = match relaxation {
         "stop" => Relaxation::Stop,
         "spline" => Relaxation::Spline,
         "printed" => Relaxation::Printed,
-        other => return Err(InvalidInputError::new_err(format!("relaxation must be 'stop', 'spline' or 'printed', got {other:?}"))),
+        other => {
+            return Err(InvalidInputError::new_err(format!(
+                "relaxation must be 'stop', 'spline' or 'printed', got {other:?}"
+            )))
+        }
     };
     let start = match (flags, q_start) {
         (Some(_), Some(_)) => return Err(InvalidInputError::new_err("give flags or q_start, not both")),
@@ -388,7 +409,13 @@ pub(crate) fn plan_path(
     };
     let options = PlanOptions {
         period,
-        limits: PlanLimits { smoothness: bounds(velocity, acceleration, jerk)?, torque, payload: payload_of(payload.as_ref()), hand_speed, hand_angular_speed },
+        limits: PlanLimits {
+            smoothness: bounds(velocity, acceleration, jerk)?,
+            torque,
+            payload: payload_of(payload.as_ref()),
+            hand_speed,
+            hand_angular_speed,
+        },
         method,
         tuning: Tuning { rho1_fw, rho2_fw, rho1_mfw, rho2_mfw, delta1, delta2, kd, max_bisections, strict_estimate },
         relaxation,
@@ -440,7 +467,11 @@ pub(crate) fn verify_trajectory<'py>(
     };
     let off = off_path.unwrap_or_default();
     if !off.is_empty() && off.len() != qs.len() {
-        return Err(InvalidInputError::new_err(format!("off_path has {} entries for {} set points", off.len(), qs.len())));
+        return Err(InvalidInputError::new_err(format!(
+            "off_path has {} entries for {} set points",
+            off.len(),
+            qs.len()
+        )));
     }
     let checks = Checks {
         period,

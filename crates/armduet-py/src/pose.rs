@@ -15,7 +15,10 @@ fn mat_out<'py>(py: Python<'py>, m: &nalgebra::Matrix3<f64>) -> Bound<'py, PyArr
 /// R = Rz(gamma) Ry(beta) Rx(alpha), eq. (2.2). `euler` = (alpha, beta, gamma) in rad,
 /// shape (3,) or (N, 3); returns (3, 3) or (N, 3, 3).
 #[pyfunction]
-pub(crate) fn rotation_from_euler<'py>(py: Python<'py>, euler: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub(crate) fn rotation_from_euler<'py>(
+    py: Python<'py>,
+    euler: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let e = rows("euler", euler, 3)?;
     let mut data = Vec::with_capacity(e.len() * 9);
     for i in 0..e.len() {
@@ -29,7 +32,11 @@ pub(crate) fn rotation_from_euler<'py>(py: Python<'py>, euler: &Bound<'py, PyAny
 /// At beta = +-90 deg alpha is 0, or the reference's alpha when `reference` is given.
 #[pyfunction]
 #[pyo3(signature = (rotation, reference = None))]
-pub(crate) fn euler_from_rotation<'py>(py: Python<'py>, rotation: &Bound<'py, PyAny>, reference: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub(crate) fn euler_from_rotation<'py>(
+    py: Python<'py>,
+    rotation: &Bound<'py, PyAny>,
+    reference: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let r = mat3("rotation", rotation)?;
     pose::check_rotation("rotation", &r).py()?;
     let reference = match reference {
@@ -42,7 +49,10 @@ pub(crate) fn euler_from_rotation<'py>(py: Python<'py>, rotation: &Bound<'py, Py
 
 /// E(Phi) of eq. (2.12): Omega = E(Phi) Phidot. Shape (3, 3).
 #[pyfunction]
-pub(crate) fn angular_velocity_map<'py>(py: Python<'py>, euler: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub(crate) fn angular_velocity_map<'py>(
+    py: Python<'py>,
+    euler: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let e = Vector3::from_column_slice(&rows("euler", euler, 3)?.data[..3]);
     Ok(mat_out(py, &pose::angular_velocity_map(e)))
 }

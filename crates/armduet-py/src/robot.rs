@@ -186,7 +186,12 @@ impl PyPuma560 {
 
     /// Hand pose(s) in the base frame: (4, 4) or (N, 4, 4).
     #[pyo3(signature = (q, *, check_range = true))]
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, check_range: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        check_range: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.map_joints::<16>(py, q, check_range, &[4, 4], |q| {
             let mut v = Vec::with_capacity(16);
             pose_to_vec(&self.inner.fk(q), &mut v);
@@ -260,7 +265,11 @@ impl PyPuma560 {
     /// All eight analytic branches of (4, 4) or (N, 4, 4) poses, unfiltered,
     /// angles in (-pi, pi]: returns (q, flags) with q of shape (8, 6) or
     /// (N, 8, 6) and flags (8, 3) in the fixed branch order.
-    fn ik_branches<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArray2<i8>>)> {
+    fn ik_branches<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArray2<i8>>)> {
         let (targets, batch) = poses("pose", pose)?;
         let mut data = Vec::with_capacity(targets.len() * 48);
         let mut failure: Option<(usize, Error)> = None;
@@ -294,18 +303,30 @@ impl PyPuma560 {
 
     /// Geometric Jacobian (v; Omega) at the hand origin, base frame, eq. (2.6): (6, 6) or (N, 6, 6).
     #[pyo3(signature = (q, *, check_range = true))]
-    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, check_range: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        check_range: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.map_joints::<36>(py, q, check_range, &[6, 6], |q| row_major6(&self.inner.jacobian(q)))
     }
 
     /// Jdot(q, qd) qd (m/s^2 and rad/s^2), eq. (2.7): (6,) or (N, 6).
     #[pyo3(signature = (q, qd, *, check_range = true))]
-    fn jdot_qdot<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, check_range: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn jdot_qdot<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        check_range: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let q = rows("q", q, 6)?;
         let qd = rows("qd", qd, 6)?;
         same_layout(&["q", "qd"], &[&q, &qd])?;
         self.check_rows("q", &q, check_range)?;
-        let data = py.detach(|| (0..q.len()).flat_map(|i| arr6(&self.inner.jdot_qdot(&q.joints(i), &qd.joints(i)))).collect());
+        let data =
+            py.detach(|| (0..q.len()).flat_map(|i| arr6(&self.inner.jdot_qdot(&q.joints(i), &qd.joints(i)))).collect());
         Ok(output(py, q.batch, q.len(), &[6], data))
     }
 
@@ -334,26 +355,47 @@ impl PyPuma560 {
 
     /// Inertia matrix D(q) (kg m^2), eq. (3.20): (6, 6) or (N, 6, 6).
     #[pyo3(signature = (q, *, payload = None, check_range = true))]
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, payload: Option<PyPayload>, check_range: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        payload: Option<PyPayload>,
+        check_range: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let load = payload_of(payload.as_ref());
         self.map_joints::<36>(py, q, check_range, &[6, 6], |q| row_major6(&self.inner.mass_matrix(q, &load)))
     }
 
     /// Gravity torques c(q) (N m), eq. (3.20): (6,) or (N, 6).
     #[pyo3(signature = (q, *, payload = None, check_range = true))]
-    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, payload: Option<PyPayload>, check_range: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        payload: Option<PyPayload>,
+        check_range: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let load = payload_of(payload.as_ref());
         self.map_joints::<6>(py, q, check_range, &[6], |q| arr6(&self.inner.gravity(q, &load)))
     }
 
     /// Coriolis and centrifugal torques h(q, qd) (N m), eq. (3.20): (6,) or (N, 6).
     #[pyo3(signature = (q, qd, *, payload = None, check_range = true))]
-    fn coriolis<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, payload: Option<PyPayload>, check_range: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn coriolis<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        payload: Option<PyPayload>,
+        check_range: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let (q, qd) = (rows("q", q, 6)?, rows("qd", qd, 6)?);
         same_layout(&["q", "qd"], &[&q, &qd])?;
         self.check_rows("q", &q, check_range)?;
         let load = payload_of(payload.as_ref());
-        let data = py.detach(|| (0..q.len()).flat_map(|i| arr6(&self.inner.coriolis(&q.joints(i), &qd.joints(i), &load))).collect());
+        let data = py.detach(|| {
+            (0..q.len()).flat_map(|i| arr6(&self.inner.coriolis(&q.joints(i), &qd.joints(i), &load))).collect()
+        });
         Ok(output(py, q.batch, q.len(), &[6], data))
     }
 
@@ -384,7 +426,12 @@ impl PyPuma560 {
     }
 
     /// Torque limits (tau_min, tau_max) (N m) at (q, qd), eq. (3.23): each (6,) or (N, 6).
-    fn torque_limits<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    fn torque_limits<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
         let (q, qd) = (rows("q", q, 6)?, rows("qd", qd, 6)?);
         same_layout(&["q", "qd"], &[&q, &qd])?;
         let (mut lo, mut hi) = (Vec::new(), Vec::new());
@@ -397,7 +444,12 @@ impl PyPuma560 {
     }
 
     /// Replaces the torque envelope: peak (tau_I), stall (tau_0), no-load speed (rad/s), each (6,).
-    fn set_torque_envelope(&mut self, peak: &Bound<'_, PyAny>, stall: &Bound<'_, PyAny>, no_load_speed: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_torque_envelope(
+        &mut self,
+        peak: &Bound<'_, PyAny>,
+        stall: &Bound<'_, PyAny>,
+        no_load_speed: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
         let get = |name: &'static str, o: &Bound<'_, PyAny>| -> PyResult<Joints> {
             let r = rows(name, o, 6)?;
             if r.batch {
@@ -405,7 +457,11 @@ impl PyPuma560 {
             }
             Ok(r.joints(0))
         };
-        let env = TorqueEnvelope { peak: get("peak", peak)?, stall: get("stall", stall)?, no_load_speed: get("no_load_speed", no_load_speed)? };
+        let env = TorqueEnvelope {
+            peak: get("peak", peak)?,
+            stall: get("stall", stall)?,
+            no_load_speed: get("no_load_speed", no_load_speed)?,
+        };
         env.validate().py()?;
         self.inner.envelope = env;
         Ok(())
@@ -471,13 +527,20 @@ impl PyPuma560 {
     #[getter]
     fn reflected_inertias<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let on = self.inner.model.motor_inertia;
-        self.inner.model.drives.iter().map(|d| if on { d.reflected_inertia() } else { 0.0 }).collect::<Vec<_>>().into_pyarray(py)
+        self.inner
+            .model
+            .drives
+            .iter()
+            .map(|d| if on { d.reflected_inertia() } else { 0.0 })
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
     }
 
     /// Joint-side friction per joint, shape (6, 3): viscous (N m s/rad), Coulomb + and - (N m).
     #[getter]
     fn friction_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
-        let data = self.inner.model.drives.iter().flat_map(|d| [d.viscous, d.coulomb_positive, d.coulomb_negative]).collect();
+        let data =
+            self.inner.model.drives.iter().flat_map(|d| [d.viscous, d.coulomb_positive, d.coulomb_negative]).collect();
         output(py, false, 1, &[6, 3], data)
     }
 

@@ -43,7 +43,11 @@ fn geometry_dict<'py>(py: Python<'py>, g: &DetourGeometry) -> PyResult<Bound<'py
     Ok(d)
 }
 
-fn candidate_dict<'py>(py: Python<'py>, c: &Candidate, options: &armduet_core::plan::PlanOptions) -> PyResult<Bound<'py, PyDict>> {
+fn candidate_dict<'py>(
+    py: Python<'py>,
+    c: &Candidate,
+    options: &armduet_core::plan::PlanOptions,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("strategy", c.strategy.name())?;
     match &c.outcome {
@@ -53,7 +57,10 @@ fn candidate_dict<'py>(py: Python<'py>, c: &Candidate, options: &armduet_core::p
         }
         Ok(p) => {
             d.set_item("ok", true)?;
-            d.set_item("trajectory", Py::new(py, PyTrajectory { inner: p.trajectory.clone(), options: options.clone() })?)?;
+            d.set_item(
+                "trajectory",
+                Py::new(py, PyTrajectory { inner: p.trajectory.clone(), options: options.clone() })?,
+            )?;
             d.set_item("start_time", p.start_time)?;
             d.set_item("start_delay", p.start_delay)?;
             d.set_item("wait", p.wait.map(|w| w.0))?;
@@ -129,21 +136,42 @@ pub(crate) fn resolve_conflict<'py>(
     let occupancy: Box<dyn Occupancy + Send + Sync> = match (obstacle_centres, windows) {
         (Some(c), None) => {
             let centres = points("obstacle_centres", c)?;
-            let period = obstacle_period.ok_or_else(|| InvalidInputError::new_err("obstacle_period is required with obstacle_centres"))?;
+            let period = obstacle_period
+                .ok_or_else(|| InvalidInputError::new_err("obstacle_period is required with obstacle_centres"))?;
             let path = match obstacle_path {
                 Some(p) => points("obstacle_path", p)?,
-                None => return Err(InvalidInputError::new_err("obstacle_path (the other robot's corners, (V, 3)) is required with obstacle_centres")),
+                None => {
+                    return Err(InvalidInputError::new_err(
+                        "obstacle_path (the other robot's corners, (V, 3)) is required with obstacle_centres",
+                    ))
+                }
             };
-            let r1 = obstacle_radius.ok_or_else(|| InvalidInputError::new_err("obstacle_radius is required with obstacle_centres"))?;
+            let r1 = obstacle_radius
+                .ok_or_else(|| InvalidInputError::new_err("obstacle_radius is required with obstacle_centres"))?;
             let track = Track::new(centres, period, obstacle_start).py()?;
-            Box::new(MovingRobot::new(track, Polyline::new(path).py()?, r1, obstacle_deviation, radius, clearance).py()?)
+            Box::new(
+                MovingRobot::new(track, Polyline::new(path).py()?, r1, obstacle_deviation, radius, clearance).py()?,
+            )
         }
         (None, Some(w)) => Box::new(
-            AssumedWindows::new(w.into_iter().map(|(t_start, t_end, length_start, length_end)| Window { t_start, t_end, length_start, length_end }).collect()).py()?,
+            AssumedWindows::new(
+                w.into_iter()
+                    .map(|(t_start, t_end, length_start, length_end)| Window {
+                        t_start,
+                        t_end,
+                        length_start,
+                        length_end,
+                    })
+                    .collect(),
+            )
+            .py()?,
         ),
-        _ => return Err(InvalidInputError::new_err("give either obstacle_centres (another robot) or windows (assumed collision boxes), not both or neither")),
+        _ => return Err(InvalidInputError::new_err(
+            "give either obstacle_centres (another robot) or windows (assumed collision boxes), not both or neither",
+        )),
     };
-    let rules = Rules { may_retime, may_change_path, max_start_delay, deadline, max_segments, bisections, detour_allowance };
+    let rules =
+        Rules { may_retime, may_change_path, max_start_delay, deadline, max_segments, bisections, detour_allowance };
     let arm = robot.core().clone();
     let traj = original.inner.clone();
     let options = original.options.clone();

@@ -165,7 +165,9 @@ class Report:
             import matplotlib
 
             if not hasattr(fig_or_path, "savefig"):
-                raise armduet.InvalidInputError(f"add_figure: expected a matplotlib Figure or a path, got {type(fig_or_path).__name__}")
+                raise armduet.InvalidInputError(
+                    f"add_figure: expected a matplotlib Figure or a path, got {type(fig_or_path).__name__}"
+                )
             # Text as <text> elements, not glyph outlines: several times smaller.
             with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "armduet"}):
                 buf = io.BytesIO()
@@ -196,19 +198,36 @@ class Report:
         thesis's. ``formats``: a format spec per column (e.g. ".3f")."""
         for i, r in enumerate(rows):
             if len(r) != len(columns):
-                raise armduet.InvalidInputError(f"add_table {title!r}: row {i} has {len(r)} cells for {len(columns)} columns")
+                raise armduet.InvalidInputError(
+                    f"add_table {title!r}: row {i} has {len(r)} cells for {len(columns)} columns"
+                )
         if thesis is not None:
             if len(thesis) != len(rows):
-                raise armduet.InvalidInputError(f"add_table {title!r}: {len(thesis)} thesis rows for {len(rows)} rows")
+                raise armduet.InvalidInputError(
+                    f"add_table {title!r}: {len(thesis)} thesis rows for {len(rows)} rows"
+                )
             width = len(columns) - key_columns
             for i, t in enumerate(thesis):
                 if t is not None and len(t) != width:
-                    raise armduet.InvalidInputError(f"add_table {title!r}: thesis row {i} has {len(t)} values for {width} columns")
+                    raise armduet.InvalidInputError(
+                        f"add_table {title!r}: thesis row {i} has {len(t)} values for {width} columns"
+                    )
         if formats is not None and len(formats) != len(columns):
-            raise armduet.InvalidInputError(f"add_table {title!r}: {len(formats)} formats for {len(columns)} columns")
-        self._current().items.append(_Table(title, list(columns), [list(r) for r in rows],
-                                            None if thesis is None else [None if t is None else list(t) for t in thesis],
-                                            key_columns, formats, note, self._unique("tab_" + title)))
+            raise armduet.InvalidInputError(
+                f"add_table {title!r}: {len(formats)} formats for {len(columns)} columns"
+            )
+        self._current().items.append(
+            _Table(
+                title,
+                list(columns),
+                [list(r) for r in rows],
+                None if thesis is None else [None if t is None else list(t) for t in thesis],
+                key_columns,
+                formats,
+                note,
+                self._unique("tab_" + title),
+            )
+        )
         return self
 
     def set_scene(self, scene: Scene, title: str = "3D view", text: str = "") -> Report:
@@ -226,10 +245,15 @@ class Report:
             src = "data:image/svg+xml;base64," + base64.b64encode(f.svg).decode()
         else:
             src = "data:image/png;base64," + base64.b64encode(f.png or b"").decode()
-        links = "".join(f'<a href="figures/{f.name}.{ext}">{ext.upper()}</a>'
-                        for ext, data in (("png", f.png), ("svg", f.svg)) if data is not None)
-        return (f'<figure id="fig_{f.name}"><img alt="{html.escape(f.caption)}" src="{src}">'
-                f"<figcaption>{html.escape(f.caption)}{links}</figcaption></figure>")
+        links = "".join(
+            f'<a href="figures/{f.name}.{ext}">{ext.upper()}</a>'
+            for ext, data in (("png", f.png), ("svg", f.svg))
+            if data is not None
+        )
+        return (
+            f'<figure id="fig_{f.name}"><img alt="{html.escape(f.caption)}" src="{src}">'
+            f"<figcaption>{html.escape(f.caption)}{links}</figcaption></figure>"
+        )
 
     def _table_html(self, t: _Table) -> str:
         fmt = t.formats or [None] * len(t.columns)
@@ -250,18 +274,24 @@ class Report:
                 cells.append(f"<td{cls}>{html.escape(format_value(v, fmt[j]))}</td>")
                 if t.thesis is not None and j >= t.key_columns:
                     tv = th[j - t.key_columns] if th is not None else None
-                    cells.append(f'<td class="thesis">{html.escape(format_value(tv, fmt[j]) if not isinstance(tv, str) else tv)}</td>')
+                    cells.append(
+                        f'<td class="thesis">{html.escape(format_value(tv, fmt[j]) if not isinstance(tv, str) else tv)}</td>'
+                    )
             body.append("<tr>" + "".join(cells) + "</tr>")
         heads = "<tr>" + "".join(head1) + "</tr>" + ("<tr>" + "".join(head2) + "</tr>" if head2 else "")
         note = f'<p class="note">{html.escape(t.note)}</p>' if t.note else ""
-        return (f'<h3 id="{t.anchor}">{html.escape(t.title)}</h3><div class="table-wrap"><table>'
-                f"<thead>{heads}</thead><tbody>{''.join(body)}</tbody></table></div>{note}")
+        return (
+            f'<h3 id="{t.anchor}">{html.escape(t.title)}</h3><div class="table-wrap"><table>'
+            f"<thead>{heads}</thead><tbody>{''.join(body)}</tbody></table></div>{note}"
+        )
 
     def _scene_html(self) -> str:
-        names = (self._scene.robots if self._scene else [])
+        names = self._scene.robots if self._scene else []
         colors = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1"]
-        legend = "".join(f'<span style="color:{colors[i % 4]}">&#9679; {html.escape(r["name"])}</span>'
-                         for i, r in enumerate(names))
+        legend = "".join(
+            f'<span style="color:{colors[i % 4]}">&#9679; {html.escape(r["name"])}</span>'
+            for i, r in enumerate(names)
+        )
         return (
             '<div id="armduet-view"><canvas id="armduet-canvas" tabindex="0" '
             'aria-label="3D view of the workcell"></canvas>'
@@ -313,11 +343,13 @@ class Report:
         if self._scene is not None:
             # "</" cannot close the script element inside JSON text.
             payload = json.dumps(self._scene.to_json(), separators=(",", ":")).replace("</", "<\\/")
-            scene_js = (f'<script type="application/json" id="armduet-scene-data">{payload}</script>\n'
-                        f"<script>\n{_asset('viewer.js')}\n</script>")
-        sub = f"<p class=\"meta\">{html.escape(self.subtitle)}</p>" if self.subtitle else ""
+            scene_js = (
+                f'<script type="application/json" id="armduet-scene-data">{payload}</script>\n'
+                f"<script>\n{_asset('viewer.js')}\n</script>"
+            )
+        sub = f'<p class="meta">{html.escape(self.subtitle)}</p>' if self.subtitle else ""
         return (
-            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
             '<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{html.escape(self.title)}</title>"
             '<link rel="icon" href="data:,">'
@@ -330,8 +362,12 @@ class Report:
 
     def tables(self) -> list[dict[str, Any]]:
         """Every table as plain data (title, columns, rows, thesis)."""
-        return [{"title": t.title, "columns": t.columns, "rows": t.rows, "thesis": t.thesis, "note": t.note}
-                for s in self._sections for t in s.items if isinstance(t, _Table)]
+        return [
+            {"title": t.title, "columns": t.columns, "rows": t.rows, "thesis": t.thesis, "note": t.note}
+            for s in self._sections
+            for t in s.items
+            if isinstance(t, _Table)
+        ]
 
     def write(self, path: str | Path) -> Path:
         """Writes the HTML file, ``figures/*.png|svg`` and the tables as

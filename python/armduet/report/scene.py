@@ -143,7 +143,9 @@ def _decimate(n: int, keep: NDArray[np.bool_], limit: int) -> NDArray[np.int64]:
     return np.flatnonzero(mask)
 
 
-def run_from_plans(name: str, plans: dict[str, Any], note: str = "", max_frames: int = MAX_FRAMES) -> SceneRun:
+def run_from_plans(
+    name: str, plans: dict[str, Any], note: str = "", max_frames: int = MAX_FRAMES
+) -> SceneRun:
     """A run from timed plans (``workcell.TimedPlan`` by robot name) of one
     cell: the common grid runs from the earliest start to the latest end at
     the cell's period; a robot rests at its first pose before its start and
@@ -173,29 +175,34 @@ def run_from_plans(name: str, plans: dict[str, Any], note: str = "", max_frames:
     distance = np.full(n, np.inf)
     colliding = np.zeros(n, dtype=bool)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             d = np.linalg.norm(centres[a] - centres[b], axis=1)
             colliding |= d < radii[a] + radii[b]
             distance = np.minimum(distance, d)
     keep = _decimate(n, colliding, max_frames)
-    return SceneRun(name, times[keep], {k: v[keep] for k, v in points.items()}, colliding[keep], distance[keep], note)
+    return SceneRun(
+        name, times[keep], {k: v[keep] for k, v in points.items()}, colliding[keep], distance[keep], note
+    )
 
 
-def scene_from_plans(plans: dict[str, Any], resolved: dict[str, Any] | None = None,
-                     max_frames: int = MAX_FRAMES) -> Scene:
+def scene_from_plans(
+    plans: dict[str, Any], resolved: dict[str, Any] | None = None, max_frames: int = MAX_FRAMES
+) -> Scene:
     """The scene of a workcell's original timed plans (whose colliding
     instants the viewer highlights) and, when given, the resolved plans as a
     second run."""
     robots = []
     for rname, plan in plans.items():
         r = plan.robot
-        robots.append({
-            "name": rname,
-            "basePosition": np.round(r.base_position, 6).tolist(),
-            "baseRotation": np.round(r.base_rotation, 9).tolist(),
-            "sphereRadius": r.sphere_radius,
-            "path": np.round(plan.path_vertices(), 5).tolist(),
-        })
+        robots.append(
+            {
+                "name": rname,
+                "basePosition": np.round(r.base_position, 6).tolist(),
+                "baseRotation": np.round(r.base_rotation, 9).tolist(),
+                "sphereRadius": r.sphere_radius,
+                "path": np.round(plan.path_vertices(), 5).tolist(),
+            }
+        )
     radius_sum = sum(sorted(p.robot.sphere_radius for p in plans.values())[-2:])
     scene = Scene(robots, [run_from_plans("original plan", plans, max_frames=max_frames)], float(radius_sum))
     if resolved is not None:

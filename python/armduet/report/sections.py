@@ -44,9 +44,15 @@ def _pyplot() -> Any:
     return plt
 
 
-def joint_series_figure(t: ArrayLike, values: ArrayLike, ylabel: str, title: str,
-                        lower: ArrayLike | None = None, upper: ArrayLike | None = None,
-                        labels: Sequence[str] | None = None) -> Any:
+def joint_series_figure(
+    t: ArrayLike,
+    values: ArrayLike,
+    ylabel: str,
+    title: str,
+    lower: ArrayLike | None = None,
+    upper: ArrayLike | None = None,
+    labels: Sequence[str] | None = None,
+) -> Any:
     """A 3 x 2 grid, one panel per joint, of ``values`` (N, 6) against ``t``
     (N,) s, with optional bounds ``lower``/``upper`` (N, 6) dashed. For
     torques (N m), tracking errors (give the unit in ``ylabel``) and the
@@ -55,7 +61,9 @@ def joint_series_figure(t: ArrayLike, values: ArrayLike, ylabel: str, title: str
     tt = np.asarray(t, dtype=float)
     v = np.asarray(values, dtype=float)
     if v.ndim != 2 or v.shape[1] != 6 or len(v) != len(tt):
-        raise armduet.InvalidInputError(f"joint_series_figure: values must be (N, 6) with N = len(t) = {len(tt)}, got {v.shape}")
+        raise armduet.InvalidInputError(
+            f"joint_series_figure: values must be (N, 6) with N = len(t) = {len(tt)}, got {v.shape}"
+        )
     fig, axes = plt.subplots(3, 2, figsize=(9, 7), sharex=True)
     for i, ax in enumerate(axes.T.ravel()):
         ax.plot(tt, v[:, i], "-", color="C0", lw=1.2)
@@ -82,10 +90,17 @@ def add_trajectory(rep: Report, traj: Any, label: str, start: float = 0.0) -> No
     with tempfile.TemporaryDirectory() as tmp:
         plots.joint_figures(traj, tmp, label=f" - {label}")
         for i in range(6):
-            rep.add_figure(Path(tmp) / f"joint{i + 1}.svg", f"{label}: joint {i + 1} position, velocity and acceleration "
-                           f"(Figs. 6.1-6.6 style; markers every 50 ms)", name=f"{label}_joint{i + 1}")
-        rep.add_figure(Path(tmp) / "traveled_length.svg", f"{label}: traveled length against time (Fig. 6.7 style)",
-                       name=f"{label}_traveled_length")
+            rep.add_figure(
+                Path(tmp) / f"joint{i + 1}.svg",
+                f"{label}: joint {i + 1} position, velocity and acceleration "
+                f"(Figs. 6.1-6.6 style; markers every 50 ms)",
+                name=f"{label}_joint{i + 1}",
+            )
+        rep.add_figure(
+            Path(tmp) / "traveled_length.svg",
+            f"{label}: traveled length against time (Fig. 6.7 style)",
+            name=f"{label}_traveled_length",
+        )
 
 
 def add_torques(rep: Report, traj: Any, robot: armduet.Puma560, label: str) -> None:
@@ -93,15 +108,32 @@ def add_torques(rep: Report, traj: Any, robot: armduet.Puma560, label: str) -> N
     of eq. (3.23) at the same (q, qd)."""
     q, qd = np.asarray(traj.q), np.asarray(traj.qd)
     lo, hi = robot.torque_limits(q, qd)
-    fig = joint_series_figure(traj.t, traj.tau, "torque (N m)", f"{label}: planned joint torques and the envelope (eq. 3.23)",
-                              lower=lo, upper=hi)
-    rep.add_figure(fig, f"{label}: joint torques of the plan (solid) and the torque envelope of eq. (3.23) (dashed)",
-                   name=f"{label}_torques")
+    fig = joint_series_figure(
+        traj.t,
+        traj.tau,
+        "torque (N m)",
+        f"{label}: planned joint torques and the envelope (eq. 3.23)",
+        lower=lo,
+        upper=hi,
+    )
+    rep.add_figure(
+        fig,
+        f"{label}: joint torques of the plan (solid) and the torque envelope of eq. (3.23) (dashed)",
+        name=f"{label}_torques",
+    )
     _pyplot().close(fig)
 
 
-def add_collision_map(rep: Report, cmap: Any, period: float, curve: ArrayLike | None, title: str, caption: str,
-                      name: str, start: float = 0.0) -> None:
+def add_collision_map(
+    rep: Report,
+    cmap: Any,
+    period: float,
+    curve: ArrayLike | None,
+    title: str,
+    caption: str,
+    name: str,
+    start: float = 0.0,
+) -> None:
     """A collision map (Section 4.3.3): each instant's colliding intervals,
     each region's window dashed, and the other robot's traveled-length curve."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -114,8 +146,18 @@ def map_rows(cmap: Any, period: float, check: dict[str, Any] | None) -> list[lis
     rows = []
     touched = set(check["regions"]) if check else set()
     for i, (ks, ke, ls, le) in enumerate(np.asarray(cmap.windows)):
-        rows.append([i + 1, int(ks), int(ke), ks * period, ke * period, ls * 100, le * 100,
-                     (i in touched) if check else None])
+        rows.append(
+            [
+                i + 1,
+                int(ks),
+                int(ke),
+                ks * period,
+                ke * period,
+                ls * 100,
+                le * 100,
+                (i in touched) if check else None,
+            ]
+        )
     return rows
 
 
@@ -157,12 +199,27 @@ def location_rows(traj: Any, start_time: float = 0.0) -> list[list[Any]]:
     return rows
 
 
-LOCATION_COLUMNS = ["point", "x (m)", "y (m)", "z (m)", "alpha (deg)", "beta (deg)", "gamma (deg)", "travel time (s)"]
+LOCATION_COLUMNS = [
+    "point",
+    "x (m)",
+    "y (m)",
+    "z (m)",
+    "alpha (deg)",
+    "beta (deg)",
+    "gamma (deg)",
+    "travel time (s)",
+]
 LOCATION_FORMATS = [None, ".6f", ".6f", ".6f", ".4f", ".4f", ".4f", ".2f"]
 
 
-def add_location_table(rep: Report, traj: Any, title: str, thesis: list[tuple[Any, ...]] | None = None,
-                       note: str = "", start_time: float = 0.0) -> list[list[Any]]:
+def add_location_table(
+    rep: Report,
+    traj: Any,
+    title: str,
+    thesis: list[tuple[Any, ...]] | None = None,
+    note: str = "",
+    start_time: float = 0.0,
+) -> list[list[Any]]:
     """A Table 6.6/6.7-style table of ``traj`` (see :func:`location_rows`);
     with ``thesis`` (rows of :data:`thesis_values.TABLE_6_6` layout) the
     thesis's row of the same interpretation, in order, stands beside ours."""
@@ -191,26 +248,54 @@ def add_resolution(rep: Report, res: Any) -> None:
     if d is None or not d.conflict:
         return
     if res.solved:
-        text = (f"{d.yielding} yields (case {d.case}); every alternative its rules admit was planned, verified and "
-                "checked; the earliest admissible arrival was kept.")
+        text = (
+            f"{d.yielding} yields (case {d.case}); every alternative its rules admit was planned, verified and "
+            "checked; the earliest admissible arrival was kept."
+        )
     else:
         text = f"No collision-free plan under the constraints: {res.reason}"
     rep.add_section("Conflict resolution (Section 4.4)", text)
     for attempt in res.attempts:
-        rows = [[a.strategy, a.ok, a.arrival, a.start_delay, a.deviation * 100 if a.ok else None,
-                 None if a.margin is None else a.margin * 1e3, a.admissible, (a.error or a.inadmissible or "")[:160]]
-                for a in attempt.alternatives]
+        rows = [
+            [
+                a.strategy,
+                a.ok,
+                a.arrival,
+                a.start_delay,
+                a.deviation * 100 if a.ok else None,
+                None if a.margin is None else a.margin * 1e3,
+                a.admissible,
+                (a.error or a.inadmissible or "")[:160],
+            ]
+            for a in attempt.alternatives
+        ]
         if rows:
-            rep.add_table(f"Alternatives with {attempt.yielding} yielding (case {attempt.case})",
-                          ["strategy", "planned", "arrival (s)", "start delay (s)", "deviation (cm)", "swept margin (mm)",
-                           "admissible", "why not"], rows, formats=[None, None, ".2f", ".2f", ".1f", ".2f", None, None])
+            rep.add_table(
+                f"Alternatives with {attempt.yielding} yielding (case {attempt.case})",
+                [
+                    "strategy",
+                    "planned",
+                    "arrival (s)",
+                    "start delay (s)",
+                    "deviation (cm)",
+                    "swept margin (mm)",
+                    "admissible",
+                    "why not",
+                ],
+                rows,
+                formats=[None, None, ".2f", ".2f", ".1f", ".2f", None, None],
+            )
     ts = next((a for a in d.alternatives if a.strategy == "speed_reduction_1" and a.ok), None)
     if res.cell.resolve.windows and ts is not None:
         add_location_table(
-            rep, ts.trajectory, "Table 6.7: the time-scheduled trajectory (Procedure TS, l_s split once)",
-            thesis=TV.TABLE_6_7, start_time=ts.start_time,
+            rep,
+            ts.trajectory,
+            "Table 6.7: the time-scheduled trajectory (Procedure TS, l_s split once)",
+            thesis=TV.TABLE_6_7,
+            start_time=ts.start_time,
             note="Ours stops at rest 1 mm short of l_s and ends exactly at rest on the final pose; the thesis joins "
-                 "the two segments without a full stop and ends with the printed relaxation.")
+            "the two segments without a full stop and ends with the printed relaxation.",
+        )
 
 
 def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict[str, Any]:
@@ -219,7 +304,9 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
     points), Table 6.4 (the final search point of each break point) and
     Table 6.6 (the connected segments of Section 6.3). Returns the plans."""
     robot = robot or armduet.Puma560()
-    line = armduet.plan_line(robot, THESIS_START, THESIS_END, period=0.01, method="thesis", flags=THESIS_FLAGS)
+    line = armduet.plan_line(
+        robot, THESIS_START, THESIS_END, period=0.01, method="thesis", flags=THESIS_FLAGS
+    )
     s = line.summary()
     th = s["thesis"][0]
     rep.add_section(
@@ -231,14 +318,27 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         f"{th['break_points'][0] + 1}th set point (thesis: the {TV.SECTION_6_1['best_break_point']}th), "
         f"{s['set_points']} set points, {s['duration_s']:.2f} s, verified: {'yes' if s['verification']['passed'] else 'NO'}. "
         "Break points are counted from 1 as the thesis counts set points. Our errors after relaxation are those of "
-        "eq. (3.79) as printed (`relaxation=\"printed\"`); the plan itself relaxes to rest at the end point.")
+        'eq. (3.79) as printed (`relaxation="printed"`); the plan itself relaxes to rest at the end point.',
+    )
     rows: list[list[Any]] = []
     theirs: list[list[Any] | None] = []
     for c in sorted(th["break_point_candidates"], key=lambda c: c["break_point"]):
         n = c["break_point"] + 1
-        rows.append([n, c["reachable"], c["position_error_mm"], c["orientation_error_deg"], c["velocity_error_mm_s"],
-                     c["acceleration_error_mm_s2"], c["set_points"], c["relaxation_points"], c["total_set_points"],
-                     c["after_printed_relaxation_mm"], c["after_printed_relaxation_deg"]])
+        rows.append(
+            [
+                n,
+                c["reachable"],
+                c["position_error_mm"],
+                c["orientation_error_deg"],
+                c["velocity_error_mm_s"],
+                c["acceleration_error_mm_s2"],
+                c["set_points"],
+                c["relaxation_points"],
+                c["total_set_points"],
+                c["after_printed_relaxation_mm"],
+                c["after_printed_relaxation_deg"],
+            ]
+        )
         ref = TV.TABLE_6_3.get(n)
         if ref is not None:
             theirs.append([True, *ref])
@@ -248,20 +348,36 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
             theirs.append(None)
     rep.add_table(
         "Table 6.3: comparison of several break points",
-        ["break point", "reachable", "position error (mm)", "orientation error (deg)", "velocity error (mm/s)",
-         "acceleration error (mm/s^2)", "set points", "relaxation points", "total set points",
-         "after relaxation (mm)", "after relaxation (deg)"],
-        rows, thesis=theirs,
+        [
+            "break point",
+            "reachable",
+            "position error (mm)",
+            "orientation error (deg)",
+            "velocity error (mm/s)",
+            "acceleration error (mm/s^2)",
+            "set points",
+            "relaxation points",
+            "total set points",
+            "after relaxation (mm)",
+            "after relaxation (deg)",
+        ],
+        rows,
+        thesis=theirs,
         formats=[None, None, ".3f", ".3f", ".1f", ".0f", "d", "d", "d", ".3f", ".3f"],
         note="Errors of the final search point against the end point, before relaxation. The thesis prints 157 as "
-             "the total for break point 85 (164 + 3 = 167) and marks break points 1-83 not reachable.")
+        "the total for break point 85 (164 + 3 = 167) and marks break points 1-83 not reachable.",
+    )
     rows4: list[list[Any]] = []
     theirs4: list[list[Any] | None] = []
     cands = {c["break_point"] + 1: c for c in th["break_point_candidates"]}
     for n in sorted(set(cands) | set(TV.TABLE_6_4)):
         c = cands.get(n)
         ref4 = TV.TABLE_6_4.get(n)
-        for key, label in (("pose", "p (m), Euler angles (deg)"), ("qd", "qd (deg/s)"), ("qdd", "qdd (deg/s^2)")):
+        for key, label in (
+            ("pose", "p (m), Euler angles (deg)"),
+            ("qd", "qd (deg/s)"),
+            ("qdd", "qdd (deg/s^2)"),
+        ):
             if c is None:
                 ours: list[Any] = [None] * 6
             elif key == "pose":
@@ -272,19 +388,36 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
             theirs4.append(list(ref4[key]) if ref4 else None)
     rep.add_table(
         "Table 6.4: effects of various break points on the final search point",
-        ["break point", "quantity", "px or joint 1", "py or joint 2", "pz or joint 3", "alpha or joint 4",
-         "beta or joint 5", "gamma or joint 6"],
-        rows4, thesis=theirs4, key_columns=2, formats=[None, None] + [".6f"] * 6,
-        note="The thesis prints joint 4's velocity at break point 87 without a sign (22.690571).")
-    path = armduet.plan_path(robot, [THESIS_START, THESIS_END, SECTION_6_3_END], period=0.01, method="thesis",
-                             flags=THESIS_FLAGS)
+        [
+            "break point",
+            "quantity",
+            "px or joint 1",
+            "py or joint 2",
+            "pz or joint 3",
+            "alpha or joint 4",
+            "beta or joint 5",
+            "gamma or joint 6",
+        ],
+        rows4,
+        thesis=theirs4,
+        key_columns=2,
+        formats=[None, None] + [".6f"] * 6,
+        note="The thesis prints joint 4's velocity at break point 87 without a sign (22.690571).",
+    )
+    path = armduet.plan_path(
+        robot, [THESIS_START, THESIS_END, SECTION_6_3_END], period=0.01, method="thesis", flags=THESIS_FLAGS
+    )
     ps = path.summary()
     add_location_table(
-        rep, path, "Table 6.6: connected straight line segment location information", thesis=TV.TABLE_6_6,
+        rep,
+        path,
+        "Table 6.6: connected straight line segment location information",
+        thesis=TV.TABLE_6_6,
         note=f"Section 6.3's two segments, thesis method, T = 10 ms; ours {ps['duration_s']:.2f} s, verified "
-             f"{'yes' if ps['verification']['passed'] else 'NO'}. Our plan relaxes to rest exactly at the corner, "
-             "so our relaxed point is the corner itself; the thesis's discrete relaxation ends 0.274 mm away and "
-             "starts the second segment there. The thesis prints C's z as 0.479882 (Table 6.4: 0.479982).")
+        f"{'yes' if ps['verification']['passed'] else 'NO'}. Our plan relaxes to rest exactly at the corner, "
+        "so our relaxed point is the corner itself; the thesis's discrete relaxation ends 0.274 mm away and "
+        "starts the second segment there. The thesis prints C's z as 0.479882 (Table 6.4: 0.479982).",
+    )
     return {"line": line, "path": path}
 
 
@@ -330,23 +463,55 @@ def scenario_report(
     for r in cell.robots:
         plans[r.name] = cell.plan(r)
         bar.update(1, f"planned {r.name}")
-    rep = Report(title or f"armduet report: {cell.name}",
-                 subtitle=f"{len(cell.robots)} robot(s), servo period {cell.period * 1e3:g} ms")
-    rep.add_section("Workcell", "Base poses in the world frame, wrist-sphere radii and the planned tasks. "
-                    "Every trajectory below was checked by armduet's independent verifier (bounds, path, end points).")
+    rep = Report(
+        title or f"armduet report: {cell.name}",
+        subtitle=f"{len(cell.robots)} robot(s), servo period {cell.period * 1e3:g} ms",
+    )
+    rep.add_section(
+        "Workcell",
+        "Base poses in the world frame, wrist-sphere radii and the planned tasks. "
+        "Every trajectory below was checked by armduet's independent verifier (bounds, path, end points).",
+    )
     rows = []
     for r in cell.robots:
         plan = plans[r.name]
-        verified = all(t.summary()["verification"]["passed"] for t in plan.trajectories if hasattr(t, "summary"))
-        rows.append([r.name, ", ".join(f"{v:.3f}" for v in r.base_position), ", ".join(f"{v:.1f}" for v in np.degrees(r.base_euler)),
-                     r.sphere_radius, len(r.moves), plan.start, plan.end, verified])
-    rep.add_table("Robots and plans", ["robot", "base position (m)", "base Euler angles (deg)", "sphere radius (m)",
-                                       "moves", "start (s)", "end (s)", "verified"], rows,
-                  formats=[None, None, None, ".3f", "d", ".2f", ".2f", None])
-    rep.set_scene(scene_from_plans(plans, resolved), "3D view of the workcell",
-                  "Both arms over time, as planned. Wrist spheres turn red at the instants where they overlap in the "
-                  "original plan; those instants are marked red on the time slider."
-                  + (" Choose the resolved plan under 'run' to see it without the conflict." if resolved else ""))
+        verified = all(
+            t.summary()["verification"]["passed"] for t in plan.trajectories if hasattr(t, "summary")
+        )
+        rows.append(
+            [
+                r.name,
+                ", ".join(f"{v:.3f}" for v in r.base_position),
+                ", ".join(f"{v:.1f}" for v in np.degrees(r.base_euler)),
+                r.sphere_radius,
+                len(r.moves),
+                plan.start,
+                plan.end,
+                verified,
+            ]
+        )
+    rep.add_table(
+        "Robots and plans",
+        [
+            "robot",
+            "base position (m)",
+            "base Euler angles (deg)",
+            "sphere radius (m)",
+            "moves",
+            "start (s)",
+            "end (s)",
+            "verified",
+        ],
+        rows,
+        formats=[None, None, None, ".3f", "d", ".2f", ".2f", None],
+    )
+    rep.set_scene(
+        scene_from_plans(plans, resolved),
+        "3D view of the workcell",
+        "Both arms over time, as planned. Wrist spheres turn red at the instants where they overlap in the "
+        "original plan; those instants are marked red on the time slider."
+        + (" Choose the resolved plan under 'run' to see it without the conflict." if resolved else ""),
+    )
     bar.update(1, "3D view")
     if len(names) >= 2:
         mv = moving or names[0]
@@ -361,16 +526,33 @@ def scenario_report(
             f"Wrist spheres of {mv} and {ot} at every servo instant of their common time grid and between instants "
             f"(swept check with chord-deviation bounds). The collision map (Section 4.3.3, eq. 4.29) shows, at each "
             f"servo instant of {mv}, the traveled lengths of {ot}'s path within the radius sum; {ot}'s traveled-length "
-            f"curve enters a region where the original plans collide.")
-        rep.add_table(f"Detection: {mv} against {ot} (original plans)", ["quantity", "value"], _detection_rows(det),
-                      formats=[None, ".3f"])
-        add_collision_map(rep, cmap, cell.period, curve, f"Collision map before resolution: {mv} against the path of {ot}",
-                          f"Collision map before conflict resolution: {mv}'s servo time against the traveled length of "
-                          f"{ot}'s path; windows dashed, {ot}'s traveled-length curve solid", name="collision_map_before",
-                          start=a.start)
+            f"curve enters a region where the original plans collide.",
+        )
+        rep.add_table(
+            f"Detection: {mv} against {ot} (original plans)",
+            ["quantity", "value"],
+            _detection_rows(det),
+            formats=[None, ".3f"],
+        )
+        add_collision_map(
+            rep,
+            cmap,
+            cell.period,
+            curve,
+            f"Collision map before resolution: {mv} against the path of {ot}",
+            f"Collision map before conflict resolution: {mv}'s servo time against the traveled length of "
+            f"{ot}'s path; windows dashed, {ot}'s traveled-length curve solid",
+            name="collision_map_before",
+            start=a.start,
+        )
         win_cols = ["region", "k_s", "k_e", "t_s (s)", "t_e (s)", "l_s (cm)", "l_e (cm)", "curve enters"]
         win_fmt = [None, "d", "d", ".2f", ".2f", ".2f", ".2f", None]
-        rep.add_table("Collision regions and windows (before)", win_cols, map_rows(cmap, cell.period, check), formats=win_fmt)
+        rep.add_table(
+            "Collision regions and windows (before)",
+            win_cols,
+            map_rows(cmap, cell.period, check),
+            formats=win_fmt,
+        )
         bar.update(1, "collision map")
         if resolved:
             ra, rb = resolved[mv], resolved[ot]
@@ -378,24 +560,49 @@ def scenario_report(
             rmap = workcell.collision_map(ra, rb)
             rcurve = workcell.curve_on_grid(ra, rb)
             rcheck = rmap.check_curve(rcurve)
-            rep.add_section("After conflict resolution", resolved_note or
-                            f"The resolved plans of {mv} and {ot}: detection and the collision map again.")
-            rep.add_table(f"Detection: {mv} against {ot} (resolved plans)", ["quantity", "value"], _detection_rows(rdet),
-                          formats=[None, ".3f"])
-            add_collision_map(rep, rmap, cell.period, rcurve, f"Collision map after resolution: {mv} against the path of {ot}",
-                              f"Collision map after conflict resolution; {ot}'s curve should avoid every region",
-                              name="collision_map_after", start=ra.start)
-            rep.add_table("Collision regions and windows (after)", win_cols, map_rows(rmap, cell.period, rcheck), formats=win_fmt)
+            rep.add_section(
+                "After conflict resolution",
+                resolved_note
+                or f"The resolved plans of {mv} and {ot}: detection and the collision map again.",
+            )
+            rep.add_table(
+                f"Detection: {mv} against {ot} (resolved plans)",
+                ["quantity", "value"],
+                _detection_rows(rdet),
+                formats=[None, ".3f"],
+            )
+            add_collision_map(
+                rep,
+                rmap,
+                cell.period,
+                rcurve,
+                f"Collision map after resolution: {mv} against the path of {ot}",
+                f"Collision map after conflict resolution; {ot}'s curve should avoid every region",
+                name="collision_map_after",
+                start=ra.start,
+            )
+            rep.add_table(
+                "Collision regions and windows (after)",
+                win_cols,
+                map_rows(rmap, cell.period, rcheck),
+                formats=win_fmt,
+            )
             bar.update(2, "resolved plans")
-    rep.add_section("Joint trajectories", "Per robot and move: joint position, velocity and acceleration against "
-                    "time in the style of Figs. 6.1-6.6, and the traveled length against time (Fig. 6.7).")
+    rep.add_section(
+        "Joint trajectories",
+        "Per robot and move: joint position, velocity and acceleration against "
+        "time in the style of Figs. 6.1-6.6, and the traveled length against time (Fig. 6.7).",
+    )
     for r in cell.robots:
         for i, traj in enumerate(plans[r.name].trajectories):
             if hasattr(traj, "q"):
                 add_trajectory(rep, traj, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
         bar.update(1, f"figures of {r.name}")
-    rep.add_section("Joint torques", "The torques each plan needs (eq. 3.21, with the robot's payload) against the "
-                    "torque envelope of eq. (3.23). Torque bounds bind only where a robot's limits enable them.")
+    rep.add_section(
+        "Joint torques",
+        "The torques each plan needs (eq. 3.21, with the robot's payload) against the "
+        "torque envelope of eq. (3.23). Torque bounds bind only where a robot's limits enable them.",
+    )
     for r in cell.robots:
         for i, traj in enumerate(plans[r.name].trajectories):
             if hasattr(traj, "q"):
@@ -408,8 +615,9 @@ def scenario_report(
     return rep
 
 
-def write_scenario_report(cell_or_path: Any, out_dir: str | Path, *, hook: Callable[[Report], None] | None = None,
-                          **kwargs: Any) -> Path:
+def write_scenario_report(
+    cell_or_path: Any, out_dir: str | Path, *, hook: Callable[[Report], None] | None = None, **kwargs: Any
+) -> Path:
     """Loads a scenario (a path or a built-in name) unless given a
     Workcell, builds :func:`scenario_report` (keyword arguments pass
     through), lets ``hook(report)`` add sections, and writes

@@ -209,15 +209,7 @@ impl CollisionMap {
         let verts = path.vertices();
         let cum = path.cumulative_lengths();
         let segments: Vec<Segment> = if verts.len() == 1 {
-            vec![Segment {
-                p0: verts[0],
-                p1: verts[0],
-                d: Vector3::zeros(),
-                a: 0.0,
-                s0: 0.0,
-                s1: 0.0,
-                point: true,
-            }]
+            vec![Segment { p0: verts[0], p1: verts[0], d: Vector3::zeros(), a: 0.0, s0: 0.0, s1: 0.0, point: true }]
         } else {
             (0..verts.len() - 1)
                 .map(|j| {
@@ -282,9 +274,8 @@ impl CollisionMap {
             for w in order.windows(2) {
                 let (p, q) = (w[0], w[1]);
                 let (sp, sq) = (pieces[p].seg, pieces[q].seg);
-                let connected = (sp + 1..=sq).all(|m| {
-                    *linked[m].get_or_insert_with(|| point_segment(&verts[m], c0, c1).0 <= radius_sum)
-                });
+                let connected = (sp + 1..=sq)
+                    .all(|m| *linked[m].get_or_insert_with(|| point_segment(&verts[m], c0, c1).0 <= radius_sum));
                 if connected {
                     union(&mut parent, p, q);
                 }
@@ -301,17 +292,10 @@ impl CollisionMap {
             while next_span < spans.len() && spans[next_span].0 == k {
                 let (_, first, end) = spans[next_span];
                 let root = find(&mut parent, first);
-                let (lo, hi) =
-                    (pieces[first].lo, pieces[first..end].iter().fold(pieces[first].hi, |m, p| m.max(p.hi)));
+                let (lo, hi) = (pieces[first].lo, pieces[first..end].iter().fold(pieces[first].hi, |m, p| m.max(p.hi)));
                 let id = if region_of_root[root] == usize::MAX {
                     region_of_root[root] = regions.len();
-                    regions.push(Region {
-                        k_start: k,
-                        k_end: k,
-                        length_start: lo,
-                        length_end: hi,
-                        intervals: 0,
-                    });
+                    regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });
                     regions.len() - 1
                 } else {
                     region_of_root[root]

@@ -92,9 +92,7 @@ pub(crate) fn check_points(name: &'static str, points: &[Vector3<f64>]) -> Resul
             if v.abs() > MAX_COORDINATE {
                 return Err(Error::InvalidParameter {
                     name: format!("{name}[{i}][{axis}]"),
-                    detail: format!(
-                        "coordinate {v:e} m exceeds the supported magnitude {MAX_COORDINATE:e} m"
-                    ),
+                    detail: format!("coordinate {v:e} m exceeds the supported magnitude {MAX_COORDINATE:e} m"),
                 });
             }
         }

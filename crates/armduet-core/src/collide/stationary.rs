@@ -241,10 +241,7 @@ fn check_angle(name: &'static str, phi: f64) -> Result<()> {
         return Err(Error::NonFinite { name, index: 0, value: phi });
     }
     if !(0.0..std::f64::consts::TAU).contains(&phi) {
-        return Err(Error::InvalidParameter {
-            name: name.into(),
-            detail: format!("{phi} rad is outside [0, 2 pi)"),
-        });
+        return Err(Error::InvalidParameter { name: name.into(), detail: format!("{phi} rad is outside [0, 2 pi)") });
     }
     Ok(())
 }
@@ -342,14 +339,8 @@ impl StationaryProblem {
         let normal = e_p.cross(&e_l).normalize();
         let e_p = e_l.cross(&normal);
         let h_n = off.dot(&normal);
-        let frame = Frame {
-            q: q + normal * h_n,
-            r: ((r - h_n) * (r + h_n)).max(0.0).sqrt(),
-            e_l,
-            e_p,
-            h: off.dot(&e_p),
-            foot,
-        };
+        let frame =
+            Frame { q: q + normal * h_n, r: ((r - h_n) * (r + h_n)).max(0.0).sqrt(), e_l, e_p, h: off.dot(&e_p), foot };
         // Half-chord from the roots, accurate even near tangency.
         let half = (hi - lo) / 2.0 * len;
         let phi = 2.0 * half.atan2(frame.h);

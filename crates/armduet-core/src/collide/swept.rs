@@ -153,11 +153,7 @@ pub fn chord_deviation(period: f64, max_acceleration: f64) -> Result<f64> {
 ///
 /// # Errors
 /// As [`chord_deviation`]; [`Error::InvalidParameter`] for no samples.
-pub fn chord_deviation_from_samples(
-    period: f64,
-    accelerations: &[Vector3<f64>],
-    max_jerk: f64,
-) -> Result<f64> {
+pub fn chord_deviation_from_samples(period: f64, accelerations: &[Vector3<f64>], max_jerk: f64) -> Result<f64> {
     check_length("period", period, true, "s")?;
     check_length("max_jerk", max_jerk, false, "m/s^3")?;
     if accelerations.is_empty() {
@@ -170,10 +166,7 @@ pub fn chord_deviation_from_samples(
     let sup = if accelerations.len() == 1 {
         accelerations[0].norm() + max_jerk * period
     } else {
-        accelerations
-            .windows(2)
-            .map(|w| (w[0].norm() + w[1].norm() + max_jerk * period) / 2.0)
-            .fold(0.0, f64::max)
+        accelerations.windows(2).map(|w| (w[0].norm() + w[1].norm() + max_jerk * period) / 2.0).fold(0.0, f64::max)
     };
     Ok(period * period / 8.0 * sup)
 }

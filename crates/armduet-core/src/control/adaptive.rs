@@ -101,11 +101,17 @@ impl AdaptiveOptions {
         positive("period", self.period)?;
         positive("sigma", self.sigma)?;
         if !(self.rho > 0.0 && self.rho <= 1.0) {
-            return Err(Error::InvalidParameter { name: "rho".into(), detail: format!("must be in (0, 1], got {}", self.rho) });
+            return Err(Error::InvalidParameter {
+                name: "rho".into(),
+                detail: format!("must be in (0, 1], got {}", self.rho),
+            });
         }
         for (i, v) in self.q.iter().enumerate() {
             if !(v.is_finite() && *v >= 0.0) {
-                return Err(Error::InvalidParameter { name: format!("q[{i}]"), detail: format!("must be finite and >= 0, got {v}") });
+                return Err(Error::InvalidParameter {
+                    name: format!("q[{i}]"),
+                    detail: format!("must be finite and >= 0, got {v}"),
+                });
             }
         }
         for (i, v) in self.r.iter().enumerate() {
@@ -216,7 +222,13 @@ impl<A: Arm + Clone> AdaptiveController<A> {
         self.rls = Rls::new(theta, self.options.sigma, self.options.rho);
         if let Some([sf, sg, se]) = self.options.sigma_blocks {
             for i in 0..REGRESSOR_DIM {
-                self.rls.p[(i, i)] = if i < 12 { sf } else if i < 18 { sg } else { se };
+                self.rls.p[(i, i)] = if i < 12 {
+                    sf
+                } else if i < 18 {
+                    sg
+                } else {
+                    se
+                };
             }
         }
         self.rls.trace_bound = self.options.trace_bound;

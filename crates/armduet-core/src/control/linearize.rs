@@ -71,7 +71,8 @@ pub fn perturbation_jacobians<A: Arm + ?Sized>(
             vp[c - 6] += STEP;
             vm[c - 6] -= STEP;
         }
-        let col = (arm.forward_dynamics(&qp, &vp, u, payload)? - arm.forward_dynamics(&qm, &vm, u, payload)?) / (2.0 * STEP);
+        let col =
+            (arm.forward_dynamics(&qp, &vp, u, payload)? - arm.forward_dynamics(&qm, &vm, u, payload)?) / (2.0 * STEP);
         az.fixed_view_mut::<6, 1>(6, c).copy_from(&col);
     }
     let d = arm.mass_matrix(&sp.q, payload);
@@ -88,7 +89,10 @@ pub fn perturbation_jacobians<A: Arm + ?Sized>(
         / (2.0 * STEP);
     let tinv = t.try_inverse().ok_or_else(|| Error::Singular {
         what: "the hand Jacobian J(q)",
-        detail: format!("J is singular at q = {:?} rad; the Cartesian state does not determine the joints", sp.q.as_slice()),
+        detail: format!(
+            "J is singular at q = {:?} rad; the Cartesian state does not determine the joints",
+            sp.q.as_slice()
+        ),
     })?;
     Ok(((t * az + tdot) * tinv, t * bz))
 }

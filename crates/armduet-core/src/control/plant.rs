@@ -93,7 +93,11 @@ pub fn reference_from_positions(q: &[Joints], period: f64) -> Vec<SetPoint> {
         .map(|k| {
             let prev = q[k.saturating_sub(1)];
             let next = q[(k + 1).min(n - 1)];
-            SetPoint { q: q[k], qd: (next - prev) / (2.0 * period), qdd: (next - q[k] * 2.0 + prev) / (period * period) }
+            SetPoint {
+                q: q[k],
+                qd: (next - prev) / (2.0 * period),
+                qdd: (next - q[k] * 2.0 + prev) / (period * period),
+            }
         })
         .collect()
 }

@@ -45,9 +45,7 @@ impl Differences {
                 &qs[k as usize]
             }
         };
-        (0..(n + extra) as isize)
-            .map(|k| Self::from_history(at(k), at(k - 1), at(k - 2), at(k - 3), period))
-            .collect()
+        (0..(n + extra) as isize).map(|k| Self::from_history(at(k), at(k - 1), at(k - 2), at(k - 3), period)).collect()
     }
 }
 

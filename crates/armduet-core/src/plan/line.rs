@@ -45,8 +45,16 @@ impl StraightLine {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for NaN or infinite input.
-    pub fn new(p0: Vector3<f64>, euler0: Vector3<f64>, p1: Vector3<f64>, euler1: Vector3<f64>, orientation: Orientation) -> Result<Self> {
-        for (name, v) in [("start.position", &p0), ("start.euler", &euler0), ("end.position", &p1), ("end.euler", &euler1)] {
+    pub fn new(
+        p0: Vector3<f64>,
+        euler0: Vector3<f64>,
+        p1: Vector3<f64>,
+        euler1: Vector3<f64>,
+        orientation: Orientation,
+    ) -> Result<Self> {
+        for (name, v) in
+            [("start.position", &p0), ("start.euler", &euler0), ("end.position", &p1), ("end.euler", &euler1)]
+        {
             crate::error::ensure_finite(name, v.as_slice())?;
         }
         let r0 = rotation_from_euler(euler0);
@@ -84,9 +92,7 @@ impl StraightLine {
     pub fn rotation_at(&self, lambda: f64) -> Matrix3<f64> {
         match self.orientation {
             Orientation::Euler => rotation_from_euler(self.euler_at(lambda)),
-            Orientation::Slerp => {
-                nalgebra::Rotation3::new(self.axis_angle * lambda).into_inner() * self.r0
-            }
+            Orientation::Slerp => nalgebra::Rotation3::new(self.axis_angle * lambda).into_inner() * self.r0,
         }
     }
 
@@ -147,7 +153,10 @@ impl<A: Arm + ?Sized> BranchIk<'_, A> {
     pub fn dq_dlambda(&self, lambda: f64, q: &Joints) -> Result<Joints> {
         let j = self.arm.jacobian(q);
         j.lu().solve(&self.line.tangent(lambda)).filter(|v| v.iter().all(|x| x.is_finite())).ok_or_else(|| {
-            Error::Singular { what: "the Jacobian", detail: format!("at lambda = {lambda:.9}, q = {:?} rad", q.as_slice()) }
+            Error::Singular {
+                what: "the Jacobian",
+                detail: format!("at lambda = {lambda:.9}, q = {:?} rad", q.as_slice()),
+            }
         })
     }
 }

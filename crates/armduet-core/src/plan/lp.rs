@@ -80,8 +80,15 @@ impl LinearProgram {
         let slack = |row: &Row, rhs: f64, x: &[f64]| rhs - row.iter().map(|&(j, c)| c * x[j]).sum::<f64>();
         let mut active: Vec<bool> = self.inequalities.iter().map(|(r, b)| slack(r, *b, x0) <= threshold).collect();
         for _round in 0..20 {
-            let mut sub = LinearProgram { n: self.n, objective: self.objective.clone(), bounds: self.bounds.clone(), equalities: self.equalities.clone(), inequalities: Vec::new() };
-            sub.inequalities = self.inequalities.iter().zip(&active).filter(|(_, a)| **a).map(|(r, _)| r.clone()).collect();
+            let mut sub = LinearProgram {
+                n: self.n,
+                objective: self.objective.clone(),
+                bounds: self.bounds.clone(),
+                equalities: self.equalities.clone(),
+                inequalities: Vec::new(),
+            };
+            sub.inequalities =
+                self.inequalities.iter().zip(&active).filter(|(_, a)| **a).map(|(r, _)| r.clone()).collect();
             let out = sub.solve();
             let Outcome::Optimal { x, .. } = &out else { return out };
             let mut added = false;

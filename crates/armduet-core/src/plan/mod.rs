@@ -102,7 +102,10 @@ impl PlanOptions {
     /// [`Error::InvalidParameter`] naming the option.
     pub fn validate(&self) -> Result<()> {
         if !(self.period > 0.0 && self.period.is_finite()) {
-            return Err(Error::InvalidParameter { name: "period".into(), detail: format!("must be a positive number of seconds, got {}", self.period) });
+            return Err(Error::InvalidParameter {
+                name: "period".into(),
+                detail: format!("must be a positive number of seconds, got {}", self.period),
+            });
         }
         // Below 0.1 ms the set-point count of any motion (and the finite
         // differences' 1/T^3) leave the range this planner is built for.
@@ -114,23 +117,36 @@ impl PlanOptions {
         }
         self.limits.smoothness.validate()?;
         self.limits.payload.validate()?;
-        for (name, v) in [("hand_speed", self.limits.hand_speed), ("hand_angular_speed", self.limits.hand_angular_speed)] {
+        for (name, v) in
+            [("hand_speed", self.limits.hand_speed), ("hand_angular_speed", self.limits.hand_angular_speed)]
+        {
             if let Some(v) = v {
                 if !(v > 0.0 && v.is_finite()) {
-                    return Err(Error::InvalidParameter { name: name.into(), detail: format!("must be positive, got {v}") });
+                    return Err(Error::InvalidParameter {
+                        name: name.into(),
+                        detail: format!("must be positive, got {v}"),
+                    });
                 }
             }
         }
         let t = &self.tuning;
-        for (name, v) in [("delta1", t.delta1), ("delta2", t.delta2), ("kd", t.kd), ("rho2_fw", t.rho2_fw), ("rho2_mfw", t.rho2_mfw)] {
+        for (name, v) in
+            [("delta1", t.delta1), ("delta2", t.delta2), ("kd", t.kd), ("rho2_fw", t.rho2_fw), ("rho2_mfw", t.rho2_mfw)]
+        {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(Error::InvalidParameter { name: name.into(), detail: format!("must be finite and >= 0, got {v}") });
+                return Err(Error::InvalidParameter {
+                    name: name.into(),
+                    detail: format!("must be finite and >= 0, got {v}"),
+                });
             }
         }
         if t.rho1_fw >= t.rho2_fw || t.rho1_mfw >= t.rho2_mfw {
             return Err(Error::InvalidParameter {
                 name: "rho1/rho2".into(),
-                detail: format!("rho1 must be below rho2 (FW {} / {}, MFW {} / {})", t.rho1_fw, t.rho2_fw, t.rho1_mfw, t.rho2_mfw),
+                detail: format!(
+                    "rho1 must be below rho2 (FW {} / {}, MFW {} / {})",
+                    t.rho1_fw, t.rho2_fw, t.rho1_mfw, t.rho2_mfw
+                ),
             });
         }
         if t.max_bisections == 0 {
@@ -176,14 +192,23 @@ pub(crate) fn scan<A: Arm + ?Sized>(
     let ranges = arm.joint_ranges();
     let mut q = q_start;
     let mut variation = Joints::zeros();
-    let mut dq_prev = ik.dq_dlambda(0.0, &q).map_err(|e| Error::Path { lambda: 0.0, segment, detail: e.to_string() })?;
+    let mut dq_prev =
+        ik.dq_dlambda(0.0, &q).map_err(|e| Error::Path { lambda: 0.0, segment, detail: e.to_string() })?;
     for j in 1..=samples {
         let lambda = j as f64 / samples as f64;
         let next = ik.q_at(lambda, &q).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
         if let Err(e) = ranges.check(&next) {
-            return Err(Error::Path { lambda, segment, detail: format!("the {config} branch leaves its joint range: {e}") });
+            return Err(Error::Path {
+                lambda,
+                segment,
+                detail: format!("the {config} branch leaves its joint range: {e}"),
+            });
         }
-        let sigma = if singular_values && (j % 4 == 0 || j == samples) { arm.jacobian(&next).singular_values().min() } else { f64::INFINITY };
+        let sigma = if singular_values && (j % 4 == 0 || j == samples) {
+            arm.jacobian(&next).singular_values().min()
+        } else {
+            f64::INFINITY
+        };
         if sigma < SINGULAR_SIGMA {
             return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
         }
@@ -219,12 +244,21 @@ pub(crate) fn scan<A: Arm + ?Sized>(
 /// joint's rest-to-rest time over its total travel.
 fn duration_estimate(scan: &Scan, limits: &PlanLimits) -> f64 {
     let b = &limits.smoothness;
-    (0..6).map(|i| optimal::scurve_time(scan.variation[i], b.velocity[i], b.acceleration[i], b.jerk[i])).fold(0.0, f64::max)
+    (0..6)
+        .map(|i| optimal::scurve_time(scan.variation[i], b.velocity[i], b.acceleration[i], b.jerk[i]))
+        .fold(0.0, f64::max)
 }
 
 /// Scans every segment of a path in turn on one branch, each from the
 /// previous segment's end; returns the scans or the first failure.
-fn scan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], config: Configuration, q0: Joints, samples: usize, singular_values: bool) -> Result<Vec<Scan>> {
+fn scan_path<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    config: Configuration,
+    q0: Joints,
+    samples: usize,
+    singular_values: bool,
+) -> Result<Vec<Scan>> {
     let mut out = Vec::with_capacity(lines.len());
     let mut q = q0;
     for (s, line) in lines.iter().enumerate() {
@@ -245,7 +279,11 @@ fn progress_of(e: &Error) -> (usize, f64) {
 }
 
 /// The start joint vector and configuration, and the scans along the path.
-fn choose_start<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<(Joints, Configuration, Vec<Scan>)> {
+fn choose_start<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+) -> Result<(Joints, Configuration, Vec<Scan>)> {
     let start_pose = lines[0].pose_at(0.0);
     let candidates: Vec<(Joints, Configuration)> = match options.start {
         Start::Joints(q) => {
@@ -266,7 +304,9 @@ fn choose_start<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Plan
             .into_iter()
             .map(|s| (s.q, config))
             .collect(),
-        Start::Auto => arm.ik(&start_pose, &crate::robot::IkQuery::default())?.into_iter().map(|s| (s.q, s.config)).collect(),
+        Start::Auto => {
+            arm.ik(&start_pose, &crate::robot::IkQuery::default())?.into_iter().map(|s| (s.q, s.config)).collect()
+        }
     };
     // Rank the candidates by a coarse scan, then scan the best fully (falling
     // back to the next if the full scan finds a singularity the coarse one missed).
@@ -345,7 +385,10 @@ pub fn plan_line<A: Arm + ?Sized>(arm: &A, line: &StraightLine, options: &PlanOp
 /// Fewer than two poses, or non-finite input.
 pub fn path_through(poses: &[(Vector3<f64>, Vector3<f64>)], orientation: Orientation) -> Result<Vec<StraightLine>> {
     if poses.len() < 2 {
-        return Err(Error::InvalidParameter { name: "path".into(), detail: format!("needs at least two poses, got {}", poses.len()) });
+        return Err(Error::InvalidParameter {
+            name: "path".into(),
+            detail: format!("needs at least two poses, got {}", poses.len()),
+        });
     }
     poses.windows(2).map(|w| StraightLine::new(w[0].0, w[0].1, w[1].0, w[1].1, orientation)).collect()
 }
@@ -462,11 +505,30 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
                         speed_scale: None,
                     });
                 }
-                let feasible = |q: &Joints, h: &History| oracle.differences_feasible(q, &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period));
+                let feasible = |q: &Joints, h: &History| {
+                    oracle.differences_feasible(
+                        q,
+                        &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period),
+                    )
+                };
                 let relaxation_points = match options.relaxation {
                     Relaxation::Printed => Some(relax::printed(&history, options.period, &options.limits.smoothness)),
-                    Relaxation::Stop => relax::stop(&history, &sc.q_end, options.period, &options.limits.smoothness, &feasible, options.max_periods),
-                    Relaxation::Spline => relax::spline(&history, &sc.q_end, options.period, &options.limits.smoothness, &feasible, options.max_periods),
+                    Relaxation::Stop => relax::stop(
+                        &history,
+                        &sc.q_end,
+                        options.period,
+                        &options.limits.smoothness,
+                        &feasible,
+                        options.max_periods,
+                    ),
+                    Relaxation::Spline => relax::spline(
+                        &history,
+                        &sc.q_end,
+                        options.period,
+                        &options.limits.smoothness,
+                        &feasible,
+                        options.max_periods,
+                    ),
                 };
                 let Some(relaxation_points) = relaxation_points else {
                     return Err(Error::Infeasible {
@@ -493,9 +555,15 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
                         })
                         .collect()
                 };
-                let Some((lambdas, qs, stats)) = optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods, &shape) else {
+                let Some((lambdas, qs, stats)) =
+                    optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods, &shape)
+                else {
                     return Err(Error::Infeasible {
-                        detail: format!("segment {}: no on-line trajectory within {} periods", s + 1, options.max_periods),
+                        detail: format!(
+                            "segment {}: no on-line trajectory within {} periods",
+                            s + 1,
+                            options.max_periods
+                        ),
                         speed_scale: None,
                     });
                 };
@@ -516,7 +584,14 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
         ));
         q_start = sc.q_end;
         if (end - sc.q_end).norm() > 1e-9 && options.relaxation != Relaxation::Printed {
-            return Err(Error::Infeasible { detail: format!("segment {} ended {:.3e} rad from its final joint vector", s + 1, (end - sc.q_end).norm()), speed_scale: None });
+            return Err(Error::Infeasible {
+                detail: format!(
+                    "segment {} ended {:.3e} rad from its final joint vector",
+                    s + 1,
+                    (end - sc.q_end).norm()
+                ),
+                speed_scale: None,
+            });
         }
     }
     let checks = checks_for(options, lines, traj.off_path());

@@ -245,7 +245,14 @@ fn solve_k<A: Arm + ?Sized>(
 
 /// Torque rows: tau_k linearised in lambda_k, lambda_{k-1}, lambda_{k-2}
 /// through q = qbar + g dlambda, by forward differences of inverse dynamics.
-fn add_torque_rows<A: Arm + ?Sized>(o: &Oracle<'_, A>, lp: &mut LinearProgram, lambdas: &[f64], qs: &[Joints], grads: &[Joints], tv: usize) {
+fn add_torque_rows<A: Arm + ?Sized>(
+    o: &Oracle<'_, A>,
+    lp: &mut LinearProgram,
+    lambdas: &[f64],
+    qs: &[Joints],
+    grads: &[Joints],
+    tv: usize,
+) {
     let t = o.period;
     let k_total = lambdas.len() - 1;
     let env = *o.arm.torque_envelope();
@@ -290,7 +297,8 @@ fn add_torque_rows<A: Arm + ?Sized>(o: &Oracle<'_, A>, lp: &mut LinearProgram, l
             // tau <= peak; tau <= stall - s qd; tau >= -peak; tau >= -stall - s qd (normalised by peak).
             // sign tau + c_v qd <= cap:
             // tau <= peak; tau + s qd <= stall; -tau <= peak; -tau - s qd <= stall.
-            let lines: [(f64, f64, f64); 4] = [(1.0, 0.0, p), (1.0, s, env.stall[i]), (-1.0, 0.0, p), (-1.0, -s, env.stall[i])];
+            let lines: [(f64, f64, f64); 4] =
+                [(1.0, 0.0, p), (1.0, s, env.stall[i]), (-1.0, 0.0, p), (-1.0, -s, env.stall[i])];
             for &(sign, c_v, cap) in &lines {
                 let value = sign * tau[i] + c_v * qd[i];
                 let mut row: Row = dtau.iter().map(|(v, dt, dq)| (*v, (sign * dt[i] + c_v * dq[i]) / p)).collect();

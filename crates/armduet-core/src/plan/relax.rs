@@ -125,7 +125,17 @@ pub fn stop(
     let try_m = |m: usize| -> Option<Vec<Joints>> {
         let mut cols = Vec::with_capacity(6);
         for i in 0..6 {
-            cols.push(stop_joint(history[0][i], v0[i], a0[i], target[i], m, t, bounds.velocity[i], bounds.acceleration[i], bounds.jerk[i])?);
+            cols.push(stop_joint(
+                history[0][i],
+                v0[i],
+                a0[i],
+                target[i],
+                m,
+                t,
+                bounds.velocity[i],
+                bounds.acceleration[i],
+                bounds.jerk[i],
+            )?);
         }
         let points: Vec<Joints> = (0..m).map(|j| Joints::from_fn(|i, _| cols[i][j])).collect();
         passes(history, &points, target, feasible).then_some(points)
@@ -211,7 +221,10 @@ impl Spline3 {
         let h = self.h;
         let (y0, y1, m0, m1) = (self.y[j], self.y[j + 1], self.m[j], self.m[j + 1]);
         let u = h - s;
-        m0 * u * u * u / (6.0 * h) + m1 * s * s * s / (6.0 * h) + (y0 / h - m0 * h / 6.0) * u + (y1 / h - m1 * h / 6.0) * s
+        m0 * u * u * u / (6.0 * h)
+            + m1 * s * s * s / (6.0 * h)
+            + (y0 / h - m0 * h / 6.0) * u
+            + (y1 / h - m1 * h / 6.0) * s
     }
 }
 

@@ -25,7 +25,13 @@ pub struct PlanLimits {
 impl PlanLimits {
     /// Table 6.2 bounds, torque bounds off: the thesis's own setting.
     pub fn thesis() -> Self {
-        Self { smoothness: SmoothnessBounds::table_6_2(), torque: false, payload: Payload::none(), hand_speed: None, hand_angular_speed: None }
+        Self {
+            smoothness: SmoothnessBounds::table_6_2(),
+            torque: false,
+            payload: Payload::none(),
+            hand_speed: None,
+            hand_angular_speed: None,
+        }
     }
 }
 
@@ -53,7 +59,13 @@ pub(crate) struct Oracle<'a, A: Arm + ?Sized> {
 }
 
 impl<'a, A: Arm + ?Sized> Oracle<'a, A> {
-    pub(crate) fn new(arm: &'a A, line: &'a StraightLine, config: Configuration, period: f64, limits: &'a PlanLimits) -> Self {
+    pub(crate) fn new(
+        arm: &'a A,
+        line: &'a StraightLine,
+        config: Configuration,
+        period: f64,
+        limits: &'a PlanLimits,
+    ) -> Self {
         Self { arm, ik: BranchIk { arm, line, config }, line, period, limits }
     }
 
@@ -115,7 +127,11 @@ impl<'a, A: Arm + ?Sized> Oracle<'a, A> {
                 ("jerk", d.jerk[i], b.jerk[i], "rad/s^3"),
             ] {
                 if value.abs() > limit {
-                    out.push(format!("joint {} {name} {value:.4} {unit} beyond +-{limit:.4} by {:.3e}", i + 1, value.abs() - limit));
+                    out.push(format!(
+                        "joint {} {name} {value:.4} {unit} beyond +-{limit:.4} by {:.3e}",
+                        i + 1,
+                        value.abs() - limit
+                    ));
                 }
             }
         }

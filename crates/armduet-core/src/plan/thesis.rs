@@ -48,7 +48,17 @@ pub struct Tuning {
 
 impl Default for Tuning {
     fn default() -> Self {
-        Self { rho1_fw: 1.0, rho2_fw: 2.0, rho1_mfw: 0.0, rho2_mfw: 1.0, delta1: 1e-6, delta2: 1e-4, kd: 0.01, max_bisections: 14, strict_estimate: false }
+        Self {
+            rho1_fw: 1.0,
+            rho2_fw: 2.0,
+            rho1_mfw: 0.0,
+            rho2_mfw: 1.0,
+            delta1: 1e-6,
+            delta2: 1e-4,
+            kd: 0.01,
+            max_bisections: 14,
+            strict_estimate: false,
+        }
     }
 }
 
@@ -374,7 +384,13 @@ pub struct Candidate {
 
 /// The full Chapter 3 procedure on one line, from rest at q0 to rest at q1:
 /// FW and BW, then BR and MFW, or ESLT when a pass fails.
-pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>, tuning: &Tuning, q0: Joints, q1: Joints) -> ThesisPlan {
+pub(crate) fn plan<A: Arm + ?Sized>(
+    o: &Oracle<'_, A>,
+    backward: &Oracle<'_, A>,
+    tuning: &Tuning,
+    q0: Joints,
+    q1: Joints,
+) -> ThesisPlan {
     let fw = forward(o, tuning, 0.0, q0);
     let mut passes = vec![format!("FW from lambda 0: {} points, {:?}", fw.points.len(), fw.end)];
     let forward_points = fw.points.len() + 1;
@@ -392,8 +408,12 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>,
         passes.push(format!("BW from lambda 1: {} points, {:?}", bw.points.len(), bw.end));
         out.backward_points = Some(bw.points.len() + 1);
         if bw.end == PassEnd::Completed {
-            let all: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: 0.0, q: q0, bisections: 0 }).chain(fw.points.iter().copied()).collect();
-            let back: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: 0.0, q: q1, bisections: 0 }).chain(bw.points.iter().copied()).collect();
+            let all: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: 0.0, q: q0, bisections: 0 })
+                .chain(fw.points.iter().copied())
+                .collect();
+            let back: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: 0.0, q: q1, bisections: 0 })
+                .chain(bw.points.iter().copied())
+                .collect();
             let s0 = br1(o, tuning, &all, &back);
             let (best, candidates) = br(o, tuning, &all, s0, 0);
             out.candidates = candidates;
@@ -416,7 +436,9 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>,
     for _round in 0..1000 {
         // ESLT1 / ESLT2: a completed FW gets a break point from BR.
         let base_len = out.points.len();
-        let all: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda, q: history[0], bisections: 0 }).chain(pass.points.iter().copied()).collect();
+        let all: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda, q: history[0], bisections: 0 })
+            .chain(pass.points.iter().copied())
+            .collect();
         let hist_at = |idx: usize, prior: &History| -> History {
             // History at all[idx] with the points before this pass in `prior`.
             let mut h = *prior;
@@ -432,7 +454,11 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>,
             out.candidates = cands;
         }
         if let Some((s, dec)) = best {
-            passes.push(format!("ESLT: FW portion to set point {}, MFW completes ({} points)", base_len + s, dec.points.len()));
+            passes.push(format!(
+                "ESLT: FW portion to set point {}, MFW completes ({} points)",
+                base_len + s,
+                dec.points.len()
+            ));
             out.points.extend(all[1..=s].iter().map(|p| (*p, true)));
             out.break_points.push(base_len + s);
             out.points.extend(dec.points.iter().map(|p| (*p, false)));
@@ -451,7 +477,12 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>,
             h_end = hist_at(start_s, &prior);
             dec = decelerate(o, tuning, all[start_s].lambda, h_end);
         }
-        passes.push(format!("ESLT3: MFW from set point {} ends {:?} after {} points", base_len + start_s, dec.end, dec.points.len()));
+        passes.push(format!(
+            "ESLT3: MFW from set point {} ends {:?} after {} points",
+            base_len + start_s,
+            dec.end,
+            dec.points.len()
+        ));
         out.points.extend(all[1..=start_s].iter().map(|p| (*p, true)));
         out.break_points.push(base_len + start_s);
         out.points.extend(dec.points.iter().map(|p| (*p, false)));
@@ -461,7 +492,8 @@ pub(crate) fn plan<A: Arm + ?Sized>(o: &Oracle<'_, A>, backward: &Oracle<'_, A>,
         }
         history = h;
         lambda = dec.points.last().map_or(all[start_s].lambda, |p| p.lambda);
-        if !matches!(dec.end, PassEnd::Stalled | PassEnd::Completed) || dec.points.is_empty() && pass.points.is_empty() {
+        if !matches!(dec.end, PassEnd::Stalled | PassEnd::Completed) || dec.points.is_empty() && pass.points.is_empty()
+        {
             passes.push("ESLT: no progress possible; the line has no trajectory within these bounds".into());
             break;
         }
@@ -497,7 +529,13 @@ fn br1<A: Arm + ?Sized>(o: &Oracle<'_, A>, tuning: &Tuning, fw: &[SearchPoint], 
 
 /// BR2-BR4 from s0 on a pass that started at rest; returns the best break point
 /// and its MFW pass, and every candidate tried.
-fn br<A: Arm + ?Sized>(o: &Oracle<'_, A>, tuning: &Tuning, all: &[SearchPoint], s0: usize, base: usize) -> (Option<(usize, Pass)>, Vec<Candidate>) {
+fn br<A: Arm + ?Sized>(
+    o: &Oracle<'_, A>,
+    tuning: &Tuning,
+    all: &[SearchPoint],
+    s0: usize,
+    base: usize,
+) -> (Option<(usize, Pass)>, Vec<Candidate>) {
     br_from(o, tuning, all, s0, base, &at_rest(all[0].q))
 }
 

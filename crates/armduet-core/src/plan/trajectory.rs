@@ -283,8 +283,10 @@ impl Builder {
         };
         if options.method == Method::Optimal {
             // Break points of the optimal plan: where the progress stops accelerating.
-            out.summary.break_points =
-                (1..n).filter(|&k| self.phase[k - 1] == Phase::Acceleration && self.phase[k] == Phase::Deceleration).map(|k| k - 1).collect();
+            out.summary.break_points = (1..n)
+                .filter(|&k| self.phase[k - 1] == Phase::Acceleration && self.phase[k] == Phase::Deceleration)
+                .map(|k| k - 1)
+                .collect();
         }
         for k in 0..n {
             let q = &self.q[k];
@@ -311,7 +313,17 @@ impl Builder {
 }
 
 /// Tables 6.3 / 6.4 quantities of a final search point with joint history `h`.
-fn final_point<A: Arm + ?Sized>(arm: &A, line: &StraightLine, h: &History, period: f64, bounds: &SmoothnessBounds, break_point: usize, reachable: bool, k: usize, lambda: f64) -> FinalSearchPoint {
+fn final_point<A: Arm + ?Sized>(
+    arm: &A,
+    line: &StraightLine,
+    h: &History,
+    period: f64,
+    bounds: &SmoothnessBounds,
+    break_point: usize,
+    reachable: bool,
+    k: usize,
+    lambda: f64,
+) -> FinalSearchPoint {
     let t = period;
     let qd = (h[0] - h[1]) / t;
     let qdd = (h[0] - h[1] * 2.0 + h[2]) / (t * t);
@@ -363,11 +375,26 @@ pub(crate) fn thesis_report<A: Arm + ?Sized>(
     let bounds = &options.limits.smoothness;
     let k_g = plan.points.len();
     let lambda_g = plan.points.last().map_or(0.0, |p| p.0.lambda);
-    let chosen = plan.break_points.last().map(|&b| final_point(arm, line, history, options.period, bounds, base + b, true, base + k_g, lambda_g));
+    let chosen = plan
+        .break_points
+        .last()
+        .map(|&b| final_point(arm, line, history, options.period, bounds, base + b, true, base + k_g, lambda_g));
     let candidates = plan
         .candidates
         .iter()
-        .map(|c| final_point(arm, line, &c.history, options.period, bounds, base + c.break_point, c.reachable, base + c.final_k, c.final_lambda))
+        .map(|c| {
+            final_point(
+                arm,
+                line,
+                &c.history,
+                options.period,
+                bounds,
+                base + c.break_point,
+                c.reachable,
+                base + c.final_k,
+                c.final_lambda,
+            )
+        })
         .collect();
     ThesisReport {
         forward_points: plan.forward_points,

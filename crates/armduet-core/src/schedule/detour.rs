@@ -98,7 +98,14 @@ fn invert(f: impl Fn(f64) -> f64, target: f64, scale: f64) -> Option<f64> {
 /// [`Error::Conflict`] when the construction has no C2: the lines l1 and l2
 /// do not meet on the far side of A2B2 (they are parallel or diverge), or
 /// an end of robot 2's path lies within `radius` of robot 1's path.
-pub fn detour_geometry(a1: &Vector3<f64>, b1: &Vector3<f64>, a2: &Vector3<f64>, b2: &Vector3<f64>, radius: f64, side: f64) -> Result<DetourGeometry> {
+pub fn detour_geometry(
+    a1: &Vector3<f64>,
+    b1: &Vector3<f64>,
+    a2: &Vector3<f64>,
+    b2: &Vector3<f64>,
+    radius: f64,
+    side: f64,
+) -> Result<DetourGeometry> {
     let (l1, l2, dist) = segment_closest(a1, b1, a2, b2);
     let k1 = a1 + (b1 - a1) * l1;
     let k2 = a2 + (b2 - a2) * l2;

@@ -95,7 +95,15 @@ pub struct Rules {
 
 impl Default for Rules {
     fn default() -> Self {
-        Self { may_retime: true, may_change_path: false, max_start_delay: None, deadline: None, max_segments: 3, bisections: 6, detour_allowance: 0.02 }
+        Self {
+            may_retime: true,
+            may_change_path: false,
+            max_start_delay: None,
+            deadline: None,
+            max_segments: 3,
+            bisections: 6,
+            detour_allowance: 0.02,
+        }
     }
 }
 
@@ -114,18 +122,33 @@ impl Rules {
         for (name, v) in [("max_start_delay", self.max_start_delay), ("deadline", self.deadline)] {
             if let Some(v) = v {
                 if !v.is_finite() || (name == "max_start_delay" && v < 0.0) {
-                    return Err(Error::InvalidParameter { name: name.into(), detail: format!("must be finite{} (s), got {v}", if name == "deadline" { "" } else { " and >= 0" }) });
+                    return Err(Error::InvalidParameter {
+                        name: name.into(),
+                        detail: format!(
+                            "must be finite{} (s), got {v}",
+                            if name == "deadline" { "" } else { " and >= 0" }
+                        ),
+                    });
                 }
             }
         }
         if self.max_segments == 0 || self.max_segments > 64 {
-            return Err(Error::InvalidParameter { name: "max_segments".into(), detail: format!("δ4 must be 1 to 64, got {}", self.max_segments) });
+            return Err(Error::InvalidParameter {
+                name: "max_segments".into(),
+                detail: format!("δ4 must be 1 to 64, got {}", self.max_segments),
+            });
         }
         if !(self.detour_allowance > 0.0 && self.detour_allowance.is_finite()) {
-            return Err(Error::InvalidParameter { name: "detour_allowance".into(), detail: format!("must be a positive length (m), got {}", self.detour_allowance) });
+            return Err(Error::InvalidParameter {
+                name: "detour_allowance".into(),
+                detail: format!("must be a positive length (m), got {}", self.detour_allowance),
+            });
         }
         if self.bisections == 0 || self.bisections > 60 {
-            return Err(Error::InvalidParameter { name: "bisections".into(), detail: format!("δ5 must be 1 to 60, got {}", self.bisections) });
+            return Err(Error::InvalidParameter {
+                name: "bisections".into(),
+                detail: format!("δ5 must be 1 to 60, got {}", self.bisections),
+            });
         }
         Ok(())
     }
@@ -187,8 +210,20 @@ impl Strategy {
                     Wait::CollisionStart => "_wait_at_ls",
                 }
             ),
-            Strategy::Detour { mirrored } => if *mirrored { "detour_c2_mirrored".into() } else { "detour_c2".into() },
-            Strategy::PathModification { mirrored } => if *mirrored { "path_modification_mirrored".into() } else { "path_modification".into() },
+            Strategy::Detour { mirrored } => {
+                if *mirrored {
+                    "detour_c2_mirrored".into()
+                } else {
+                    "detour_c2".into()
+                }
+            }
+            Strategy::PathModification { mirrored } => {
+                if *mirrored {
+                    "path_modification_mirrored".into()
+                } else {
+                    "path_modification".into()
+                }
+            }
             Strategy::AroundSettled => "around_settled_robot".into(),
         }
     }
@@ -414,18 +449,32 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
     }
 
     fn assess(&self, s: &Sampled, start: f64) -> Result<Assessment> {
-        self.occupancy.assess(&Motion { centres: &s.centres, lengths: &s.lengths, start, period: self.period, deviation: s.deviation })
+        self.occupancy.assess(&Motion {
+            centres: &s.centres,
+            lengths: &s.lengths,
+            start,
+            period: self.period,
+            deviation: s.deviation,
+        })
     }
 
     /// The smallest number of periods of waiting — at the start (`rest_at`
     /// None) or after set point `rest_at` — that makes the motion clear.
-    fn smallest_wait(&self, s: &Sampled, rest_at: Option<usize>) -> Result<std::result::Result<(usize, Assessment), Assessment>> {
+    fn smallest_wait(
+        &self,
+        s: &Sampled,
+        rest_at: Option<usize>,
+    ) -> Result<std::result::Result<(usize, Assessment), Assessment>> {
         let mut last = None;
         for n in 0..=self.max_delay {
             let a = match rest_at {
                 None => self.assess(s, self.mover.start_time + n as f64 * self.period)?,
                 Some(at) => {
-                    let shifted = Sampled { centres: with_rest(&s.centres, at, n), lengths: with_rest(&s.lengths, at, n), deviation: s.deviation };
+                    let shifted = Sampled {
+                        centres: with_rest(&s.centres, at, n),
+                        lengths: with_rest(&s.lengths, at, n),
+                        deviation: s.deviation,
+                    };
                     self.assess(&shifted, self.mover.start_time)?
                 }
             };
@@ -459,11 +508,14 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
         let arrival = start_time + trajectory.summary.duration;
         let mut problems = Vec::new();
         if !trajectory.summary.verification.passed() {
-            problems.push(format!("the verifier found {} violations", trajectory.summary.verification.violations.len()));
+            problems
+                .push(format!("the verifier found {} violations", trajectory.summary.verification.violations.len()));
         }
         if let Some(allow) = self.rules.max_start_delay {
             if start_delay > allow + 1e-9 {
-                problems.push(format!("needs a start delay of {start_delay:.2} s, more than the allowed Δk_allow = {allow:.2} s"));
+                problems.push(format!(
+                    "needs a start delay of {start_delay:.2} s, more than the allowed Δk_allow = {allow:.2} s"
+                ));
             }
         }
         if let Some(deadline) = self.deadline {
@@ -486,7 +538,13 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
 
     /// The least wait of the given kind (none, at the start, or at the rest
     /// point `rest_at`) that makes `traj` clear, as a judged alternative.
-    fn timed(&self, traj: &Trajectory, wait: Wait, rest_at: Option<usize>, via: Option<(Vector3<f64>, f64)>) -> Result<std::result::Result<Planned, String>> {
+    fn timed(
+        &self,
+        traj: &Trajectory,
+        wait: Wait,
+        rest_at: Option<usize>,
+        via: Option<(Vector3<f64>, f64)>,
+    ) -> Result<std::result::Result<Planned, String>> {
         let s = sampled(&self.mover.base, traj)?;
         let found = match wait {
             Wait::None => {
@@ -494,7 +552,11 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
                 if a.clear {
                     Ok((0, a))
                 } else {
-                    return Ok(Err(format!("still collides (margin {:.1} mm from {:.2} s)", a.margin * 1e3, a.first_contact.unwrap_or(f64::NAN))));
+                    return Ok(Err(format!(
+                        "still collides (margin {:.1} mm from {:.2} s)",
+                        a.margin * 1e3,
+                        a.first_contact.unwrap_or(f64::NAN)
+                    )));
                 }
             }
             Wait::Start => self.smallest_wait(&s, None)?,
@@ -532,7 +594,11 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
 ///
 /// # Errors
 /// Invalid rules or geometry (not the absence of a solution).
-pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occupancy, rules: &Rules) -> Result<Resolution> {
+pub fn resolve<A: Arm + Sync + ?Sized>(
+    mover: &Mover<'_, A>,
+    occupancy: &dyn Occupancy,
+    rules: &Rules,
+) -> Result<Resolution> {
     rules.validate()?;
     let original = mover.original;
     if original.is_empty() {
@@ -554,7 +620,8 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
     // Waits are searched period by period up to the obstacle's settling
     // time, and never beyond MAX_WAIT_PERIODS (a typed "no wait of up to ..."
     // answer then, not an endless search).
-    let max_delay = (((settle - mover.start_time) / period).ceil().max(0.0) + 2.0).min(MAX_WAIT_PERIODS as f64) as usize;
+    let max_delay =
+        (((settle - mover.start_time) / period).ceil().max(0.0) + 2.0).min(MAX_WAIT_PERIODS as f64) as usize;
     let mut options = mover.options.clone();
     // The robot stands at its original start: keep its joint vector.
     options.start = Start::Joints(original.q[0]);
@@ -566,11 +633,19 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
 
     let base_sampled = sampled(&mover.base, original)?;
     let first = ctx.assess(&base_sampled, mover.start_time)?;
-    let mut candidates = vec![Candidate { strategy: Strategy::Original, outcome: Ok(ctx.finish(original.clone(), 0, None, None, first.clone())) }];
+    let mut candidates = vec![Candidate {
+        strategy: Strategy::Original,
+        outcome: Ok(ctx.finish(original.clone(), 0, None, None, first.clone())),
+    }];
     if first.clear {
         // No conflict; the plan as it is must still meet the rules (a deadline).
         let original_ok = candidates[0].outcome.as_ref().is_ok_and(|p| p.admissible);
-        let reason = candidates[0].outcome.as_ref().ok().and_then(|p| p.inadmissible.clone()).map(|why| format!("no conflict, but the plan itself {why}"));
+        let reason = candidates[0]
+            .outcome
+            .as_ref()
+            .ok()
+            .and_then(|p| p.inadmissible.clone())
+            .map(|why| format!("no conflict, but the plan itself {why}"));
         return Ok(Resolution {
             case,
             conflict: false,
@@ -585,7 +660,8 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
 
     // The path in the world and the window the original curve meets first.
     let waypoints = waypoints_of(&original.segments);
-    let world: Vec<Vector3<f64>> = waypoints.iter().map(|(p, _)| mover.base.rotation * p + mover.base.position).collect();
+    let world: Vec<Vector3<f64>> =
+        waypoints.iter().map(|(p, _)| mover.base.rotation * p + mover.base.position).collect();
     let polyline = Polyline::new(dedup(&world))?;
     let windows = occupancy.windows(&polyline, period, base_sampled.deviation)?;
     let window = first_window(&windows, &base_sampled.lengths, mover.start_time, period);
@@ -594,19 +670,35 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
         Some(w) => {
             // k_1: the last instant the original curve is short of l_s (the
             // box is closed, so reaching l_s at k_e would still touch it).
-            let reach = base_sampled.lengths.iter().position(|&s| s >= w.length_start).unwrap_or(base_sampled.lengths.len() - 1);
+            let reach = base_sampled
+                .lengths
+                .iter()
+                .position(|&s| s >= w.length_start)
+                .unwrap_or(base_sampled.lengths.len() - 1);
             let t1 = mover.start_time + (reach as f64 - 1.0) * period;
             // Stop 1 mm short of l_s. Below L_S_ZERO the window starts at the
             // start of the path for practical purposes: l_s = 0 in Section 4.4.1.
             let stop = w.length_start - 1e-3;
-            (Some((w.t_end - t1).max(0.0)), if w.length_start >= L_S_ZERO && stop < total - 1e-3 { Some(stop) } else { None })
+            (
+                Some((w.t_end - t1).max(0.0)),
+                if w.length_start >= L_S_ZERO && stop < total - 1e-3 { Some(stop) } else { None },
+            )
         }
         None => (None, None),
     };
 
     if case == Case::Four {
         let reason = "case 4: this robot may change neither its arrival time nor its path, so it cannot yield; the other robot must".to_string();
-        return Ok(Resolution { case, conflict: true, window, window_delay, candidates, chosen: None, reason: Some(reason), geometry: None });
+        return Ok(Resolution {
+            case,
+            conflict: true,
+            window,
+            window_delay,
+            candidates,
+            chosen: None,
+            reason: Some(reason),
+            geometry: None,
+        });
     }
 
     // Time scheduling: in cases 1 and 2, and in case 3 when its deadline
@@ -629,7 +721,10 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
             });
         } else if timing {
             // OM1: the original plan, later.
-            out.push(Candidate { strategy: Strategy::DelayAtStart, outcome: ctx.timed(original, Wait::Start, None, None)? });
+            out.push(Candidate {
+                strategy: Strategy::DelayAtStart,
+                outcome: ctx.timed(original, Wait::Start, None, None)?,
+            });
             // Procedure TS (and OM2, OM3): l_s in i segments, i = 1 .. δ4.
             match l_stop {
                 None => out.push(Candidate {
@@ -747,7 +842,16 @@ pub fn resolve<A: Arm + Sync + ?Sized>(mover: &Mover<'_, A>, occupancy: &dyn Occ
     } else {
         None
     };
-    Ok(Resolution { case, conflict: true, window, window_delay, candidates, chosen: chosen.map(|c| c.0), reason, geometry })
+    Ok(Resolution {
+        case,
+        conflict: true,
+        window,
+        window_delay,
+        candidates,
+        chosen: chosen.map(|c| c.0),
+        reason,
+        geometry,
+    })
 }
 
 fn dedup(points: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
@@ -765,7 +869,12 @@ fn dedup(points: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
 fn first_window(windows: &[Window], lengths: &[f64], start: f64, period: f64) -> Option<Window> {
     let mut best: Option<(f64, Window)> = None;
     for w in windows {
-        let hit = lengths.iter().enumerate().map(|(k, &s)| (start + k as f64 * period, s)).find(|&(t, s)| w.contains(t, s)).map(|(t, _)| t);
+        let hit = lengths
+            .iter()
+            .enumerate()
+            .map(|(k, &s)| (start + k as f64 * period, s))
+            .find(|&(t, s)| w.contains(t, s))
+            .map(|(t, _)| t);
         if let Some(t) = hit {
             if best.is_none_or(|(bt, _)| t < bt) {
                 best = Some((t, *w));
@@ -839,7 +948,10 @@ fn modify_path<A: Arm + Sync + ?Sized>(
         let mut out = vec![Candidate { strategy, outcome }];
         // Procedure PM (category 3): the smallest Δd in (0, d_act] whose
         // required start delay is within Δk_allow (and the deadline).
-        out.push(Candidate { strategy: Strategy::PathModification { mirrored: side < 0.0 }, outcome: procedure_pm(ctx, &g, &through)? });
+        out.push(Candidate {
+            strategy: Strategy::PathModification { mirrored: side < 0.0 },
+            outcome: procedure_pm(ctx, &g, &through)?,
+        });
         Ok((out, Some(g)))
     };
     let results: Vec<Result<(Vec<Candidate>, Option<DetourGeometry>)>> = std::thread::scope(|scope| {
@@ -859,7 +971,11 @@ fn modify_path<A: Arm + Sync + ?Sized>(
 
 /// Via points of Section 4.2 around the obstacle's settled sphere, on the
 /// mover's segment nearest to it, then the least start delay.
-fn around_settled<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, world: &[Vector3<f64>], base: &Sampled) -> Result<std::result::Result<Planned, String>> {
+fn around_settled<A: Arm + ?Sized>(
+    ctx: &Context<'_, '_, A>,
+    world: &[Vector3<f64>],
+    base: &Sampled,
+) -> Result<std::result::Result<Planned, String>> {
     let Some(centre) = ctx.occupancy.settled_centre() else {
         return Ok(Err("the obstacle has no settled position".into()));
     };
@@ -871,7 +987,13 @@ fn around_settled<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, world: &[Vector3<f6
             da.total_cmp(&db)
         })
         .unwrap_or(0);
-    let problem = StationaryProblem { start: world[seg], end: world[seg + 1], centre, radius_sum: ctx.occupancy.detour_radius() + base.deviation + CONSTRUCTION_PAD, side: None };
+    let problem = StationaryProblem {
+        start: world[seg],
+        end: world[seg + 1],
+        centre,
+        radius_sum: ctx.occupancy.detour_radius() + base.deviation + CONSTRUCTION_PAD,
+        side: None,
+    };
     let detour = match problem.detour(Measure::PathDeviation, ctx.rules.detour_allowance) {
         Ok(d) => d,
         Err(e) => return Ok(Err(format!("no detour around the settled sphere at {:?} m: {e}", round3(&centre)))),
@@ -885,7 +1007,8 @@ fn around_settled<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, world: &[Vector3<f6
     let inner = &detour.points[1..detour.points.len() - 1];
     for (i, p) in inner.iter().enumerate() {
         // Orientation as on the original line at the point's projection.
-        let lam = ((p - world[seg]).dot(&(world[seg + 1] - world[seg])) / (world[seg + 1] - world[seg]).norm_squared()).clamp(0.0, 1.0);
+        let lam = ((p - world[seg]).dot(&(world[seg + 1] - world[seg])) / (world[seg + 1] - world[seg]).norm_squared())
+            .clamp(0.0, 1.0);
         wps.insert(seg + 1 + i, (inv * (p - ctx.mover.base.position), line.euler_at(lam)));
     }
     let deviation = inner.iter().map(|p| point_segment(p, &world[seg], &world[seg + 1]).0).fold(0.0, f64::max);
@@ -941,7 +1064,11 @@ fn procedure_pm<A: Arm + ?Sized>(
                     if ok && best.as_ref().is_none_or(|b| delta_d < b.via.map_or(f64::INFINITY, |v| v.1)) {
                         best = Some(p);
                     } else if !ok {
-                        last_failure = format!("Δd = {:.1} mm: {}", delta_d * 1e3, p.inadmissible.unwrap_or_else(|| format!("needs {:.2} s of delay", p.start_delay)));
+                        last_failure = format!(
+                            "Δd = {:.1} mm: {}",
+                            delta_d * 1e3,
+                            p.inadmissible.unwrap_or_else(|| format!("needs {:.2} s of delay", p.start_delay))
+                        );
                     }
                     Some(ok)
                 }
@@ -951,5 +1078,10 @@ fn procedure_pm<A: Arm + ?Sized>(
         let step = g.d_act / 2f64.powi(i as i32 + 1);
         delta_d = if acceptable.unwrap_or(true) { delta_d - step } else { delta_d + step };
     }
-    Ok(best.ok_or_else(|| format!("Procedure PM found no deviation within Δk_allow in {} steps (last: {last_failure})", ctx.rules.bisections)))
+    Ok(best.ok_or_else(|| {
+        format!(
+            "Procedure PM found no deviation within Δk_allow in {} steps (last: {last_failure})",
+            ctx.rules.bisections
+        )
+    }))
 }

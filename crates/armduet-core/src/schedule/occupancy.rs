@@ -116,8 +116,20 @@ impl MovingRobot {
     /// # Errors
     /// [`Error::InvalidParameter`] for a radius that is not positive or a
     /// negative deviation or clearance.
-    pub fn new(track: Track, path: Polyline, radius: f64, deviation: f64, mover_radius: f64, clearance: f64) -> Result<Self> {
-        for (name, v, positive) in [("radius", radius, true), ("mover_radius", mover_radius, true), ("deviation", deviation, false), ("clearance", clearance, false)] {
+    pub fn new(
+        track: Track,
+        path: Polyline,
+        radius: f64,
+        deviation: f64,
+        mover_radius: f64,
+        clearance: f64,
+    ) -> Result<Self> {
+        for (name, v, positive) in [
+            ("radius", radius, true),
+            ("mover_radius", mover_radius, true),
+            ("deviation", deviation, false),
+            ("clearance", clearance, false),
+        ] {
             if !v.is_finite() || v < 0.0 || (positive && v == 0.0) {
                 return Err(Error::InvalidParameter {
                     name: name.into(),
@@ -178,11 +190,13 @@ impl Occupancy for MovingRobot {
 
     fn assess(&self, motion: &Motion<'_>) -> Result<Assessment> {
         let mover = Track::new(motion.centres.to_vec(), motion.period, motion.start)?;
-        let swept = detect_swept(&self.track, &mover, self.radius, self.mover_radius, self.deviation, motion.deviation)?;
+        let swept =
+            detect_swept(&self.track, &mover, self.radius, self.mover_radius, self.deviation, motion.deviation)?;
         let margin = swept.min_margin - self.clearance;
         // Swept contacts are below r1 + r2 + deviations; the clearance is
         // demanded on top, so a positive margin below it also fails.
-        let first_contact = swept.contacts.first().map(|c| c.start).or(if margin < 0.0 { Some(swept.min_distance_time) } else { None });
+        let first_contact =
+            swept.contacts.first().map(|c| c.start).or(if margin < 0.0 { Some(swept.min_distance_time) } else { None });
         Ok(Assessment { clear: margin >= 0.0, margin, first_contact, swept: Some(swept) })
     }
 
@@ -220,7 +234,10 @@ impl AssumedWindows {
     /// empty box (start after end).
     pub fn new(windows: Vec<Window>) -> Result<Self> {
         if windows.is_empty() {
-            return Err(Error::InvalidParameter { name: "windows".into(), detail: "is empty; give at least one collision window".into() });
+            return Err(Error::InvalidParameter {
+                name: "windows".into(),
+                detail: "is empty; give at least one collision window".into(),
+            });
         }
         for (i, w) in windows.iter().enumerate() {
             let finite = [w.t_start, w.t_end, w.length_start, w.length_end].iter().all(|v| v.is_finite());
