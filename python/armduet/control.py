@@ -381,9 +381,9 @@ def run_scenario(
 
     Raises :class:`armduet.ConflictError` when the plans collide and no
     resolution exists under the scenario's rules."""
-    from armduet import resolution, workcell
+    from armduet import resolution, scenario
 
-    cell = workcell.load_scenario(workcell.scenario_path(path))
+    cell = scenario.load_scenario(scenario.scenario_path(path))
     timed = cell.plan_all()
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
     moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]

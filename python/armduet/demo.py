@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -81,10 +80,9 @@ def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
 
 
 def _two_robots(out: Path) -> tuple[Any, Any]:
-    from armduet import plots, resolution, workcell
+    from armduet import outputs, plots, resolution, scenario, workcell
 
-    scenario = resources.files("armduet") / "scenarios" / "two_pumas_table.toml"
-    cell = workcell.load_scenario(Path(str(scenario)))
+    cell = scenario.load_scenario(scenario.scenario_path("two_pumas_table"))
     plans = cell.plan_all()
     a, b = plans["robot1"], plans["robot2"]
     det = workcell.detect(a, b)
@@ -105,7 +103,7 @@ def _two_robots(out: Path) -> tuple[Any, Any]:
             f"   collision map region {i + 1}: window k_s = {int(ks)}, k_e = {int(ke)}, "
             f"l_s = {ls * 100:.1f} cm, l_e = {le * 100:.1f} cm"
         )
-    workcell.write_json(
+    outputs.write_json(
         out / "map.json",
         {
             "workcell": cell.describe(),
@@ -124,9 +122,7 @@ def _two_robots(out: Path) -> tuple[Any, Any]:
     )
     res = resolution.resolve(cell, plans)
     res.write(out / "plan")
-    from armduet.cli import _resolution_lines
-
-    print("   " + _resolution_lines(res).replace("\n", "\n   "))
+    print("   " + res.account().replace("\n", "\n   "))
     return cell, res
 
 

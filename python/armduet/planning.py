@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from armduet import _core
 from armduet._core import Payload, Puma560, euler_from_rotation
+from armduet.errors import LimitsError
 
 Method = Literal["optimal", "thesis"]
 RelaxationKind = Literal["stop", "spline", "printed"]
@@ -54,10 +55,6 @@ def read_toml(path: Path, error: type[Exception], what: str) -> dict[str, Any]:
         raise error(f"{path}: no such {what} file") from None
     except tomllib.TOMLDecodeError as err:
         raise error(f"{path}: not valid TOML: {err}") from None
-
-
-class LimitsError(_core.ParameterError):
-    """A limits file or value is missing, malformed or non-positive (names the key)."""
 
 
 @dataclass(frozen=True)

@@ -24,9 +24,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from armduet import _core
+from armduet.errors import ScenarioError
+from armduet.outputs import write_json
 from armduet.planning import Trajectory
 from armduet.workcell import (
-    ScenarioError,
     StandStill,
     TimedPlan,
     Workcell,
@@ -34,7 +35,6 @@ from armduet.workcell import (
     collision_map,
     curve_on_grid,
     detect,
-    write_json,
 )
 
 # No collision-free plan under the constraints; raised by the core for a
@@ -185,6 +185,51 @@ class Resolution:
         if not self.solved:
             raise ConflictError(f"no collision-free plan for {self.cell.name!r}: {self.reason}")
         return self
+
+    def account(self) -> str:
+        """A short account for a terminal: the decision, the alternatives that
+        worked, and the final check of each pair."""
+        lines = []
+        d = self.decision
+        first = self.attempts[0] if self.attempts else None
+        if first is not None and not first.conflict:
+            lines.append(
+                "no conflict: the planned trajectories are clear (swept check)"
+                if self.solved
+                else f"NO SOLUTION under the constraints: {self.reason}"
+            )
+        elif d is None:
+            lines.append(f"NO SOLUTION under the constraints: {self.reason}")
+        else:
+            alt = d.alternatives[d.chosen]
+            how = alt.strategy
+            extra = []
+            if alt.start_delay:
+                extra.append(f"start delay {alt.start_delay:.2f} s")
+            if alt.wait:
+                extra.append(f"wait {alt.wait:.2f} s at {alt.wait_length * 100:.1f} cm")
+            if alt.deviation:
+                extra.append(f"path deviation {alt.deviation * 100:.1f} cm")
+            lines.append(
+                f"case {d.case}: {d.yielding} yields by {how}"
+                + (f" ({', '.join(extra)})" if extra else "")
+                + f"; arrives {alt.arrival:.2f} s; makespan {d.makespan:.2f} s"
+            )
+            ok = [a for a in d.alternatives[1:] if a.ok]
+            lines.append(
+                "alternatives: "
+                + ", ".join(
+                    f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}" for a in ok
+                )
+            )
+        chk = self.check
+        for pair in chk["pairs"]:
+            lines.append(
+                f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
+                f"closest {pair['swept_min_distance_m'] * 1e3:.1f} mm at {pair['swept_min_distance_time_s']:.2f} s; "
+                f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}"
+            )
+        return "\n".join(lines)
 
     def summary(self) -> dict[str, Any]:
         """Everything recorded in decision.json: the workcell (base poses,

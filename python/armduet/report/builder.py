@@ -383,7 +383,7 @@ class Report:
                         (figdir / f"{f.name}.svg").write_bytes(f.svg)
                     if f.png is not None:
                         (figdir / f"{f.name}.png").write_bytes(f.png)
-        from armduet.workcell import to_jsonable
+        from armduet.outputs import to_jsonable
 
         path.with_suffix(".tables.json").write_text(json.dumps(to_jsonable(self.tables()), indent=1))
         tmp = path.with_name(path.name + ".tmp")

@@ -622,11 +622,11 @@ def write_scenario_report(
     Workcell, builds :func:`scenario_report` (keyword arguments pass
     through), lets ``hook(report)`` add sections, and writes
     ``out_dir/report.html`` with its figures; returns the HTML path."""
-    from armduet import workcell
+    from armduet import scenario
 
     cell = cell_or_path
     if isinstance(cell_or_path, (str, Path)):
-        cell = workcell.load_scenario(workcell.scenario_path(cell_or_path))
+        cell = scenario.load_scenario(scenario.scenario_path(cell_or_path))
     rep = scenario_report(cell, **kwargs)
     if hook is not None:
         hook(rep)

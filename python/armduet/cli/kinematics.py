@@ -1,0 +1,40 @@
+"""``armduet ik`` and ``armduet fk``: the robot model from the command line."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+import armduet
+from armduet.cli.common import POSE_ARGS
+
+
+def add(sub: Any) -> None:
+    ik = sub.add_parser("ik", help="inverse kinematics of one hand pose")
+    ik.add_argument("pose", help="metres, then Euler angles in degrees", **POSE_ARGS)
+    ik.add_argument("--all", action="store_true", help="include solutions outside the joint ranges")
+    ik.set_defaults(run=run_ik)
+
+    fk = sub.add_parser("fk", help="forward kinematics of one joint vector")
+    fk.add_argument("q", nargs=6, type=float, metavar="Q", help="joint angles in degrees")
+    fk.set_defaults(run=run_fk)
+
+
+def run_ik(args: argparse.Namespace) -> int:
+    robot = armduet.Puma560()
+    pose = armduet.pose_from_euler_deg(args.pose[:3], args.pose[3:])
+    for s in robot.ik(pose, ignore_ranges=args.all):
+        flags = f"ARM={s.arm:+d} ELBOW={s.elbow:+d} WRIST={s.wrist:+d}"
+        print(f"{flags}  q = " + " ".join(f"{v:9.4f}" for v in np.degrees(s.q)) + " deg")
+    return 0
+
+
+def run_fk(args: argparse.Namespace) -> int:
+    robot = armduet.Puma560()
+    pose = robot.fk(np.radians(args.q))
+    e = armduet.euler_deg(pose)
+    print("p = " + " ".join(f"{v:.6f}" for v in pose[:3, 3]) + " m")
+    print("(alpha, beta, gamma) = " + " ".join(f"{v:.4f}" for v in e) + " deg")
+    return 0

@@ -1,0 +1,89 @@
+"""``armduet line``: plan a straight line (or connected lines) and verify it."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import armduet
+from armduet.cli.common import POSE_ARGS, add_plan_options, limits_of, pose_rad
+
+
+def add(sub: Any) -> None:
+    line = sub.add_parser(
+        "line",
+        help="plan a straight line (or connected lines) and verify it",
+        description=(
+            "Plans the straight line from --start to --end (through each --via, stopping at each "
+            "corner) at every servo period, verifies every set point, and writes the trajectory. "
+            "Positions in metres, Euler angles (alpha, beta, gamma) in degrees, R = Rz(gamma) "
+            "Ry(beta) Rx(alpha). Without --limits the bounds of the thesis's Table 6.2 apply and "
+            "torque bounds are off (--torque turns on the robot's torque envelope)."
+        ),
+    )
+    line.add_argument("--start", required=True, help="start pose", **POSE_ARGS)
+    line.add_argument("--end", required=True, help="end pose", **POSE_ARGS)
+    line.add_argument(
+        "--via", action="append", default=[], help="corner pose, repeatable (connected segments)", **POSE_ARGS
+    )
+    add_plan_options(line)
+    line.add_argument(
+        "--out", metavar="CSV", help="write the set points (SI units; units and inputs in CSV.json)"
+    )
+    line.add_argument("--summary", metavar="JSON", help="write the summary")
+    line.add_argument("--plot", metavar="DIR", help="write Figs. 6.1-6.7 style plots (PNG and SVG)")
+    line.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    robot = armduet.Puma560()
+    limits = limits_of(args)
+    payload = armduet.Payload(args.payload) if args.payload > 0 else None
+    poses = [pose_rad(args.start), *(pose_rad(v) for v in args.via), pose_rad(args.end)]
+    traj = armduet.plan_path(
+        robot,
+        poses,
+        period=args.period,
+        limits=limits,
+        method=args.method,
+        payload=payload,
+        orientation=args.orientation,
+        relaxation=args.relaxation,
+        flags=tuple(args.flags) if args.flags else None,
+    )
+    s = traj.summary()
+    ver = s["verification"]
+    arm, elbow, wrist = s["configuration"]
+    print(f"{s['method']} plan: {s['set_points']} set points, {s['duration_s']:.3f} s at T = {args.period} s")
+    print(
+        f"configuration ARM={arm:+d} ELBOW={elbow:+d} WRIST={wrist:+d}, start q = "
+        + " ".join(f"{v:.2f}" for v in s["q_start_deg"])
+        + " deg"
+    )
+    print(
+        f"break points {s['break_points']}, relaxation points {s['relaxation_points']}, "
+        f"max distance from the line {ver['max_line_deviation_m']:.2e} m, compute {s['compute_time_s'] * 1e3:.1f} ms"
+    )
+    for th in s["thesis"]:
+        back = th["backward_points"]
+        print(
+            f"thesis: forward search points {th['forward_points']}, backward {back if back is not None else '-'}, "
+            f"ESLT {'yes' if th['eslt'] else 'no'}, relaxation points used {th['relaxation_used']}"
+        )
+    print(f"verified: {'yes' if ver['passed'] else 'NO'} ({len(ver['violations'])} violations)")
+    for v in ver["violations"][:20]:
+        print("  " + v["message"])
+    if args.out:
+        traj.to_csv(args.out)
+        print(f"wrote {args.out} (+ {args.out}.json)")
+    if args.summary:
+        Path(args.summary).write_text(json.dumps(s, indent=2))
+        print(f"wrote {args.summary}")
+    if args.plot:
+        from armduet import plots
+
+        paths = plots.joint_figures(traj, args.plot)
+        print(f"wrote {len(paths)} figures to {args.plot}")
+    return 0 if ver["passed"] else 1

@@ -1,0 +1,45 @@
+"""``armduet plan`` (alias ``resolve``): plan a scenario's robots and resolve their conflict."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def add(sub: Any) -> None:
+    pl = sub.add_parser(
+        "plan",
+        aliases=["resolve"],
+        help="plan the robots of a scenario, resolve their conflict, verify, write the result",
+        description=(
+            "Plans every robot of SCENARIO.toml (or a built-in scenario by name), detects the wrist-sphere "
+            "conflict, and resolves it (Section 4.4): the yielding robot (by priority, 'auto', or named in "
+            "[resolve].yield) waits, slows down by Procedure TS, or changes its path (C2 detour, Procedure "
+            "PM, via points around a settled robot), as its rules allow (may_retime, may_change_path, "
+            "max_start_delay, deadline). Every alternative is verified and swept-checked; the earliest "
+            "admissible arrival is kept. Writes one CSV per robot, decision.json (the workcell, every "
+            "alternative, the choice, the final check) and, for two robots, the collision maps before and "
+            "after. Exit status 0 when solved and the final check passes, 3 when no plan exists under the "
+            "constraints (decision.json says why), 1 if the final check fails."
+        ),
+    )
+    pl.add_argument("scenario", help="scenario TOML file, or the name of a built-in one (README lists them)")
+    pl.add_argument("--out", default="armduet_plan", help="output folder (default armduet_plan)")
+    pl.add_argument("--no-plots", action="store_true", help="skip the collision-map figures")
+    pl.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from armduet import resolution, scenario
+
+    cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
+    res = resolution.resolve(cell)
+    written = res.write(args.out, plots=not args.no_plots)
+    for name, plan in res.original.items():
+        print(f"{cell.name}: {name} planned {plan.start:.2f}-{plan.end:.2f} s")
+    print(res.account())
+    maps = " and the maps before/after" if any(p.name.startswith("map_") for p in written) else ""
+    print(f"wrote decision.json, one CSV (with a .json sidecar) per moving robot{maps} to {args.out}")
+    if not res.solved:
+        return 3
+    return 0 if res.check["passed"] else 1

@@ -1,0 +1,65 @@
+"""``armduet simulate``: execute a scenario's plans on MuJoCo under the controllers."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def add(sub: Any) -> None:
+    sim = sub.add_parser(
+        "simulate",
+        help="execute a scenario's plans on MuJoCo with the adaptive controller and/or the baselines",
+        description=(
+            "Plans every robot of SCENARIO.toml, then runs all robots at once on one MuJoCo world, each "
+            "with its own controller called every servo period on measured q, qd. Each hand picks up "
+            "--payload kg at --pick-time s, which no controller is told of. If the plans' wrist spheres "
+            "collide, the later robots are delayed until they do not. Writes tracking_<controller>.csv, "
+            "summary.json (errors, torque use, sphere clearances) and figures (errors, torques, estimates)."
+        ),
+    )
+    sim.add_argument("scenario", help="scenario TOML file, or a built-in name (e.g. two_pumas_apart)")
+    sim.add_argument("--out", default="simulate_out", help="output folder (default simulate_out)")
+    sim.add_argument(
+        "--controller",
+        choices=["adaptive", "feedforward", "pd", "computed_torque", "all"],
+        default="all",
+        help="controller(s) to run (default all)",
+    )
+    sim.add_argument(
+        "--payload", type=float, default=2.5, metavar="KG", help="payload picked up, unknown (default 2.5)"
+    )
+    sim.add_argument(
+        "--pick-time", type=float, default=0.0, metavar="S", help="time of the pick-up (default 0)"
+    )
+    sim.add_argument(
+        "--noise",
+        type=float,
+        nargs=2,
+        default=(0.0, 0.0),
+        metavar=("Q_RAD", "QD_RAD_S"),
+        help="standard deviations of the joint position and velocity sensor noise (default 0 0)",
+    )
+    sim.add_argument("--no-plots", action="store_true", help="skip the figures")
+    sim.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from armduet import control
+
+    kinds = list(control.CONTROLLERS) if args.controller == "all" else [args.controller]
+    _, sims, info = control.run_scenario(
+        args.scenario,
+        kinds,
+        payload_kg=args.payload,
+        pick_time=args.pick_time,
+        noise_q=args.noise[0],
+        noise_qd=args.noise[1],
+    )
+    files = control.write_outputs(sims, args.out, info, plots=not args.no_plots)
+    if "resolution" in info:
+        r = info["resolution"]
+        print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
+    print("\n".join(control.describe_runs(sims)))
+    print(f"wrote {len(files)} files to {args.out}")
+    return 0
