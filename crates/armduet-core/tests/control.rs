@@ -139,13 +139,21 @@ fn adaptive_tracks_the_thesis_line_with_an_unknown_payload() {
     let payload = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
     let mut adaptive = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();
     let a = run(&mut adaptive, payload);
-    let mut ct = ComputedTorque::new(puma.clone(), Payload::none(), 20.0, 1.0).unwrap();
+    // Computed torque at its tuned gain, the fastest-decaying stable one (82.8 rad/s at 10 ms).
+    let tuned = tune_baseline(&puma, Baseline::ComputedTorque, 0.01, &Joints::zeros(), &Payload::none(), 1.0).unwrap();
+    let mut ct = ComputedTorque::new(puma.clone(), Payload::none(), tuned.omega, 1.0).unwrap();
     let c = run(&mut ct, payload);
     // The targets at T = 10 ms: 1 mm, 0.1 deg (observed 0.49 mm, 0.062 deg).
     assert!(a.max_position_error() < 1e-3, "max {} mm", a.max_position_error() * 1e3);
     assert!(a.max_orientation_error().to_degrees() < 0.1, "max {} deg", a.max_orientation_error().to_degrees());
-    // And >= 2x lower RMS than computed torque on the nominal model (observed ~250x).
-    assert!(a.rms_position_error() * 2.0 < c.rms_position_error());
+    // And >= 5x lower RMS than the tuned computed torque on the nominal model
+    // (observed about 14x on MuJoCo; the RK4 plant is the same model).
+    assert!(
+        a.rms_position_error() * 5.0 < c.rms_position_error(),
+        "adaptive {} mm, computed torque {} mm RMS",
+        a.rms_position_error() * 1e3,
+        c.rms_position_error() * 1e3
+    );
     assert!(a.saturated.iter().all(|&m| m == 0));
     // The identification's one-step prediction of the position rows ends
     // well below the first period's disturbance (0.2 mm).
@@ -170,6 +178,109 @@ fn fixed_model_one_step_control_is_worse_than_adaptive() {
         a.rms_position_error(),
         f.rms_position_error()
     );
+}
+
+#[test]
+fn wrong_nominal_payload_and_a_mid_move_pick_stay_within_the_targets() {
+    // The two cases of example 03 the thesis's form of the law misses, on
+    // the core's plant (the same model as the controller's, so only the
+    // payload differs): the controller believes 2.5 kg while the hand holds
+    // none, and 2.5 kg picked up at 0.8 s that it is not told of.
+    let puma = Puma560::new();
+    let load = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
+    let reference = thesis_reference(0.01);
+    let believe = |options: AdaptiveOptions| AdaptiveOptions { payload: load, ..options };
+    let wrong = |options: AdaptiveOptions| {
+        let mut c = AdaptiveController::new(puma.clone(), believe(options)).unwrap();
+        let mut plant = Rk4Plant::new(puma.clone(), Payload::none(), reference[0].q);
+        run_closed_loop(&mut plant, &mut c, &reference, 0.01, 10, &[]).unwrap()
+    };
+    let defaults = wrong(AdaptiveOptions::for_period(0.01));
+    // 1 mm and 0.1 deg, the targets (observed on MuJoCo: 0.38 mm, 0.048 deg).
+    assert!(defaults.max_position_error() < 1e-3, "{} mm", defaults.max_position_error() * 1e3);
+    assert!(defaults.max_orientation_error().to_degrees() < 0.1);
+    // F(0), G(0) of the believed model (eq. 5.34 as printed): the gain
+    // ratio exceeds the deadbeat law's 4/3 and the transient grows past the
+    // target (4.2 mm on MuJoCo).
+    let believed = wrong(AdaptiveOptions { gain_model: GainModel::Believed, ..AdaptiveOptions::for_period(0.01) });
+    assert!(believed.max_position_error() > 2.0 * defaults.max_position_error());
+    let pick = |options: AdaptiveOptions| {
+        let mut c = AdaptiveController::new(puma.clone(), options).unwrap();
+        let mut plant = Rk4Plant::new(puma.clone(), Payload::none(), reference[0].q);
+        let change = PayloadChange { time: 0.8, payload: load };
+        run_closed_loop(&mut plant, &mut c, &reference, 0.01, 10, &[change]).unwrap()
+    };
+    let p = pick(AdaptiveOptions::for_period(0.01));
+    assert!(p.max_position_error() < 1e-3, "{} mm", p.max_position_error() * 1e3);
+    assert!(p.max_orientation_error().to_degrees() < 0.1, "{} deg", p.max_orientation_error().to_degrees());
+    // Without the bias drift the step in E is learned more slowly: a larger peak.
+    let slow = pick(AdaptiveOptions { bias_drift: 0.0, ..AdaptiveOptions::for_period(0.01) });
+    assert!(slow.max_position_error() > p.max_position_error());
+}
+
+#[test]
+fn rls_drift_keeps_a_floor_under_the_bias_covariance() {
+    // A constant regressor excited for 500 steps: without drift P shrinks
+    // towards (1 - rho); with drift q it stays at or above q, so a step in
+    // the parameter is followed with a gain of at least q / (q + rho).
+    let run = |drift: Option<(usize, f64)>| {
+        let mut rls = Rls::<1, 1>::new(SMatrix::zeros(), 1e3, 0.98);
+        rls.drift = drift;
+        let phi = SVector::from([1.0]);
+        for k in 0..500 {
+            let y = if k < 400 { 0.0 } else { 1.0 };
+            rls.update(&phi, &SVector::from([y]));
+        }
+        (rls.p[(0, 0)], rls.theta[0])
+    };
+    let (p0, theta0) = run(None);
+    let (p1, theta1) = run(Some((0, 1.0)));
+    // (1 - rho) = 0.02 is the fixed point of p -> (p - p^2 / (p + rho)) / rho.
+    assert!((p0 - 0.0204).abs() < 1e-3, "{p0}");
+    assert!(p1 >= 1.0, "{p1}");
+    // 100 steps after the jump: the drifting estimate has it to 1e-12; the
+    // other has 1 - rho^100 ~ 0.87 of it.
+    assert!((theta1 - 1.0).abs() < 1e-12, "{theta1}");
+    assert!((theta0 - 1.0).abs() > 0.05, "{theta0}");
+}
+
+#[test]
+fn baseline_tuning_finds_the_closed_form_optimum_and_limit() {
+    // Computed torque on an exact model: for x = omega T and zeta = 1 the
+    // loop matrix has trace 2 - 2x - x^2/2 and determinant 1 - 2x + x^2/2;
+    // the spectral radius is least where the trace is 0, x = 2 (sqrt 2 - 1),
+    // with radius sqrt(-det) = 0.5601, and the loop is stable for x < 1.
+    let puma = Puma560::new();
+    let q0 = thesis_reference(0.01)[0].q;
+    let x_best = 2.0 * (2f64.sqrt() - 1.0);
+    let det = 1.0 - 2.0 * x_best + x_best * x_best / 2.0;
+    for period in [0.005, 0.01, 0.02] {
+        let t = tune_baseline(&puma, Baseline::ComputedTorque, period, &q0, &Payload::none(), 1.0).unwrap();
+        // 1e-3 relative: the golden section stops at 1e-4, and the radius
+        // is flat to second order at a kink only from one side.
+        assert!((t.omega * period - x_best).abs() < 1e-3 * x_best, "{period}: x = {}", t.omega * period);
+        assert!((t.spectral_radius - (-det).sqrt()).abs() < 1e-4, "{}", t.spectral_radius);
+        let limit = t.stability_limit.unwrap() * period;
+        assert!((limit - 1.0).abs() < 1e-3, "{period}: limit x = {limit}");
+        // The scan is in increasing omega and below 1 inside the limit.
+        assert!(t.scan.windows(2).all(|w| w[0].0 <= w[1].0));
+        assert!(t.scan.iter().all(|&(w, r)| (w * period > 1.0 - 1e-3) || r < 1.0));
+    }
+    // Joint PD with D_ii(q0) gains ignores the coupling of D: a lower optimum and limit.
+    let pd = tune_baseline(&puma, Baseline::JointPd, 0.01, &q0, &Payload::none(), 1.0).unwrap();
+    assert!(pd.omega < 80.0 && pd.spectral_radius > 0.6, "{pd:?}");
+    assert!(pd.stability_limit.unwrap() < 100.0);
+    // The closed-form radius at one omega, through the public function.
+    let mut ct = ComputedTorque::new(puma.clone(), Payload::none(), 50.0, 1.0).unwrap();
+    let r = tuning::closed_loop_spectral_radius(&puma, &mut ct, &q0, 0.01, &Payload::none()).unwrap();
+    let x: f64 = 0.5;
+    let (tr, det) = (2.0 - 2.0 * x - x * x / 2.0, 1.0 - 2.0 * x + x * x / 2.0);
+    let disc = tr * tr - 4.0 * det;
+    let want = (tr.abs() + disc.sqrt()) / 2.0;
+    // The closed form holds the acceleration over the period; the arm holds
+    // the torque, and gravity changes with q within the period (observed
+    // 1.4e-5 at 10 ms). 1e-4 keeps that and catches any wrong ZOH term (x/2 ~ 0.25).
+    assert!((r - want).abs() < 1e-4, "{r} vs {want}");
 }
 
 #[test]

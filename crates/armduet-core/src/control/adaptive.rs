@@ -20,6 +20,30 @@ use super::{check_inputs, positive, saturate, Controller, SetPoint, StepOutput};
 /// Regressor length 3n + 1 of eq. (5.29) for n = 6.
 pub const REGRESSOR_DIM: usize = 19;
 
+/// Which arm model gives F(0), G(0) of eq. (5.34).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GainModel {
+    /// The arm without payload, linearised about its own Newton-Euler
+    /// torques at the set point (the default).
+    ///
+    /// Why: for one coordinate under the default Q the one-step law is
+    /// deadbeat, and it stays stable only while the plant's input gain is
+    /// less than 4/3 of the model's (closed loop trace 2 - 2g, determinant
+    /// 1 - g; Jury's 1 + trace + det > 0 gives g < 4/3). A payload only adds
+    /// inertia (D(q, m) - D(q, 0) is positive semidefinite), so the gain
+    /// ratio D_model D_plant^-1 of the unloaded model has every eigenvalue
+    /// in (0, 1] for any payload the hand may hold: the law is stable for
+    /// all of them, deadbeat when the hand is empty and slower, never
+    /// unstable, when it is not. With the believed payload instead, a hand
+    /// holding less than believed has ratios above 1: 2.6 on joint 1 and 1.4
+    /// on joint 2 at the start of the thesis line for 2.5 kg believed and
+    /// none held (4.24 mm, 0.51 deg on MuJoCo; 0.38 mm, 0.048 deg unloaded).
+    #[default]
+    Unloaded,
+    /// The believed payload, as eq. (5.34) linearises the nominal model.
+    Believed,
+}
+
 /// Tuning of the adaptive controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveOptions {
@@ -39,7 +63,8 @@ pub struct AdaptiveOptions {
     pub q: [f64; STATE_DIM],
     /// Diagonal of R (eq. 5.35): weights of delta u (N m).
     pub r: [f64; 6],
-    /// The payload the controller believes the hand holds (feedforward and F(0), G(0)).
+    /// The payload the controller believes the hand holds (feedforward, and
+    /// F(0), G(0) with [`GainModel::Believed`]).
     pub payload: Payload,
     /// Include the identified bias E(k) in the control law:
     /// delta u = -(R + G^T Q G)^-1 G^T Q (F delta x + E). Eq. (5.36) as
@@ -53,6 +78,21 @@ pub struct AdaptiveOptions {
     pub adapt: bool,
     /// Bound on trace P (None: eq. 5.32 unbounded); see [`Rls::trace_bound`].
     pub trace_bound: Option<f64>,
+    /// The model F(0), G(0) come from (eq. 5.34); see [`GainModel`].
+    pub gain_model: GainModel,
+    /// Random-walk variance of the bias e_i per step, relative to the
+    /// residual's (0: eq. 5.32 as printed); see [`Rls::drift`]. The bias's
+    /// regressor entry is the constant 1, so this number has no unit.
+    ///
+    /// Why: a payload picked up mid-move is a step in E. Under eq. (5.32)
+    /// the bias direction, excited at every step, has P_EE shrunk to about
+    /// (1 - rho) by then, a gain of 2 % per step, and the step is learned
+    /// over tens of periods while the one-step law holds the error at
+    /// about T^2 times the new acceleration. A floor of 1 keeps the gain
+    /// near 1/2 and halves that time (0 -> 2.5 kg at 0.8 s on the thesis
+    /// line with sensor noise: 0.126 -> 0.083 deg on MuJoCo), while F and G
+    /// keep the long memory that sensor noise needs.
+    pub bias_drift: f64,
 }
 
 impl AdaptiveOptions {
@@ -61,11 +101,10 @@ impl AdaptiveOptions {
     /// trusted; on the thesis line with an unknown 2.5 kg payload this halves
     /// the start-up transient of P(0) = 1e3 I, see the sensitivity study),
     /// rho = 0.98, trace P bounded by 1e4 (P(0) has trace 1.3e4, so the
-    /// bound is active from the start: P keeps a floor in the always-excited
-    /// bias direction and the identification stays fast enough to follow a
-    /// payload picked up mid-move; without it, max error 1.42 mm instead of
-    /// 0.64 mm for 2.5 kg picked at 0.8 s on the thesis line), Q weighting
-    /// positions by 4 / T^2 against velocities by 1, R = 1e-9.
+    /// bound is active from the start; it stops the wind-up of the
+    /// never-excited directions), bias drift 1, F(0) and G(0) from the
+    /// unloaded arm, Q weighting positions by 4 / T^2 against velocities by 1,
+    /// R = 1e-9.
     ///
     /// Why these weights: for one coordinate with x(k+1) = (p + T v + T^2 a/2,
     /// v + T a), minimising q_p p(k+1)^2 + q_v v(k+1)^2 over the acceleration a
@@ -73,10 +112,10 @@ impl AdaptiveOptions {
     /// q_p / q_v = 4 / T^2 makes r = 1, both eigenvalues 0 (deadbeat in two
     /// periods). The price is robustness to a wrong input matrix: with the
     /// true G equal to g times the model's, that loop is stable only for
-    /// g < 1.34 (1.50 at half the position weight, 1.67 at a quarter), so a
-    /// nominal payload heavier than the real one (g > 1) is the hard case,
-    /// an unknown extra payload (g < 1) the easy one. R only has to keep G^T Q G + R well conditioned: the
-    /// entries of G^T Q G are about q_v T^2 |J D^-1|^2 ~ 1e-4 here.
+    /// g < 4/3 (1.50 at half the position weight, 1.67 at a quarter);
+    /// [`GainModel::Unloaded`] keeps every payload's g at or below 1. R only
+    /// has to keep G^T Q G + R well conditioned: the entries of G^T Q G are
+    /// 4e-6 to 7e-3 here.
     pub fn for_period(period: f64) -> Self {
         let qp = 4.0 / (period * period);
         Self {
@@ -90,6 +129,25 @@ impl AdaptiveOptions {
             bias_in_control: true,
             adapt: true,
             trace_bound: Some(1e4),
+            gain_model: GainModel::Unloaded,
+            bias_drift: 1.0,
+        }
+    }
+
+    /// The law and identification as the thesis prints them, with the
+    /// defaults' Q, R and rho: P(0) = sigma I (eq. 5.33, sigma = 1e3),
+    /// eq. (5.32) with no trace bound and no drift, F(0), G(0) of the
+    /// believed model (eq. 5.34) and the bias left out of the law
+    /// (eq. 5.36). The two corrections of transcription slips, the 1/rho
+    /// of (5.32) and the Taylor terms of (5.34), stay.
+    pub fn printed(period: f64) -> Self {
+        Self {
+            sigma_blocks: None,
+            bias_in_control: false,
+            trace_bound: None,
+            gain_model: GainModel::Believed,
+            bias_drift: 0.0,
+            ..Self::for_period(period)
         }
     }
 
@@ -124,6 +182,12 @@ impl AdaptiveOptions {
         }
         if let Some(b) = self.trace_bound {
             positive("trace_bound", b)?;
+        }
+        if !(self.bias_drift.is_finite() && self.bias_drift >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "bias_drift".into(),
+                detail: format!("must be finite and >= 0, got {}", self.bias_drift),
+            });
         }
         self.payload.validate()
     }
@@ -212,9 +276,17 @@ impl<A: Arm + Clone> AdaptiveController<A> {
     }
 
     /// Starts the identification at the first set point: theta(0) from
-    /// F(0), G(0) of eq. (5.34), E(0) = 0, P(0) = sigma I.
+    /// F(0), G(0) of eq. (5.34) (of the model [`AdaptiveOptions::gain_model`]
+    /// names), E(0) = 0, P(0) = sigma I or the blocks.
     fn start(&mut self, sp: &SetPoint, un: &Joints) -> Result<()> {
-        let (a, b) = perturbation_jacobians(&self.arm, sp, un, &self.options.payload)?;
+        let (a, b) = match self.options.gain_model {
+            GainModel::Believed => perturbation_jacobians(&self.arm, sp, un, &self.options.payload)?,
+            GainModel::Unloaded => {
+                let none = Payload::none();
+                let u0 = self.arm.inverse_dynamics(&sp.q, &sp.qd, &sp.qdd, &none);
+                perturbation_jacobians(&self.arm, sp, &u0, &none)?
+            }
+        };
         let (f, g) = discretise(&a, &b, self.options.period);
         let mut theta = SMatrix::<f64, REGRESSOR_DIM, STATE_DIM>::zeros();
         theta.fixed_view_mut::<12, 12>(0, 0).copy_from(&f.transpose());
@@ -232,6 +304,8 @@ impl<A: Arm + Clone> AdaptiveController<A> {
             }
         }
         self.rls.trace_bound = self.options.trace_bound;
+        // The bias is the regressor's last entry, the constant 1 of eq. (5.29).
+        self.rls.drift = (self.options.bias_drift > 0.0).then_some((REGRESSOR_DIM - 1, self.options.bias_drift));
         Ok(())
     }
 

@@ -26,15 +26,17 @@ pub mod ops;
 pub mod plant;
 pub mod rls;
 pub mod state;
+pub mod tuning;
 
 use crate::error::{ensure_finite, Error, Result};
 use crate::limits::Joints;
 use crate::robot::Arm;
 
-pub use adaptive::{AdaptiveController, AdaptiveOptions};
+pub use adaptive::{AdaptiveController, AdaptiveOptions, GainModel};
 pub use baselines::{ComputedTorque, Feedforward, JointPd};
 pub use plant::{reference_from_positions, run_closed_loop, PayloadChange, Rk4Plant, RunRecord};
 pub use state::{CartesianState, STATE_DIM};
+pub use tuning::{tune_baseline, Baseline, BaselineTuning};
 
 /// A nominal set point at servo instant k (rad, rad/s, rad/s^2).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -33,12 +33,19 @@ pub struct Rls<const R: usize, const K: usize> {
     /// "covariance wind-up" without touching the excited directions' gains
     /// by more than the scale.
     pub trace_bound: Option<f64>,
+    /// Random-walk variance added to P's diagonal entry i after each update,
+    /// after the trace bound (None: the thesis's form). This is the Kalman
+    /// filter of a parameter theta_i that drifts by a random walk of that
+    /// variance per step, relative to the residual's: P_ii never falls below
+    /// it, so theta_i keeps a gain of at least q / (q + rho) against its
+    /// share of the residual however long it has been excited.
+    pub drift: Option<(usize, f64)>,
 }
 
 impl<const R: usize, const K: usize> Rls<R, K> {
     /// P(0) = sigma I (eq. 5.33), theta(0) given.
     pub fn new(theta: SMatrix<f64, R, K>, sigma: f64, rho: f64) -> Self {
-        Self { theta, p: SMatrix::<f64, R, R>::identity() * sigma, rho, trace_bound: None }
+        Self { theta, p: SMatrix::<f64, R, R>::identity() * sigma, rho, trace_bound: None, drift: None }
     }
 
     /// The prediction phi^T theta_i for every output (the a-priori estimate of x(k+1)).
@@ -64,6 +71,9 @@ impl<const R: usize, const K: usize> Rls<R, K> {
             if tr > bound {
                 p *= bound / tr;
             }
+        }
+        if let Some((i, q)) = self.drift {
+            p[(i, i)] += q;
         }
         self.p = p;
         residual
