@@ -99,6 +99,45 @@ fn thesis_method_on_the_thesis_branch_matches_chapter_6() {
 }
 
 #[test]
+fn spline_relaxation_on_the_thesis_branch() {
+    // Section 3.4.3's cubic-spline relaxation from the final search point to
+    // the end pose at rest, on the branch of Chapter 6, at the periods of
+    // Sections 6.1.1 and 6.1.2, and joining the segments of Section 6.3.
+    let puma = Puma560::new();
+    let thesis_branch = |period: f64| {
+        let mut options = PlanOptions::thesis(period, Method::Thesis);
+        options.start = Start::Flags(Configuration::new(-1, -1, 1));
+        options.relaxation = plan::Relaxation::Spline;
+        options
+    };
+    for period in [0.01, 0.02, 0.03] {
+        let traj = plan_line(&puma, &thesis_line(), &thesis_branch(period)).unwrap();
+        assert_verified(&traj, &format!("spline at {period} s"));
+        let end = puma.fk(traj.q.last().unwrap());
+        // The last sample is the final joint vector itself: FK noise only.
+        assert!((end.position - Vector3::new(0.0, 0.44, 0.48)).norm() < 1e-12, "{period}");
+        let r = &traj.summary.thesis[0];
+        // A spline ends at rest within VB/AB/JB in a few tenths of a second
+        // (observed 38 periods at 20 ms and 22 at 30 ms; at 10 ms it failed
+        // before its start matched the set points' parabola).
+        assert!((3..=80).contains(&r.relaxation_used), "{period}: {} relaxation points", r.relaxation_used);
+    }
+    let lines = path_through(
+        &[
+            (Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0)),
+            (Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0)),
+            (Vector3::new(0.0, 0.34, 0.48), deg(45.0, 40.0, 50.0)),
+        ],
+        Orientation::Euler,
+    )
+    .unwrap();
+    let traj = plan_path(&puma, &lines, &thesis_branch(0.01)).unwrap();
+    assert_verified(&traj, "spline, connected segments");
+    let (pos, rot) = traj.summary.corner_errors[0];
+    assert!(pos < 1e-12 && rot < 1e-12, "corner error {pos} m {rot} rad");
+}
+
+#[test]
 fn torque_bounds_with_and_without_payload() {
     let puma = Puma560::new();
     for mass in [0.0, 2.5] {

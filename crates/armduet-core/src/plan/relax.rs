@@ -171,6 +171,18 @@ pub fn stop(
 /// positions at the two interior knots are free (the extra knots of Lin,
 /// Chang and Luh). The duration grows by whole periods until the sampled
 /// set points pass `feasible`.
+///
+/// The spline starts with the velocity and acceleration at the final
+/// search point of the parabola through the last three set points,
+/// qdot = v + a T / 2 and qddot = a, with v and a the backward differences
+/// of eqs. (3.5)-(3.6). Starting it with v itself (the mean velocity of the
+/// period before, half a period late) leaves a third difference of
+/// -a T^2 / 2 at the first relaxation point, a jerk of -a / (2T) that no
+/// duration removes: on the thesis line at 10 ms joint 1 brakes at
+/// a = 27.8 deg/s^2 at the final search point, 1388 deg/s^3 against its
+/// bound of 700, so no spline was feasible within 20000 periods. With the
+/// parabola's slope the first two third differences are j T^3 / 6 and
+/// 5 j T^3 / 6, j the spline's own jerk, which shrinks as the duration grows.
 pub fn spline(
     history: &History,
     target: &Joints,
@@ -180,7 +192,8 @@ pub fn spline(
     max_periods: usize,
 ) -> Option<Vec<Joints>> {
     let t = period;
-    let (v0, a0) = state(history, t);
+    let (v_mean, a0) = state(history, t);
+    let v0 = v_mean + a0 * (t / 2.0);
     let lower = periods_eq_3_76(history, t, bounds).max(3);
     for n in lower..=max_periods {
         let h = n as f64 * t / 3.0;
