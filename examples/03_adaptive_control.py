@@ -5,10 +5,14 @@ to P(0), rho, Q and R that Section 5.4.2 discusses.
 
     python examples/03_adaptive_control.py
 
-Every row is one closed-loop run of the whole line plus 0.2 s at rest: hand
-position error (mm) and orientation error (deg), maximum and RMS over all
-servo instants, the largest |torque| / peak torque, and the periods with a
-saturated joint.
+First the control table: every payload case (``armduet.control.CASES``)
+without and with sensor noise under the adaptive controller's defaults,
+against computed torque at its tuned gain (the fastest-decaying stable
+bandwidth at the period, ``armduet._core.tune_baseline_gain``), with the
+ratio of their RMS errors. Then every row is one closed-loop run of the
+whole line plus 0.2 s at rest: hand position error (mm) and orientation
+error (deg), maximum and RMS over all servo instants, the largest |torque| /
+peak torque, and the periods with a saturated joint.
 """
 
 from __future__ import annotations
@@ -16,7 +20,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from armduet.control import simulate, thesis_line_plan
+from armduet import _core
+from armduet.control import TARGET_DEG, TARGET_MM, case_table, simulate, thesis_line_plan
 
 PEAK = np.array([97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
 QP = 4.0 / 0.01**2  # the default position weight of Q at T = 10 ms
@@ -44,17 +49,45 @@ def q_weights(position: float, velocity: float = 1.0) -> list[float]:
     return [position] * 6 + [velocity] * 6
 
 
+def control_table() -> bool:
+    """The control table; True when every adaptive run meets the targets."""
+    rows = case_table(PLAN)
+    tuned = _core.tune_baseline_gain("computed_torque", PLAN.period, q0=PLAN.q[0])
+    print(
+        f"Control table: adaptive defaults against computed torque at its tuned omega = {tuned['omega']:.1f} rad/s "
+        f"(spectral radius {tuned['spectral_radius']:.3f} per period; stable below {tuned['stability_limit']:.1f} rad/s)"
+    )
+    print(f"targets: {TARGET_MM:g} mm and {TARGET_DEG:g} deg\n")
+    print(
+        "| case | noise | adaptive max mm | max deg | RMS mm | met | computed torque max mm | RMS mm | RMS ratio |"
+    )
+    print("|---|---|---:|---:|---:|---|---:|---:|---:|")
+    for r in rows:
+        a, b = r["adaptive"], r["baseline"]
+        print(
+            f"| {r['case']} | {'yes' if r['noise'] else 'no'} | {a['max_position_error_mm']:.3f} | "
+            f"{a['max_orientation_error_deg']:.4f} | {a['rms_position_error_mm']:.3f} | {'yes' if r['met'] else 'NO'} | "
+            f"{b['max_position_error_mm']:.3f} | {b['rms_position_error_mm']:.3f} | {r['ratio_rms']:.1f} |"
+        )
+    return all(r["met"] for r in rows)
+
+
 def main() -> None:
+    met = control_table()
+    print(f"\nevery case within the targets: {'yes' if met else 'NO'}")
     header("Thesis line, unknown 2.5 kg payload taken at the start (controllers believe 0 kg)")
     for c in ("adaptive", "feedforward", "pd", "computed_torque"):
-        row(c + (" (omega = 20 rad/s)" if c in ("pd", "computed_torque") else " (defaults)"), controller=c)
-    for w in (40.0, 60.0):
+        row(c + (" (tuned omega)" if c in ("pd", "computed_torque") else " (defaults)"), controller=c)
+    for w in (20.0, 40.0, 60.0, 95.0):
         row(f"computed_torque (omega = {w:g} rad/s)", controller="computed_torque", options={"omega": w})
         row(f"pd (omega = {w:g} rad/s)", controller="pd", options={"omega": w})
     row("one-step law without identification (F(0), G(0), E = 0)", options={"adapt": False})
+    row("the thesis's printed forms (eqs. 5.32-5.36), all at once", options={"printed": True})
     row("eq. (5.36) as printed: bias E left out of the law", options={"bias_in_control": False})
     row("eq. (5.33) as printed: P(0) = 1e3 I", options={"sigma": 1e3})
     row("no bound on trace P (eq. 5.32 as is)", options={"trace_bound": 0.0})
+    row("no bias drift (eq. 5.32 as is)", options={"bias_drift": 0.0})
+    row("F(0), G(0) of the believed model (eq. 5.34 as printed)", options={"gain_model": "believed"})
     row("P(0) = diag(1e3, 0.1, 1e3): G identified faster", options={"sigma_blocks": [1e3, 0.1, 1e3]})
 
     header("Other payload cases (adaptive, defaults)")
@@ -67,7 +100,21 @@ def main() -> None:
         controller="computed_torque",
         options={"omega": 60.0},
     )
+    row("  same, no bias drift (eq. 5.32 as is)", pick_time=0.8, options={"bias_drift": 0.0})
+    row(
+        "  same with noise, no bias drift",
+        pick_time=0.8,
+        noise_q=1e-5,
+        noise_qd=1e-3,
+        options={"bias_drift": 0.0},
+    )
     row("wrong nominal payload: believes 2.5 kg, holds none", payload_kg=0.0, nominal_payload_kg=2.5)
+    row(
+        "  same, F(0), G(0) of the believed model (eq. 5.34)",
+        payload_kg=0.0,
+        nominal_payload_kg=2.5,
+        options={"gain_model": "believed"},
+    )
     row(
         "  same, P(0) = diag(1e3, 0.1, 1e3)",
         payload_kg=0.0,
@@ -107,6 +154,15 @@ def main() -> None:
     for rho in (0.9, 0.95, 0.98, 0.995, 1.0):
         row(f"rho = {rho:g}", options={"rho": rho})
         row("  same, 2.5 kg picked at 0.8 s", pick_time=0.8, options={"rho": rho})
+    header("Sensitivity to the bias drift (default 1; 0: eq. 5.32 as printed)")
+    for d in (0.0, 0.1, 1.0, 3.0, 10.0):
+        row(
+            f"bias drift {d:g}, 0 -> 2.5 kg at 0.8 s with noise",
+            pick_time=0.8,
+            noise_q=1e-5,
+            noise_qd=1e-3,
+            options={"bias_drift": d},
+        )
     header("Sensitivity to Q (position weight q_p against velocity weight 1; default q_p = 4 / T^2)")
     for f in (0.01, 0.25, 1.0, 4.0):
         row(f"q_p = {f:g} x 4 / T^2", options={"q": q_weights(f * QP)})

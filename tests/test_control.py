@@ -29,12 +29,54 @@ def test_adaptive_meets_the_targets_beside_the_baselines(runs):
     # Issue targets at T = 10 ms: <= 1 mm, <= 0.1 deg (observed 0.49 mm, 0.062 deg).
     assert a["max_position_error_mm"] <= 1.0, a
     assert a["max_orientation_error_deg"] <= 0.1, a
-    # >= 2x lower RMS than computed torque + PD on the nominal model (observed ~260x).
+    # >= 2x lower RMS than computed torque + PD at its tuned gain (observed 17x).
     assert 2 * a["rms_position_error_mm"] < m["computed_torque"]["rms_position_error_mm"]
     assert 2 * a["rms_orientation_error_deg"] < m["computed_torque"]["rms_orientation_error_deg"]
     assert a["saturated_periods"] == 0
     # The unknown payload makes the open-loop feedforward fail outright (the arm falls).
     assert m["feedforward"]["max_position_error_mm"] > 100
+
+
+def test_the_two_cases_that_missed_meet_the_targets_and_the_printed_forms_do_not():
+    # Example 03's "wrong nominal payload" and "noisy mid-move pick" under the
+    # defaults (observed 0.380 mm / 0.048 deg and 0.500 mm / 0.083 deg).
+    plan = thesis_line_plan()
+    wrong = dict(payload_kg=0.0, nominal_payload_kg=2.5)
+    noisy_pick = dict(pick_time=0.8, noise_q=1e-5, noise_qd=1e-3)
+    for kw in (wrong, noisy_pick):
+        m = simulate([plan], **kw).robots[0].metrics(PEAK)
+        assert m["max_position_error_mm"] <= 1.0 and m["max_orientation_error_deg"] <= 0.1, (kw, m)
+    # The thesis's forms stay available: G(0) of the believed model (eq. 5.34)
+    # misses the first (observed 3.87 mm), no bias drift (eq. 5.32) the second (0.126 deg).
+    m = simulate([plan], options={"gain_model": "believed"}, **wrong).robots[0].metrics(PEAK)
+    assert m["max_position_error_mm"] > 1.0, m
+    m = simulate([plan], options={"bias_drift": 0.0}, **noisy_pick).robots[0].metrics(PEAK)
+    assert m["max_orientation_error_deg"] > 0.1, m
+    c = _core.Controller("adaptive", 0.01, printed=True)
+    assert c.name == "adaptive" and c.covariance_trace() >= 0
+
+
+def test_the_baselines_default_to_their_tuned_gain_at_the_period():
+    q0 = thesis_line_plan().q[0]
+    for period in (0.01, 0.02):
+        t = _core.tune_baseline_gain("computed_torque", period, q0=q0)
+        # omega T = 2 (sqrt 2 - 1), where the sampled loop's two eigenvalues
+        # have equal magnitude (the core's tests derive it); stable below 1/T.
+        # 1e-3: the golden section stops at 1e-4 and gravity varies within a period.
+        assert t["omega"] * period == pytest.approx(2 * (2**0.5 - 1), rel=1e-3)
+        assert t["stability_limit"] * period == pytest.approx(1.0, rel=1e-3)
+        assert t["spectral_radius"] < 0.57 and t["scan"].shape[1] == 2
+        assert _core.Controller("computed_torque", period, q0=q0).omega == pytest.approx(t["omega"])
+    pd = _core.tune_baseline_gain("pd", 0.01, q0=q0)
+    assert pd["omega"] < 82 and _core.Controller("pd", 0.01, q0=q0).omega == pytest.approx(pd["omega"])
+    assert _core.Controller("pd", 0.01, q0=q0, omega=20.0).omega == 20.0
+    assert _core.Controller("adaptive", 0.01).omega is None
+    with pytest.raises(armduet.InvalidInputError, match="no tuned gain"):
+        _core.tune_baseline_gain("adaptive", 0.01)
+    with pytest.raises(armduet.InvalidInputError, match="gain_model"):
+        _core.Controller("adaptive", 0.01, gain_model="heavier")
+    with pytest.raises(armduet.ParameterError, match="bias_drift"):
+        _core.Controller("adaptive", 0.01, bias_drift=-1.0)
 
 
 def test_identification_converges(runs):

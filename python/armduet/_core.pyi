@@ -28,6 +28,7 @@ __all__ = [
     "Controller",
     "control_reference",
     "control_operation_counts",
+    "tune_baseline_gain",
     "CollisionMap",
     "detect_spheres",
     "detect_swept",
@@ -487,7 +488,9 @@ def resolve_conflict(
 @final
 class Controller:
     """A joint-torque controller for one PUMA 560, stepped once per servo period T (s): "adaptive"
-    (Chapter 5), "feedforward", "pd" or "computed_torque". ``payload`` is what it believes the hand holds."""
+    (Chapter 5), "feedforward", "pd" or "computed_torque". ``payload`` is what it believes the hand holds.
+    ``omega`` None: the baseline's tuned bandwidth at the period (:func:`tune_baseline_gain`).
+    ``printed``: start the adaptive options from the thesis's printed forms."""
 
     def __new__(
         cls,
@@ -497,20 +500,26 @@ class Controller:
         payload: Payload | None = None,
         *,
         q0: ArrayLike | None = None,
-        omega: float = 20.0,
+        omega: float | None = None,
         zeta: float = 1.0,
+        printed: bool = False,
         sigma: float | None = None,
         sigma_blocks: ArrayLike | None = None,
         rho: float | None = None,
         q: ArrayLike | None = None,
         r: ArrayLike | None = None,
-        bias_in_control: bool = True,
+        bias_in_control: bool | None = None,
         adapt: bool = True,
         trace_bound: float | None = None,
+        gain_model: str | None = None,
+        bias_drift: float | None = None,
     ) -> Controller: ...
     @property
     def name(self) -> str:
         """The controller's kind."""
+    @property
+    def omega(self) -> float | None:
+        """The bandwidth (rad/s) of a pd or computed_torque baseline, tuned or given; None otherwise."""
     def step(
         self, q_n: ArrayLike, qd_n: ArrayLike, qdd_n: ArrayLike, q: ArrayLike, qd: ArrayLike
     ) -> NDArray[np.float64]:
@@ -541,3 +550,15 @@ def control_reference(
 
 def control_operation_counts() -> dict[str, Any]:
     """Multiplications and additions per stage of one control cycle, ours beside Table 5.1's."""
+
+def tune_baseline_gain(
+    kind: str,
+    period: float,
+    robot: Puma560 | None = None,
+    payload: Payload | None = None,
+    *,
+    q0: ArrayLike | None = None,
+    zeta: float = 1.0,
+) -> dict[str, Any]:
+    """The pd or computed_torque bandwidth whose nominal closed loop decays fastest at period T (s):
+    {kind, period_s, zeta, omega, spectral_radius, stability_limit, scan (N, 2)}."""

@@ -27,6 +27,20 @@ from armduet.mujoco_plant import ArmSpec, MujocoPlant, core_payload
 
 CONTROLLERS = ("adaptive", "feedforward", "pd", "computed_torque")
 
+#: The payload cases of ``examples/03_adaptive_control.py`` on the thesis line:
+#: (label, keyword arguments of :func:`simulate`). Each runs without and with
+#: :data:`SENSOR_NOISE`; the targets are :data:`TARGET_MM` and :data:`TARGET_DEG`.
+CASES: tuple[tuple[str, dict[str, float]], ...] = (
+    ("unknown 2.5 kg from the start", {"payload_kg": 2.5}),
+    ("0 -> 2.5 kg picked up mid-move at 0.8 s", {"payload_kg": 2.5, "pick_time": 0.8}),
+    ("wrong nominal payload: believes 2.5 kg, holds none", {"payload_kg": 0.0, "nominal_payload_kg": 2.5}),
+    ("no payload, nominal model", {"payload_kg": 0.0}),
+)
+#: Joint sensor noise of the noisy runs: standard deviations in rad and rad/s.
+SENSOR_NOISE = {"noise_q": 1e-5, "noise_qd": 1e-3}
+#: The issue's tracking targets: maximum hand position (mm) and orientation (deg) error.
+TARGET_MM, TARGET_DEG = 1.0, 0.1
+
 
 @dataclass
 class ArmPlan:
@@ -106,10 +120,12 @@ class RobotRun:
     prediction_error: NDArray[np.float64] | None = None  # (N, 12)
     bias: NDArray[np.float64] | None = None  # E estimates (N, 12)
     g_change: NDArray[np.float64] | None = None  # |G(k) - G(0)|_F / |G(0)|_F
+    omega: float | None = None  # rad/s: a baseline's bandwidth, tuned at the period unless given
 
     def metrics(self, peak: NDArray[np.float64]) -> dict[str, Any]:
         return {
             "controller": self.controller,
+            "omega_rad_s": self.omega,
             "max_position_error_mm": float(self.position_error.max() * 1e3),
             "rms_position_error_mm": float(np.sqrt(np.mean(self.position_error**2)) * 1e3),
             "max_orientation_error_deg": float(np.degrees(self.orientation_error.max())),
@@ -314,6 +330,7 @@ def simulate(
                 None if rec_pe is None else rec_pe[i],
                 None if rec_e is None else rec_e[i],
                 None if rec_g is None else rec_g[i],
+                ctrls[i].omega,
             )
         )
     plan_c = exec_c = None
@@ -442,6 +459,43 @@ def describe_runs(sims: list[Simulation]) -> list[str]:
     return lines
 
 
+def baseline_ratios(sims: list[Simulation]) -> list[dict[str, Any]]:
+    """For each robot and each baseline run beside an adaptive run: the
+    baseline's gain omega (rad/s; tuned at the period unless it was given)
+    and the ratio of its RMS hand position error to the adaptive one's."""
+    adaptive = next((s for s in sims if s.controller == "adaptive"), None)
+    out: list[dict[str, Any]] = []
+    if adaptive is None:
+        return out
+    for s in sims:
+        if s.controller not in ("pd", "computed_torque"):
+            continue
+        for ra, rb in zip(adaptive.robots, s.robots):
+            a = float(np.sqrt(np.mean(ra.position_error**2)))
+            b = float(np.sqrt(np.mean(rb.position_error**2)))
+            out.append(
+                {
+                    "robot": ra.name,
+                    "baseline": s.controller,
+                    "omega": rb.omega,
+                    "adaptive_rms_mm": a * 1e3,
+                    "baseline_rms_mm": b * 1e3,
+                    "ratio": b / a if a > 0 else float("inf"),
+                }
+            )
+    return out
+
+
+def ratio_lines(sims: list[Simulation]) -> list[str]:
+    """One line per robot and baseline: the RMS ratio against the adaptive run."""
+    return [
+        f"{r['baseline']:16s} {r['robot']}: at its tuned omega = {r['omega']:.1f} rad/s, RMS "
+        f"{r['baseline_rms_mm']:.3f} mm against the adaptive {r['adaptive_rms_mm']:.3f} mm: "
+        f"{r['ratio']:.1f}x the adaptive controller's"
+        for r in baseline_ratios(sims)
+    ]
+
+
 def write_outputs(
     sims: list[Simulation], out_dir: str, info: dict[str, Any] | None = None, plots: bool = True
 ) -> list[str]:
@@ -459,6 +513,7 @@ def write_outputs(
     summary = {
         "inputs": info or {},
         "runs": [s.summary(peak) for s in sims],
+        "baseline_ratios": baseline_ratios(sims),
         "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
         "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12",
     }
@@ -503,3 +558,47 @@ def write_outputs(
 
         written += [str(p) for p in control_plots.tracking_figures(sims, out)]
     return written
+
+
+def case_table(
+    plan: ArmPlan | None = None,
+    *,
+    baseline: str = "computed_torque",
+    adaptive_options: dict[str, Any] | None = None,
+    baseline_options: dict[str, Any] | None = None,
+    noise: tuple[bool, ...] = (False, True),
+) -> list[dict[str, Any]]:
+    """Every case of :data:`CASES`, without and with :data:`SENSOR_NOISE`,
+    under the adaptive controller (``adaptive_options``; default: its
+    defaults) and under ``baseline`` at its tuned gain (``baseline_options``,
+    e.g. ``{"omega": 20.0}``, override it), on MuJoCo along ``plan``
+    (default: :func:`thesis_line_plan`). One dict per run: ``case``,
+    ``noise``, ``adaptive`` and ``baseline`` (:meth:`RobotRun.metrics`), the
+    baseline's ``omega`` (rad/s), ``ratio_rms`` (baseline RMS position error
+    over the adaptive one's) and ``met`` (the adaptive run within
+    :data:`TARGET_MM` and :data:`TARGET_DEG`)."""
+    plan = plan or thesis_line_plan()
+    peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
+    rows = []
+    omega = (baseline_options or {}).get("omega")
+    if omega is None:
+        omega = _core.Controller(baseline, plan.period, armduet.Puma560(), None, q0=plan.q[0]).omega
+    for label, kwargs in CASES:
+        for noisy in noise:
+            kw = dict(kwargs, **(SENSOR_NOISE if noisy else {}))
+            a = simulate([plan], "adaptive", options=adaptive_options, **kw).robots[0].metrics(peak)
+            b = simulate([plan], baseline, options=baseline_options, **kw).robots[0].metrics(peak)
+            rows.append(
+                {
+                    "case": label,
+                    "noise": noisy,
+                    "adaptive": a,
+                    "baseline": b,
+                    "baseline_kind": baseline,
+                    "omega": omega,
+                    "ratio_rms": b["rms_position_error_mm"] / a["rms_position_error_mm"],
+                    "met": a["max_position_error_mm"] <= TARGET_MM
+                    and a["max_orientation_error_deg"] <= TARGET_DEG,
+                }
+            )
+    return rows

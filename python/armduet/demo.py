@@ -141,7 +141,7 @@ def _control(res: Any, out: Path) -> list[Any]:
     print(
         "4. Executing the resolved plans on MuJoCo (T = 10 ms), 2.5 kg picked up at the start, unknown to the controllers:"
     )
-    print("   " + "\n   ".join(control.describe_runs(sims)))
+    print("   " + "\n   ".join(control.describe_runs(sims) + control.ratio_lines(sims)))
     return sims
 
 
@@ -153,7 +153,7 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
     def extend(rep: Any) -> None:
         sections.add_resolution(rep, res)
         if sims:
-            from armduet import control_plots
+            from armduet import control, control_plots
 
             rep.add_section(
                 "Execution under control (Chapter 5)",
@@ -178,6 +178,34 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
                 rows,
                 formats=[None, None, ".3f", ".3f", ".4f"],
             )
+            ratios = control.baseline_ratios(sims)
+            if ratios:
+                rep.add_table(
+                    "The adaptive controller against the tuned baseline",
+                    [
+                        "baseline",
+                        "robot",
+                        "tuned omega (rad/s)",
+                        "baseline RMS (mm)",
+                        "adaptive RMS (mm)",
+                        "ratio",
+                    ],
+                    [
+                        [
+                            r["baseline"],
+                            r["robot"],
+                            r["omega"],
+                            r["baseline_rms_mm"],
+                            r["adaptive_rms_mm"],
+                            r["ratio"],
+                        ]
+                        for r in ratios
+                    ],
+                    formats=[None, None, ".1f", ".3f", ".3f", ".1f"],
+                    note="The baseline's gain is the fastest-decaying stable one at the servo period on the nominal "
+                    "model (armduet._core.tune_baseline_gain); ratio: its RMS hand position error over the "
+                    "adaptive controller's.",
+                )
             for p in control_plots.tracking_figures(sims, out / "control"):
                 if p.suffix == ".svg" and p.stem.startswith("errors_"):
                     rep.add_figure(p, f"Hand errors over time: {p.stem[len('errors_') :]}")

@@ -2,8 +2,8 @@
 //! its baselines, stepped once per servo period with measured q, qdot.
 
 use armduet_core::control::{
-    self, ops, AdaptiveController, AdaptiveOptions, ComputedTorque, Controller, Feedforward, JointPd, SetPoint,
-    StepOutput,
+    self, ops, tune_baseline, AdaptiveController, AdaptiveOptions, Baseline, BaselineTuning, ComputedTorque,
+    Controller, Feedforward, GainModel, JointPd, SetPoint, StepOutput,
 };
 use armduet_core::error::Error;
 use armduet_core::limits::Joints;
@@ -49,22 +49,41 @@ enum Inner {
 /// the set point), "pd" (feedforward plus joint PD, gains D_ii(q0) omega^2 and
 /// 2 zeta omega D_ii(q0)), "computed_torque" (D(q)(qdd_n + omega^2 e + 2 zeta
 /// omega e') + h + c). ``payload`` is what the controller believes the hand
-/// holds. Adaptive options (None: the core's defaults for the period):
-/// ``sigma`` (P(0) = sigma I), ``sigma_blocks`` ((s_F, s_G, s_E), overrides
-/// sigma), ``rho``, ``q`` (12 weights), ``r`` (6 weights),
-/// ``bias_in_control``, ``adapt``, ``trace_bound`` (<= 0: none).
+/// holds. ``omega`` None: the baseline's tuned bandwidth at the period
+/// (``tune_baseline``). Adaptive options (None: the core's defaults for the
+/// period, or with ``printed`` the thesis's printed forms): ``sigma``
+/// (P(0) = sigma I), ``sigma_blocks`` ((s_F, s_G, s_E), overrides sigma),
+/// ``rho``, ``q`` (12 weights), ``r`` (6 weights), ``bias_in_control``,
+/// ``adapt``, ``trace_bound`` (<= 0: none), ``gain_model`` ("unloaded" or
+/// "believed"), ``bias_drift`` (0: none).
 #[pyclass(module = "armduet._core", name = "Controller")]
 #[derive(Debug)]
 pub(crate) struct PyController {
     inner: Inner,
     last: Option<StepOutput>,
+    omega: Option<f64>,
+}
+
+fn baseline_of(kind: &str) -> PyResult<Baseline> {
+    match kind {
+        "pd" => Ok(Baseline::JointPd),
+        "computed_torque" => Ok(Baseline::ComputedTorque),
+        other => {
+            Err(InvalidInputError::new_err(format!("kind {other:?} has no tuned gain; expected pd or computed_torque")))
+        }
+    }
+}
+
+fn tuned_omega(arm: &Puma560, kind: &str, period: f64, q0: &Joints, payload: &Payload, zeta: f64) -> PyResult<f64> {
+    Ok(tune_baseline(arm, baseline_of(kind)?, period, q0, payload, zeta).py()?.omega)
 }
 
 #[pymethods]
 impl PyController {
     #[new]
-    #[pyo3(signature = (kind, period, robot = None, payload = None, *, q0 = None, omega = 20.0, zeta = 1.0,
-        sigma = None, sigma_blocks = None, rho = None, q = None, r = None, bias_in_control = true, adapt = true, trace_bound = None))]
+    #[pyo3(signature = (kind, period, robot = None, payload = None, *, q0 = None, omega = None, zeta = 1.0,
+        printed = false, sigma = None, sigma_blocks = None, rho = None, q = None, r = None, bias_in_control = None,
+        adapt = true, trace_bound = None, gain_model = None, bias_drift = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         kind: &str,
@@ -72,22 +91,27 @@ impl PyController {
         robot: Option<PyRef<'_, PyPuma560>>,
         payload: Option<PyPayload>,
         q0: Option<&Bound<'_, PyAny>>,
-        omega: f64,
+        omega: Option<f64>,
         zeta: f64,
+        printed: bool,
         sigma: Option<f64>,
         sigma_blocks: Option<&Bound<'_, PyAny>>,
         rho: Option<f64>,
         q: Option<&Bound<'_, PyAny>>,
         r: Option<&Bound<'_, PyAny>>,
-        bias_in_control: bool,
+        bias_in_control: Option<bool>,
         adapt: bool,
         trace_bound: Option<f64>,
+        gain_model: Option<&str>,
+        bias_drift: Option<f64>,
     ) -> PyResult<Self> {
         let arm = robot.map_or_else(Puma560::new, |r| r.core().clone());
         let payload = payload.map_or_else(Payload::none, |p| p.inner);
+        let mut used_omega = None;
         let inner = match kind {
             "adaptive" => {
-                let mut o = AdaptiveOptions::for_period(period);
+                let mut o =
+                    if printed { AdaptiveOptions::printed(period) } else { AdaptiveOptions::for_period(period) };
                 o.payload = payload;
                 if let Some(s) = sigma {
                     o.sigma = s;
@@ -105,10 +129,25 @@ impl PyController {
                 if let Some(v) = r {
                     o.r = fixed::<6>("r", v)?;
                 }
-                o.bias_in_control = bias_in_control;
+                if let Some(v) = bias_in_control {
+                    o.bias_in_control = v;
+                }
                 o.adapt = adapt;
                 if let Some(b) = trace_bound {
                     o.trace_bound = if b > 0.0 { Some(b) } else { None };
+                }
+                match gain_model {
+                    None => {}
+                    Some("unloaded") => o.gain_model = GainModel::Unloaded,
+                    Some("believed") => o.gain_model = GainModel::Believed,
+                    Some(other) => {
+                        return Err(InvalidInputError::new_err(format!(
+                            "gain_model {other:?}; expected \"unloaded\" or \"believed\""
+                        )))
+                    }
+                }
+                if let Some(v) = bias_drift {
+                    o.bias_drift = v;
                 }
                 Inner::Adaptive(Box::new(AdaptiveController::new(arm, o).py()?))
             }
@@ -122,22 +161,46 @@ impl PyController {
                         ))
                     }
                 };
-                Inner::Other(Box::new(JointPd::tuned(arm, payload, &q0, omega, zeta).py()?))
+                let w = match omega {
+                    Some(w) => w,
+                    None => tuned_omega(&arm, kind, period, &q0, &payload, zeta)?,
+                };
+                used_omega = Some(w);
+                Inner::Other(Box::new(JointPd::tuned(arm, payload, &q0, w, zeta).py()?))
             }
-            "computed_torque" => Inner::Other(Box::new(ComputedTorque::new(arm, payload, omega, zeta).py()?)),
+            "computed_torque" => {
+                let w = match omega {
+                    Some(w) => w,
+                    None => {
+                        let q0 = match q0 {
+                            Some(v) => joints("q0", v)?,
+                            None => Joints::zeros(),
+                        };
+                        tuned_omega(&arm, kind, period, &q0, &payload, zeta)?
+                    }
+                };
+                used_omega = Some(w);
+                Inner::Other(Box::new(ComputedTorque::new(arm, payload, w, zeta).py()?))
+            }
             other => {
                 return Err(InvalidInputError::new_err(format!(
                     "unknown controller kind {other:?}; expected adaptive, feedforward, pd or computed_torque"
                 )))
             }
         };
-        Ok(Self { inner, last: None })
+        Ok(Self { inner, last: None, omega: used_omega })
     }
 
     /// The controller's kind.
     #[getter]
     fn name(&self) -> &'static str {
         self.ctrl().name()
+    }
+
+    /// The bandwidth omega (rad/s) of a pd or computed_torque baseline, tuned or given; None otherwise.
+    #[getter]
+    fn omega(&self) -> Option<f64> {
+        self.omega
     }
 
     /// One control cycle: nominal set point (q_n, qd_n, qdd_n) of instant k
@@ -293,5 +356,43 @@ pub(crate) fn control_operation_counts(py: Python<'_>) -> PyResult<Bound<'_, PyD
     }
     d.set_item("armduet", ours)?;
     d.set_item("table_5_1", thesis)?;
+    Ok(d)
+}
+
+/// The baseline's bandwidth at a servo period whose nominal closed loop
+/// decays fastest (the core's ``control::tune_baseline``): the model (the
+/// arm with the believed ``payload``) linearised at rest at ``q0`` (default
+/// zeros; pd needs its own q0), discretised exactly with the torques held,
+/// closed by the controller's feedback, and the spectral radius minimised
+/// over omega by a geometric grid and a golden section. Returns {"kind",
+/// "period_s", "zeta", "omega", "spectral_radius", "stability_limit" (rad/s
+/// or None), "scan" (N, 2): omega, spectral radius}.
+#[pyfunction]
+#[pyo3(signature = (kind, period, robot = None, payload = None, *, q0 = None, zeta = 1.0))]
+pub(crate) fn tune_baseline_gain<'py>(
+    py: Python<'py>,
+    kind: &str,
+    period: f64,
+    robot: Option<PyRef<'_, PyPuma560>>,
+    payload: Option<PyPayload>,
+    q0: Option<&Bound<'py, PyAny>>,
+    zeta: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let arm = robot.map_or_else(Puma560::new, |r| r.core().clone());
+    let payload = payload.map_or_else(Payload::none, |p| p.inner);
+    let q0 = match q0 {
+        Some(v) => joints("q0", v)?,
+        None => Joints::zeros(),
+    };
+    let t: BaselineTuning = tune_baseline(&arm, baseline_of(kind)?, period, &q0, &payload, zeta).py()?;
+    let d = PyDict::new(py);
+    d.set_item("kind", t.baseline.name())?;
+    d.set_item("period_s", t.period)?;
+    d.set_item("zeta", t.zeta)?;
+    d.set_item("omega", t.omega)?;
+    d.set_item("spectral_radius", t.spectral_radius)?;
+    d.set_item("stability_limit", t.stability_limit)?;
+    let scan: Vec<Vec<f64>> = t.scan.iter().map(|&(w, r)| vec![w, r]).collect();
+    d.set_item("scan", PyArray2::from_vec2(py, &scan)?)?;
     Ok(d)
 }

@@ -34,5 +34,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::PyController>()?;
     m.add_function(wrap_pyfunction!(control::control_reference, m)?)?;
     m.add_function(wrap_pyfunction!(control::control_operation_counts, m)?)?;
+    m.add_function(wrap_pyfunction!(control::tune_baseline_gain, m)?)?;
     Ok(())
 }
