@@ -184,6 +184,7 @@ def _build_parser() -> argparse.ArgumentParser:
     # --- simulate (issue 6: control) ---
     _add_simulate_parser(sub)
     # --- end simulate ---
+    _add_thesis_parser(sub)
 
     fk = sub.add_parser("fk", help="forward kinematics of one joint vector")
     fk.add_argument("q", nargs=6, type=float, metavar="Q", help="joint angles in degrees")
@@ -541,6 +542,18 @@ def _cmd_fk(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_thesis_parser(sub: Any) -> None:
+    from armduet import thesis
+
+    thesis.add_cli_parser(sub)
+
+
+def _cmd_thesis(args: argparse.Namespace) -> int:
+    from armduet import thesis
+
+    return thesis.cli_main(args)
+
+
 # --- simulate (issue 6: control) ---
 def _add_simulate_parser(sub: Any) -> None:
     sim = sub.add_parser(
@@ -595,7 +608,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if "resolution" in info:
         r = info["resolution"]
         print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
-    print("\n".join(control.describe_runs(sims)))
+    print("\n".join(control.describe_runs(sims) + control.ratio_lines(sims)))
     print(f"wrote {len(files)} files to {args.out}")
     return 0
 
@@ -629,6 +642,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_fk(args)
         if args.command == "simulate":  # issue 6: control
             return _cmd_simulate(args)
+        if args.command == "thesis":
+            return _cmd_thesis(args)
     except armduet.Error as err:
         print(f"armduet {args.command}: {type(err).__name__}: {err}", file=sys.stderr)
         return 2

@@ -74,6 +74,19 @@ def format_value(value: Any, spec: str | None = None) -> str:
     return str(value)
 
 
+def _difference(ours: Any, theirs: Any) -> float | int | None:
+    """ours - theirs when both are numbers (not booleans), else None."""
+    numbers = (int, float)
+    if isinstance(ours, bool) or isinstance(theirs, bool):
+        return None
+    if isinstance(ours, int) and isinstance(theirs, int):
+        return ours - theirs
+    if isinstance(ours, numbers) and isinstance(theirs, numbers):
+        d = float(ours) - float(theirs)
+        return d if math.isfinite(d) else None
+    return None
+
+
 @dataclass
 class _Figure:
     name: str
@@ -92,6 +105,7 @@ class _Table:
     formats: list[str | None] | None
     note: str
     anchor: str
+    difference: bool = False
 
 
 @dataclass
@@ -140,11 +154,16 @@ class Report:
         self._current().items.append(("text", text))
         return self
 
-    def add_figure(self, fig_or_path: Any, caption: str, name: str | None = None) -> Report:
+    def add_figure(
+        self, fig_or_path: Any, caption: str, name: str | None = None, *, tight: bool = True, dpi: int = 110
+    ) -> Report:
         """A figure: a matplotlib Figure (stored as SVG and PNG now), or the
         path of an .svg or .png file (the other format is taken from a file of
         the same stem beside it when one exists). It is shown inline and
-        written as ``figures/NAME.svg`` and ``.png`` beside the HTML."""
+        written as ``figures/NAME.svg`` and ``.png`` beside the HTML.
+        ``tight``: crop a matplotlib figure to its drawn area (one more draw
+        per format; give False for a figure laid out already); ``dpi``: the
+        PNG's resolution."""
         svg: bytes | None = None
         png: bytes | None = None
         if isinstance(fig_or_path, (str, Path)):
@@ -169,12 +188,13 @@ class Report:
                     f"add_figure: expected a matplotlib Figure or a path, got {type(fig_or_path).__name__}"
                 )
             # Text as <text> elements, not glyph outlines: several times smaller.
+            crop = {"bbox_inches": "tight"} if tight else {}
             with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "armduet"}):
                 buf = io.BytesIO()
-                fig_or_path.savefig(buf, format="svg", bbox_inches="tight")
+                fig_or_path.savefig(buf, format="svg", **crop)
                 svg = buf.getvalue()
             buf = io.BytesIO()
-            fig_or_path.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+            fig_or_path.savefig(buf, format="png", dpi=dpi, **crop)
             png = buf.getvalue()
             stem = caption
         self._current().items.append(_Figure(self._unique(name or stem), caption, svg, png))
@@ -190,12 +210,14 @@ class Report:
         key_columns: int = 1,
         formats: list[str | None] | None = None,
         note: str = "",
+        difference: bool = False,
     ) -> Report:
         """A table. ``rows``: lists of cells, one per column. The first
         ``key_columns`` columns label a row; with ``thesis`` (one entry per
         row: the thesis's values for the other columns, or None where the
         thesis has no such row) each value column shows ours beside the
-        thesis's. ``formats``: a format spec per column (e.g. ".3f")."""
+        thesis's, and with ``difference`` also ours minus the thesis's where
+        both are numbers. ``formats``: a format spec per column (e.g. ".3f")."""
         for i, r in enumerate(rows):
             if len(r) != len(columns):
                 raise armduet.InvalidInputError(
@@ -226,6 +248,7 @@ class Report:
                 formats,
                 note,
                 self._unique("tab_" + title),
+                difference and thesis is not None,
             )
         )
         return self
@@ -260,8 +283,12 @@ class Report:
         head1, head2 = [], []
         for j, c in enumerate(t.columns):
             if t.thesis is not None and j >= t.key_columns:
-                head1.append(f'<th colspan="2">{html.escape(c)}</th>')
-                head2.append('<th>ours</th><th class="thesis">thesis</th>')
+                span = 3 if t.difference else 2
+                head1.append(f'<th colspan="{span}">{html.escape(c)}</th>')
+                head2.append(
+                    '<th>ours</th><th class="thesis">thesis</th>'
+                    + ('<th class="diff">ours &minus; thesis</th>' if t.difference else "")
+                )
             else:
                 span = ' rowspan="2"' if t.thesis is not None else ""
                 head1.append(f"<th{span}>{html.escape(c)}</th>")
@@ -277,6 +304,9 @@ class Report:
                     cells.append(
                         f'<td class="thesis">{html.escape(format_value(tv, fmt[j]) if not isinstance(tv, str) else tv)}</td>'
                     )
+                    if t.difference:
+                        d = _difference(v, tv)
+                        cells.append(f'<td class="diff">{html.escape(format_value(d, fmt[j]))}</td>')
             body.append("<tr>" + "".join(cells) + "</tr>")
         heads = "<tr>" + "".join(head1) + "</tr>" + ("<tr>" + "".join(head2) + "</tr>" if head2 else "")
         note = f'<p class="note">{html.escape(t.note)}</p>' if t.note else ""
@@ -361,13 +391,27 @@ class Report:
         )
 
     def tables(self) -> list[dict[str, Any]]:
-        """Every table as plain data (title, columns, rows, thesis)."""
-        return [
-            {"title": t.title, "columns": t.columns, "rows": t.rows, "thesis": t.thesis, "note": t.note}
-            for s in self._sections
-            for t in s.items
-            if isinstance(t, _Table)
-        ]
+        """Every table as plain data (title, columns, rows, thesis, and the
+        differences ours minus thesis where the table shows them)."""
+        out = []
+        for s in self._sections:
+            for t in s.items:
+                if not isinstance(t, _Table):
+                    continue
+                d: dict[str, Any] = {
+                    "title": t.title,
+                    "columns": t.columns,
+                    "rows": t.rows,
+                    "thesis": t.thesis,
+                    "note": t.note,
+                }
+                if t.difference and t.thesis is not None:
+                    d["difference"] = [
+                        None if th is None else [_difference(v, tv) for v, tv in zip(r[t.key_columns :], th)]
+                        for r, th in zip(t.rows, t.thesis)
+                    ]
+                out.append(d)
+        return out
 
     def write(self, path: str | Path) -> Path:
         """Writes the HTML file, ``figures/*.png|svg`` and the tables as

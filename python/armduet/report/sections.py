@@ -219,22 +219,38 @@ def add_location_table(
     thesis: list[tuple[Any, ...]] | None = None,
     note: str = "",
     start_time: float = 0.0,
+    difference: bool = False,
+    corner_as: str | None = None,
 ) -> list[list[Any]]:
     """A Table 6.6/6.7-style table of ``traj`` (see :func:`location_rows`);
     with ``thesis`` (rows of :data:`thesis_values.TABLE_6_6` layout) the
-    thesis's row of the same interpretation, in order, stands beside ours."""
+    thesis's rows stand beside ours, aligned by interpretation in order (the
+    longest common subsequence of the two lists of interpretations), and
+    with ``difference`` ours minus the thesis's. ``corner_as``: the
+    interpretation an intermediate corner of ours stands for in the
+    thesis's table (Table 6.7: our stop at l_s for its "Break point
+    (DEC-ACC)")."""
+    import difflib
+
     rows = location_rows(traj, start_time)
     theirs: list[list[Any] | None] | None = None
     if thesis is not None:
-        pool = [list(r) for r in thesis]
-        theirs = []
-        for r in rows:
-            hit = next((i for i, tr in enumerate(pool) if tr[1] == r[0]), None)
-            theirs.append(pool.pop(hit)[2:] if hit is not None else None)
-            if hit is not None:
-                # Keep the thesis's order: rows before the match are skipped.
-                del pool[:hit]
-    rep.add_table(title, LOCATION_COLUMNS, rows, thesis=theirs, formats=LOCATION_FORMATS, note=note)
+        ours_keys = [corner_as if (corner_as and r[0] == "Corner point") else r[0] for r in rows]
+        their_keys = [tr[1] for tr in thesis]
+        theirs = [None] * len(rows)
+        matcher = difflib.SequenceMatcher(a=ours_keys, b=their_keys, autojunk=False)
+        for block in matcher.get_matching_blocks():
+            for i in range(block.size):
+                theirs[block.a + i] = list(thesis[block.b + i][2:])
+    rep.add_table(
+        title,
+        LOCATION_COLUMNS,
+        rows,
+        thesis=theirs,
+        formats=LOCATION_FORMATS,
+        note=note,
+        difference=difference,
+    )
     return rows
 
 
@@ -293,6 +309,7 @@ def add_resolution(rep: Report, res: Any) -> None:
             "Table 6.7: the time-scheduled trajectory (Procedure TS, l_s split once)",
             thesis=TV.TABLE_6_7,
             start_time=ts.start_time,
+            corner_as="Break point (DEC-ACC)",
             note="Ours stops at rest 1 mm short of l_s and ends exactly at rest on the final pose; the thesis joins "
             "the two segments without a full stop and ends with the printed relaxation.",
         )
@@ -320,6 +337,28 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         "Break points are counted from 1 as the thesis counts set points. Our errors after relaxation are those of "
         'eq. (3.79) as printed (`relaxation="printed"`); the plan itself relaxes to rest at the end point.',
     )
+    add_table_6_3(rep, s)
+    add_table_6_4(rep, s)
+    path = armduet.plan_path(
+        robot, [THESIS_START, THESIS_END, SECTION_6_3_END], period=0.01, method="thesis", flags=THESIS_FLAGS
+    )
+    ps = path.summary()
+    add_location_table(
+        rep,
+        path,
+        "Table 6.6: connected straight line segment location information",
+        thesis=TV.TABLE_6_6,
+        note=f"Section 6.3's two segments, thesis method, T = 10 ms; ours {ps['duration_s']:.2f} s, verified "
+        f"{'yes' if ps['verification']['passed'] else 'NO'}. Our plan relaxes to rest exactly at the corner, "
+        "so our relaxed point is the corner itself; the thesis's discrete relaxation ends 0.274 mm away and "
+        "starts the second segment there. The thesis prints C's z as 0.479882 (Table 6.4: 0.479982).",
+    )
+    return {"line": line, "path": path}
+
+
+def add_table_6_3(rep: Report, summary: dict[str, Any], difference: bool = False) -> None:
+    """Table 6.3 (break points) of a thesis-method plan's ``summary()`` beside the thesis's."""
+    th = summary["thesis"][0]
     rows: list[list[Any]] = []
     theirs: list[list[Any] | None] = []
     for c in sorted(th["break_point_candidates"], key=lambda c: c["break_point"]):
@@ -364,9 +403,15 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         rows,
         thesis=theirs,
         formats=[None, None, ".3f", ".3f", ".1f", ".0f", "d", "d", "d", ".3f", ".3f"],
+        difference=difference,
         note="Errors of the final search point against the end point, before relaxation. The thesis prints 157 as "
         "the total for break point 85 (164 + 3 = 167) and marks break points 1-83 not reachable.",
     )
+
+
+def add_table_6_4(rep: Report, summary: dict[str, Any], difference: bool = False) -> None:
+    """Table 6.4 (the final search point of each break point) beside the thesis's."""
+    th = summary["thesis"][0]
     rows4: list[list[Any]] = []
     theirs4: list[list[Any] | None] = []
     cands = {c["break_point"] + 1: c for c in th["break_point_candidates"]}
@@ -402,23 +447,9 @@ def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict
         thesis=theirs4,
         key_columns=2,
         formats=[None, None] + [".6f"] * 6,
+        difference=difference,
         note="The thesis prints joint 4's velocity at break point 87 without a sign (22.690571).",
     )
-    path = armduet.plan_path(
-        robot, [THESIS_START, THESIS_END, SECTION_6_3_END], period=0.01, method="thesis", flags=THESIS_FLAGS
-    )
-    ps = path.summary()
-    add_location_table(
-        rep,
-        path,
-        "Table 6.6: connected straight line segment location information",
-        thesis=TV.TABLE_6_6,
-        note=f"Section 6.3's two segments, thesis method, T = 10 ms; ours {ps['duration_s']:.2f} s, verified "
-        f"{'yes' if ps['verification']['passed'] else 'NO'}. Our plan relaxes to rest exactly at the corner, "
-        "so our relaxed point is the corner itself; the thesis's discrete relaxation ends 0.274 mm away and "
-        "starts the second segment there. The thesis prints C's z as 0.479882 (Table 6.4: 0.479982).",
-    )
-    return {"line": line, "path": path}
 
 
 def _detection_rows(det: dict[str, Any]) -> list[list[Any]]:
