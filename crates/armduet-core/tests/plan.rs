@@ -138,6 +138,50 @@ fn spline_relaxation_on_the_thesis_branch() {
 }
 
 #[test]
+fn the_speed_scaling_search_finds_a_line_feasible_only_slower() {
+    // A 12.6 cm line (found by a seeded random search at T = 100 ms) on which
+    // the thesis method fails at Table 6.2's bounds: the deceleration pass
+    // from the best break point stops 9.6 mm short of the end, no step of it
+    // within joint 4's acceleration bound. The same motion played slower
+    // (VB s, AB s^2, JB s^3) plans, and the error reports that s. (The
+    // optimal method plans the line at full speed, in 1.1 s.)
+    let puma = Puma560::new();
+    let line = StraightLine::new(
+        Vector3::new(0.7048574959914493, 0.05515416714195267, 0.3930367220560854),
+        Vector3::new(1.116937157047304, -0.3795278042821614, 0.3135830660971261),
+        Vector3::new(0.6191824887055134, 0.14518932197334958, 0.4137092654516984),
+        Vector3::new(1.1225086332330168, -0.5438037811971197, 0.7758097948148912),
+        Orientation::Euler,
+    )
+    .unwrap();
+    let mut options = PlanOptions::thesis(0.1, Method::Thesis);
+    options.start = Start::Joints(Joints::from([
+        -0.058203130481372156,
+        -0.052621633101070486,
+        0.7411604488687051,
+        1.433876151507965,
+        -1.1309928378333571,
+        -0.3927288765349104,
+    ]));
+    let scale = match plan_line(&puma, &line, &options) {
+        Err(Error::Infeasible { speed_scale: Some(s), detail }) => {
+            assert!(detail.contains("deceleration pass stopped"), "{detail}");
+            s
+        }
+        other => panic!("expected an infeasible plan with a speed scale, got {other:?}"),
+    };
+    // The bisection's bracket is 1 % wide; feasibility is not monotone in s
+    // here (0.87 and 0.88 fail, 0.86 and 0.90 plan), so only the reported
+    // scale itself is promised to plan. Observed 0.8616.
+    assert!(scale > 0.5 && scale < 1.0, "{scale}");
+    let mut slower = options.clone();
+    slower.limits.smoothness = options.limits.smoothness.time_scaled(scale);
+    let traj = plan_line(&puma, &line, &slower).unwrap();
+    assert_verified(&traj, &format!("the thesis method at speed scale {scale}"));
+    assert!(plan_line(&puma, &line, &PlanOptions { method: Method::Optimal, ..options }).is_ok());
+}
+
+#[test]
 fn torque_bounds_with_and_without_payload() {
     let puma = Puma560::new();
     for mass in [0.0, 2.5] {
