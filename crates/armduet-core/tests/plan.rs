@@ -99,6 +99,89 @@ fn thesis_method_on_the_thesis_branch_matches_chapter_6() {
 }
 
 #[test]
+fn spline_relaxation_on_the_thesis_branch() {
+    // Section 3.4.3's cubic-spline relaxation from the final search point to
+    // the end pose at rest, on the branch of Chapter 6, at the periods of
+    // Sections 6.1.1 and 6.1.2, and joining the segments of Section 6.3.
+    let puma = Puma560::new();
+    let thesis_branch = |period: f64| {
+        let mut options = PlanOptions::thesis(period, Method::Thesis);
+        options.start = Start::Flags(Configuration::new(-1, -1, 1));
+        options.relaxation = plan::Relaxation::Spline;
+        options
+    };
+    for period in [0.01, 0.02, 0.03] {
+        let traj = plan_line(&puma, &thesis_line(), &thesis_branch(period)).unwrap();
+        assert_verified(&traj, &format!("spline at {period} s"));
+        let end = puma.fk(traj.q.last().unwrap());
+        // The last sample is the final joint vector itself: FK noise only.
+        assert!((end.position - Vector3::new(0.0, 0.44, 0.48)).norm() < 1e-12, "{period}");
+        let r = &traj.summary.thesis[0];
+        // A spline ends at rest within VB/AB/JB in a few tenths of a second
+        // (observed 38 periods at 20 ms and 22 at 30 ms; at 10 ms it failed
+        // before its start matched the set points' parabola).
+        assert!((3..=80).contains(&r.relaxation_used), "{period}: {} relaxation points", r.relaxation_used);
+    }
+    let lines = path_through(
+        &[
+            (Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0)),
+            (Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0)),
+            (Vector3::new(0.0, 0.34, 0.48), deg(45.0, 40.0, 50.0)),
+        ],
+        Orientation::Euler,
+    )
+    .unwrap();
+    let traj = plan_path(&puma, &lines, &thesis_branch(0.01)).unwrap();
+    assert_verified(&traj, "spline, connected segments");
+    let (pos, rot) = traj.summary.corner_errors[0];
+    assert!(pos < 1e-12 && rot < 1e-12, "corner error {pos} m {rot} rad");
+}
+
+#[test]
+fn the_speed_scaling_search_finds_a_line_feasible_only_slower() {
+    // A 12.6 cm line (found by a seeded random search at T = 100 ms) on which
+    // the thesis method fails at Table 6.2's bounds: the deceleration pass
+    // from the best break point stops 9.6 mm short of the end, no step of it
+    // within joint 4's acceleration bound. The same motion played slower
+    // (VB s, AB s^2, JB s^3) plans, and the error reports that s. (The
+    // optimal method plans the line at full speed, in 1.1 s.)
+    let puma = Puma560::new();
+    let line = StraightLine::new(
+        Vector3::new(0.7048574959914493, 0.05515416714195267, 0.3930367220560854),
+        Vector3::new(1.116937157047304, -0.3795278042821614, 0.3135830660971261),
+        Vector3::new(0.6191824887055134, 0.14518932197334958, 0.4137092654516984),
+        Vector3::new(1.1225086332330168, -0.5438037811971197, 0.7758097948148912),
+        Orientation::Euler,
+    )
+    .unwrap();
+    let mut options = PlanOptions::thesis(0.1, Method::Thesis);
+    options.start = Start::Joints(Joints::from([
+        -0.058203130481372156,
+        -0.052621633101070486,
+        0.7411604488687051,
+        1.433876151507965,
+        -1.1309928378333571,
+        -0.3927288765349104,
+    ]));
+    let scale = match plan_line(&puma, &line, &options) {
+        Err(Error::Infeasible { speed_scale: Some(s), detail }) => {
+            assert!(detail.contains("deceleration pass stopped"), "{detail}");
+            s
+        }
+        other => panic!("expected an infeasible plan with a speed scale, got {other:?}"),
+    };
+    // The bisection's bracket is 1 % wide; feasibility is not monotone in s
+    // here (0.87 and 0.88 fail, 0.86 and 0.90 plan), so only the reported
+    // scale itself is promised to plan. Observed 0.8616.
+    assert!(scale > 0.5 && scale < 1.0, "{scale}");
+    let mut slower = options.clone();
+    slower.limits.smoothness = options.limits.smoothness.time_scaled(scale);
+    let traj = plan_line(&puma, &line, &slower).unwrap();
+    assert_verified(&traj, &format!("the thesis method at speed scale {scale}"));
+    assert!(plan_line(&puma, &line, &PlanOptions { method: Method::Optimal, ..options }).is_ok());
+}
+
+#[test]
 fn torque_bounds_with_and_without_payload() {
     let puma = Puma560::new();
     for mass in [0.0, 2.5] {

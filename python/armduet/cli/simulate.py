@@ -60,6 +60,6 @@ def run(args: argparse.Namespace) -> int:
     if "resolution" in info:
         r = info["resolution"]
         print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
-    print("\n".join(control.describe_runs(sims)))
+    print("\n".join(control.describe_runs(sims) + control.ratio_lines(sims)))
     print(f"wrote {len(files)} files to {args.out}")
     return 0
