@@ -162,6 +162,18 @@ pub enum Error {
         /// The measured defect.
         detail: String,
     },
+    /// A robot description (URDF, DH or OPW table, registry entry) that
+    /// cannot be used: malformed, the wrong joints between base and tip, a
+    /// missing inertial where dynamics are asked for, an unknown name.
+    #[error("{source_name}: {element}: {detail}")]
+    Model {
+        /// The file or model name.
+        source_name: String,
+        /// The element at fault (a joint, link or key, by name).
+        element: String,
+        /// What is wrong, with the numbers or the alternatives.
+        detail: String,
+    },
     /// Parameters of a model or of limits that contradict each other or physics.
     #[error("invalid parameter {name}: {detail}")]
     InvalidParameter {

@@ -19,24 +19,27 @@
 
 pub mod collide;
 pub mod control;
-pub mod dh;
-pub mod dynamics;
 pub mod error;
-pub mod limits;
+pub mod model;
 pub mod plan;
-pub mod pose;
-pub mod puma560;
-pub mod robot;
 pub mod schedule;
 pub mod tolerance;
 pub mod verify;
+
+// The model's modules at their old paths (`crate::robot::Arm`,
+// `crate::limits::Joints`, ...), so that code written before the `model/`
+// folder keeps compiling.
+pub use model::{chain, dh, dynamics, limits, numeric, opw, pose, puma560, registry, robot, serial, ur, urdf};
 
 /// The names most programs need.
 pub mod prelude {
     pub use crate::dynamics::Payload;
     pub use crate::error::{Error, Result};
     pub use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+    pub use crate::model::chain::SerialChain;
+    pub use crate::model::serial::SerialArm;
     pub use crate::pose::{euler_from_rotation, rotation_from_euler, Pose};
     pub use crate::puma560::Puma560;
+    pub use crate::registry::arm;
     pub use crate::robot::{Arm, Configuration, IkQuery, IkSolution};
 }

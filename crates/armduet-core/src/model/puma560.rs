@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::dh::{DhChain, DhLink};
-use crate::dynamics::{Drive, LinkInertia, Payload, RigidBodyModel};
+use crate::dynamics::{ChainModel, Drive, LinkInertia, Payload, RigidBodyModel};
 use crate::error::{Error, Result, Unreachable};
 use crate::limits::{JointRanges, Joints, TorqueEnvelope};
 use crate::pose::{wrap_angle, Pose};
@@ -111,6 +111,12 @@ pub fn default_envelope() -> TorqueEnvelope {
 }
 
 /// The PUMA 560 with the thesis's geometry.
+///
+/// Its closed forms (Appendix B forward kinematics, Appendix D inverse
+/// kinematics) and the DH-specialised Newton-Euler of [`RigidBodyModel`] are
+/// fast paths; the same arm as a general chain ([`Puma560::chain_model`],
+/// built from `model` at construction) gives the composite-rigid-body mass
+/// matrix and is checked against them in the tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Puma560 {
     /// Dynamics (chain, links, drives, gravity).
@@ -119,6 +125,7 @@ pub struct Puma560 {
     pub ranges: JointRanges,
     /// Torque envelope.
     pub envelope: TorqueEnvelope,
+    general: ChainModel,
 }
 
 impl Default for Puma560 {
@@ -131,18 +138,48 @@ impl Puma560 {
     /// The thesis's PUMA 560 with CAH94 inertias, rotor inertia included,
     /// friction off, gravity 9.81 m/s^2 along -z of the base frame.
     pub fn new() -> Self {
+        Self::from_model(RigidBodyModel {
+            chain: thesis_chain(),
+            links: cah94_links(),
+            drives: cah94_drives(),
+            motor_inertia: true,
+            friction: false,
+            gravity: Vector3::new(0.0, 0.0, -GRAVITY),
+        })
+    }
+
+    /// The PUMA with rotor inertia, friction and gravity (m/s^2 along -z) set.
+    pub fn with_options(motor_inertia: bool, friction: bool, gravity: f64) -> Self {
+        let mut p = Self::new();
+        p.model.motor_inertia = motor_inertia;
+        p.model.friction = friction;
+        p.model.gravity = Vector3::new(0.0, 0.0, -gravity);
+        p.refresh();
+        p
+    }
+
+    fn from_model(model: RigidBodyModel) -> Self {
+        let general = Self::general_of(&model);
         Self {
-            model: RigidBodyModel {
-                chain: thesis_chain(),
-                links: cah94_links(),
-                drives: cah94_drives(),
-                motor_inertia: true,
-                friction: false,
-                gravity: Vector3::new(0.0, 0.0, -GRAVITY),
-            },
+            model,
             ranges: JointRanges::from_degrees(RANGE_MIN_DEG, RANGE_MAX_DEG).expect("Appendix A ranges are ordered"),
             envelope: default_envelope(),
+            general,
         }
+    }
+
+    fn general_of(model: &RigidBodyModel) -> ChainModel {
+        let mut g = ChainModel::new(model.chain.to_chain(), model.links, model.drives, model.gravity);
+        g.motor_inertia = model.motor_inertia;
+        g.friction = model.friction;
+        g
+    }
+
+    /// Rebuilds the general-chain model from `model` after its chain or
+    /// links were changed (the switches and gravity are read from `model`
+    /// at every call and need no refresh).
+    pub fn refresh(&mut self) {
+        self.general = Self::general_of(&self.model);
     }
 
     /// Checks every parameter.
@@ -298,8 +335,16 @@ impl Arm for Puma560 {
         &self.envelope
     }
 
+    fn chain_model(&self) -> &ChainModel {
+        &self.general
+    }
+
     fn fk(&self, q: &Joints) -> Pose {
         Self::fk_closed_form(q)
+    }
+
+    fn link_frames(&self, q: &Joints) -> [Pose; 7] {
+        self.model.chain.frames(q)
     }
 
     fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>> {
@@ -368,7 +413,16 @@ impl Arm for Puma560 {
     }
 
     fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
-        self.model.mass_matrix(q, payload)
+        // The composite-rigid-body algorithm on the general chain, with the
+        // rotor-inertia switch read from `model` (it may have been changed).
+        let mut d = self.general.mass_matrix(q, payload);
+        if self.general.motor_inertia != self.model.motor_inertia {
+            let sign = if self.model.motor_inertia { 1.0 } else { -1.0 };
+            for i in 0..6 {
+                d[(i, i)] += sign * self.model.drives[i].reflected_inertia();
+            }
+        }
+        d
     }
 
     fn gravity(&self, q: &Joints, payload: &Payload) -> Joints {
@@ -380,6 +434,12 @@ impl Arm for Puma560 {
     }
 
     fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
-        self.model.forward_dynamics(q, qd, tau, payload)
+        let bias = self.model.inverse_dynamics(q, qd, &Joints::zeros(), payload);
+        let d = self.mass_matrix(q, payload);
+        let chol = d.cholesky().ok_or_else(|| Error::Singular {
+            what: "the mass matrix D(q)",
+            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
+        })?;
+        Ok(chol.solve(&(tau - bias)))
     }
 }

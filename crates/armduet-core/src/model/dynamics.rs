@@ -10,9 +10,11 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
+use crate::chain::SerialChain;
 use crate::dh::DhChain;
 use crate::error::{ensure_finite, Error, Result};
 use crate::limits::Joints;
+use crate::pose::Pose;
 
 /// Mass properties of one link, in that link's DH frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,7 +113,7 @@ impl Payload {
         self.as_link().validate("payload")
     }
 
-    fn as_link(&self) -> LinkInertia {
+    pub(crate) fn as_link(&self) -> LinkInertia {
         LinkInertia { mass: self.mass, com: self.com, inertia: self.inertia }
     }
 }
@@ -186,11 +188,15 @@ impl RigidBodyModel {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the link or drive.
     pub fn validate(&self) -> Result<()> {
-        for (i, l) in self.links.iter().enumerate() {
+        Self::validate_parts(&self.links, &self.drives, &self.gravity)
+    }
+
+    pub(crate) fn validate_parts(links: &[LinkInertia; 6], drives: &[Drive; 6], gravity: &Vector3<f64>) -> Result<()> {
+        for (i, l) in links.iter().enumerate() {
             l.validate(&format!("links[{}]", i + 1))?;
         }
-        ensure_finite("gravity", self.gravity.as_slice())?;
-        for (i, d) in self.drives.iter().enumerate() {
+        ensure_finite("gravity", gravity.as_slice())?;
+        for (i, d) in drives.iter().enumerate() {
             let non_negative = [d.motor_inertia, d.viscous, d.coulomb_positive, d.coulomb_negative];
             if !d.gear_ratio.is_finite() || non_negative.iter().any(|v| !v.is_finite() || *v < 0.0) {
                 return Err(Error::InvalidParameter {
@@ -380,4 +386,261 @@ impl LinkRotation {
         let y = -self.st * v.x + self.ct * v.y;
         Vector3::new(x, self.ca * y + self.sa * v.z, -self.sa * y + self.ca * v.z)
     }
+}
+
+/// Mass properties of one body in its body frame (see [`crate::chain`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BodyInertia {
+    mass: f64,
+    /// Centre of mass (m).
+    com: Vector3<f64>,
+    /// m * com (kg m).
+    first_moment: Vector3<f64>,
+    /// Inertia about the centre of mass (kg m^2).
+    inertia: Matrix3<f64>,
+    /// Inertia about the body-frame origin (kg m^2).
+    inertia_origin: Matrix3<f64>,
+}
+
+impl BodyInertia {
+    fn of(l: &LinkInertia) -> Self {
+        let c = l.com;
+        let origin = l.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * l.mass;
+        Self { mass: l.mass, com: c, first_moment: c * l.mass, inertia: l.inertia, inertia_origin: origin }
+    }
+}
+
+/// `link` (given in the frame `frame` is in the body frame) expressed in the body frame.
+fn to_body(link: &LinkInertia, frame: &Pose) -> LinkInertia {
+    let r = frame.rotation;
+    LinkInertia { mass: link.mass, com: frame.position + r * link.com, inertia: r * link.inertia * r.transpose() }
+}
+
+/// The general rigid-body model of a [`SerialChain`]: link inertias, drives
+/// and gravity, with recursive Newton-Euler inverse dynamics and the
+/// composite-rigid-body mass matrix. Every arm family uses it (the PUMA 560
+/// keeps its DH-specialised [`RigidBodyModel`] as a fast path, checked
+/// against this one).
+///
+/// The chain and the links are fixed at construction (the body-frame
+/// inertias are derived from them once); the switches and gravity may change.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainModel {
+    chain: SerialChain,
+    links: [LinkInertia; 6],
+    body: [BodyInertia; 6],
+    /// Drives 1..6.
+    pub drives: [Drive; 6],
+    /// Include the reflected rotor inertia G^2 J_m in D(q).
+    pub motor_inertia: bool,
+    /// Include friction f(qdot) in inverse dynamics.
+    pub friction: bool,
+    /// Gravitational acceleration in the base frame (m/s^2).
+    pub gravity: Vector3<f64>,
+}
+
+impl ChainModel {
+    /// A model from a chain, the links' mass properties in their link frames
+    /// (see [`SerialChain::link_frames`]), drives and gravity (m/s^2, base frame).
+    pub fn new(chain: SerialChain, links: [LinkInertia; 6], drives: [Drive; 6], gravity: Vector3<f64>) -> Self {
+        let body = std::array::from_fn(|i| BodyInertia::of(&to_body(&links[i], &chain.link_in_body[i])));
+        Self { chain, links, body, drives, motor_inertia: true, friction: false, gravity }
+    }
+
+    /// The kinematic chain.
+    pub fn chain(&self) -> &SerialChain {
+        &self.chain
+    }
+
+    /// Links 1..6 in their link frames, as given.
+    pub fn links(&self) -> &[LinkInertia; 6] {
+        &self.links
+    }
+
+    /// Link i (0-based) expressed in its body frame (origin on joint axis i, z along it).
+    pub fn link_in_body_frame(&self, i: usize) -> LinkInertia {
+        let b = &self.body[i];
+        LinkInertia { mass: b.mass, com: b.com, inertia: b.inertia }
+    }
+
+    /// Checks the model's parameters.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the link or drive.
+    pub fn validate(&self) -> Result<()> {
+        RigidBodyModel::validate_parts(&self.links, &self.drives, &self.gravity)
+    }
+
+    fn bodies_with(&self, payload: &Payload) -> [BodyInertia; 6] {
+        let mut body = self.body;
+        if payload.mass != 0.0 || payload.inertia != Matrix3::zeros() {
+            let tip = self.chain.tip;
+            let load = to_body(&payload.as_link(), &tip);
+            let merged = self.link_in_body_frame(5).combined(&load);
+            body[5] = BodyInertia::of(&merged);
+        }
+        body
+    }
+
+    /// Inverse dynamics tau(q, qdot, qddot) (N m) with gravity, drives as configured, `payload` in the hand.
+    pub fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
+        let body = self.bodies_with(payload);
+        let mut tau = self.rne(&body, q, qd, qdd, -self.gravity);
+        if self.motor_inertia {
+            for i in 0..6 {
+                tau[i] += self.drives[i].reflected_inertia() * qdd[i];
+            }
+        }
+        tau + self.friction_torques(qd)
+    }
+
+    /// Gravity torques c(q) (N m).
+    pub fn gravity_torques(&self, q: &Joints, payload: &Payload) -> Joints {
+        let z = Joints::zeros();
+        self.rne(&self.bodies_with(payload), q, &z, &z, -self.gravity)
+    }
+
+    /// Coriolis and centrifugal torques h(q, qdot) (N m), without friction.
+    pub fn coriolis_torques(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
+        self.rne(&self.bodies_with(payload), q, qd, &Joints::zeros(), Vector3::zeros())
+    }
+
+    /// Friction torques f(qdot) (N m); zero when friction is off.
+    pub fn friction_torques(&self, qd: &Joints) -> Joints {
+        if !self.friction {
+            return Joints::zeros();
+        }
+        Joints::from_fn(|i, _| self.drives[i].friction(qd[i]))
+    }
+
+    /// D(q) (kg m^2) by the composite-rigid-body algorithm: composite
+    /// inertias of the subtrees from the hand inward, then D_ji = z_j . n_j,
+    /// n_j the moment about origin j of the spatial force that a unit
+    /// acceleration of joint i needs (Featherstone, *Rigid Body Dynamics
+    /// Algorithms*, 2008, Sec. 6.2). Rotor inertia on the diagonal when enabled.
+    pub fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
+        let body = self.bodies_with(payload);
+        let rot = self.joint_rotations(q);
+        // Composite (m, h = m c, I about the origin) of bodies i..6 in body frame i.
+        let mut m = [0.0; 6];
+        let mut h = [Vector3::zeros(); 6];
+        let mut io = [Matrix3::zeros(); 6];
+        for i in (0..6).rev() {
+            m[i] += body[i].mass;
+            h[i] += body[i].first_moment;
+            io[i] += body[i].inertia_origin;
+            if i > 0 {
+                // Shift to body i-1: rotate by R_i, move the origin by p_i.
+                let r = &rot[i];
+                let p = self.chain.joints[i].position;
+                let rh = r * h[i];
+                let ir = r * io[i] * r.transpose();
+                let shifted = ir - skew2(&p) * m[i] - skew(&p) * skew(&rh) - skew(&rh) * skew(&p);
+                m[i - 1] += m[i];
+                h[i - 1] += rh + p * m[i];
+                io[i - 1] += shifted;
+            }
+        }
+        let mut d = Matrix6::zeros();
+        for i in 0..6 {
+            // Unit acceleration about z_i through origin i.
+            let mut n = io[i].column(2).into_owned();
+            let mut f = Vector3::new(-h[i].y, h[i].x, 0.0); // e_z x h
+            d[(i, i)] = n.z;
+            for j in (0..i).rev() {
+                // Force at origin j+1 in frame j+1 -> origin j in frame j.
+                let r = &rot[j + 1];
+                let p = self.chain.joints[j + 1].position;
+                let rf = r * f;
+                n = r * n + p.cross(&rf);
+                f = rf;
+                d[(j, i)] = n.z;
+                d[(i, j)] = n.z;
+            }
+        }
+        if self.motor_inertia {
+            for i in 0..6 {
+                d[(i, i)] += self.drives[i].reflected_inertia();
+            }
+        }
+        d
+    }
+
+    /// Forward dynamics qddot = D^-1 (tau - h - c - f) (rad/s^2).
+    ///
+    /// # Errors
+    /// [`Error::Singular`] if D(q) is not positive definite.
+    pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
+        let bias = self.inverse_dynamics(q, qd, &Joints::zeros(), payload);
+        let d = self.mass_matrix(q, payload);
+        let chol = d.cholesky().ok_or_else(|| Error::Singular {
+            what: "the mass matrix D(q)",
+            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
+        })?;
+        Ok(chol.solve(&(tau - bias)))
+    }
+
+    /// R_i = X_i.rotation Rz(theta_i): body frame i in body frame i-1.
+    #[inline]
+    fn joint_rotations(&self, q: &Joints) -> [Matrix3<f64>; 6] {
+        std::array::from_fn(|i| {
+            let mut r = self.chain.joints[i].rotation;
+            let (s, c) = (q[i] + self.chain.offsets[i]).sin_cos();
+            crate::chain::turn_z(&mut r, s, c);
+            r
+        })
+    }
+
+    /// Newton-Euler in body frames (Luh, Walker and Paul 1980): velocities
+    /// and accelerations outward, forces and moments inward; `base_acc` is
+    /// the base's linear acceleration (minus gravity for gravity).
+    fn rne(&self, body: &[BodyInertia; 6], q: &Joints, qd: &Joints, qdd: &Joints, base_acc: Vector3<f64>) -> Joints {
+        let rot = self.joint_rotations(q);
+        let mut w = Vector3::zeros();
+        let mut wd = Vector3::zeros();
+        let mut vd = base_acc;
+        let mut force = [Vector3::zeros(); 6];
+        let mut moment = [Vector3::zeros(); 6];
+        for i in 0..6 {
+            let r = &rot[i];
+            let p = &self.chain.joints[i].position;
+            // Acceleration of origin i, in frame i-1, then in frame i.
+            let a = vd + wd.cross(p) + w.cross(&w.cross(p));
+            vd = r.tr_mul(&a);
+            let w_in = r.tr_mul(&w);
+            let wd_in = r.tr_mul(&wd);
+            w = Vector3::new(w_in.x, w_in.y, w_in.z + qd[i]);
+            // w_in x (z qd) = (w_in.y qd, -w_in.x qd, 0).
+            wd = Vector3::new(wd_in.x + w_in.y * qd[i], wd_in.y - w_in.x * qd[i], wd_in.z + qdd[i]);
+            let b = &body[i];
+            let acc_com = vd + wd.cross(&b.com) + w.cross(&w.cross(&b.com));
+            force[i] = acc_com * b.mass;
+            moment[i] = b.inertia * wd + w.cross(&(b.inertia * w));
+        }
+        let mut f = Vector3::zeros();
+        let mut n = Vector3::zeros();
+        let mut tau = Joints::zeros();
+        for i in (0..6).rev() {
+            let (f_next, n_next, p_next) = if i < 5 {
+                let r = &rot[i + 1];
+                (r * f, r * n, self.chain.joints[i + 1].position)
+            } else {
+                (Vector3::zeros(), Vector3::zeros(), Vector3::zeros())
+            };
+            n = moment[i] + n_next + body[i].com.cross(&force[i]) + p_next.cross(&f_next);
+            f = force[i] + f_next;
+            tau[i] = n.z;
+        }
+        tau
+    }
+}
+
+/// [v]x, the cross-product matrix.
+fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// [v]x [v]x = v v^T - |v|^2 E.
+fn skew2(v: &Vector3<f64>) -> Matrix3<f64> {
+    v * v.transpose() - Matrix3::identity() * v.norm_squared()
 }

@@ -1,21 +1,31 @@
 //! The arm abstraction used by planning, collision and control code.
 //!
-//! Planning, collision and control depend only on [`Arm`]; a second kind of
-//! six-joint arm is added by implementing it, without touching them.
+//! Planning, collision and control depend only on [`Arm`]; a new family of
+//! six-joint arms implements its kinematics (`ik_branches`, `configuration`)
+//! and hands over its [`ChainModel`]: forward kinematics, Jacobians and every
+//! dynamic quantity are default methods over that model.
 
 use std::fmt;
+use std::sync::Arc;
 
 use nalgebra::{Matrix6, Vector6};
 
-use crate::dynamics::Payload;
+use crate::dynamics::{ChainModel, Payload};
 use crate::error::{Error, Result};
-use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+use crate::limits::{JointRanges, Joints, SmoothnessBounds, TorqueEnvelope};
 use crate::pose::Pose;
 
-/// The thesis's arm configuration indicators (Appendix D), each +1 or -1.
+/// Branch flags of a six-axis arm, each +1 or -1: the thesis's ARM, ELBOW
+/// and WRIST indicators (Appendix D) for the PUMA 560, and their
+/// generalisation, shoulder / elbow / wrist, for the other families:
+/// `arm` (shoulder) +1 when the wrist point lies in front of the joint-1
+/// axis (along link 1's x axis), `elbow` +1 when the elbow is above the
+/// shoulder-wrist line seen in the reach direction, `wrist` +1 when the
+/// middle wrist angle has a non-negative sine (the two wrist solutions
+/// differ by (q4 + pi, -q5, q6 + pi)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Configuration {
-    /// ARM: +1 right arm, -1 left arm.
+    /// ARM (shoulder): +1 right arm (front), -1 left arm (back).
     pub arm: i8,
     /// ELBOW: +1 elbow above the wrist, -1 below.
     pub elbow: i8,
@@ -99,8 +109,34 @@ pub trait Arm: fmt::Debug + Send + Sync {
     /// The torque envelope of eq. (3.23).
     fn torque_envelope(&self) -> &TorqueEnvelope;
 
+    /// The general serial-chain model (kinematics, inertias, drives,
+    /// gravity) that the default methods use.
+    fn chain_model(&self) -> &ChainModel;
+
+    /// Whether the dynamics can be evaluated: an arm described without some
+    /// link's inertial serves kinematics only.
+    ///
+    /// # Errors
+    /// [`Error::Model`] naming the links without inertial.
+    fn check_dynamics(&self) -> Result<()> {
+        Ok(())
+    }
+
+    /// Smoothness bounds (VB, AB, JB) the arm's data give, if any.
+    fn smoothness_limits(&self) -> Option<&SmoothnessBounds> {
+        None
+    }
+
     /// Pose of the hand frame in the base frame.
-    fn fk(&self, q: &Joints) -> Pose;
+    fn fk(&self, q: &Joints) -> Pose {
+        self.chain_model().chain().fk(q)
+    }
+
+    /// Frame 0 (the base, identity) and link frames 1..6 in the base frame
+    /// (frame i moves with link i); the whole-arm collision geometry is built on them.
+    fn link_frames(&self, q: &Joints) -> [Pose; 7] {
+        self.chain_model().chain().link_frames(q)
+    }
 
     /// Every inverse-kinematics branch of `target`, angles in (-pi, pi],
     /// with no range filtering. `reference` fixes q4 where the wrist is singular.
@@ -125,28 +161,42 @@ pub trait Arm: fmt::Debug + Send + Sync {
     fn configuration(&self, q: &Joints) -> Configuration;
 
     /// Geometric Jacobian (v; Omega) at the hand origin, base frame, eq. (2.6).
-    fn jacobian(&self, q: &Joints) -> Matrix6<f64>;
+    fn jacobian(&self, q: &Joints) -> Matrix6<f64> {
+        self.chain_model().chain().jacobian(q)
+    }
 
     /// Jdot(q, qdot) qdot (m/s^2; rad/s^2), eq. (2.7).
-    fn jdot_qdot(&self, q: &Joints, qd: &Joints) -> Vector6<f64>;
+    fn jdot_qdot(&self, q: &Joints, qd: &Joints) -> Vector6<f64> {
+        self.chain_model().chain().jdot_qdot(q, qd)
+    }
 
     /// Inverse dynamics (N m).
-    fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints;
+    fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
+        self.chain_model().inverse_dynamics(q, qd, qdd, payload)
+    }
 
     /// Inertia matrix D(q) (kg m^2).
-    fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64>;
+    fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
+        self.chain_model().mass_matrix(q, payload)
+    }
 
     /// Gravity torques c(q) (N m).
-    fn gravity(&self, q: &Joints, payload: &Payload) -> Joints;
+    fn gravity(&self, q: &Joints, payload: &Payload) -> Joints {
+        self.chain_model().gravity_torques(q, payload)
+    }
 
     /// Coriolis and centrifugal torques h(q, qdot) (N m).
-    fn coriolis(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints;
+    fn coriolis(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
+        self.chain_model().coriolis_torques(q, qd, payload)
+    }
 
     /// Forward dynamics (rad/s^2).
     ///
     /// # Errors
     /// [`Error::Singular`] if the inertia matrix is not positive definite.
-    fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints>;
+    fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
+        self.chain_model().forward_dynamics(q, qd, tau, payload)
+    }
 
     /// (tau_min, tau_max) at (q, qdot), eq. (3.23).
     fn torque_limits(&self, _q: &Joints, qd: &Joints) -> (Joints, Joints) {
@@ -192,7 +242,7 @@ pub trait Arm: fmt::Debug + Send + Sync {
                     rejected.push((k, i));
                 }
             }
-            if count.iter().any(|&c| c == 0) {
+            if count.contains(&0) {
                 continue;
             }
             let total: usize = count.iter().product();
@@ -233,5 +283,71 @@ pub trait Arm: fmt::Debug + Send + Sync {
             None => out.sort_by(|a, b| b.config.cmp(&a.config).then(a.q[5].total_cmp(&b.q[5]))),
         }
         Ok(out)
+    }
+}
+
+/// A shared arm is an arm: the bindings hold `Arc<dyn Arm>` and hand clones
+/// of it to the planners and controllers. Every method forwards, so an
+/// arm's own fast paths are kept.
+impl Arm for Arc<dyn Arm> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn joint_ranges(&self) -> &JointRanges {
+        (**self).joint_ranges()
+    }
+    fn torque_envelope(&self) -> &TorqueEnvelope {
+        (**self).torque_envelope()
+    }
+    fn chain_model(&self) -> &ChainModel {
+        (**self).chain_model()
+    }
+    fn smoothness_limits(&self) -> Option<&SmoothnessBounds> {
+        (**self).smoothness_limits()
+    }
+    fn check_dynamics(&self) -> Result<()> {
+        (**self).check_dynamics()
+    }
+    fn fk(&self, q: &Joints) -> Pose {
+        (**self).fk(q)
+    }
+    fn link_frames(&self, q: &Joints) -> [Pose; 7] {
+        (**self).link_frames(q)
+    }
+    fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>> {
+        (**self).ik_branches(target, reference)
+    }
+    fn ik_branch(&self, target: &Pose, config: Configuration, reference: Option<&Joints>) -> Result<IkSolution> {
+        (**self).ik_branch(target, config, reference)
+    }
+    fn configuration(&self, q: &Joints) -> Configuration {
+        (**self).configuration(q)
+    }
+    fn jacobian(&self, q: &Joints) -> Matrix6<f64> {
+        (**self).jacobian(q)
+    }
+    fn jdot_qdot(&self, q: &Joints, qd: &Joints) -> Vector6<f64> {
+        (**self).jdot_qdot(q, qd)
+    }
+    fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
+        (**self).inverse_dynamics(q, qd, qdd, payload)
+    }
+    fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
+        (**self).mass_matrix(q, payload)
+    }
+    fn gravity(&self, q: &Joints, payload: &Payload) -> Joints {
+        (**self).gravity(q, payload)
+    }
+    fn coriolis(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
+        (**self).coriolis(q, qd, payload)
+    }
+    fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
+        (**self).forward_dynamics(q, qd, tau, payload)
+    }
+    fn torque_limits(&self, q: &Joints, qd: &Joints) -> (Joints, Joints) {
+        (**self).torque_limits(q, qd)
+    }
+    fn ik(&self, target: &Pose, query: &IkQuery) -> Result<Vec<IkSolution>> {
+        (**self).ik(target, query)
     }
 }

@@ -1,0 +1,22 @@
+//! The robot model: poses, joint limits, serial chains (general, standard
+//! and modified DH), rigid-body dynamics, the [`robot::Arm`] abstraction,
+//! the arm families with closed-form inverse kinematics (the thesis's PUMA
+//! 560, the OPW family, the UR family), the numerical fallback, the URDF
+//! loader and the registry of built-in arms.
+//!
+//! A new family writes only its kinematics: every dynamic quantity comes
+//! from [`dynamics::ChainModel`] through the default methods of [`robot::Arm`].
+
+pub mod chain;
+pub mod dh;
+pub mod dynamics;
+pub mod limits;
+pub mod numeric;
+pub mod opw;
+pub mod pose;
+pub mod puma560;
+pub mod registry;
+pub mod robot;
+pub mod serial;
+pub mod ur;
+pub mod urdf;
