@@ -205,6 +205,53 @@ def main() -> None:
         )
     print("pin/ad, rtb/ad, rtbB/ad: peer time / armduet batch time (above 1: armduet is faster).")
 
+    # --- every built-in arm beside pinocchio built from the same URDF --------
+    import tempfile
+
+    print()
+    print(
+        "built-in arms (general chain; pinocchio reads armduet's URDF export of the same arm), us per state"
+    )
+    head = f"{'arm':<16}{'op':<10}{'armduet batch':>14}{'pinocchio':>11}{'pin/ad':>8}"
+    print(head)
+    print("-" * len(head))
+    for name in armduet.arm_names():
+        arm = armduet.arm(name)
+        lim = np.clip(arm.joint_limits, -np.pi, np.pi)
+        qa = rng.uniform(lim[:, 0], lim[:, 1], size=(n, 6))
+        with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as fh:
+            fh.write(arm.to_urdf())
+        pm = pin.buildModelFromUrdf(fh.name)
+        pm.armature[:] = arm.reflected_inertias
+        pd = pm.createData()
+        tool = pm.getFrameId("tool0")
+        qa_s, qd_s, qdd_s = qa[:n_peer], qd[:n_peer], qdd[:n_peer]
+        pa = arm.fk(qa)
+
+        def pin_fk_arm() -> None:
+            for x in qa_s:
+                pin.framesForwardKinematics(pm, pd, x)
+                pd.oMf[tool].homogeneous
+
+        rows = {
+            "fk": (per_state_us(lambda: arm.fk(qa), n, reps), per_state_us(pin_fk_arm, n_peer, reps)),
+            "RNE": (
+                per_state_us(lambda: arm.inverse_dynamics(qa, qd, qdd), n, reps),
+                per_state_us(
+                    lambda: [pin.rnea(pm, pd, a, b, c) for a, b, c in zip(qa_s, qd_s, qdd_s)], n_peer, reps
+                ),
+            ),
+            "M (CRBA)": (
+                per_state_us(lambda: arm.mass_matrix(qa), n, reps),
+                per_state_us(lambda: [pin.crba(pm, pd, x) for x in qa_s], n_peer, reps),
+            ),
+            "IK all": (per_state_us(lambda: arm.ik_branches(pa), n, reps), None),
+        }
+        for op, (a, b) in rows.items():
+            print(
+                f"{name:<16}{op:<10}{a:>14.3f}{cell(b, 11, '.2f')}{cell(None if b is None else b / a, 8, '.1f')}"
+            )
+
 
 if __name__ == "__main__":
     main()

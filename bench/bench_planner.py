@@ -77,7 +77,7 @@ def line_pose(lam: float) -> np.ndarray:
     return armduet.pose_from_euler(w[:3], w[3:])
 
 
-def line_deviation_mm(robot: armduet.Puma560, q: np.ndarray) -> float:
+def line_deviation_mm(robot: armduet.Arm, q: np.ndarray) -> float:
     """Largest distance (mm) of the FK hand positions of q (N, 6) from the line segment."""
     p = robot.fk(q)[:, :3, 3]
     a, d = START[:3], END[:3] - START[:3]
@@ -104,7 +104,7 @@ def sample_times(duration: float, period: float) -> np.ndarray:
     return np.minimum(np.arange(n) * period, duration)
 
 
-def ik_path(robot: armduet.Puma560, q_start: np.ndarray, n: int) -> np.ndarray:
+def ik_path(robot: armduet.Arm, q_start: np.ndarray, n: int) -> np.ndarray:
     """q at n equally spaced lambda on the line, continuing from q_start on its branch."""
     qs = np.empty((n, 6))
     q = np.asarray(q_start, dtype=float)

@@ -8,12 +8,12 @@ import pytest
 
 
 @pytest.fixture(scope="session")
-def robot() -> armduet.Puma560:
+def robot() -> armduet.Arm:
     return armduet.Puma560()
 
 
 @pytest.fixture(scope="session")
-def random_states(robot: armduet.Puma560) -> dict[str, np.ndarray]:
+def random_states(robot: armduet.Arm) -> dict[str, np.ndarray]:
     """1,000 seeded states (q in range, qd within +-2 rad/s, qdd within +-5 rad/s^2)."""
     rng = np.random.default_rng(20261213)
     lim = robot.joint_limits

@@ -83,7 +83,7 @@ def _dh_tail(a: float, alpha: float, d: float, offset: float) -> pin.SE3:
     )
 
 
-def pinocchio_model(robot: armduet.Puma560, payload: armduet.Payload | None = None) -> tuple[pin.Model, int]:
+def pinocchio_model(robot: armduet.Arm, payload: armduet.Payload | None = None) -> tuple[pin.Model, int]:
     """A pinocchio model of `robot` from its published parameters, and the hand frame's id.
 
     Joint i rotates about z_{i-1}; pinocchio's joint-i frame is DH frame i-1
@@ -116,7 +116,7 @@ def payload() -> armduet.Payload:
 
 @pytest.mark.parametrize("with_payload", [False, True], ids=["no-payload", "payload"])
 def test_dynamics_match_pinocchio(
-    robot: armduet.Puma560,
+    robot: armduet.Arm,
     random_states: dict[str, np.ndarray],
     payload: armduet.Payload,
     with_payload: bool,
@@ -159,7 +159,7 @@ def test_dynamics_match_pinocchio(
 
 
 def test_rotor_inertia_is_pinocchio_armature(
-    robot: armduet.Puma560, random_states: dict[str, np.ndarray]
+    robot: armduet.Arm, random_states: dict[str, np.ndarray]
 ) -> None:
     """Without rotor inertia armduet matches pinocchio with zero armature."""
     bare = armduet.Puma560(motor_inertia=False)
@@ -177,7 +177,7 @@ def test_rotor_inertia_is_pinocchio_armature(
     assert np.allclose(diag, robot.reflected_inertias, rtol=0, atol=1e-14)
 
 
-def test_kinematics_match_pinocchio(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_kinematics_match_pinocchio(robot: armduet.Arm, random_states: dict[str, np.ndarray]) -> None:
     model, hand = pinocchio_model(robot)
     data = model.createData()
     q = random_states["q"]
@@ -214,7 +214,7 @@ def _toolbox_with_lengths(a2: float, d3: float, a3: float, d4: float) -> rtb.DHR
     return rtb.DHRobot(links, name="Puma 560, armduet lengths")
 
 
-def _thesis_lengths(robot: armduet.Puma560) -> dict[str, float]:
+def _thesis_lengths(robot: armduet.Arm) -> dict[str, float]:
     dh = robot.dh
     # Our (a3 < 0, alpha3 = +90 deg) is the toolbox's (a3 > 0, alpha3 = -90 deg):
     # its x3 is our -x3. Our shoulder offset d2 is its d3 (same line, z1 = z2).
@@ -232,7 +232,7 @@ def _toolbox_hand(tb: rtb.DHRobot, q: np.ndarray, d6: float) -> np.ndarray:
     return np.array([np.linalg.inv(world) @ t.A @ tool for t in tb.fkine(q + Q_TOOLBOX_OFFSET)])
 
 
-def _gravity_error_bound(robot: armduet.Puma560, tb: rtb.DHRobot) -> np.ndarray:
+def _gravity_error_bound(robot: armduet.Arm, tb: rtb.DHRobot) -> np.ndarray:
     """Largest gravity-torque change (N m) per joint that the length differences can cause.
 
     A length change moves every mass beyond it by at most that much, changing
@@ -255,7 +255,7 @@ def _gravity_error_bound(robot: armduet.Puma560, tb: rtb.DHRobot) -> np.ndarray:
 
 
 def test_toolbox_mapping_is_exact_with_our_lengths(
-    robot: armduet.Puma560, random_states: dict[str, np.ndarray]
+    robot: armduet.Arm, random_states: dict[str, np.ndarray]
 ) -> None:
     """With our lengths the toolbox describes the same arm: FK, gravity and D(q) agree to rounding."""
     tb = _toolbox_with_lengths(**_thesis_lengths(robot))
@@ -280,7 +280,7 @@ def test_toolbox_mapping_is_exact_with_our_lengths(
     assert np.allclose(np.diagonal(d_tb - bare, axis1=1, axis2=2), jm_g2, rtol=0, atol=1e-12)
 
 
-def test_toolbox_own_lengths(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_toolbox_own_lengths(robot: armduet.Arm, random_states: dict[str, np.ndarray]) -> None:
     """With the toolbox's own lengths, the disagreement is what those lengths explain."""
     tb = rtb.models.DH.Puma560()
     q = random_states["q"]

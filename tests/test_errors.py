@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 
-def test_nan_and_inf_are_named(robot: armduet.Puma560) -> None:
+def test_nan_and_inf_are_named(robot: armduet.Arm) -> None:
     with pytest.raises(armduet.InvalidInputError, match=r"q\[2\] is NaN"):
         robot.fk([0, 0, np.nan, 0, 0, 0])
     batch = np.zeros((4, 6))
@@ -18,7 +18,7 @@ def test_nan_and_inf_are_named(robot: armduet.Puma560) -> None:
         robot.inverse_dynamics(np.zeros(6), [np.nan, 0, 0, 0, 0, 0], np.zeros(6))
 
 
-def test_wrong_shapes(robot: armduet.Puma560) -> None:
+def test_wrong_shapes(robot: armduet.Arm) -> None:
     with pytest.raises(armduet.InvalidInputError, match=r"shape \[5\]"):
         robot.fk(np.zeros(5))
     with pytest.raises(armduet.InvalidInputError, match="row"):
@@ -29,7 +29,7 @@ def test_wrong_shapes(robot: armduet.Puma560) -> None:
         robot.fk("not a number")
 
 
-def test_out_of_range_joint_names_joint_value_and_limit(robot: armduet.Puma560) -> None:
+def test_out_of_range_joint_names_joint_value_and_limit(robot: armduet.Arm) -> None:
     q = np.zeros(6)
     q[4] = np.radians(120.0)
     with pytest.raises(
@@ -41,20 +41,20 @@ def test_out_of_range_joint_names_joint_value_and_limit(robot: armduet.Puma560) 
     assert robot.fk(q, check_range=False).shape == (4, 4)
 
 
-def test_unreachable_pose_says_how_far(robot: armduet.Puma560) -> None:
+def test_unreachable_pose_says_how_far(robot: armduet.Arm) -> None:
     pose = armduet.pose_from_euler_deg([1.5, 0.0, 0.0], [0, 0, 0])
     with pytest.raises(armduet.UnreachableError, match=r"beyond the arm's reach, by 0\.\d{6} m"):
         robot.ik(pose)
 
 
-def test_not_a_rotation(robot: armduet.Puma560) -> None:
+def test_not_a_rotation(robot: armduet.Arm) -> None:
     pose = np.eye(4)
     pose[0, 0] = 1.1
     with pytest.raises(armduet.InvalidInputError, match="not a rotation"):
         robot.ik(pose)
 
 
-def test_flags_that_exclude_every_solution(robot: armduet.Puma560) -> None:
+def test_flags_that_exclude_every_solution(robot: armduet.Arm) -> None:
     pose = armduet.pose_from_euler_deg([-0.14, 0.56, 0.39], [0, 90, 90])
     with pytest.raises(armduet.NoSolutionError, match=r"arm=-1, elbow=\+1, wrist=\+1"):
         robot.ik(pose, arm=-1, elbow=1, wrist=1)

@@ -26,7 +26,7 @@ def test_version_and_error_hierarchy() -> None:
         assert issubclass(cls, armduet.Error)
 
 
-def test_thesis_start_pose_solution(robot: armduet.Puma560) -> None:
+def test_thesis_start_pose_solution(robot: armduet.Arm) -> None:
     sols = robot.ik(THESIS_START)
     degs = np.array([np.degrees(s.q) for s in sols])
     # 0.005 deg: the thesis prints two decimals.
@@ -36,7 +36,7 @@ def test_thesis_start_pose_solution(robot: armduet.Puma560) -> None:
     assert chosen.flags == (1, 1, 1)
 
 
-def test_batch_matches_single(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_batch_matches_single(robot: armduet.Arm, random_states: dict[str, np.ndarray]) -> None:
     q, qd, qdd = (random_states[k][:50] for k in ("q", "qd", "qdd"))
     fk = robot.fk(q)
     jac = robot.jacobian(q)
@@ -53,10 +53,11 @@ def test_batch_matches_single(robot: armduet.Puma560, random_states: dict[str, n
         assert np.array_equal(mm[i], robot.mass_matrix(q[i]))
 
 
-def test_ik_round_trip_batch(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_ik_round_trip_batch(robot: armduet.Arm, random_states: dict[str, np.ndarray]) -> None:
     q = random_states["q"]
     poses = robot.fk(q)
-    branches, flags = robot.ik_branches(poses)
+    branches, flags, found = robot.ik_branches(poses)
+    assert found.all()  # the PUMA (no shoulder offset a1) always has all eight branches
     assert branches.shape == (len(q), 8, 6) and flags.shape == (8, 3)
     # Every branch reaches the pose: 1e-10 m (the core tests bound it at 1e-10 too).
     reached = robot.fk(branches.reshape(-1, 6), check_range=False).reshape(len(q), 8, 4, 4)
@@ -68,7 +69,7 @@ def test_ik_round_trip_batch(robot: armduet.Puma560, random_states: dict[str, np
     assert np.max(np.min(np.linalg.norm(diff, axis=2), axis=1)) < 1e-7
 
 
-def test_dynamics_identities(robot: armduet.Puma560, random_states: dict[str, np.ndarray]) -> None:
+def test_dynamics_identities(robot: armduet.Arm, random_states: dict[str, np.ndarray]) -> None:
     q, qd, qdd = random_states["q"], random_states["qd"], random_states["qdd"]
     load = armduet.Payload(2.5, com=[0.0, 0.0, 0.05], inertia=np.diag([1e-3, 1e-3, 5e-4]))
     tau = robot.inverse_dynamics(q, qd, qdd, payload=load)
@@ -81,7 +82,7 @@ def test_dynamics_identities(robot: armduet.Puma560, random_states: dict[str, np
     assert np.all(np.linalg.eigvalsh(d) > 0)
 
 
-def test_parameters_are_readable(robot: armduet.Puma560) -> None:
+def test_parameters_are_readable(robot: armduet.Arm) -> None:
     assert robot.dh.shape == (6, 4)
     assert np.allclose(robot.dh[:, 0], [0, 0.432, -0.02032, 0, 0, 0])
     assert np.allclose(robot.dh[:, 2], [0, 0.1485, 0, 0.432, 0, 0.0585])
@@ -116,7 +117,7 @@ def test_euler_helpers() -> None:
 
 
 def test_non_contiguous_input_reads_the_same(
-    robot: armduet.Puma560, random_states: dict[str, np.ndarray]
+    robot: armduet.Arm, random_states: dict[str, np.ndarray]
 ) -> None:
     q = random_states["q"][:20]
     fortran = np.asfortranarray(q)

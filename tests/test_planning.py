@@ -17,12 +17,12 @@ VIA_END = np.array([0.0, 0.34, 0.48, *np.radians([45, 40, 50])])
 
 
 @pytest.fixture(scope="module")
-def robot() -> armduet.Puma560:
+def robot() -> armduet.Arm:
     return armduet.Puma560()
 
 
 @pytest.fixture(scope="module")
-def optimal(robot: armduet.Puma560) -> armduet.Trajectory:
+def optimal(robot: armduet.Arm) -> armduet.Trajectory:
     return armduet.plan_line(robot, START, END, period=0.01)
 
 
@@ -32,7 +32,7 @@ def distance_from_line(p: np.ndarray) -> np.ndarray:
     return np.linalg.norm(p - (START[:3] + lam[:, None] * d), axis=1)
 
 
-def test_optimal_thesis_line(robot: armduet.Puma560, optimal: armduet.Trajectory) -> None:
+def test_optimal_thesis_line(robot: armduet.Arm, optimal: armduet.Trajectory) -> None:
     s = optimal.summary()
     assert s["verification"]["passed"], s["verification"]["violations"][:5]
     assert optimal.duration <= 1.62 + 1e-9
@@ -75,7 +75,7 @@ def test_arrays_and_summary(optimal: armduet.Trajectory) -> None:
     assert max(u[b]["peak_ratio"] for u in usage for b in ("velocity", "acceleration", "jerk")) > 0.99
 
 
-def test_thesis_method_and_periods(robot: armduet.Puma560) -> None:
+def test_thesis_method_and_periods(robot: armduet.Arm) -> None:
     for period in (0.01, 0.02, 0.03):
         tr = armduet.plan_line(robot, START, END, period=period, method="thesis")
         s = tr.summary()
@@ -88,7 +88,7 @@ def test_thesis_method_and_periods(robot: armduet.Puma560) -> None:
     assert 81 <= th["break_points"][0] <= 86
 
 
-def test_torque_bounds_and_payload(robot: armduet.Puma560) -> None:
+def test_torque_bounds_and_payload(robot: armduet.Arm) -> None:
     limits = armduet.Limits.table_6_2(torque=True)
     for payload in (None, armduet.Payload(2.5, com=[0, 0, 0.05])):
         tr = armduet.plan_line(robot, START, END, period=0.01, limits=limits, payload=payload)
@@ -99,12 +99,12 @@ def test_torque_bounds_and_payload(robot: armduet.Puma560) -> None:
         assert np.all(tr.tau <= hi + 1e-6) and np.all(tr.tau >= lo - 1e-6)
 
 
-def test_short_period_and_slerp(robot: armduet.Puma560) -> None:
+def test_short_period_and_slerp(robot: armduet.Arm) -> None:
     tr = armduet.plan_line(robot, START, END, period=0.004, orientation="slerp")
     assert tr.summary()["verification"]["passed"]
 
 
-def test_hand_speed_limit(robot: armduet.Puma560) -> None:
+def test_hand_speed_limit(robot: armduet.Arm) -> None:
     limits = armduet.Limits(*armduet.Limits.table_6_2().__dict__.values())
     import dataclasses
 
@@ -115,7 +115,7 @@ def test_hand_speed_limit(robot: armduet.Puma560) -> None:
     assert speed.max() <= 0.1 * (1 + 1e-9) + 1e-7
 
 
-def test_connected_segments(robot: armduet.Puma560) -> None:
+def test_connected_segments(robot: armduet.Arm) -> None:
     for method in ("optimal", "thesis"):
         tr = armduet.plan_path(robot, [START, END, VIA_END], period=0.01, method=method)
         s = tr.summary()
@@ -127,7 +127,7 @@ def test_connected_segments(robot: armduet.Puma560) -> None:
         assert len(corner) >= 3
 
 
-def test_check_catches_a_tampered_trajectory(robot: armduet.Puma560, optimal: armduet.Trajectory) -> None:
+def test_check_catches_a_tampered_trajectory(robot: armduet.Arm, optimal: armduet.Trajectory) -> None:
     q = optimal.q.copy()
     assert armduet.check(robot, q, period=0.01, waypoints=[START, END])["passed"]
     q[50, 3] += 1e-4  # 0.1 mrad on joint 4 at k = 50: a jerk spike of 1e-4 / T^3 = 100 rad/s^3
@@ -138,7 +138,7 @@ def test_check_catches_a_tampered_trajectory(robot: armduet.Puma560, optimal: ar
     assert any(v["bound"] == "line" and v["k"] == 50 for v in report["violations"])
 
 
-def test_planning_errors(robot: armduet.Puma560) -> None:
+def test_planning_errors(robot: armduet.Arm) -> None:
     with pytest.raises(armduet.UnreachableError):
         armduet.plan_line(robot, START, [1.5, 0, 0.4, 0, 0, 0])
     with pytest.raises(armduet.PathError, match="path cannot be followed at lambda"):

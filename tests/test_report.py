@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from armduet import workcell
 from armduet.progress import Progress, progress, quiet_by_default
-from armduet.report import Report, dh_points, scenario_report, scene_from_plans, sections, thesis_values
+from armduet.report import Report, link_points, scenario_report, scene_from_plans, sections, thesis_values
 from armduet.report.scene import run_from_plans
 
 SCENARIO = workcell.scenario_path("two_pumas_table")
@@ -32,26 +32,30 @@ def plans(cell: workcell.Workcell) -> dict[str, workcell.TimedPlan]:
     return cell.plan_all()
 
 
-def _random_q(robot: armduet.Puma560, n: int, seed: int = 7) -> np.ndarray:
+def _random_q(robot: armduet.Arm, n: int, seed: int = 7) -> np.ndarray:
     lim = robot.joint_limits
     return np.random.default_rng(seed).uniform(lim[:, 0], lim[:, 1], size=(n, 6))
 
 
-def test_dh_points_end_at_the_hand_and_pass_the_wrist_centre() -> None:
+def test_link_points_end_at_the_hand_and_pass_the_wrist_centre() -> None:
     robot = armduet.Puma560()
     q = _random_q(robot, 500)
-    pts = dh_points(robot.dh, q)
+    pts = link_points(robot, q)
     T = robot.fk(q)
-    # Same chain, two implementations (numpy here, the Rust core's fk): only
+    # The general chain's points against the PUMA's closed-form fk: only
     # rounding differs; the arm spans ~1 m, so 1e-12 m is many ulps.
     assert np.abs(pts[:, -1] - T[:, :3, 3]).max() < 1e-12
-    # Frame 4's origin is the wrist centre: the hand origin less d6 along the approach vector z6.
+    # Frame 4's origin (axis point of joint 5) is the wrist centre: the hand origin less d6 along z6.
     d6 = robot.dh[5, 2]
     wrist = T[:, :3, 3] - d6 * T[:, :3, 2]
-    assert np.abs(pts[:, 8] - wrist).max() < 1e-12
+    assert np.abs(pts[:, 9] - wrist).max() < 1e-12
     # Link lengths are constant: |O2 - after d2| = a2, |after d4 - O3| = d4.
-    assert np.allclose(np.linalg.norm(pts[:, 4] - pts[:, 3], axis=1), robot.dh[1, 0], atol=1e-12)
-    assert np.allclose(np.linalg.norm(pts[:, 7] - pts[:, 6], axis=1), robot.dh[3, 2], atol=1e-12)
+    assert np.allclose(np.linalg.norm(pts[:, 5] - pts[:, 4], axis=1), robot.dh[1, 0], atol=1e-12)
+    assert np.allclose(np.linalg.norm(pts[:, 8] - pts[:, 7], axis=1), robot.dh[3, 2], atol=1e-12)
+    # The DH frames' origins are the link frames' (for the PUMA, exactly DhChain::frames).
+    frames = robot.link_frames(q)
+    for k, j in ((1, 3), (2, 5), (3, 7), (4, 9), (5, 11), (6, 13)):
+        assert np.abs(pts[:, j] - frames[:, k, :3, 3]).max() < 1e-12
 
 
 def test_scene_spheres_are_the_planned_centres_and_collide_where_detection_says(plans: dict) -> None:

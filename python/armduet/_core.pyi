@@ -6,6 +6,8 @@ input's shape. tests/test_stubs.py checks that these names match the
 runtime module exactly and runs mypy's stubtest on the signatures.
 """
 
+import os
+from collections.abc import Sequence
 from typing import Any, final
 
 import numpy as np
@@ -38,7 +40,10 @@ __all__ = [
     "stationary_detour",
     "via_count",
     "corner_angle",
-    "Puma560",
+    "Arm",
+    "arm_names",
+    "ModelError",
+    "InternalError",
     "Payload",
     "IkSolution",
     "Trajectory",
@@ -85,6 +90,12 @@ class InfeasibleError(Error):
 class ConflictError(Error):
     """No collision-free construction or plan exists under the given constraints."""
 
+class ModelError(ParameterError):
+    """A robot description cannot be used; the message names the element."""
+
+class InternalError(Error):
+    """A bug in armduet (a Rust panic caught at the binding boundary)."""
+
 # ----------------------------------------------------------------------------- robot (robot.rs)
 
 @final
@@ -114,7 +125,10 @@ class IkSolution:
         """Joint vector (rad), shape (6,)."""
     @property
     def arm(self) -> int:
-        """ARM: +1 right arm, -1 left arm."""
+        """ARM: +1 right arm, -1 left arm (the shoulder flag)."""
+    @property
+    def shoulder(self) -> int:
+        """Shoulder: +1 front, -1 back (= arm)."""
     @property
     def elbow(self) -> int:
         """ELBOW: +1 above, -1 below."""
@@ -129,15 +143,85 @@ class IkSolution:
         """(ARM, ELBOW, WRIST)."""
 
 @final
-class Puma560:
-    """The thesis's PUMA 560 (Appendix A geometry, CAH94 inertias, AKB86 /
-    Corke 1996 torque envelope). SI units and radians."""
+class Arm:
+    """A six-axis arm: the thesis's PUMA 560, a built-in one, or one from a
+    URDF file, a data file, a DH table or OPW parameters. SI units and radians."""
 
-    def __new__(
-        cls, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81
-    ) -> Puma560: ...
+    @staticmethod
+    def puma560(*, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Arm:
+        """The thesis's PUMA 560 (Appendix A geometry, CAH94 inertias, AKB86 / Corke 1996 envelope)."""
+    @staticmethod
+    def builtin(
+        name: str, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81
+    ) -> Arm:
+        """A built-in arm by name (arm_names())."""
+    @staticmethod
+    def from_urdf(
+        path: str | os.PathLike[str],
+        *,
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        motor_inertia: bool = True,
+        gravity: float = 9.81,
+    ) -> Arm:
+        """An arm from a URDF file between base_link and tip_link (six revolute joints)."""
+    @staticmethod
+    def from_urdf_string(
+        text: str,
+        *,
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        source: str = "urdf",
+        motor_inertia: bool = True,
+        gravity: float = 9.81,
+    ) -> Arm:
+        """As from_urdf, from URDF text."""
+    @staticmethod
+    def from_file(path: str | os.PathLike[str], *, motor_inertia: bool = True, gravity: float = 9.81) -> Arm:
+        """An arm from a data file in the registry's TOML format."""
+    @staticmethod
+    def from_dh(
+        table: ArrayLike,
+        *,
+        modified: bool = False,
+        joint_ranges: ArrayLike | None = None,
+        masses: ArrayLike | None = None,
+        coms: ArrayLike | None = None,
+        inertias: ArrayLike | None = None,
+        armature: ArrayLike | None = None,
+        name: str = "DH arm",
+        gravity: float = 9.81,
+    ) -> Arm:
+        """An arm from a (6, 4) DH table (a, alpha, d, offset), standard or modified."""
+    @staticmethod
+    def from_opw(
+        a1: float,
+        a2: float,
+        b: float,
+        c1: float,
+        c2: float,
+        c3: float,
+        c4: float,
+        *,
+        offsets: Sequence[float] | None = None,
+        sign_corrections: Sequence[int] | None = None,
+        joint_ranges: ArrayLike | None = None,
+        masses: ArrayLike | None = None,
+        coms: ArrayLike | None = None,
+        inertias: ArrayLike | None = None,
+        armature: ArrayLike | None = None,
+        name: str = "OPW arm",
+        gravity: float = 9.81,
+    ) -> Arm:
+        """An arm from the seven OPW parameters (m), offsets (rad) and sign corrections."""
+    def with_numeric_ik(self) -> Arm:
+        """The same arm with its inverse kinematics by damped least squares."""
     def fk(self, q: ArrayLike, *, check_range: bool = True) -> _F:
         """Hand pose(s) in the base frame: (4, 4) or (N, 4, 4); q in rad."""
+    def link_frames(self, q: ArrayLike, *, check_range: bool = True) -> _F:
+        """Base frame and link frames 1..6: (7, 4, 4) or (N, 7, 4, 4)."""
+    def skeleton(self, q: ArrayLike, *, check_range: bool = False) -> _F:
+        """Points that draw the arm (m, base frame): (14, 3) or (N, 14, 3)."""
     def ik(
         self,
         pose: ArrayLike,
@@ -149,10 +233,10 @@ class Puma560:
         ignore_ranges: bool = False,
     ) -> list[IkSolution]:
         """Every in-range solution of one (4, 4) pose (m), filtered by flags, nearest-first to ``nearest`` (rad)."""
-    def ik_branches(self, pose: ArrayLike) -> tuple[_F, NDArray[np.int8]]:
-        """All eight branches of (4, 4) or (N, 4, 4) poses: q (8, 6) or (N, 8, 6) rad, flags (8, 3)."""
+    def ik_branches(self, pose: ArrayLike) -> tuple[_F, NDArray[np.int8], NDArray[np.bool_]]:
+        """Every branch of (4, 4) or (N, 4, 4) poses: q (8, 6) or (N, 8, 6) rad, flags (8, 3), found (8,) or (N, 8)."""
     def configuration(self, q: ArrayLike) -> tuple[int, int, int]:
-        """Flags (ARM, ELBOW, WRIST) of a joint vector (6,) rad."""
+        """Flags (arm/shoulder, elbow, wrist) of a joint vector (6,) rad."""
     def jacobian(self, q: ArrayLike, *, check_range: bool = True) -> _F:
         """Geometric Jacobian (v; Omega) at the hand origin, base frame, eq. (2.6): (6, 6) or (N, 6, 6)."""
     def jdot_qdot(self, q: ArrayLike, qd: ArrayLike, *, check_range: bool = True) -> _F:
@@ -189,9 +273,16 @@ class Puma560:
         """(tau_min, tau_max) (N m) at (q, qd), eq. (3.23)."""
     def set_torque_envelope(self, peak: ArrayLike, stall: ArrayLike, no_load_speed: ArrayLike) -> None:
         """Replaces the envelope: peak tau_I, stall tau_0 (N m), no-load speed (rad/s), each (6,)."""
+    def describe(self) -> dict[str, Any]:
+        """Sources, notes, names, links without inertial, estimates, collision capsules."""
+    def to_urdf(self, name: str | None = None) -> str:
+        """The arm as URDF text (canonical frames)."""
     @property
     def torque_envelope(self) -> dict[str, _F]:
         """peak, stall (N m) and no_load_speed (rad/s), each (6,)."""
+    @property
+    def smoothness_limits(self) -> dict[str, _F] | None:
+        """velocity, acceleration, jerk bounds (rad/s, rad/s^2, rad/s^3) of the arm's data, or None."""
     @property
     def dh(self) -> _F:
         """Standard DH table (6, 4): a (m), alpha (rad), d (m), offset (rad)."""
@@ -199,14 +290,32 @@ class Puma560:
     def joint_limits(self) -> _F:
         """Joint ranges (rad), (6, 2): [min, max]."""
     @property
+    def joint_origins(self) -> _F:
+        """Joint frames X_i in the previous body frame, (6, 4, 4)."""
+    @property
+    def joint_offsets(self) -> _F:
+        """Constant joint offsets (rad), (6,)."""
+    @property
+    def tip_frame(self) -> _F:
+        """The hand frame in body frame 6, (4, 4)."""
+    @property
+    def link_in_body(self) -> _F:
+        """Link frame i in body frame i, (6, 4, 4)."""
+    @property
     def link_masses(self) -> _F:
         """Link masses (kg), (6,)."""
     @property
     def link_coms(self) -> _F:
-        """Link centres of mass in their DH frames (m), (6, 3)."""
+        """Link centres of mass in their link frames (m), (6, 3)."""
     @property
     def link_inertias(self) -> _F:
-        """Link inertias about their centres of mass (kg m^2), (6, 3, 3)."""
+        """Link inertias about their centres of mass, link-frame axes (kg m^2), (6, 3, 3)."""
+    @property
+    def body_coms(self) -> _F:
+        """Link centres of mass in their body frames (m), (6, 3)."""
+    @property
+    def body_inertias(self) -> _F:
+        """Link inertias about their centres of mass, body-frame axes (kg m^2), (6, 3, 3)."""
     @property
     def motor_inertias(self) -> _F:
         """Rotor inertias, motor side (kg m^2), (6,)."""
@@ -231,6 +340,15 @@ class Puma560:
     @property
     def name(self) -> str:
         """The arm's name."""
+    @property
+    def key(self) -> str:
+        """The registry name or file stem."""
+    @property
+    def family(self) -> str:
+        """The inverse-kinematics solver: puma560, opw, ur or numeric."""
+
+def arm_names() -> list[str]:
+    """Names of the built-in arms, puma560 first."""
 
 # ----------------------------------------------------------------------------- planning (plan.rs)
 
@@ -300,7 +418,7 @@ class Trajectory:
         """Phase per set point: acceleration, deceleration, relaxation, dwell."""
 
 def plan_path(
-    robot: Puma560,
+    robot: Arm,
     waypoints: ArrayLike,
     *,
     period: float,
@@ -331,7 +449,7 @@ def plan_path(
     period (s); bounds in rad/s, rad/s^2, rad/s^3; hand_speed m/s, hand_angular_speed rad/s."""
 
 def verify_trajectory(
-    robot: Puma560,
+    robot: Arm,
     q: ArrayLike,
     *,
     period: float,
@@ -455,7 +573,7 @@ def corner_angle(radius_sum: float, allowable: float) -> float:
     """Measure (2)'s corner angle delta (rad), eq. (4.22); radius_sum and allowable in m."""
 
 def resolve_conflict(
-    robot: Puma560,
+    robot: Arm,
     original: Trajectory,
     *,
     base_position: ArrayLike,
@@ -493,7 +611,7 @@ class Controller:
         cls,
         kind: str,
         period: float,
-        robot: Puma560 | None = None,
+        robot: Arm | None = None,
         payload: Payload | None = None,
         *,
         q0: ArrayLike | None = None,

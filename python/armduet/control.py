@@ -33,7 +33,7 @@ class ArmPlan:
     """One robot's timed plan: joint positions q (N, 6) (rad) at period T (s)
     from ``start_time`` (s), optional planner velocities/accelerations (kept
     for reference; the feedforward uses central differences of q), base position (m) and yaw (rad) in the world
-    frame, wrist-sphere radius (m)."""
+    frame, wrist-sphere radius (m), and the arm (None: the simulation's default arm)."""
 
     name: str
     q: NDArray[np.float64]
@@ -44,6 +44,7 @@ class ArmPlan:
     base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     base_yaw: float = 0.0
     sphere_radius: float = 0.1
+    robot: armduet.Arm | None = None
 
     def __post_init__(self) -> None:
         self.q = np.asarray(self.q, dtype=float)
@@ -81,6 +82,7 @@ def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | N
                 base_position=r.base_position,
                 base_yaw=float(r.base_euler[2]),
                 sphere_radius=r.sphere_radius,
+                robot=r.model,
             )
         )
     return out
@@ -106,8 +108,10 @@ class RobotRun:
     prediction_error: NDArray[np.float64] | None = None  # (N, 12)
     bias: NDArray[np.float64] | None = None  # E estimates (N, 12)
     g_change: NDArray[np.float64] | None = None  # |G(k) - G(0)|_F / |G(0)|_F
+    peak: NDArray[np.float64] | None = None  # N m: this robot's peak torques
 
-    def metrics(self, peak: NDArray[np.float64]) -> dict[str, Any]:
+    def metrics(self, peak: NDArray[np.float64] | None = None) -> dict[str, Any]:
+        peak = self.peak if self.peak is not None else peak
         return {
             "controller": self.controller,
             "max_position_error_mm": float(self.position_error.max() * 1e3),
@@ -136,7 +140,7 @@ class Simulation:
     plan_clearance: float | None  # m: min over k of |c1 - c2| - r1 - r2, planned
     executed_clearance: float | None  # m: the same, executed
 
-    def summary(self, peak: NDArray[np.float64]) -> dict[str, Any]:
+    def summary(self, peak: NDArray[np.float64] | None = None) -> dict[str, Any]:
         out: dict[str, Any] = {
             "controller": self.controller,
             "period_s": self.period,
@@ -192,7 +196,7 @@ def make_controller(
     kind: str,
     period: float,
     q0: NDArray[np.float64],
-    robot: armduet.Puma560,
+    robot: armduet.Arm,
     payload: armduet.Payload | None,
     options: dict[str, Any] | None = None,
 ) -> Any:
@@ -224,7 +228,7 @@ def simulate(
     timestep: float = 1e-3,
     hold: float = 0.2,
     options: dict[str, Any] | None = None,
-    robot: armduet.Puma560 | None = None,
+    robot: armduet.Arm | None = None,
     seed: int = 0,
 ) -> Simulation:
     """Runs every plan at once, each robot with its own ``controller``, on one
@@ -241,14 +245,15 @@ def simulate(
     """
     if not plans:
         raise armduet.InvalidInputError("simulate needs at least one plan")
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
+    robots = [p.robot or robot for p in plans]
     period = plans[0].period
     t0, n, qs = _grid(plans, hold)
-    specs = [ArmSpec(p.name, p.base_position, p.base_yaw) for p in plans]
+    specs = [ArmSpec(p.name, p.base_position, p.base_yaw, robot=r) for p, r in zip(plans, robots)]
     plant = MujocoPlant(robot, specs, timestep=timestep, noise_q=noise_q, noise_qd=noise_qd, seed=seed)
     refs = [_core.control_reference(q, period) for q in qs]
     nominal = core_payload(nominal_payload_kg, specs[0]) if nominal_payload_kg > 0 else None
-    ctrls = [make_controller(controller, period, q[0], robot, nominal, options) for q in qs]
+    ctrls = [make_controller(controller, period, q[0], r, nominal, options) for q, r in zip(qs, robots)]
     for i, q in enumerate(qs):
         plant.set_state(i, q[0])
     m = len(plans)
@@ -290,8 +295,8 @@ def simulate(
     runs = []
     tgrid = t0 + period * np.arange(n)
     for i, p in enumerate(plans):
-        pose = robot.fk(rec_q[i], check_range=False)
-        pose_n = robot.fk(qs[i], check_range=False)
+        pose = robots[i].fk(rec_q[i], check_range=False)
+        pose_n = robots[i].fk(qs[i], check_range=False)
         perr = np.linalg.norm(pose[:, :3, 3] - pose_n[:, :3, 3], axis=1)
         rel = np.einsum("nij,nkj->nik", pose[:, :3, :3], pose_n[:, :3, :3])
         oerr = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
@@ -314,6 +319,7 @@ def simulate(
                 None if rec_pe is None else rec_pe[i],
                 None if rec_e is None else rec_e[i],
                 None if rec_g is None else rec_g[i],
+                np.asarray(robots[i].torque_envelope["peak"]),
             )
         )
     plan_c = exec_c = None
@@ -341,22 +347,22 @@ def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], perio
     )
 
 
-def thesis_line_plan(period: float = 0.01, robot: armduet.Puma560 | None = None) -> ArmPlan:
+def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> ArmPlan:
     """The thesis's line (Table 6.1) planned by the optimal method, as an ArmPlan."""
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
     start = [-0.14, 0.56, 0.39, 0.0, math.radians(90), math.radians(90)]
     end = [0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)]
     traj = armduet.plan_line(robot, start, end, period=period)
     return ArmPlan("robot1", np.asarray(traj.q), period)
 
 
-def clearance(plans: list[ArmPlan], robot: armduet.Puma560 | None = None) -> float:
+def clearance(plans: list[ArmPlan], robot: armduet.Arm | None = None) -> float:
     """Smallest planned wrist-sphere clearance (m), min over k and pairs of
     |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
     _, _, qs = _grid(plans, 0.0)
     centres = [
-        robot.fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position
+        (p.robot or robot).fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position
         for p, q in zip(plans, qs)
     ]
     return _min_clearance(centres, [p.sphere_radius for p in plans], plans[0].period)
@@ -454,7 +460,7 @@ def write_outputs(
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
+    peak = np.asarray(armduet.arm("puma560").torque_envelope["peak"])
     written = []
     summary = {
         "inputs": info or {},

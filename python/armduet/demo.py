@@ -30,7 +30,7 @@ import armduet
 THESIS_END = (0.0, 0.44, 0.48, 30.0, 60.0, 60.0)
 
 
-def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: float) -> None:
+def _model(robot: armduet.Arm, pose_m_deg: Sequence[float], payload_kg: float) -> None:
     pose = armduet.pose_from_euler_deg(pose_m_deg[:3], pose_m_deg[3:])
     payload = armduet.Payload(payload_kg) if payload_kg > 0 else None
     x, y, z, a, b, g = pose_m_deg
@@ -59,7 +59,7 @@ def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: floa
         )
 
 
-def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
+def _lines(robot: armduet.Arm, start: Sequence[float], out: Path) -> None:
     from armduet import plots
 
     s_rad = np.concatenate([start[:3], np.radians(start[3:])])
@@ -194,7 +194,7 @@ def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Pat
     """Runs the demo and writes its files to ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    robot = armduet.Puma560()
+    robot = armduet.arm("puma560")
     print(f"armduet {armduet.__version__}: the thesis scenario")
     _model(robot, pose_m_deg, payload_kg)
     _lines(robot, pose_m_deg, out)

@@ -1,36 +1,41 @@
-"""An independent plant: the PUMA 560 in MuJoCo, its model file generated from
-the core's own published parameters.
+"""An independent plant: any six-axis arm in MuJoCo, its model file generated
+from the core's own chain and published parameters.
 
-The MJCF is written from :class:`armduet.Puma560`'s accessors (``dh``,
-``link_masses``, ``link_coms``, ``link_inertias``, ``reflected_inertias``,
-``gravity_vector``), so MuJoCo and the core describe the same arm but compute
-its dynamics with unrelated code (MuJoCo's CRBA / RNE on its own body tree).
+The MJCF is written from :class:`armduet.Arm`'s accessors (``joint_origins``,
+``joint_offsets``, ``link_in_body``, ``tip_frame``, ``link_masses``,
+``link_coms``, ``link_inertias``, ``body_coms``, ``body_inertias``,
+``reflected_inertias``, ``gravity_vector``), so MuJoCo and the core describe
+the same arm but compute its dynamics with unrelated code (MuJoCo's CRBA /
+RNE on its own body tree). Arms of different models share one world.
 
 How the parameters are passed
 -----------------------------
-* Bodies. MuJoCo puts a hinge's axis in its own body frame. Body ``link{i}``
-  is therefore DH frame i-1 turned by q_i (F_{i-1} Rz(q_i)), its hinge is its
-  z axis through its origin, and the child body sits at the constant DH part
-  S_i = Tz(d_i) Tx(a_i) Rx(alpha_i): ``pos = (a_i, 0, d_i)``,
-  ``quat = Rx(alpha_i)``. Link i's centre of mass, given in DH frame i, is
-  mapped by S_i.
-* Inertias. The published inertias are diagonal in their DH frames; MuJoCo's
-  ``<inertial diaginertia=... quat=...>`` takes principal moments plus the
-  orientation of the principal axes in the body frame, here Rx(alpha_i). No
-  product of inertia is lost.
+* Bodies. MuJoCo puts a hinge's axis in its own body frame. Body
+  ``link{i}`` is the chain's body frame B_i: the joint frame X_i (in body
+  i-1, its z axis the joint axis) turned by the joint's constant offset, so
+  that MuJoCo's q is the core's; its hinge is its z axis through its
+  origin. For a standard-DH chain (the PUMA 560) X_i is the constant DH part
+  S_{i-1} = Tz(d) Tx(a) Rx(alpha) of the previous link, as in the thesis.
+* Inertias. Where a link's published inertia is diagonal in its own link
+  frame (DH frame, URDF link frame), MuJoCo gets the principal moments with
+  the link frame's orientation in the body frame (``diaginertia`` +
+  ``quat``), the published numbers themselves; otherwise the full tensor in
+  the body frame (``fullinertia``). No product of inertia is lost.
 * MuJoCo rejects inertias that violate the triangle inequality
-  (A + B >= C). Two published ones do (CAH94, kept as published in the core):
-  link 1 is (0, 0.35, 0) kg m^2 with mass 0, and link 3 is
-  (0.066, 0.086, 0.0125) kg m^2. Link 1 only ever turns about its y axis
-  (the joint-1 axis, a principal axis), so its moments about x and z never
-  act: they are set to 0.35 (no change in the dynamics at all), and its zero
-  mass to 1e-9 kg at its origin, on the joint-1 axis (no torque at any
-  joint). Link 3 is completed by the smallest change that makes it
-  physical, I_zz 0.0125 -> 0.020 kg m^2 (``LINK3_IZZ_FIX``): this plant
-  really differs from the controller's model there, one more model error
-  the controller is not told of. The cross-check in the tests recovers the
-  published link 3 exactly by linearity of the dynamics in the inertia
-  (two MuJoCo models, I_zz = 0.020 and 0.0275, extrapolated to 0.0125).
+  (A + B >= C) and massless moving bodies. Two published PUMA 560 links do
+  (CAH94, kept as published in the core): link 1 is (0, 0.35, 0) kg m^2
+  with mass 0, and link 3 is (0.066, 0.086, 0.0125) kg m^2. Link 1 only
+  ever turns about its y axis (the joint-1 axis, a principal axis), so its
+  moments about x and z never act: they are set to 0.35 (no change in the
+  dynamics at all). Link 3 is completed by the smallest change that makes it
+  physical, I_zz 0.0125 -> 0.020 kg m^2 (``LINK3_IZZ_FIX``, the PUMA's
+  entry): this plant really differs from the controller's model there, one
+  more model error the controller is not told of. The cross-check in the
+  tests recovers the published link 3 exactly by linearity of the dynamics
+  in the inertia (two MuJoCo models, I_zz = 0.020 and 0.0275, extrapolated
+  to 0.0125). Any massless link gets 1e-9 kg at its origin
+  (``LINK1_MASS_FIX``); any other arm's inertia that violates the triangle
+  inequality is refused with the link named.
 * Rotor inertia G^2 J_m enters as the hinge's ``armature``, which MuJoCo adds
   to the diagonal of its mass matrix exactly as the core does.
 * Friction is off in the core's default model and absent here; gravity is
@@ -55,25 +60,37 @@ from numpy.typing import ArrayLike, NDArray
 
 import armduet
 
-#: Link 3 I_zz passed to MuJoCo (kg m^2): the published 0.0125 violates
+#: PUMA 560 link 3 I_zz passed to MuJoCo (kg m^2): the published 0.0125 violates
 #: 0.066 + 0.0125 >= 0.086; 0.086 - 0.066 = 0.020 is the least change that satisfies it.
 LINK3_IZZ_FIX = 0.020
-#: Link 1 mass passed to MuJoCo (kg), at its origin on the joint-1 axis (published: 0).
+#: Mass passed to MuJoCo for a massless link (kg), at its origin (the PUMA's link 1 is published as 0).
 LINK1_MASS_FIX = 1e-9
-
-
-def _quat_x(angle: float) -> tuple[float, float, float, float]:
-    """MuJoCo quaternion (w, x, y, z) of Rx(angle)."""
-    return (math.cos(angle / 2), math.sin(angle / 2), 0.0, 0.0)
 
 
 def _quat_z(angle: float) -> tuple[float, float, float, float]:
     return (math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2))
 
 
-def _rx(angle: float) -> NDArray[np.float64]:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+def _quat(r: NDArray[np.float64]) -> tuple[float, float, float, float]:
+    """MuJoCo quaternion (w, x, y, z) of a rotation matrix (Shepperd's method)."""
+    t = np.trace(r)
+    if t > 0:
+        w = math.sqrt(1.0 + t) / 2
+        return (
+            w,
+            (r[2, 1] - r[1, 2]) / (4 * w),
+            (r[0, 2] - r[2, 0]) / (4 * w),
+            (r[1, 0] - r[0, 1]) / (4 * w),
+        )
+    i = int(np.argmax(np.diag(r)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    v = math.sqrt(1.0 + r[i, i] - r[j, j] - r[k, k]) / 2
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[0] = (r[k, j] - r[j, k]) / (4 * v)
+    q[1 + i] = v
+    q[1 + j] = (r[j, i] + r[i, j]) / (4 * v)
+    q[1 + k] = (r[k, i] + r[i, k]) / (4 * v)
+    return (q[0], q[1], q[2], q[3])
 
 
 def _fmt(values: Any) -> str:
@@ -84,13 +101,15 @@ def _fmt(values: Any) -> str:
 class ArmSpec:
     """One arm in the MuJoCo world: a name, base position (m) and yaw (rad)
     (rotation about the world z axis, so the core's gravity holds), the
-    payload's centre (m, hand frame) and sphere radius (m)."""
+    payload's centre (m, hand frame) and sphere radius (m), and the arm
+    (None: the plant's default arm)."""
 
     name: str
     base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     base_yaw: float = 0.0
     payload_com: NDArray[np.float64] = field(default_factory=lambda: np.array([0.0, 0.0, 0.05]))
     payload_radius: float = 0.03
+    robot: armduet.Arm | None = None
 
 
 def payload_inertia(mass: float, radius: float) -> NDArray[np.float64]:
@@ -103,53 +122,73 @@ def core_payload(mass: float, spec: ArmSpec) -> armduet.Payload:
     return armduet.Payload(mass, spec.payload_com, payload_inertia(mass, spec.payload_radius))
 
 
-def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX) -> str:
+def _triangle_ok(d: NDArray[np.float64]) -> bool:
+    a, b, c = d
+    tol = 1e-12 * max(1.0, float(np.max(d)))
+    return a + b >= c - tol and a + c >= b - tol and b + c >= a - tol
+
+
+def arm_mjcf(robot: armduet.Arm, spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX) -> str:
     """The MJCF ``<body>`` tree of one arm (see the module docstring)."""
-    dh = np.asarray(robot.dh)
+    origins = np.asarray(robot.joint_origins)
+    offsets = np.asarray(robot.joint_offsets)
+    link_in_body = np.asarray(robot.link_in_body)
     masses = np.asarray(robot.link_masses)
     coms = np.asarray(robot.link_coms)
     inertias = np.asarray(robot.link_inertias)
+    body_coms = np.asarray(robot.body_coms)
+    body_inertias = np.asarray(robot.body_inertias)
+    tip = np.asarray(robot.tip_frame)
     armature = np.asarray(robot.reflected_inertias) if robot.motor_inertia else np.zeros(6)
+    missing = robot.describe()["missing_inertials"]
+    if missing:
+        raise armduet.ModelError(
+            f"{robot.key}: links {missing} have no inertial; MuJoCo needs every link's mass"
+        )
+    puma = robot.family == "puma560"
     n = spec.name
     lines = [f'<body name="{n}_base" pos="{_fmt(spec.base_position)}" quat="{_fmt(_quat_z(spec.base_yaw))}">']
     indent = 1
     for i in range(6):
-        a, alpha, d, offset = dh[i]
-        if offset != 0.0:
-            raise armduet.ParameterError(
-                f"dh[{i + 1}].offset = {offset}: the MJCF writer assumes zero offsets"
-            )
-        if i == 0:
-            pos, quat = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)
-        else:
-            pa, palpha, pd, _ = dh[i - 1]
-            pos, quat = (pa, 0.0, pd), _quat_x(palpha)
-        diag = np.diag(inertias[i]).copy()
-        if np.count_nonzero(inertias[i] - np.diag(diag)):
-            raise armduet.ParameterError(
-                f"link {i + 1} inertia has products of inertia; the writer expects diagonal inertias"
-            )
+        x = origins[i]
+        c, s = math.cos(offsets[i]), math.sin(offsets[i])
+        rot = x[:3, :3] @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         mass = masses[i]
-        if i == 0:
-            # The joint-1 axis is link 1's y axis: x and z moments never act.
-            diag = np.array([max(diag[0], diag[1]), diag[1], max(diag[2], diag[1])])
-            mass = max(mass, LINK1_MASS_FIX)
-        if i == 2:
-            diag[2] = link3_izz
-        com = np.array([a, 0.0, d]) + _rx(alpha) @ coms[i]
+        diag = np.diag(inertias[i]).copy()
+        if not np.count_nonzero(inertias[i] - np.diag(diag)):
+            a = link_in_body[i]
+            com = a[:3, 3] + a[:3, :3] @ coms[i]
+            if puma and i == 0:
+                # The joint-1 axis is link 1's y axis: x and z moments never act.
+                diag = np.array([max(diag[0], diag[1]), diag[1], max(diag[2], diag[1])])
+            if puma and i == 2:
+                diag[2] = link3_izz
+            if not _triangle_ok(diag):
+                raise armduet.ParameterError(
+                    f"{robot.key}: link {i + 1} inertia {diag.tolist()} kg m^2 violates the triangle inequality; "
+                    "MuJoCo refuses such a body"
+                )
+            inertial = f'pos="{_fmt(com)}" mass="{{mass}}" diaginertia="{_fmt(diag)}" quat="{_fmt(_quat(a[:3, :3]))}"'
+        else:
+            t = body_inertias[i]
+            if not _triangle_ok(np.linalg.eigvalsh(t)):
+                raise armduet.ParameterError(
+                    f"{robot.key}: link {i + 1} inertia violates the triangle inequality; MuJoCo refuses such a body"
+                )
+            full = [t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]]
+            inertial = f'pos="{_fmt(body_coms[i])}" mass="{{mass}}" fullinertia="{_fmt(full)}"'
+        if mass <= 0:
+            mass = LINK1_MASS_FIX
         pad = "  " * indent
-        lines.append(f'{pad}<body name="{n}_link{i + 1}" pos="{_fmt(pos)}" quat="{_fmt(quat)}">')
+        lines.append(f'{pad}<body name="{n}_link{i + 1}" pos="{_fmt(x[:3, 3])}" quat="{_fmt(_quat(rot))}">')
         lines.append(
             f'{pad}  <joint name="{n}_q{i + 1}" type="hinge" axis="0 0 1" pos="0 0 0" armature="{armature[i]:.17g}" damping="0" limited="false"/>'
         )
-        lines.append(
-            f'{pad}  <inertial pos="{_fmt(com)}" mass="{mass:.17g}" diaginertia="{_fmt(diag)}" quat="{_fmt(_quat_x(alpha))}"/>'
-        )
+        lines.append(f"{pad}  <inertial {inertial.format(mass=f'{mass:.17g}')}/>")
         indent += 1
-    a6, alpha6, d6, _ = dh[5]
     pad = "  " * indent
-    # The hand frame F_6 = body link6 * S_6; the payload is fixed there.
-    lines.append(f'{pad}<body name="{n}_payload" pos="{_fmt([a6, 0.0, d6])}" quat="{_fmt(_quat_x(alpha6))}">')
+    # The hand frame F_6 = body link6 * tip; the payload is fixed there.
+    lines.append(f'{pad}<body name="{n}_payload" pos="{_fmt(tip[:3, 3])}" quat="{_fmt(_quat(tip[:3, :3]))}">')
     lines.append(f'{pad}  <inertial pos="{_fmt(spec.payload_com)}" mass="1" diaginertia="1e-3 1e-3 1e-3"/>')
     lines.append(f"{pad}</body>")
     for i in range(6, -1, -1):
@@ -158,11 +197,17 @@ def arm_mjcf(robot: armduet.Puma560, spec: ArmSpec, link3_izz: float = LINK3_IZZ
 
 
 def world_mjcf(
-    robot: armduet.Puma560, arms: list[ArmSpec], timestep: float = 1e-3, link3_izz: float = LINK3_IZZ_FIX
+    robot: armduet.Arm, arms: list[ArmSpec], timestep: float = 1e-3, link3_izz: float = LINK3_IZZ_FIX
 ) -> str:
-    """A MuJoCo model with every arm of ``arms`` in one world."""
+    """A MuJoCo model with every arm of ``arms`` in one world (each its
+    spec's robot, else ``robot``)."""
     g = np.asarray(robot.gravity_vector)
-    bodies = "\n".join(arm_mjcf(robot, s, link3_izz) for s in arms)
+    for s in arms:
+        if s.robot is not None and not np.allclose(np.asarray(s.robot.gravity_vector), g, rtol=0, atol=1e-12):
+            raise armduet.ParameterError(
+                f"arm {s.name}: its gravity differs from the world's {g.tolist()} m/s^2"
+            )
+    bodies = "\n".join(arm_mjcf(s.robot or robot, s, link3_izz) for s in arms)
     return (
         '<mujoco model="armduet">\n'
         f'  <option timestep="{timestep:.17g}" integrator="RK4" gravity="{_fmt(g)}"/>\n'
@@ -171,7 +216,7 @@ def world_mjcf(
 
 
 class MujocoPlant:
-    """One or more PUMA 560s simulated by MuJoCo.
+    """One or more arms simulated by MuJoCo (each spec's robot, else ``robot``, default the PUMA 560).
 
     ``step(torques, duration)`` holds each arm's torques (N m) for
     ``duration`` (s) in MuJoCo steps of ``timestep``; ``measure(i)`` returns
@@ -182,7 +227,7 @@ class MujocoPlant:
 
     def __init__(
         self,
-        robot: armduet.Puma560 | None = None,
+        robot: armduet.Arm | None = None,
         arms: list[ArmSpec] | None = None,
         timestep: float = 1e-3,
         noise_q: float = 0.0,
@@ -193,7 +238,7 @@ class MujocoPlant:
         import mujoco  # the plant's only dependency; imported here so the package imports without it
 
         self._mj = mujoco
-        self.robot = robot or armduet.Puma560()
+        self.robot = robot or armduet.arm("puma560")
         self.arms = arms or [ArmSpec("arm")]
         if not (math.isfinite(timestep) and timestep > 0):
             raise armduet.ParameterError(f"timestep must be > 0 s, got {timestep}")

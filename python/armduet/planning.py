@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from armduet import _core
-from armduet._core import Payload, Puma560, euler_from_rotation
+from armduet._core import Arm, Payload, euler_from_rotation
 from armduet.errors import LimitsError
 
 Method = Literal["optimal", "thesis"]
@@ -90,6 +90,24 @@ class Limits:
         AB 45, 40, 75, 70, 90, 80 deg/s^2; JB 700, 500, 2100, 4000, 2100, 8100 deg/s^3)."""
         v, a, j = _core.table_6_2()
         return cls(np.array(v), np.array(a), np.array(j), torque=torque)
+
+    @classmethod
+    def of_arm(cls, robot: Arm, torque: bool = False) -> Limits:
+        """The smoothness bounds an arm's data give (``robot.smoothness_limits``);
+        the PUMA 560's are the thesis's Table 6.2."""
+        data = robot.smoothness_limits
+        if data is None:
+            if robot.family == "puma560":
+                return cls.table_6_2(torque=torque)
+            raise LimitsError(
+                f"{robot.key}: the arm's description gives no acceleration and jerk bounds; give limits explicitly"
+            )
+        return cls(
+            np.asarray(data["velocity"]),
+            np.asarray(data["acceleration"]),
+            np.asarray(data["jerk"]),
+            torque=torque,
+        )
 
     @classmethod
     def from_file(cls, path: str | Path) -> Limits:
@@ -286,7 +304,7 @@ class Trajectory:
 
 
 def _plan(
-    robot: Puma560,
+    robot: Arm,
     waypoints: NDArray[np.float64],
     *,
     period: float,
@@ -322,7 +340,7 @@ def _plan(
 
 
 def plan_line(
-    robot: Puma560,
+    robot: Arm,
     start: ArrayLike,
     end: ArrayLike,
     *,
@@ -367,7 +385,7 @@ def plan_line(
 
 
 def plan_path(
-    robot: Puma560,
+    robot: Arm,
     poses: ArrayLike,
     *,
     period: float = 0.01,
@@ -399,7 +417,7 @@ def plan_path(
 
 
 def check(
-    robot: Puma560,
+    robot: Arm,
     q: ArrayLike,
     *,
     period: float,

@@ -10,10 +10,12 @@ Scenario file (TOML)::
 
     [[robot]]
     name = "robot1"
-    model = "puma560"
+    model = "puma560"                   # or "ur5e", "ur10e", "kuka_kr6_r900", "abb_irb2400",
+                                        # or { urdf = "cell/arm.urdf", base_link = "...", tip_link = "..." }
+                                        # or { file = "cell/arm.toml" } (paths relative to this file)
     base = { position = [0, 0, 0], euler_deg = [0, 0, 0] }   # world frame
     sphere_radius = 0.10                # m, covers links 4-6 and the workpiece
-    limits = "table_6_2"                # or a table with the keys of a limits file
+    limits = "table_6_2"                # "model" (the arm's data), or a table with the keys of a limits file
     payload_kg = 0.0                    # optional
     method = "optimal"                  # optional: "optimal" or "thesis"
     flags = [1, 1, 1]                   # optional ARM, ELBOW, WRIST
@@ -48,6 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+import armduet
 from armduet.errors import LimitsError, ScenarioError
 from armduet.planning import Limits, read_toml
 from armduet.workcell import Move, ResolveSettings, Robot, Workcell
@@ -151,9 +154,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {name!r}")
         names.add(name)
         where = f"{source}: robot {name!r}"
-        model = rr.get("model", "puma560")
-        if model != "puma560":
-            raise ScenarioError(f"{where}.model: only 'puma560' is built in, got {model!r}")
+        model = _model(rr.get("model", "puma560"), f"{where}.model", source)
         base = _need(rr, "base", where)
         if not isinstance(base, dict):
             raise ScenarioError(
@@ -167,10 +168,14 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         try:
             if lim == "table_6_2":
                 limits = Limits.table_6_2()
+            elif lim == "model":
+                limits = Limits.of_arm(model)
             elif isinstance(lim, dict):
                 limits = Limits.from_mapping(lim, source=f"{where}.limits")
             else:
-                raise ScenarioError(f'{where}.limits: must be "table_6_2" or a table of limits, got {lim!r}')
+                raise ScenarioError(
+                    f'{where}.limits: must be "table_6_2", "model" or a table of limits, got {lim!r}'
+                )
         except LimitsError as err:
             raise ScenarioError(str(err)) from None
         payload = _number(rr.get("payload_kg", 0.0), f"{where}.payload_kg", nonneg=True)
@@ -223,7 +228,20 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         if "deadline" in rr:
             rules["deadline"] = _number(rr["deadline"], f"{where}.deadline (s)", positive=True)
         robots.append(
-            Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority, **rules)
+            Robot(
+                name,
+                base_p,
+                base_e,
+                radius,
+                limits,
+                moves,
+                payload,
+                method,
+                flags,
+                priority,
+                model=model,
+                **rules,
+            )
         )
     cell = Workcell(
         robots,
@@ -233,6 +251,33 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
     )
     cell.validate(source)
     return cell
+
+
+def _model(value: Any, where: str, source: str) -> armduet.Arm:
+    """The arm a scenario's ``model`` names: a built-in name, ``{ urdf = path,
+    base_link, tip_link }`` or ``{ file = path }`` (a data file in the
+    registry's format), paths relative to the scenario file."""
+    folder = Path(source).parent
+    try:
+        if isinstance(value, str):
+            return armduet.arm(value)
+        if isinstance(value, dict):
+            if "urdf" in value:
+                _check_keys(value, {"urdf", "base_link", "tip_link"}, where)
+                return armduet.Arm.from_urdf(
+                    folder / str(value["urdf"]),
+                    base_link=value.get("base_link"),
+                    tip_link=value.get("tip_link"),
+                )
+            if "file" in value:
+                _check_keys(value, {"file"}, where)
+                return armduet.Arm.from_file(folder / str(value["file"]))
+    except armduet.Error as err:
+        raise ScenarioError(f"{where}: {err}") from None
+    raise ScenarioError(
+        f'{where}: must be a model name ({", ".join(armduet.arm_names())}), {{ urdf = "path" }} or '
+        f'{{ file = "path" }}, got {value!r}'
+    )
 
 
 def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings:

@@ -59,7 +59,7 @@ class Robot:
     method: str = "optimal"
     flags: tuple[int, int, int] | None = None
     priority: int = 0
-    model: armduet.Puma560 = field(default_factory=armduet.Puma560)
+    model: armduet.Arm = field(default_factory=lambda: armduet.arm("puma560"))
     may_retime: bool = True
     may_change_path: bool = False
     max_start_delay: float | None = None
@@ -83,7 +83,7 @@ class Robot:
         """What an independent checker needs: base pose, sphere, limits, task."""
         return {
             "name": self.name,
-            "model": "puma560",
+            "model": self.model.key,
             "base_position_m": self.base_position.tolist(),
             "base_euler_deg": np.degrees(self.base_euler).tolist(),
             "sphere_radius_m": self.sphere_radius,

@@ -1,5 +1,9 @@
 //! Robot-model timings in the core: per-call cost of FK, IK, Jacobian,
-//! Jdot qdot and the dynamics of the PUMA 560.
+//! Jdot qdot and the dynamics of the PUMA 560 (closed forms, DH Newton-Euler,
+//! composite-rigid-body mass matrix), and of the general chain: the PUMA as
+//! a `SerialChain`, the OPW (KUKA KR6 R900, ABB IRB 2400) and UR (UR5e)
+//! families' closed-form IK, and the numerical IK (the KR6 solved by damped
+//! least squares), per solution.
 //!
 //! `cargo bench -p armduet-core --bench model` (add
 //! `CARGO_TARGET_DIR=/tmp/target-bench` to keep clear of other builds).
@@ -31,16 +35,16 @@ struct State {
     pose: Pose,
 }
 
-fn states(puma: &Puma560) -> Vec<State> {
+fn states(arm: &dyn Arm) -> Vec<State> {
     let mut rng = ChaCha8Rng::seed_from_u64(20261213);
-    let r = puma.joint_ranges();
+    let r = arm.joint_ranges();
     (0..STATES)
         .map(|_| {
-            let q = Joints::from_fn(|i, _| rng.random_range(r.min[i]..r.max[i]));
+            let q = Joints::from_fn(|i, _| rng.random_range(r.min[i].max(-3.1)..r.max[i].min(3.1)));
             let qd = Joints::from_fn(|_, _| rng.random_range(-2.0..2.0));
             let qdd = Joints::from_fn(|_, _| rng.random_range(-5.0..5.0));
             let tau = Joints::from_fn(|_, _| rng.random_range(-50.0..50.0));
-            State { q, qd, qdd, tau, pose: puma.fk(&q) }
+            State { q, qd, qdd, tau, pose: arm.fk(&q) }
         })
         .collect()
 }
@@ -99,4 +103,34 @@ fn main() {
     row("gravity", time(&data, passes, |s| puma.gravity(&s.q, &none)));
     row("mass_matrix", time(&data, passes, |s| puma.mass_matrix(&s.q, &none)));
     row("forward_dynamics", time(&data, passes, |s| puma.forward_dynamics(&s.q, &s.qd, &s.tau, &none)));
+
+    // The general chain: the same PUMA as a SerialChain and ChainModel.
+    let general = puma.chain_model();
+    println!("general chain (the PUMA 560 as a SerialChain)");
+    row("chain fk", time(&data, passes, |s| general.chain().fk(&s.q)));
+    row("chain jacobian", time(&data, passes, |s| general.chain().jacobian(&s.q)));
+    row("chain RNE", time(&data, passes, |s| general.inverse_dynamics(&s.q, &s.qd, &s.qdd, &none)));
+    row("chain mass matrix (CRBA)", time(&data, passes, |s| general.mass_matrix(&s.q, &none)));
+    row("PUMA as OPW chain: ik_branches", {
+        let serial = armduet_core::registry::puma_as_serial();
+        time(&data, passes, |s| serial.ik_branches(&s.pose, None))
+    });
+    for name in ["kuka_kr6_r900", "abb_irb2400", "ur5e", "ur10e"] {
+        let arm = armduet_core::registry::serial_arm(name).expect("built in");
+        let d = states(&arm);
+        println!("{name} ({} family)", arm.family());
+        row("  fk", time(&d, passes, |s| arm.fk(&s.q)));
+        row("  RNE", time(&d, passes, |s| arm.inverse_dynamics(&s.q, &s.qd, &s.qdd, &none)));
+        row("  mass matrix (CRBA)", time(&d, passes, |s| arm.mass_matrix(&s.q, &none)));
+        row("  ik_branches (all)", time(&d, passes, |s| arm.ik_branches(&s.pose, None)));
+    }
+    // Numerical IK: damped least squares from each branch of the closed form,
+    // per solution found (the KR6, whose closed form gives the seeds and the check).
+    let kr6 = armduet_core::registry::serial_arm("kuka_kr6_r900").expect("built in").with_numeric_ik();
+    let d = states(&kr6);
+    let found: usize = d.iter().map(|s| kr6.ik_branches(&s.pose, None).map_or(0, |b| b.len())).sum();
+    let (mean, best, worst) = time(&d, passes.min(20), |s| kr6.ik_branches(&s.pose, None));
+    let per = found as f64 / d.len() as f64;
+    println!("numeric IK ({per:.2} solutions per pose found)");
+    row("  per solution", (mean / per, best / per, worst / per));
 }

@@ -359,3 +359,27 @@ fn link_frames_of_the_puma_are_the_dh_frames() {
     assert_eq!(shared.fk(&q), puma.fk(&q));
     let _ = (Pose::identity(), Matrix6::<f64>::zeros());
 }
+
+#[test]
+fn urdf_export_reads_back_as_the_same_arm() {
+    let mut rng = ChaCha8Rng::seed_from_u64(16);
+    let load = Payload::none();
+    for (name, arm) in all_arms() {
+        let text = armduet_core::urdf::to_urdf(arm.as_ref(), &name);
+        let back = arm_from_urdf(&text, &name, None, None).unwrap();
+        for _ in 0..50 {
+            let q = random_q(&mut rng, arm.as_ref());
+            let (qd, qdd) = (random_vec(&mut rng, 2.0), random_vec(&mut rng, 5.0));
+            assert!((arm.fk(&q).position - back.fk(&q).position).norm() < 1e-12, "{name}");
+            // Rotor inertia is not part of URDF: compare the rigid bodies.
+            let a = arm.chain_model().inverse_dynamics(&q, &qd, &qdd, &load)
+                - Joints::from_fn(|i, _| {
+                    arm.chain_model().drives[i].reflected_inertia()
+                        * qdd[i]
+                        * f64::from(u8::from(arm.chain_model().motor_inertia))
+                });
+            let b = back.inverse_dynamics(&q, &qd, &qdd, &load);
+            assert!((a - b).abs().max() < 1e-9, "{name}: {:e}", (a - b).abs().max());
+        }
+    }
+}

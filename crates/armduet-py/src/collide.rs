@@ -21,7 +21,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{array, output, vec3};
-use crate::errors::{to_py, InvalidInputError};
+use crate::errors::{guard, to_py, InvalidInputError};
 
 type V3 = Vector3<f64>;
 
@@ -140,27 +140,29 @@ pub(crate) fn detect_spheres<'py>(
     radius_a: f64,
     radius_b: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (a, b) = tracks(centres_a, period_a, start_a, centres_b, period_b, start_b)?;
-    let det = py.detach(|| detect(&a, &b, radius_a, radius_b)).map_err(|e| renamed(e, RADII))?;
-    let d = PyDict::new(py);
-    let g = det.grid.len();
-    d.set_item("times", output(py, true, g, &[], det.grid.iter().map(|x| x.time).collect()))?;
-    d.set_item("distances", det.distances.clone().into_pyarray(py))?;
-    let own = |f: fn(&armduet_core::collide::GridInstant) -> Option<usize>| -> Vec<i64> {
-        det.grid.iter().map(|x| f(x).map_or(-1, |i| i as i64)).collect()
-    };
-    d.set_item("index_a", own(|x| x.index_a).into_pyarray(py))?;
-    d.set_item("index_b", own(|x| x.index_b).into_pyarray(py))?;
-    d.set_item("radius_sum", det.radius_sum)?;
-    d.set_item("collides", det.collides())?;
-    d.set_item("first_collision_index", det.first_collision)?;
-    d.set_item("first_collision_time", det.first_collision_time())?;
-    d.set_item("last_collision_index", det.last_collision)?;
-    d.set_item("last_collision_time", det.last_collision_time())?;
-    d.set_item("min_margin", det.min_margin)?;
-    d.set_item("min_margin_index", det.min_margin_index)?;
-    d.set_item("min_margin_time", det.min_margin_time())?;
-    Ok(d)
+    guard(|| {
+        let (a, b) = tracks(centres_a, period_a, start_a, centres_b, period_b, start_b)?;
+        let det = py.detach(|| detect(&a, &b, radius_a, radius_b)).map_err(|e| renamed(e, RADII))?;
+        let d = PyDict::new(py);
+        let g = det.grid.len();
+        d.set_item("times", output(py, true, g, &[], det.grid.iter().map(|x| x.time).collect()))?;
+        d.set_item("distances", det.distances.clone().into_pyarray(py))?;
+        let own = |f: fn(&armduet_core::collide::GridInstant) -> Option<usize>| -> Vec<i64> {
+            det.grid.iter().map(|x| f(x).map_or(-1, |i| i as i64)).collect()
+        };
+        d.set_item("index_a", own(|x| x.index_a).into_pyarray(py))?;
+        d.set_item("index_b", own(|x| x.index_b).into_pyarray(py))?;
+        d.set_item("radius_sum", det.radius_sum)?;
+        d.set_item("collides", det.collides())?;
+        d.set_item("first_collision_index", det.first_collision)?;
+        d.set_item("first_collision_time", det.first_collision_time())?;
+        d.set_item("last_collision_index", det.last_collision)?;
+        d.set_item("last_collision_time", det.last_collision_time())?;
+        d.set_item("min_margin", det.min_margin)?;
+        d.set_item("min_margin_index", det.min_margin_index)?;
+        d.set_item("min_margin_time", det.min_margin_time())?;
+        Ok(d)
+    })
 }
 
 /// The continuous check between instants: both centres move on chords
@@ -192,19 +194,21 @@ pub(crate) fn detect_swept<'py>(
     deviation_a: f64,
     deviation_b: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (a, b) = tracks(centres_a, period_a, start_a, centres_b, period_b, start_b)?;
-    let s = py
-        .detach(|| core_detect_swept(&a, &b, radius_a, radius_b, deviation_a, deviation_b))
-        .map_err(|e| renamed(e, RADII))?;
-    let d = PyDict::new(py);
-    d.set_item("clearance", s.clearance)?;
-    d.set_item("min_distance", s.min_distance)?;
-    d.set_item("min_distance_time", s.min_distance_time)?;
-    d.set_item("min_margin", s.min_margin)?;
-    d.set_item("collides", s.collides())?;
-    let c: Vec<f64> = s.contacts.iter().flat_map(|c| [c.start, c.end]).collect();
-    d.set_item("contacts", output(py, true, s.contacts.len(), &[2], c))?;
-    Ok(d)
+    guard(|| {
+        let (a, b) = tracks(centres_a, period_a, start_a, centres_b, period_b, start_b)?;
+        let s = py
+            .detach(|| core_detect_swept(&a, &b, radius_a, radius_b, deviation_a, deviation_b))
+            .map_err(|e| renamed(e, RADII))?;
+        let d = PyDict::new(py);
+        d.set_item("clearance", s.clearance)?;
+        d.set_item("min_distance", s.min_distance)?;
+        d.set_item("min_distance_time", s.min_distance_time)?;
+        d.set_item("min_margin", s.min_margin)?;
+        d.set_item("collides", s.collides())?;
+        let c: Vec<f64> = s.contacts.iter().flat_map(|c| [c.start, c.end]).collect();
+        d.set_item("contacts", output(py, true, s.contacts.len(), &[2], c))?;
+        Ok(d)
+    })
 }
 
 /// Bound (m) on how far a path strays from the chord between two samples
@@ -212,7 +216,7 @@ pub(crate) fn detect_swept<'py>(
 /// `max_accel` (m/s^2, >= 0): period^2 / 8 * max_accel.
 #[pyfunction]
 pub(crate) fn chord_deviation(period: f64, max_accel: f64) -> PyResult<f64> {
-    core_chord_deviation(period, max_accel).map_err(|e| renamed(e, &[("max_acceleration", "max_accel")]))
+    guard(|| core_chord_deviation(period, max_accel).map_err(|e| renamed(e, &[("max_acceleration", "max_accel")])))
 }
 
 /// `chord_deviation` (m) from sampled accelerations (N, 3) (m/s^2, one per
@@ -225,8 +229,10 @@ pub(crate) fn chord_deviation_from_samples(
     accelerations: &Bound<'_, PyAny>,
     max_jerk: f64,
 ) -> PyResult<f64> {
-    let acc = points("accelerations", accelerations)?;
-    core_chord_from_samples(period, &acc, max_jerk).map_err(|e| renamed(e, &[]))
+    guard(|| {
+        let acc = points("accelerations", accelerations)?;
+        core_chord_from_samples(period, &acc, max_jerk).map_err(|e| renamed(e, &[]))
+    })
 }
 
 /// The collision map of Section 4.3.3 (eq. 4.29): at each servo instant k of
@@ -259,17 +265,19 @@ impl PyCollisionMap {
     /// instant and then by length.
     #[getter]
     fn regions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        for r in self.inner.regions() {
-            let d = PyDict::new(py);
-            d.set_item("k_start", r.k_start)?;
-            d.set_item("k_end", r.k_end)?;
-            d.set_item("length_start", r.length_start)?;
-            d.set_item("length_end", r.length_end)?;
-            d.set_item("intervals", r.intervals)?;
-            out.append(d)?;
-        }
-        Ok(out)
+        guard(|| {
+            let out = PyList::empty(py);
+            for r in self.inner.regions() {
+                let d = PyDict::new(py);
+                d.set_item("k_start", r.k_start)?;
+                d.set_item("k_end", r.k_end)?;
+                d.set_item("length_start", r.length_start)?;
+                d.set_item("length_end", r.length_end)?;
+                d.set_item("intervals", r.intervals)?;
+                out.append(d)?;
+            }
+            Ok(out)
+        })
     }
 
     /// The regions' bounding windows (Fig. 4.9) as an (R, 4) array of rows
@@ -309,39 +317,43 @@ impl PyCollisionMap {
     /// (list of region indices touched); contacts (C, 4) array of rows
     /// [k, length, region, depth] (depth in m from the nearer interval end).
     fn check_curve<'py>(&self, py: Python<'py>, lengths: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-        let s = values("lengths", lengths)?;
-        let c = py.detach(|| self.inner.check_curve(&s)).map_err(|e| renamed(e, &[]))?;
-        let d = PyDict::new(py);
-        d.set_item("touches", !c.is_clear())?;
-        d.set_item("enters", c.enters())?;
-        d.set_item("first_contact_k", c.first().map(|x| x.k))?;
-        d.set_item("first_contact_length", c.first().map(|x| x.length))?;
-        d.set_item("regions", c.regions())?;
-        let data = c.contacts.iter().flat_map(|x| [x.k as f64, x.length, x.region as f64, x.depth]).collect();
-        d.set_item("contacts", output(py, true, c.contacts.len(), &[4], data))?;
-        Ok(d)
+        guard(|| {
+            let s = values("lengths", lengths)?;
+            let c = py.detach(|| self.inner.check_curve(&s)).map_err(|e| renamed(e, &[]))?;
+            let d = PyDict::new(py);
+            d.set_item("touches", !c.is_clear())?;
+            d.set_item("enters", c.enters())?;
+            d.set_item("first_contact_k", c.first().map(|x| x.k))?;
+            d.set_item("first_contact_length", c.first().map(|x| x.length))?;
+            d.set_item("regions", c.regions())?;
+            let data = c.contacts.iter().flat_map(|x| [x.k as f64, x.length, x.region as f64, x.depth]).collect();
+            d.set_item("contacts", output(py, true, c.contacts.len(), &[4], data))?;
+            Ok(d)
+        })
     }
 
     /// The map as JSON-ready plain Python data: radius_sum (m), path_length
     /// (m), steps, intervals (list of [k, lo, hi, region]), regions (list of
     /// dicts as `regions`), windows (list of [k_s, k_e, l_s, l_e]).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("radius_sum", self.inner.radius_sum())?;
-        d.set_item("path_length", self.inner.total_length())?;
-        d.set_item("steps", self.inner.steps())?;
-        let iv = PyList::empty(py);
-        for i in self.inner.intervals() {
-            iv.append((i.k, i.lo, i.hi, i.region).into_pyobject(py)?.to_list())?;
-        }
-        d.set_item("intervals", iv)?;
-        d.set_item("regions", self.regions(py)?)?;
-        let w = PyList::empty(py);
-        for r in self.inner.regions() {
-            w.append((r.k_start, r.k_end, r.length_start, r.length_end).into_pyobject(py)?.to_list())?;
-        }
-        d.set_item("windows", w)?;
-        Ok(d)
+        guard(|| {
+            let d = PyDict::new(py);
+            d.set_item("radius_sum", self.inner.radius_sum())?;
+            d.set_item("path_length", self.inner.total_length())?;
+            d.set_item("steps", self.inner.steps())?;
+            let iv = PyList::empty(py);
+            for i in self.inner.intervals() {
+                iv.append((i.k, i.lo, i.hi, i.region).into_pyobject(py)?.to_list())?;
+            }
+            d.set_item("intervals", iv)?;
+            d.set_item("regions", self.regions(py)?)?;
+            let w = PyList::empty(py);
+            for r in self.inner.regions() {
+                w.append((r.k_start, r.k_end, r.length_start, r.length_end).into_pyobject(py)?.to_list())?;
+            }
+            d.set_item("windows", w)?;
+            Ok(d)
+        })
     }
 
     fn __len__(&self) -> usize {
@@ -371,11 +383,13 @@ pub(crate) fn collision_map(
     path_vertices: &Bound<'_, PyAny>,
     radius_sum: f64,
 ) -> PyResult<PyCollisionMap> {
-    let c = points("centres", centres)?;
-    let v = points("path_vertices", path_vertices)?;
-    let path = Polyline::new(v).map_err(|e| renamed(e, &[("vertices", "path_vertices")]))?;
-    let inner = py.detach(|| CollisionMap::new(&c, &path, radius_sum)).map_err(|e| renamed(e, &[]))?;
-    Ok(PyCollisionMap { inner })
+    guard(|| {
+        let c = points("centres", centres)?;
+        let v = points("path_vertices", path_vertices)?;
+        let path = Polyline::new(v).map_err(|e| renamed(e, &[("vertices", "path_vertices")]))?;
+        let inner = py.detach(|| CollisionMap::new(&c, &path, radius_sum)).map_err(|e| renamed(e, &[]))?;
+        Ok(PyCollisionMap { inner })
+    })
 }
 
 fn measure_of(measure: &str) -> PyResult<Measure> {
@@ -449,13 +463,15 @@ pub(crate) fn stationary_crossing<'py>(
     radius_sum: f64,
     side: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Option<Bound<'py, PyDict>>> {
-    let p = problem(start, end, centre, radius_sum, side)?;
-    let Some(c) = p.crossing().map_err(|e| renamed(e, &[]))? else {
-        return Ok(None);
-    };
-    let d = PyDict::new(py);
-    fill_crossing(py, &d, Some(&c))?;
-    Ok(Some(d))
+    guard(|| {
+        let p = problem(start, end, centre, radius_sum, side)?;
+        let Some(c) = p.crossing().map_err(|e| renamed(e, &[]))? else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        fill_crossing(py, &d, Some(&c))?;
+        Ok(Some(d))
+    })
 }
 
 fn detour_dict<'py>(py: Python<'py>, det: &Detour, measure: &str, allowable: f64) -> PyResult<Bound<'py, PyDict>> {
@@ -502,10 +518,12 @@ pub(crate) fn stationary_detour<'py>(
     allowable: f64,
     side: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let m = measure_of(measure)?;
-    let p = problem(start, end, centre, radius_sum, side)?;
-    let det = p.detour(m, allowable).map_err(|e| renamed(e, &[]))?;
-    detour_dict(py, &det, measure, allowable)
+    guard(|| {
+        let m = measure_of(measure)?;
+        let p = problem(start, end, centre, radius_sum, side)?;
+        let det = p.detour(m, allowable).map_err(|e| renamed(e, &[]))?;
+        detour_dict(py, &det, measure, allowable)
+    })
 }
 
 /// Number of via points for an arc and an allowable deviation (m, > 0) on
@@ -514,11 +532,13 @@ pub(crate) fn stationary_detour<'py>(
 /// (rad, eq. 4.23). c = max(1, ceil((phi / 2) / arccos(R / (R + d)))).
 #[pyfunction]
 pub(crate) fn via_count(measure: &str, phi: f64, radius_sum: f64, allowable: f64) -> PyResult<usize> {
-    match measure_of(measure)? {
-        Measure::CurveDeviation => via_count_curve_deviation(phi, radius_sum, allowable),
-        Measure::PathDeviation => via_count_path_deviation(phi, radius_sum, allowable),
-    }
-    .map_err(|e| renamed(e, &[("phi_prime", "phi")]))
+    guard(|| {
+        match measure_of(measure)? {
+            Measure::CurveDeviation => via_count_curve_deviation(phi, radius_sum, allowable),
+            Measure::PathDeviation => via_count_path_deviation(phi, radius_sum, allowable),
+        }
+        .map_err(|e| renamed(e, &[("phi_prime", "phi")]))
+    })
 }
 
 /// The corner angle delta of Measure (2), eq. (4.22):
@@ -526,7 +546,7 @@ pub(crate) fn via_count(measure: &str, phi: f64, radius_sum: f64, allowable: f64
 /// d = allowable (m).
 #[pyfunction]
 pub(crate) fn corner_angle(radius_sum: f64, allowable: f64) -> PyResult<f64> {
-    core_corner_angle(radius_sum, allowable).map_err(|e| renamed(e, &[]))
+    guard(|| core_corner_angle(radius_sum, allowable).map_err(|e| renamed(e, &[])))
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

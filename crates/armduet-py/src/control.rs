@@ -13,8 +13,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyDict, PyList};
 
 use crate::convert::rows;
-use crate::errors::{IntoPyResult, InvalidInputError};
-use crate::robot::{PyPayload, PyPuma560};
+use crate::errors::{guard, IntoPyResult, InvalidInputError};
+use crate::robot::{PyArm, PyPayload};
+use std::sync::Arc;
 
 fn joints(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Joints> {
     let r = rows(name, obj, 6)?;
@@ -39,11 +40,11 @@ type Arrays3<'py, A, B, C> = (Bound<'py, A>, Bound<'py, B>, Bound<'py, C>);
 
 #[derive(Debug)]
 enum Inner {
-    Adaptive(Box<AdaptiveController<Puma560>>),
+    Adaptive(Box<AdaptiveController<Arc<dyn Arm>>>),
     Other(Box<dyn Controller>),
 }
 
-/// A joint-torque controller for one PUMA 560, stepped once per servo period.
+/// A joint-torque controller for one arm (default: the PUMA 560), stepped once per servo period.
 ///
 /// ``kind``: "adaptive" (Chapter 5), "feedforward" (Newton-Euler torques of
 /// the set point), "pd" (feedforward plus joint PD, gains D_ii(q0) omega^2 and
@@ -69,7 +70,7 @@ impl PyController {
     fn new(
         kind: &str,
         period: f64,
-        robot: Option<PyRef<'_, PyPuma560>>,
+        robot: Option<PyRef<'_, PyArm>>,
         payload: Option<PyPayload>,
         q0: Option<&Bound<'_, PyAny>>,
         omega: f64,
@@ -83,55 +84,63 @@ impl PyController {
         adapt: bool,
         trace_bound: Option<f64>,
     ) -> PyResult<Self> {
-        let arm = robot.map_or_else(Puma560::new, |r| r.core().clone());
-        let payload = payload.map_or_else(Payload::none, |p| p.inner);
-        let inner = match kind {
-            "adaptive" => {
-                let mut o = AdaptiveOptions::for_period(period);
-                o.payload = payload;
-                if let Some(s) = sigma {
-                    o.sigma = s;
-                    o.sigma_blocks = None;
+        guard(|| {
+            let arm: Arc<dyn Arm> = match &robot {
+                Some(r) => {
+                    r.check_dynamics()?;
+                    r.shared()
                 }
-                if let Some(b) = sigma_blocks {
-                    o.sigma_blocks = Some(fixed::<3>("sigma_blocks", b)?);
-                }
-                if let Some(v) = rho {
-                    o.rho = v;
-                }
-                if let Some(v) = q {
-                    o.q = fixed::<12>("q", v)?;
-                }
-                if let Some(v) = r {
-                    o.r = fixed::<6>("r", v)?;
-                }
-                o.bias_in_control = bias_in_control;
-                o.adapt = adapt;
-                if let Some(b) = trace_bound {
-                    o.trace_bound = if b > 0.0 { Some(b) } else { None };
-                }
-                Inner::Adaptive(Box::new(AdaptiveController::new(arm, o).py()?))
-            }
-            "feedforward" => Inner::Other(Box::new(Feedforward::new(arm, payload))),
-            "pd" => {
-                let q0 = match q0 {
-                    Some(v) => joints("q0", v)?,
-                    None => {
-                        return Err(InvalidInputError::new_err(
-                            "kind 'pd' needs q0, the configuration its gains are tuned at",
-                        ))
+                None => Arc::new(Puma560::new()),
+            };
+            let payload = payload.map_or_else(Payload::none, |p| p.inner);
+            let inner = match kind {
+                "adaptive" => {
+                    let mut o = AdaptiveOptions::for_period(period);
+                    o.payload = payload;
+                    if let Some(s) = sigma {
+                        o.sigma = s;
+                        o.sigma_blocks = None;
                     }
-                };
-                Inner::Other(Box::new(JointPd::tuned(arm, payload, &q0, omega, zeta).py()?))
-            }
-            "computed_torque" => Inner::Other(Box::new(ComputedTorque::new(arm, payload, omega, zeta).py()?)),
-            other => {
-                return Err(InvalidInputError::new_err(format!(
-                    "unknown controller kind {other:?}; expected adaptive, feedforward, pd or computed_torque"
-                )))
-            }
-        };
-        Ok(Self { inner, last: None })
+                    if let Some(b) = sigma_blocks {
+                        o.sigma_blocks = Some(fixed::<3>("sigma_blocks", b)?);
+                    }
+                    if let Some(v) = rho {
+                        o.rho = v;
+                    }
+                    if let Some(v) = q {
+                        o.q = fixed::<12>("q", v)?;
+                    }
+                    if let Some(v) = r {
+                        o.r = fixed::<6>("r", v)?;
+                    }
+                    o.bias_in_control = bias_in_control;
+                    o.adapt = adapt;
+                    if let Some(b) = trace_bound {
+                        o.trace_bound = if b > 0.0 { Some(b) } else { None };
+                    }
+                    Inner::Adaptive(Box::new(AdaptiveController::new(arm, o).py()?))
+                }
+                "feedforward" => Inner::Other(Box::new(Feedforward::new(arm, payload))),
+                "pd" => {
+                    let q0 = match q0 {
+                        Some(v) => joints("q0", v)?,
+                        None => {
+                            return Err(InvalidInputError::new_err(
+                                "kind 'pd' needs q0, the configuration its gains are tuned at",
+                            ))
+                        }
+                    };
+                    Inner::Other(Box::new(JointPd::tuned(arm, payload, &q0, omega, zeta).py()?))
+                }
+                "computed_torque" => Inner::Other(Box::new(ComputedTorque::new(arm, payload, omega, zeta).py()?)),
+                other => {
+                    return Err(InvalidInputError::new_err(format!(
+                        "unknown controller kind {other:?}; expected adaptive, feedforward, pd or computed_torque"
+                    )))
+                }
+            };
+            Ok(Self { inner, last: None })
+        })
     }
 
     /// The controller's kind.
@@ -152,15 +161,17 @@ impl PyController {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let sp = SetPoint { q: joints("q_n", q_n)?, qd: joints("qd_n", qd_n)?, qdd: joints("qdd_n", qdd_n)? };
-        let (q, qd) = (joints("q", q)?, joints("qd", qd)?);
-        let out = match &mut self.inner {
-            Inner::Adaptive(c) => c.step(&sp, &q, &qd),
-            Inner::Other(c) => c.step(&sp, &q, &qd),
-        }
-        .py()?;
-        self.last = Some(out);
-        Ok(out.torque.as_slice().to_vec().into_pyarray(py))
+        guard(|| {
+            let sp = SetPoint { q: joints("q_n", q_n)?, qd: joints("qd_n", qd_n)?, qdd: joints("qdd_n", qdd_n)? };
+            let (q, qd) = (joints("q", q)?, joints("qd", qd)?);
+            let out = match &mut self.inner {
+                Inner::Adaptive(c) => c.step(&sp, &q, &qd),
+                Inner::Other(c) => c.step(&sp, &q, &qd),
+            }
+            .py()?;
+            self.last = Some(out);
+            Ok(out.torque.as_slice().to_vec().into_pyarray(py))
+        })
     }
 
     /// Nominal torques u_n of the latest step (N m).
@@ -176,28 +187,34 @@ impl PyController {
 
     /// (F (12, 12), G (12, 6), E (12,)) of eq. (5.27), adaptive only.
     fn estimates<'py>(&self, py: Python<'py>) -> PyResult<Arrays3<'py, PyArray2<f64>, PyArray2<f64>, PyArray1<f64>>> {
-        let c = self.adaptive()?;
-        let (f, g, e) = c.estimates();
-        let to2 = |rows: usize, cols: usize, get: &dyn Fn(usize, usize) -> f64| {
-            let v: Vec<Vec<f64>> = (0..rows).map(|i| (0..cols).map(|j| get(i, j)).collect()).collect();
-            PyArray2::from_vec2(py, &v)
-        };
-        Ok((to2(12, 12, &|i, j| f[(i, j)])?, to2(12, 6, &|i, j| g[(i, j)])?, e.as_slice().to_vec().into_pyarray(py)))
+        guard(|| {
+            let c = self.adaptive()?;
+            let (f, g, e) = c.estimates();
+            let to2 = |rows: usize, cols: usize, get: &dyn Fn(usize, usize) -> f64| {
+                let v: Vec<Vec<f64>> = (0..rows).map(|i| (0..cols).map(|j| get(i, j)).collect()).collect();
+                PyArray2::from_vec2(py, &v)
+            };
+            Ok((
+                to2(12, 12, &|i, j| f[(i, j)])?,
+                to2(12, 6, &|i, j| g[(i, j)])?,
+                e.as_slice().to_vec().into_pyarray(py),
+            ))
+        })
     }
 
     /// A-priori one-step prediction error of the identification at the latest step (12,).
     fn prediction_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(self.adaptive()?.prediction_error().as_slice().to_vec().into_pyarray(py))
+        guard(|| Ok(self.adaptive()?.prediction_error().as_slice().to_vec().into_pyarray(py)))
     }
 
     /// delta x of the latest step (12,): position (m), rotation vector (rad), v (m/s), Omega (rad/s).
     fn state_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(self.adaptive()?.state_error().as_slice().to_vec().into_pyarray(py))
+        guard(|| Ok(self.adaptive()?.state_error().as_slice().to_vec().into_pyarray(py)))
     }
 
     /// trace P(k) of the identification.
     fn covariance_trace(&self) -> PyResult<f64> {
-        Ok(self.adaptive()?.covariance_trace())
+        guard(|| Ok(self.adaptive()?.covariance_trace()))
     }
 
     /// Steps at which R + G^T Q G was not positive definite (correction 0 then).
@@ -231,7 +248,7 @@ impl PyController {
         }
     }
 
-    fn adaptive(&self) -> PyResult<&AdaptiveController<Puma560>> {
+    fn adaptive(&self) -> PyResult<&AdaptiveController<Arc<dyn Arm>>> {
         match &self.inner {
             Inner::Adaptive(c) => Ok(c),
             Inner::Other(c) => {
@@ -251,47 +268,54 @@ pub(crate) fn control_reference<'py>(
     q: &Bound<'py, PyAny>,
     period: f64,
 ) -> PyResult<Arrays3<'py, PyArray2<f64>, PyArray2<f64>, PyArray2<f64>>> {
-    if !(period.is_finite() && period > 0.0) {
-        return Err(crate::errors::to_py(
-            Error::InvalidParameter { name: "period".into(), detail: format!("must be finite and > 0, got {period}") },
-            None,
-        ));
-    }
-    let r = rows("q", q, 6)?;
-    if r.len() == 0 {
-        return Err(InvalidInputError::new_err("q has no set points"));
-    }
-    let qs: Vec<Joints> = (0..r.len()).map(|i| r.joints(i)).collect();
-    let sp = control::reference_from_positions(&qs, period);
-    let conv = |f: &dyn Fn(&SetPoint) -> Joints| -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = sp.iter().map(|s| f(s).as_slice().to_vec()).collect();
-        Ok(PyArray2::from_vec2(py, &v)?)
-    };
-    Ok((conv(&|s| s.q)?, conv(&|s| s.qd)?, conv(&|s| s.qdd)?))
+    guard(|| {
+        if !(period.is_finite() && period > 0.0) {
+            return Err(crate::errors::to_py(
+                Error::InvalidParameter {
+                    name: "period".into(),
+                    detail: format!("must be finite and > 0, got {period}"),
+                },
+                None,
+            ));
+        }
+        let r = rows("q", q, 6)?;
+        if r.len() == 0 {
+            return Err(InvalidInputError::new_err("q has no set points"));
+        }
+        let qs: Vec<Joints> = (0..r.len()).map(|i| r.joints(i)).collect();
+        let sp = control::reference_from_positions(&qs, period);
+        let conv = |f: &dyn Fn(&SetPoint) -> Joints| -> PyResult<Bound<'py, PyArray2<f64>>> {
+            let v: Vec<Vec<f64>> = sp.iter().map(|s| f(s).as_slice().to_vec()).collect();
+            Ok(PyArray2::from_vec2(py, &v)?)
+        };
+        Ok((conv(&|s| s.q)?, conv(&|s| s.qd)?, conv(&|s| s.qdd)?))
+    })
 }
 
 /// Operation counts of one feedback cycle beside the thesis's Table 5.1:
 /// {"armduet": [{stage, mul, add}], "table_5_1": [{stage, mul, add}]}.
 #[pyfunction]
 pub(crate) fn control_operation_counts(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let d = PyDict::new(py);
-    let ours = PyList::empty(py);
-    for c in ops::feedback_counts() {
-        let e = PyDict::new(py);
-        e.set_item("stage", c.stage)?;
-        e.set_item("mul", c.mul)?;
-        e.set_item("add", c.add)?;
-        ours.append(e)?;
-    }
-    let thesis = PyList::empty(py);
-    for (stage, mul, add) in ops::TABLE_5_1 {
-        let e = PyDict::new(py);
-        e.set_item("stage", stage)?;
-        e.set_item("mul", mul)?;
-        e.set_item("add", add)?;
-        thesis.append(e)?;
-    }
-    d.set_item("armduet", ours)?;
-    d.set_item("table_5_1", thesis)?;
-    Ok(d)
+    guard(|| {
+        let d = PyDict::new(py);
+        let ours = PyList::empty(py);
+        for c in ops::feedback_counts() {
+            let e = PyDict::new(py);
+            e.set_item("stage", c.stage)?;
+            e.set_item("mul", c.mul)?;
+            e.set_item("add", c.add)?;
+            ours.append(e)?;
+        }
+        let thesis = PyList::empty(py);
+        for (stage, mul, add) in ops::TABLE_5_1 {
+            let e = PyDict::new(py);
+            e.set_item("stage", stage)?;
+            e.set_item("mul", mul)?;
+            e.set_item("add", add)?;
+            thesis.append(e)?;
+        }
+        d.set_item("armduet", ours)?;
+        d.set_item("table_5_1", thesis)?;
+        Ok(d)
+    })
 }

@@ -32,6 +32,18 @@ create_exception!(
 );
 create_exception!(
     armduet,
+    ModelError,
+    ParameterError,
+    "A robot description (URDF, DH or OPW table, data file, model name) cannot be used; the message names the element."
+);
+create_exception!(
+    armduet,
+    InternalError,
+    ArmduetError,
+    "A bug in armduet (a Rust panic caught at the binding boundary)."
+);
+create_exception!(
+    armduet,
     ConflictError,
     ArmduetError,
     "No collision-free plan exists under the given constraints (an answer, not a crash)."
@@ -53,6 +65,7 @@ pub(crate) fn to_py(err: Error, context: Option<String>) -> PyErr {
         Error::Path { .. } => PathError::new_err(msg),
         Error::Infeasible { .. } => InfeasibleError::new_err(msg),
         Error::Conflict { .. } => ConflictError::new_err(msg),
+        Error::Model { .. } => ModelError::new_err(msg),
         _ => ArmduetError::new_err(msg),
     }
 }
@@ -80,5 +93,23 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ParameterError", py.get_type::<ParameterError>())?;
     m.add("PathError", py.get_type::<PathError>())?;
     m.add("InfeasibleError", py.get_type::<InfeasibleError>())?;
+    m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
     Ok(())
+}
+
+/// Runs a binding's body, turning a Rust panic (a bug in armduet) into
+/// `armduet.InternalError` instead of letting it cross into Python.
+pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| payload.downcast_ref::<&str>().map(|s| (*s).to_string()))
+                .unwrap_or_else(|| "unknown panic".to_string());
+            Err(InternalError::new_err(format!("internal error (a bug in armduet, please report it): {msg}")))
+        }
+    }
 }

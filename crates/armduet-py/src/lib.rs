@@ -18,7 +18,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     collide::register(m)?;
-    m.add_class::<robot::PyPuma560>()?;
+    m.add_class::<robot::PyArm>()?;
+    m.add_function(wrap_pyfunction!(robot::arm_names, m)?)?;
     m.add_class::<robot::PyPayload>()?;
     m.add_class::<robot::PyIkSolution>()?;
     m.add_class::<plan::PyTrajectory>()?;

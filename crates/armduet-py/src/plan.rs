@@ -12,8 +12,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{output, rows};
-use crate::errors::{IntoPyResult, InvalidInputError};
-use crate::robot::{PyPayload, PyPuma560};
+use crate::errors::{guard, IntoPyResult, InvalidInputError};
+use crate::robot::{PyArm, PyPayload};
 
 fn joints6(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Joints> {
     let r = rows(name, obj, 6)?;
@@ -191,7 +191,7 @@ impl PyTrajectory {
     /// The summary as a dict (see README: duration, break points, the Table
     /// 6.3/6.4 quantities, bound use per joint, verification, compute time).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        summary_dict(py, &self.inner.summary)
+        guard(|| summary_dict(py, &self.inner.summary))
     }
     fn __repr__(&self) -> String {
         let s = &self.inner.summary;
@@ -350,7 +350,7 @@ fn payload_of(p: Option<&PyPayload>) -> CorePayload {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan_path(
     py: Python<'_>,
-    robot: &PyPuma560,
+    robot: &PyArm,
     waypoints: &Bound<'_, PyAny>,
     period: f64,
     velocity: &Bound<'_, PyAny>,
@@ -376,56 +376,71 @@ pub(crate) fn plan_path(
     strict_estimate: bool,
     max_periods: usize,
 ) -> PyResult<PyTrajectory> {
-    let lines = lines_of(waypoints, orientation)?;
-    let method = match method {
-        "optimal" => Method::Optimal,
-        "thesis" => Method::Thesis,
-        other => {
-            return Err(InvalidInputError::new_err(format!("method must be 'optimal' or 'thesis', got {other:?}")))
-        }
-    };
-    let relaxation = match relaxation {
-        "stop" => Relaxation::Stop,
-        "spline" => Relaxation::Spline,
-        "printed" => Relaxation::Printed,
-        other => {
-            return Err(InvalidInputError::new_err(format!(
-                "relaxation must be 'stop', 'spline' or 'printed', got {other:?}"
-            )))
-        }
-    };
-    let start = match (flags, q_start) {
-        (Some(_), Some(_)) => return Err(InvalidInputError::new_err("give flags or q_start, not both")),
-        (Some((a, e, w)), None) => {
-            for (name, f) in [("arm", a), ("elbow", e), ("wrist", w)] {
-                if f != 1 && f != -1 {
-                    return Err(InvalidInputError::new_err(format!("flags: {name} must be +1 or -1, got {f}")));
-                }
+    guard(|| {
+        let lines = lines_of(waypoints, orientation)?;
+        let method = match method {
+            "optimal" => Method::Optimal,
+            "thesis" => Method::Thesis,
+            other => {
+                return Err(InvalidInputError::new_err(format!("method must be 'optimal' or 'thesis', got {other:?}")))
             }
-            Start::Flags(Configuration::new(a, e, w))
+        };
+        let relaxation = match relaxation {
+            "stop" => Relaxation::Stop,
+            "spline" => Relaxation::Spline,
+            "printed" => Relaxation::Printed,
+            other => {
+                return Err(InvalidInputError::new_err(format!(
+                    "relaxation must be 'stop', 'spline' or 'printed', got {other:?}"
+                )))
+            }
+        };
+        let start = match (flags, q_start) {
+            (Some(_), Some(_)) => return Err(InvalidInputError::new_err("give flags or q_start, not both")),
+            (Some((a, e, w)), None) => {
+                for (name, f) in [("arm", a), ("elbow", e), ("wrist", w)] {
+                    if f != 1 && f != -1 {
+                        return Err(InvalidInputError::new_err(format!("flags: {name} must be +1 or -1, got {f}")));
+                    }
+                }
+                Start::Flags(Configuration::new(a, e, w))
+            }
+            (None, Some(q)) => Start::Joints(joints6("q_start", q)?),
+            (None, None) => Start::Auto,
+        };
+        let options = PlanOptions {
+            period,
+            limits: PlanLimits {
+                smoothness: bounds(velocity, acceleration, jerk)?,
+                torque,
+                payload: payload_of(payload.as_ref()),
+                hand_speed,
+                hand_angular_speed,
+            },
+            method,
+            tuning: Tuning {
+                rho1_fw,
+                rho2_fw,
+                rho1_mfw,
+                rho2_mfw,
+                delta1,
+                delta2,
+                kd,
+                max_bisections,
+                strict_estimate,
+            },
+            relaxation,
+            start,
+            max_periods,
+        };
+        if torque {
+            robot.check_dynamics()?;
         }
-        (None, Some(q)) => Start::Joints(joints6("q_start", q)?),
-        (None, None) => Start::Auto,
-    };
-    let options = PlanOptions {
-        period,
-        limits: PlanLimits {
-            smoothness: bounds(velocity, acceleration, jerk)?,
-            torque,
-            payload: payload_of(payload.as_ref()),
-            hand_speed,
-            hand_angular_speed,
-        },
-        method,
-        tuning: Tuning { rho1_fw, rho2_fw, rho1_mfw, rho2_mfw, delta1, delta2, kd, max_bisections, strict_estimate },
-        relaxation,
-        start,
-        max_periods,
-    };
-    let arm = robot.core().clone();
-    let kept = options.clone();
-    let traj = py.detach(move || plan::plan_path(&arm, &lines, &options)).py()?;
-    Ok(PyTrajectory { inner: traj, options: kept })
+        let arm = robot.shared();
+        let kept = options.clone();
+        let traj = py.detach(move || plan::plan_path(&arm, &lines, &options)).py()?;
+        Ok(PyTrajectory { inner: traj, options: kept })
+    })
 }
 
 /// Checks a joint trajectory `q` (N, 6) independently: finite differences
@@ -438,7 +453,7 @@ pub(crate) fn plan_path(
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn verify_trajectory<'py>(
     py: Python<'py>,
-    robot: &PyPuma560,
+    robot: &PyArm,
     q: &Bound<'py, PyAny>,
     period: f64,
     velocity: &Bound<'py, PyAny>,
@@ -453,39 +468,44 @@ pub(crate) fn verify_trajectory<'py>(
     hand_speed: Option<f64>,
     hand_angular_speed: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if !(period > 0.0 && period.is_finite()) {
-        return Err(InvalidInputError::new_err(format!("period must be positive, got {period}")));
-    }
-    let qr = rows("q", q, 6)?;
-    if !qr.batch || qr.len() == 0 {
-        return Err(InvalidInputError::new_err("q must have shape (N, 6) with N >= 1"));
-    }
-    let qs: Vec<Joints> = (0..qr.len()).map(|i| qr.joints(i)).collect();
-    let path = match waypoints {
-        Some(w) => lines_of(w, orientation)?,
-        None => Vec::new(),
-    };
-    let off = off_path.unwrap_or_default();
-    if !off.is_empty() && off.len() != qs.len() {
-        return Err(InvalidInputError::new_err(format!(
-            "off_path has {} entries for {} set points",
-            off.len(),
-            qs.len()
-        )));
-    }
-    let checks = Checks {
-        period,
-        smoothness: bounds(velocity, acceleration, jerk)?,
-        torque: torque.then(|| payload_of(payload.as_ref())),
-        path,
-        off_path: off,
-        rest_after,
-        hand_speed,
-        hand_angular_speed,
-    };
-    let arm = robot.core().clone();
-    let report = py.detach(move || verify::verify(&arm, &qs, &checks));
-    report_dict(py, &report, torque)
+    guard(|| {
+        if !(period > 0.0 && period.is_finite()) {
+            return Err(InvalidInputError::new_err(format!("period must be positive, got {period}")));
+        }
+        let qr = rows("q", q, 6)?;
+        if !qr.batch || qr.len() == 0 {
+            return Err(InvalidInputError::new_err("q must have shape (N, 6) with N >= 1"));
+        }
+        let qs: Vec<Joints> = (0..qr.len()).map(|i| qr.joints(i)).collect();
+        let path = match waypoints {
+            Some(w) => lines_of(w, orientation)?,
+            None => Vec::new(),
+        };
+        let off = off_path.unwrap_or_default();
+        if !off.is_empty() && off.len() != qs.len() {
+            return Err(InvalidInputError::new_err(format!(
+                "off_path has {} entries for {} set points",
+                off.len(),
+                qs.len()
+            )));
+        }
+        let checks = Checks {
+            period,
+            smoothness: bounds(velocity, acceleration, jerk)?,
+            torque: torque.then(|| payload_of(payload.as_ref())),
+            path,
+            off_path: off,
+            rest_after,
+            hand_speed,
+            hand_angular_speed,
+        };
+        if torque {
+            robot.check_dynamics()?;
+        }
+        let arm = robot.shared();
+        let report = py.detach(move || verify::verify(&arm, &qs, &checks));
+        report_dict(py, &report, torque)
+    })
 }
 
 /// Table 6.2's bounds (rad/s, rad/s^2, rad/s^3) as three (6,) lists.

@@ -5,6 +5,8 @@ use nalgebra::Vector3;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 
+use crate::errors::guard;
+
 use crate::convert::{mat3, output, rows};
 use crate::errors::IntoPyResult;
 
@@ -19,13 +21,15 @@ pub(crate) fn rotation_from_euler<'py>(
     py: Python<'py>,
     euler: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let e = rows("euler", euler, 3)?;
-    let mut data = Vec::with_capacity(e.len() * 9);
-    for i in 0..e.len() {
-        let r = pose::rotation_from_euler(Vector3::from_column_slice(&e.data[i * 3..i * 3 + 3]));
-        data.extend_from_slice(r.transpose().as_slice());
-    }
-    Ok(output(py, e.batch, e.len(), &[3, 3], data))
+    guard(|| {
+        let e = rows("euler", euler, 3)?;
+        let mut data = Vec::with_capacity(e.len() * 9);
+        for i in 0..e.len() {
+            let r = pose::rotation_from_euler(Vector3::from_column_slice(&e.data[i * 3..i * 3 + 3]));
+            data.extend_from_slice(r.transpose().as_slice());
+        }
+        Ok(output(py, e.batch, e.len(), &[3, 3], data))
+    })
 }
 
 /// Euler angles (alpha, beta, gamma) in rad of a rotation matrix (Appendix C).
@@ -37,14 +41,16 @@ pub(crate) fn euler_from_rotation<'py>(
     rotation: &Bound<'py, PyAny>,
     reference: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let r = mat3("rotation", rotation)?;
-    pose::check_rotation("rotation", &r).py()?;
-    let reference = match reference {
-        Some(o) => Some(Vector3::from_column_slice(&rows("reference", o, 3)?.data[..3])),
-        None => None,
-    };
-    let e = pose::euler_from_rotation_near(&r, reference);
-    Ok(output(py, false, 1, &[3], e.as_slice().to_vec()))
+    guard(|| {
+        let r = mat3("rotation", rotation)?;
+        pose::check_rotation("rotation", &r).py()?;
+        let reference = match reference {
+            Some(o) => Some(Vector3::from_column_slice(&rows("reference", o, 3)?.data[..3])),
+            None => None,
+        };
+        let e = pose::euler_from_rotation_near(&r, reference);
+        Ok(output(py, false, 1, &[3], e.as_slice().to_vec()))
+    })
 }
 
 /// E(Phi) of eq. (2.12): Omega = E(Phi) Phidot. Shape (3, 3).
@@ -53,13 +59,17 @@ pub(crate) fn angular_velocity_map<'py>(
     py: Python<'py>,
     euler: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let e = Vector3::from_column_slice(&rows("euler", euler, 3)?.data[..3]);
-    Ok(mat_out(py, &pose::angular_velocity_map(e)))
+    guard(|| {
+        let e = Vector3::from_column_slice(&rows("euler", euler, 3)?.data[..3]);
+        Ok(mat_out(py, &pose::angular_velocity_map(e)))
+    })
 }
 
 /// M(Phi) of eq. (2.13): Phidot = M(Phi) Omega. Raises SingularError at beta = +-90 deg.
 #[pyfunction]
 pub(crate) fn euler_rate_map<'py>(py: Python<'py>, euler: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let e = Vector3::from_column_slice(&rows("euler", euler, 3)?.data[..3]);
-    Ok(mat_out(py, &pose::euler_rate_map(e).py()?))
+    guard(|| {
+        let e = Vector3::from_column_slice(&rows("euler", euler, 3)?.data[..3]);
+        Ok(mat_out(py, &pose::euler_rate_map(e).py()?))
+    })
 }

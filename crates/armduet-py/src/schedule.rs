@@ -12,9 +12,9 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::collide::points;
 use crate::convert::{mat3, vec3};
-use crate::errors::{IntoPyResult, InvalidInputError};
+use crate::errors::{guard, IntoPyResult, InvalidInputError};
 use crate::plan::PyTrajectory;
-use crate::robot::PyPuma560;
+use crate::robot::PyArm;
 
 fn v3(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
@@ -104,7 +104,7 @@ fn candidate_dict<'py>(
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn resolve_conflict<'py>(
     py: Python<'py>,
-    robot: &PyPuma560,
+    robot: &PyArm,
     original: &PyTrajectory,
     base_position: &Bound<'py, PyAny>,
     base_rotation: &Bound<'py, PyAny>,
@@ -126,74 +126,83 @@ pub(crate) fn resolve_conflict<'py>(
     bisections: usize,
     detour_allowance: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let position = vec3("base_position", base_position)?;
-    let rotation = mat3("base_rotation", base_rotation)?;
-    armduet_core::pose::check_rotation("base_rotation", &rotation).py()?;
-    let base = Pose { position, rotation };
-    if !start_time.is_finite() {
-        return Err(InvalidInputError::new_err(format!("start_time must be finite, got {start_time}")));
-    }
-    let occupancy: Box<dyn Occupancy + Send + Sync> = match (obstacle_centres, windows) {
-        (Some(c), None) => {
-            let centres = points("obstacle_centres", c)?;
-            let period = obstacle_period
-                .ok_or_else(|| InvalidInputError::new_err("obstacle_period is required with obstacle_centres"))?;
-            let path = match obstacle_path {
-                Some(p) => points("obstacle_path", p)?,
-                None => {
-                    return Err(InvalidInputError::new_err(
-                        "obstacle_path (the other robot's corners, (V, 3)) is required with obstacle_centres",
-                    ))
-                }
-            };
-            let r1 = obstacle_radius
-                .ok_or_else(|| InvalidInputError::new_err("obstacle_radius is required with obstacle_centres"))?;
-            let track = Track::new(centres, period, obstacle_start).py()?;
-            Box::new(
-                MovingRobot::new(track, Polyline::new(path).py()?, r1, obstacle_deviation, radius, clearance).py()?,
-            )
+    guard(|| {
+        let position = vec3("base_position", base_position)?;
+        let rotation = mat3("base_rotation", base_rotation)?;
+        armduet_core::pose::check_rotation("base_rotation", &rotation).py()?;
+        let base = Pose { position, rotation };
+        if !start_time.is_finite() {
+            return Err(InvalidInputError::new_err(format!("start_time must be finite, got {start_time}")));
         }
-        (None, Some(w)) => Box::new(
-            AssumedWindows::new(
-                w.into_iter()
-                    .map(|(t_start, t_end, length_start, length_end)| Window {
-                        t_start,
-                        t_end,
-                        length_start,
-                        length_end,
-                    })
-                    .collect(),
-            )
-            .py()?,
-        ),
-        _ => return Err(InvalidInputError::new_err(
-            "give either obstacle_centres (another robot) or windows (assumed collision boxes), not both or neither",
-        )),
-    };
-    let rules =
-        Rules { may_retime, may_change_path, max_start_delay, deadline, max_segments, bisections, detour_allowance };
-    let arm = robot.core().clone();
-    let traj = original.inner.clone();
-    let options = original.options.clone();
-    let opts = options.clone();
-    let res = py
-        .detach(move || {
-            let mover = schedule::Mover { arm: &arm, base, original: &traj, options: opts, start_time };
-            schedule::resolve(&mover, occupancy.as_ref(), &rules)
-        })
-        .py()?;
-    let d = PyDict::new(py);
-    d.set_item("case", res.case.number())?;
-    d.set_item("conflict", res.conflict)?;
-    d.set_item("window", res.window.as_ref().map(|w| window_dict(py, w)).transpose()?)?;
-    d.set_item("window_delay", res.window_delay)?;
-    d.set_item("chosen", res.chosen)?;
-    d.set_item("reason", res.reason.clone())?;
-    d.set_item("geometry", res.geometry.as_ref().map(|g| geometry_dict(py, g)).transpose()?)?;
-    let list = PyList::empty(py);
-    for c in &res.candidates {
-        list.append(candidate_dict(py, c, &options)?)?;
-    }
-    d.set_item("candidates", list)?;
-    Ok(d)
+        let occupancy: Box<dyn Occupancy + Send + Sync> = match (obstacle_centres, windows) {
+            (Some(c), None) => {
+                let centres = points("obstacle_centres", c)?;
+                let period = obstacle_period
+                    .ok_or_else(|| InvalidInputError::new_err("obstacle_period is required with obstacle_centres"))?;
+                let path = match obstacle_path {
+                    Some(p) => points("obstacle_path", p)?,
+                    None => {
+                        return Err(InvalidInputError::new_err(
+                            "obstacle_path (the other robot's corners, (V, 3)) is required with obstacle_centres",
+                        ))
+                    }
+                };
+                let r1 = obstacle_radius
+                    .ok_or_else(|| InvalidInputError::new_err("obstacle_radius is required with obstacle_centres"))?;
+                let track = Track::new(centres, period, obstacle_start).py()?;
+                Box::new(
+                    MovingRobot::new(track, Polyline::new(path).py()?, r1, obstacle_deviation, radius, clearance).py()?,
+                )
+            }
+            (None, Some(w)) => Box::new(
+                AssumedWindows::new(
+                    w.into_iter()
+                        .map(|(t_start, t_end, length_start, length_end)| Window {
+                            t_start,
+                            t_end,
+                            length_start,
+                            length_end,
+                        })
+                        .collect(),
+                )
+                .py()?,
+            ),
+            _ => return Err(InvalidInputError::new_err(
+                "give either obstacle_centres (another robot) or windows (assumed collision boxes), not both or neither",
+            )),
+        };
+        let rules = Rules {
+            may_retime,
+            may_change_path,
+            max_start_delay,
+            deadline,
+            max_segments,
+            bisections,
+            detour_allowance,
+        };
+        let arm = robot.shared();
+        let traj = original.inner.clone();
+        let options = original.options.clone();
+        let opts = options.clone();
+        let res = py
+            .detach(move || {
+                let mover = schedule::Mover { arm: &arm, base, original: &traj, options: opts, start_time };
+                schedule::resolve(&mover, occupancy.as_ref(), &rules)
+            })
+            .py()?;
+        let d = PyDict::new(py);
+        d.set_item("case", res.case.number())?;
+        d.set_item("conflict", res.conflict)?;
+        d.set_item("window", res.window.as_ref().map(|w| window_dict(py, w)).transpose()?)?;
+        d.set_item("window_delay", res.window_delay)?;
+        d.set_item("chosen", res.chosen)?;
+        d.set_item("reason", res.reason.clone())?;
+        d.set_item("geometry", res.geometry.as_ref().map(|g| geometry_dict(py, g)).transpose()?)?;
+        let list = PyList::empty(py);
+        for c in &res.candidates {
+            list.append(candidate_dict(py, c, &options)?)?;
+        }
+        d.set_item("candidates", list)?;
+        Ok(d)
+    })
 }

@@ -14,10 +14,10 @@ import sys
 from collections.abc import Sequence
 
 import armduet
-from armduet.cli import check, collision_map, demo, kinematics, line, report, resolve, simulate
+from armduet.cli import arm, check, collision_map, demo, kinematics, line, report, resolve, simulate
 
 #: In the order ``armduet --help`` lists them.
-COMMANDS = (demo, line, check, collision_map, resolve, report, simulate, kinematics)
+COMMANDS = (demo, line, check, collision_map, resolve, report, simulate, kinematics, arm)
 
 
 def build_parser() -> argparse.ArgumentParser:

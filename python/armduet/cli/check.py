@@ -7,7 +7,7 @@ import dataclasses
 from typing import Any
 
 import armduet
-from armduet.cli.common import POSE_ARGS, pose_rad
+from armduet.cli.common import POSE_ARGS, add_model_option, model_of, pose_rad
 
 
 def add(sub: Any) -> None:
@@ -31,11 +31,12 @@ def add(sub: Any) -> None:
     )
     chk.add_argument("--torque", action="store_true", default=None, help="check the torque envelope")
     chk.add_argument("--payload", type=float, metavar="KG", help="point mass at the hand origin (kg)")
+    add_model_option(chk)
     chk.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    robot = armduet.Puma560()
+    robot = model_of(args)
     data = armduet.read_csv(args.csv)
     rec = data["inputs"] or {}
     if args.start is not None or args.end is not None:
@@ -51,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     elif rec.get("limits"):
         limits = armduet.Limits.from_mapping(rec["limits"], source=f"{args.csv}.json limits")
     else:
-        limits = armduet.Limits.table_6_2()
+        limits = armduet.Limits.of_arm(robot)
     if args.torque:
         limits = dataclasses.replace(limits, torque=True)
     t = data["t"]

@@ -59,9 +59,36 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def limits_of(args: argparse.Namespace) -> armduet.Limits:
-    """The limits a planning command asked for: --limits FILE or Table 6.2, and --torque."""
-    limits = armduet.Limits.from_file(args.limits) if args.limits else armduet.Limits.table_6_2()
+def add_model_option(p: argparse.ArgumentParser) -> None:
+    """``--model NAME|FILE``: the arm (default the thesis's PUMA 560)."""
+    p.add_argument(
+        "--model",
+        default="puma560",
+        metavar="NAME|FILE",
+        help="the arm: a built-in name (" + ", ".join(armduet.arm_names()) + "), a URDF file (.urdf) "
+        "or a data file (.toml); default puma560",
+    )
+
+
+def model_of(args: argparse.Namespace) -> armduet.Arm:
+    """The arm ``--model`` names."""
+    name = str(getattr(args, "model", "puma560"))
+    if name.endswith(".urdf"):
+        return armduet.Arm.from_urdf(name)
+    if name.endswith(".toml"):
+        return armduet.Arm.from_file(name)
+    return armduet.arm(name)
+
+
+def limits_of(args: argparse.Namespace, robot: armduet.Arm | None = None) -> armduet.Limits:
+    """The limits a planning command asked for: --limits FILE, else the arm's
+    own (Table 6.2 for the PUMA 560), and --torque."""
+    if args.limits:
+        limits = armduet.Limits.from_file(args.limits)
+    elif robot is not None:
+        limits = armduet.Limits.of_arm(robot)
+    else:
+        limits = armduet.Limits.table_6_2()
     if args.torque and not limits.torque:
         limits = dataclasses.replace(limits, torque=True)
     return limits

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import armduet
-from armduet.cli.common import POSE_ARGS, add_plan_options, limits_of, pose_rad
+from armduet.cli.common import POSE_ARGS, add_model_option, add_plan_options, limits_of, model_of, pose_rad
 
 
 def add(sub: Any) -> None:
@@ -19,7 +19,7 @@ def add(sub: Any) -> None:
             "Plans the straight line from --start to --end (through each --via, stopping at each "
             "corner) at every servo period, verifies every set point, and writes the trajectory. "
             "Positions in metres, Euler angles (alpha, beta, gamma) in degrees, R = Rz(gamma) "
-            "Ry(beta) Rx(alpha). Without --limits the bounds of the thesis's Table 6.2 apply and "
+            "Ry(beta) Rx(alpha). Without --limits the arm's own bounds apply (for the PUMA 560 the thesis's Table 6.2) and "
             "torque bounds are off (--torque turns on the robot's torque envelope)."
         ),
     )
@@ -29,6 +29,7 @@ def add(sub: Any) -> None:
         "--via", action="append", default=[], help="corner pose, repeatable (connected segments)", **POSE_ARGS
     )
     add_plan_options(line)
+    add_model_option(line)
     line.add_argument(
         "--out", metavar="CSV", help="write the set points (SI units; units and inputs in CSV.json)"
     )
@@ -38,8 +39,8 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    robot = armduet.Puma560()
-    limits = limits_of(args)
+    robot = model_of(args)
+    limits = limits_of(args, robot)
     payload = armduet.Payload(args.payload) if args.payload > 0 else None
     poses = [pose_rad(args.start), *(pose_rad(v) for v in args.via), pose_rad(args.end)]
     traj = armduet.plan_path(

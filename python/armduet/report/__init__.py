@@ -8,14 +8,14 @@ figures and tables beside ours and an interactive 3D view of the workcell.
 """
 
 from armduet.report.builder import Report, format_value
-from armduet.report.scene import Scene, SceneRun, dh_points, run_from_plans, scene_from_plans
+from armduet.report.scene import Scene, SceneRun, link_points, run_from_plans, scene_from_plans
 from armduet.report.sections import joint_series_figure, scenario_report, write_scenario_report
 
 __all__ = [
     "Report",
     "Scene",
     "SceneRun",
-    "dh_points",
+    "link_points",
     "format_value",
     "joint_series_figure",
     "run_from_plans",

@@ -1,8 +1,9 @@
 """Data of the report's 3D view: both arms' link polylines, wrist spheres
 and base frames in the world frame at every instant of a common time grid.
 
-Everything is computed here, in numpy, from the robot's DH table (standard
-DH, thesis Appendix A); the viewer only draws it. Units: m and s.
+The links are drawn from each robot's chain by the core
+(:meth:`armduet.Arm.skeleton`); this module places them in the world and
+decimates; the viewer only draws it. Units: m and s.
 """
 
 from __future__ import annotations
@@ -20,52 +21,23 @@ import armduet
 MAX_FRAMES = 1500
 
 
-def dh_points(dh: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
-    """Points of the link polyline of a standard-DH arm in its base frame.
-
-    ``dh`` (6, 4): rows (a m, alpha rad, d m, offset rad); ``q`` (N, 6) rad.
-    Link i goes from frame i-1's origin along z_{i-1} by d_i, then along x_i
-    by a_i to frame i's origin (T_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i)
-    Rx(alpha_i)). Returns (N, 13, 3): the base origin, then for each link the
-    point after d_i and frame i's origin; the last point is the hand-frame
-    origin (frame 6), the wrist-sphere centre."""
-    table = np.asarray(dh, dtype=float)
-    qq = np.atleast_2d(np.asarray(q, dtype=float))
-    n = len(qq)
-    rot = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-    org = np.zeros((n, 3))
-    pts = [org.copy()]
-    for i, (a, alpha, d, offset) in enumerate(table):
-        z = rot[:, :, 2]
-        after_d = org + d * z
-        th = qq[:, i] + offset
-        ct, st = np.cos(th), np.sin(th)
-        ca, sa = np.cos(alpha), np.sin(alpha)
-        # Rz(theta) Rx(alpha) as one matrix per row.
-        local = np.zeros((n, 3, 3))
-        local[:, 0, 0], local[:, 0, 1], local[:, 0, 2] = ct, -st * ca, st * sa
-        local[:, 1, 0], local[:, 1, 1], local[:, 1, 2] = st, ct * ca, -ct * sa
-        local[:, 2, 1], local[:, 2, 2] = sa, ca
-        x_new = np.einsum("nij,nj->ni", rot, local[:, :, 0])
-        org = after_d + a * x_new
-        rot = rot @ local
-        pts += [after_d, org.copy()]
-    return np.stack(pts, axis=1)
+def link_points(robot: armduet.Arm, q: ArrayLike) -> NDArray[np.float64]:
+    """Points of the link polyline of ``robot`` at ``q`` (N, 6) rad, in its
+    base frame: the core's :meth:`armduet.Arm.skeleton` (the base origin,
+    per joint its axis point and the foot of the next point on its axis,
+    the hand origin), (N, 14, 3) m. The last point is the hand-frame origin,
+    the wrist-sphere centre."""
+    return np.asarray(robot.skeleton(np.atleast_2d(np.asarray(q, dtype=float))))
 
 
-def _link_point_mask(dh: ArrayLike) -> NDArray[np.bool_]:
-    """Which of :func:`dh_points`' 13 points differ from the one before for
-    every q (a zero d or a drops its point); the base and the hand are kept."""
-    table = np.asarray(dh, dtype=float)
-    keep = [True]
-    for a, _alpha, d, _off in table:
-        keep += [abs(d) > 0, abs(a) > 0]
-    # The hand-frame origin always closes the polyline; when a6 = 0 the point
-    # after d6 is that same origin and is dropped instead.
-    if not abs(table[-1, 0]) > 0:
-        keep[-2] = False
+def _link_point_mask(robot: armduet.Arm) -> NDArray[np.bool_]:
+    """Which of :func:`link_points`' 14 points differ from the one before
+    for every q (segment lengths within a link are constant, so q = 0 tells);
+    the base and the hand are kept."""
+    pts = link_points(robot, np.zeros(6))[0]
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-12])
     keep[-1] = True
-    return np.array(keep)
+    return keep
 
 
 def _plan_joints(plan: Any) -> NDArray[np.float64]:
@@ -166,7 +138,7 @@ def run_from_plans(
         robot = plan.robot
         q = _plan_joints(plan)
         idx = np.clip(np.round((times - plan.start) / period).astype(int), 0, len(q) - 1)
-        local = dh_points(robot.model.dh, q)[:, _link_point_mask(robot.model.dh)]
+        local = link_points(robot.model, q)[:, _link_point_mask(robot.model)]
         world = local @ robot.base_rotation.T + robot.base_position
         points[rname] = world[idx]
         centres[rname] = world[idx, -1]

@@ -103,7 +103,7 @@ def add_trajectory(rep: Report, traj: Any, label: str, start: float = 0.0) -> No
         )
 
 
-def add_torques(rep: Report, traj: Any, robot: armduet.Puma560, label: str) -> None:
+def add_torques(rep: Report, traj: Any, robot: armduet.Arm, label: str) -> None:
     """The planned joint torques (eq. 3.21, N m) against the torque envelope
     of eq. (3.23) at the same (q, qd)."""
     q, qd = np.asarray(traj.q), np.asarray(traj.qd)
@@ -298,12 +298,12 @@ def add_resolution(rep: Report, res: Any) -> None:
         )
 
 
-def add_thesis_tables(rep: Report, robot: armduet.Puma560 | None = None) -> dict[str, Any]:
+def add_thesis_tables(rep: Report, robot: armduet.Arm | None = None) -> dict[str, Any]:
     """Chapter 6 beside ours: the thesis line (Table 6.1) planned by the
     thesis's method from the thesis's branch at T = 10 ms; Table 6.3 (break
     points), Table 6.4 (the final search point of each break point) and
     Table 6.6 (the connected segments of Section 6.3). Returns the plans."""
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
     line = armduet.plan_line(
         robot, THESIS_START, THESIS_END, period=0.01, method="thesis", flags=THESIS_FLAGS
     )

@@ -198,6 +198,27 @@ impl SerialChain {
         out
     }
 
+    /// Points of the arm's drawing at q, base frame (m): the base origin,
+    /// then for each joint i its axis point A_i (body origin i), the foot of
+    /// the next point on axis i, and so on, ending at the hand origin:
+    /// [P0, A1, foot1, A2, foot2, ..., A6, foot6, hand]. For a standard-DH
+    /// chain these are frame i-1's origin, the point d_i along z_{i-1}, and
+    /// frame i's origin: the links as the DH table draws them.
+    pub fn skeleton(&self, q: &Joints) -> [Vector3<f64>; 14] {
+        let b = self.body_frames(q);
+        let hand = self.hand_of(&b[5]).position;
+        let mut out = [Vector3::zeros(); 14];
+        for i in 0..6 {
+            let a = b[i].position;
+            let z = b[i].rotation.column(2).into_owned();
+            let next = if i < 5 { b[i + 1].position } else { hand };
+            out[1 + 2 * i] = a;
+            out[2 + 2 * i] = a + z * (next - a).dot(&z);
+        }
+        out[13] = hand;
+        out
+    }
+
     /// Joint axes at q: (point on the axis, unit direction) in the base frame.
     pub fn axes(&self, q: &Joints) -> [(Vector3<f64>, Vector3<f64>); 6] {
         let b = self.body_frames(q);

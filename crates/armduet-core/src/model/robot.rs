@@ -138,6 +138,11 @@ pub trait Arm: fmt::Debug + Send + Sync {
         self.chain_model().chain().link_frames(q)
     }
 
+    /// The points that draw the arm (see [`crate::chain::SerialChain::skeleton`]), base frame (m).
+    fn skeleton(&self, q: &Joints) -> [nalgebra::Vector3<f64>; 14] {
+        self.chain_model().chain().skeleton(q)
+    }
+
     /// Every inverse-kinematics branch of `target`, angles in (-pi, pi],
     /// with no range filtering. `reference` fixes q4 where the wrist is singular.
     ///
@@ -313,6 +318,9 @@ impl Arm for Arc<dyn Arm> {
     }
     fn link_frames(&self, q: &Joints) -> [Pose; 7] {
         (**self).link_frames(q)
+    }
+    fn skeleton(&self, q: &Joints) -> [nalgebra::Vector3<f64>; 14] {
+        (**self).skeleton(q)
     }
     fn ik_branches(&self, target: &Pose, reference: Option<&Joints>) -> Result<Vec<IkSolution>> {
         (**self).ik_branches(target, reference)
