@@ -4,8 +4,8 @@
 //! the dynamics identities of the general chain, the registry's data files
 //! and the URDF loader's errors.
 //!
-//! `ARMDUET_ARM_CASES` sets the seeded configurations per arm (default 2,000;
-//! the 10,000 with `ARMDUET_ARM_CASES=10000`).
+//! `ARMDUET_ARM_CASES` sets the seeded configurations per arm (default 10,000,
+//! the count; the numerical solver gets half as many poses).
 
 use std::sync::Arc;
 
@@ -22,7 +22,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn cases() -> usize {
-    std::env::var("ARMDUET_ARM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(2_000)
+    std::env::var("ARMDUET_ARM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(10_000)
 }
 
 fn random_q(rng: &mut ChaCha8Rng, arm: &dyn Arm) -> Joints {

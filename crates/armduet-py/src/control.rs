@@ -90,7 +90,7 @@ impl PyController {
                     r.check_dynamics()?;
                     r.shared()
                 }
-                None => Arc::new(Puma560::new()),
+                None => armduet_core::registry::arm("puma560").py()?,
             };
             let payload = payload.map_or_else(Payload::none, |p| p.inner);
             let inner = match kind {
