@@ -9,7 +9,7 @@
 //! (two wrist solutions), joint 6 from the tool's other axes, then the planar
 //! three-link problem of joints 2-4 (two elbow solutions).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::dh::DhForm;
 use crate::error::{Error, Result, Unreachable};
@@ -36,15 +36,6 @@ pub struct UrIk {
 
 fn is_right(alpha: f64) -> bool {
     (alpha.abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-12
-}
-
-fn rz(t: f64) -> Matrix3<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-fn rx(sigma: f64) -> Matrix3<f64> {
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -sigma, 0.0, sigma, 0.0)
 }
 
 impl UrIk {
@@ -116,21 +107,28 @@ impl UrIk {
             let c5 = (-self.sigma4 * self.sigma5 * z6.dot(&z1)).clamp(-1.0, 1.0);
             let s5_abs = (1.0 - c5 * c5).max(0.0).sqrt();
             let singular = s5_abs < WRIST_SINGULAR_SIN;
-            let r01 = rz(t1) * rx(self.sigma1);
-            let r16 = r01.transpose() * t6.rotation;
-            let p1 = r01.transpose() * (p5 - Vector3::new(0.0, 0.0, d1));
+            // R01 = Rz(t1) Rx(alpha1): x1 = (c1, s1, 0), y1 = (0, 0, sigma1).
+            let rot = &t6.rotation;
+            let row0 = Vector3::new(c1, s1, 0.0).transpose() * rot;
+            let row1 = rot.row(2) * self.sigma1;
+            let p1 = Vector3::new(c1 * p5.x + s1 * p5.y, self.sigma1 * (p5.z - d1), 0.0);
+            let (lx, ly) = (x6.dot(&z1), y6.dot(&z1));
             for w in [1.0, -1.0] {
-                let t5 = (w * s5_abs).atan2(c5);
-                let t6a = if singular {
-                    t6_ref
+                let s5 = w * s5_abs;
+                let t5 = s5.atan2(c5);
+                let (t6a, s6, c6) = if singular {
+                    let (s, c) = t6_ref.sin_cos();
+                    (t6_ref, s, c)
                 } else {
-                    let (lx, ly) = (x6.dot(&z1), y6.dot(&z1));
-                    (-w * self.sigma4 * ly).atan2(w * self.sigma4 * lx)
+                    // (sigma4 s5 c6, -sigma4 s5 s6) = (lx, ly).
+                    let (sy, cx) = (-w * self.sigma4 * ly, w * self.sigma4 * lx);
+                    let h = sy.hypot(cx);
+                    (sy.atan2(cx), sy / h, cx / h)
                 };
-                // R14 = R16 (Rz(t5) Rx(alpha5) Rz(t6))^T = Rz(t234) Rx(alpha4).
-                let r46 = rz(t5) * rx(self.sigma5) * rz(t6a);
-                let r14 = r16 * r46.transpose();
-                let t234 = r14[(1, 0)].atan2(r14[(0, 0)]);
+                // First column of R14 = R16 (Rz(t5) Rx(alpha5) Rz(t6))^T = Rz(t234) Rx(alpha4):
+                // R16 times row 0 of R46, (c5 c6, -c5 s6, sigma5 s5).
+                let v = Vector3::new(c5 * c6, -c5 * s6, self.sigma5 * s5);
+                let t234 = (row1 * v)[0].atan2((row0 * v)[0]);
                 let (s234, c234) = t234.sin_cos();
                 let x = p1.x - d5 * self.sigma4 * s234;
                 let y = p1.y + d5 * self.sigma4 * c234;
