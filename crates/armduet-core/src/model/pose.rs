@@ -158,7 +158,26 @@ pub fn euler_from_rotation_near(r: &Matrix3<f64>, reference: Option<Vector3<f64>
 }
 
 /// Wraps an angle into (-pi, pi].
+///
+/// Angles within (-3 pi, 3 pi) take one addition, which gives the same bits
+/// as the remainder below: there `a -+ 2 pi` is exact (Sterbenz) or is the
+/// very subtraction the remainder path makes.
+#[inline]
 pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if a > -PI && a <= PI {
+        return a;
+    }
+    if a > PI && a < 3.0 * PI {
+        return a - TAU;
+    }
+    if a > -3.0 * PI && a <= -PI {
+        return a + TAU;
+    }
+    wrap_angle_remainder(a)
+}
+
+fn wrap_angle_remainder(a: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let mut w = a % two_pi;
     if w <= -std::f64::consts::PI {
@@ -265,6 +284,17 @@ mod tests {
         let prod = m * angular_velocity_map(e);
         assert!((prod - Matrix3::identity()).abs().max() < 1e-14);
         assert!(matches!(euler_rate_map(Vector3::new(0.0, FRAC_PI_2, FRAC_PI_2)), Err(Error::Singular { .. })));
+    }
+
+    #[test]
+    fn wrap_angle_fast_path_equals_the_remainder() {
+        let mut x = -40.0f64;
+        while x < 40.0 {
+            for v in [x, std::f64::consts::PI, -std::f64::consts::PI, 3.0 * std::f64::consts::PI, x.next_up()] {
+                assert_eq!(wrap_angle(v).to_bits(), wrap_angle_remainder(v).to_bits(), "{v}");
+            }
+            x += 1.0e-4;
+        }
     }
 
     #[test]
