@@ -124,11 +124,16 @@ fn payload_of(p: Option<&PyPayload>) -> CorePayload {
     p.map_or_else(CorePayload::none, |p| p.inner)
 }
 
+/// q (8, 6) or (N, 8, 6), flags (8, 3), found (8,) or (N, 8).
+type Branches<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArray2<i8>>, Bound<'py, PyAny>);
+/// Two arrays of one shape (tau_min, tau_max).
+type Pair<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
 /// The two kinds of arm value: the thesis's PUMA 560 (closed forms) and any
 /// other six-revolute chain.
 #[derive(Clone, Debug)]
 pub(crate) enum ArmData {
-    Puma(Puma560),
+    Puma(Box<Puma560>),
     Serial(Box<SerialArm>),
 }
 
@@ -239,7 +244,7 @@ fn poses_out<'py>(py: Python<'py>, ps: &[Pose], batch: bool, n: usize, item: &[u
 impl PyArm {
     pub(crate) fn new_data(data: ArmData) -> Self {
         let shared: Arc<dyn Arm> = match &data {
-            ArmData::Puma(p) => Arc::new(p.clone()),
+            ArmData::Puma(p) => Arc::new((**p).clone()),
             ArmData::Serial(s) => Arc::new((**s).clone()),
         };
         Self { data, shared }
@@ -332,7 +337,7 @@ impl PyArm {
             opts_err(gravity)?;
             let p = Puma560::with_options(motor_inertia, friction, gravity);
             p.validate().py()?;
-            Ok(Self::new_data(ArmData::Puma(p)))
+            Ok(Self::new_data(ArmData::Puma(Box::new(p))))
         })
     }
 
@@ -611,11 +616,7 @@ impl PyArm {
     /// shape (8, 6) or (N, 8, 6), flags (8, 3) in the fixed branch order, and
     /// found (8,) or (N, 8) bool: False where that branch does not reach
     /// (possible for arms with shoulder or wrist offsets; q is then zeros).
-    fn ik_branches<'py>(
-        &self,
-        py: Python<'py>,
-        pose: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArray2<i8>>, Bound<'py, PyAny>)> {
+    fn ik_branches<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> PyResult<Branches<'py>> {
         guard(|| {
             let (targets, batch) = poses("pose", pose)?;
             let mut data = Vec::with_capacity(targets.len() * 48);
@@ -820,7 +821,7 @@ impl PyArm {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    ) -> PyResult<Pair<'py>> {
         guard(|| {
             let (q, qd) = (rows("q", q, 6)?, rows("qd", qd, 6)?);
             same_layout(&["q", "qd"], &[&q, &qd])?;

@@ -230,9 +230,9 @@ impl SerialChain {
         let b = self.body_frames(q);
         let p = self.hand_of(&b[5]).position;
         let mut j = Matrix6::zeros();
-        for i in 0..6 {
-            let z = b[i].rotation.column(2).into_owned();
-            let lin = z.cross(&(p - b[i].position));
+        for (i, body) in b.iter().enumerate() {
+            let z = body.rotation.column(2).into_owned();
+            let lin = z.cross(&(p - body.position));
             j.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
             j.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
         }
