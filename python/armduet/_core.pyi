@@ -672,7 +672,7 @@ def control_operation_counts() -> dict[str, Any]:
 def tune_baseline_gain(
     kind: str,
     period: float,
-    robot: Puma560 | None = None,
+    robot: Arm | None = None,
     payload: Payload | None = None,
     *,
     q0: ArrayLike | None = None,
