@@ -313,6 +313,86 @@ impl CollisionMap {
         Ok(Self { radius_sum, total_length: path.length(), steps, intervals, columns, regions })
     }
 
+    /// A map from collision intervals given per servo instant: `columns[k]`
+    /// holds instant k's intervals [lo, hi] of traveled length (m) along a
+    /// path of `total_length` (m); `radius_sum` is what
+    /// [`CollisionMap::radius_sum`] reports (for the whole-arm map of
+    /// [`super::arm_map`], the clearance it was built for). Within a column
+    /// intervals are sorted and those closer than [`LENGTH_MERGE`] merged.
+    /// Regions are the classes of intervals connected through instants:
+    /// intervals at k and k + 1 that overlap (closed, within
+    /// [`LENGTH_MERGE`]) are one region. When each column covers all the
+    /// collisions of its own time cell, a connected collision set crosses
+    /// the boundary between two cells at some time, and its points there lie
+    /// in an interval of both columns, which therefore overlap: so a region
+    /// is a union of whole connected components, never part of one.
+    pub(crate) fn from_columns(columns: Vec<Vec<(f64, f64)>>, total_length: f64, radius_sum: f64) -> Self {
+        let steps = columns.len().max(1);
+        let mut merged: Vec<Vec<(f64, f64)>> = Vec::with_capacity(steps);
+        for mut col in columns {
+            col.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+            let mut out: Vec<(f64, f64)> = Vec::with_capacity(col.len());
+            for (lo, hi) in col {
+                match out.last_mut() {
+                    Some(last) if lo - last.1 <= LENGTH_MERGE => last.1 = last.1.max(hi),
+                    _ => out.push((lo, hi)),
+                }
+            }
+            merged.push(out);
+        }
+        merged.resize(steps, Vec::new());
+        let mut offsets = Vec::with_capacity(steps + 1);
+        let mut flat: Vec<(f64, f64)> = Vec::new();
+        for col in &merged {
+            offsets.push(flat.len());
+            flat.extend_from_slice(col);
+        }
+        offsets.push(flat.len());
+        let mut parent: Vec<usize> = (0..flat.len()).collect();
+        for k in 0..steps.saturating_sub(1) {
+            let (b0, e0, e1) = (offsets[k], offsets[k + 1], offsets[k + 2]);
+            // Both columns are sorted and disjoint: a two-pointer sweep finds
+            // every overlapping pair.
+            let (mut p, mut q) = (b0, e0);
+            while p < e0 && q < e1 {
+                let (x, y) = (flat[p], flat[q]);
+                if x.0 <= y.1 + LENGTH_MERGE && y.0 <= x.1 + LENGTH_MERGE {
+                    union(&mut parent, p, q);
+                }
+                if x.1 < y.1 {
+                    p += 1;
+                } else {
+                    q += 1;
+                }
+            }
+        }
+        let mut region_of_root = vec![usize::MAX; flat.len()];
+        let mut regions: Vec<Region> = Vec::new();
+        let mut intervals = Vec::with_capacity(flat.len());
+        let mut columns_out = Vec::with_capacity(steps + 1);
+        for k in 0..steps {
+            columns_out.push(intervals.len());
+            for (p, &(lo, hi)) in flat.iter().enumerate().take(offsets[k + 1]).skip(offsets[k]) {
+                let root = find(&mut parent, p);
+                let id = if region_of_root[root] == usize::MAX {
+                    region_of_root[root] = regions.len();
+                    regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });
+                    regions.len() - 1
+                } else {
+                    region_of_root[root]
+                };
+                let r = &mut regions[id];
+                r.k_end = k;
+                r.length_start = r.length_start.min(lo);
+                r.length_end = r.length_end.max(hi);
+                r.intervals += 1;
+                intervals.push(MapInterval { k, lo, hi, region: id });
+            }
+        }
+        columns_out.push(intervals.len());
+        Self { radius_sum, total_length, steps, intervals, columns: columns_out, regions }
+    }
+
     /// r1 + r2 (m).
     pub fn radius_sum(&self) -> f64 {
         self.radius_sum

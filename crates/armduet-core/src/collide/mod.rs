@@ -18,6 +18,23 @@
 //! - [`distance`]: the closed forms the others share (point-segment distance,
 //!   line-sphere intersection).
 //!
+//! Whole arms, tools and fixed obstacles (issue 14; the thesis's Section 7.2
+//! lists whole-arm models as future research):
+//!
+//! - [`shape`]: spheres, capsules, boxes ([`Cuboid`]) and half-spaces in the
+//!   world frame.
+//! - [`separation`]: their exact signed distances to a capsule, with the
+//!   closest points.
+//! - [`arm`]: an arm's geometry (a capsule per link, a tool, or the wrist
+//!   sphere), posed from its frames; whole-arm distances to another arm and
+//!   to fixed obstacles, with the closest pair reported; the PUMA 560's
+//!   capsules.
+//! - [`motion`]: an arm posed at a sequence of samples, with a proven bound
+//!   on how far each part strays from its chord in between.
+//! - [`arm_swept`]: the whole-arm check between servo instants.
+//! - [`arm_map`]: the whole-arm collision map, and the stretches of a path
+//!   that meet fixed obstacles.
+//!
 //! Conventions. A collision is a centre distance *strictly less* than the
 //! radius sum r1 + r2 ([`mod@detect`], [`swept`]); touching (distance equal to
 //! the sum) is not a collision but shows as a zero margin. The collision map
@@ -29,19 +46,37 @@
 //! [`MAX_COORDINATE`] in magnitude; this keeps every square and product of
 //! the closed forms far from overflow, so no NaN or infinity leaves the module.
 
+pub mod arm;
+pub mod arm_map;
+pub mod arm_swept;
 pub mod detect;
 pub mod distance;
 mod exact;
 pub mod map;
+pub mod motion;
 pub mod polyline;
+pub mod separation;
+pub mod shape;
 pub mod stationary;
 pub mod swept;
 pub mod track;
 
+pub use arm::{
+    arm_arm_distance, arm_obstacle_distance, ArmGeometry, ArmSeparation, ObstacleSeparation, Part, PartKind, PosedArm,
+    Tool,
+};
+pub use arm_map::{arm_collision_map, path_obstacle_contacts, MapTime, PathContact};
+pub use arm_swept::{detect_swept_arms, detect_swept_obstacles, ArmSweptDetection, SweptContact};
 pub use detect::{detect, Detection};
 pub use distance::{line_sphere, point_segment_distance};
 pub use map::{CollisionMap, Contact, CurveCheck, MapInterval, Region};
+pub use motion::{ArmPath, ArmSamples, ArmTrack, JointBounds};
 pub use polyline::Polyline;
+pub use separation::{
+    capsule_box, capsule_capsule, capsule_half_space, capsule_shape, capsule_sphere, sphere_box, sphere_half_space,
+    sphere_sphere, Separation,
+};
+pub use shape::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
 pub use stationary::{Crossing, Detour, Measure, Plane, StationaryProblem};
 pub use swept::{chord_deviation, chord_deviation_from_samples, detect_swept, SweptDetection, TimeInterval};
 pub use track::{common_grid, resample_lengths, GridInstant, Track};

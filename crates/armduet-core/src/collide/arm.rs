@@ -1,0 +1,481 @@
+//! Whole-arm geometry (issue 14): a capsule per link in its link frame, an
+//! optional tool or workpiece at the hand, and the thesis's wrist sphere
+//! (Section 2.4) as the special case of one sphere at the hand origin.
+//!
+//! An arm is posed from its frames at q, `[Pose; 7]` in the arm's base
+//! frame (frame 0 = base, frame i = link i, as
+//! [`crate::dh::DhChain::frames`] returns them), and its base pose in the
+//! world. The distances are exact ([`super::separation`]), with the closest
+//! pair of parts reported.
+
+use nalgebra::Vector3;
+
+use super::separation::{capsule_shape, capsule_shape_distance, seg_seg_distance, seg_separation, Seg, Separation};
+use super::shape::{Capsule, Shape};
+use super::{check_length, check_point};
+use crate::error::{Error, Result};
+use crate::pose::Pose;
+
+type V3 = Vector3<f64>;
+
+/// Number of frames of a six-joint arm: the base and links 1..6.
+pub const FRAME_COUNT: usize = 7;
+
+/// Most parts an arm geometry may have (links, tools, extra capsules).
+pub const MAX_PARTS: usize = 32;
+
+/// What a part of an arm's geometry stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PartKind {
+    /// Link i (0 = the base, fixed; 1..6 move with the joints).
+    Link(usize),
+    /// The tool or workpiece the hand carries.
+    Tool,
+    /// The thesis's wrist sphere (Section 2.4).
+    WristSphere,
+}
+
+impl std::fmt::Display for PartKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PartKind::Link(0) => f.write_str("base"),
+            PartKind::Link(i) => write!(f, "link {i}"),
+            PartKind::Tool => f.write_str("tool"),
+            PartKind::WristSphere => f.write_str("wrist sphere"),
+        }
+    }
+}
+
+/// One capsule of an arm, fixed in frame `frame` (0..=6): its axis from `a`
+/// to `b` (m, in that frame; a = b for a sphere) and its radius (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Part {
+    /// What it stands for (reported with distances).
+    pub kind: PartKind,
+    /// The frame it is fixed in: 0 = base, i = link i, 6 = the hand.
+    pub frame: usize,
+    /// First end of the axis (m, in the frame).
+    pub a: V3,
+    /// Second end of the axis (m, in the frame).
+    pub b: V3,
+    /// Radius (m, >= 0).
+    pub radius: f64,
+}
+
+/// A tool or workpiece at the hand, in the hand frame (frame 6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tool {
+    /// A capsule from `a` to `b` (m, hand frame) of `radius` (m).
+    Capsule {
+        /// First end (m).
+        a: V3,
+        /// Second end (m).
+        b: V3,
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A ball about `centre` (m, hand frame) of `radius` (m).
+    Sphere {
+        /// Centre (m).
+        centre: V3,
+        /// Radius (m).
+        radius: f64,
+    },
+}
+
+/// The collision geometry of one arm: its parts in their frames.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmGeometry {
+    parts: Vec<Part>,
+    /// Each part's bounding-ball radius: half its (rigid) axis length plus
+    /// its radius, the same in every pose.
+    ball_radii: Vec<f64>,
+}
+
+impl ArmGeometry {
+    /// A geometry from its parts (at least one, at most [`MAX_PARTS`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the part for a frame beyond 6, a
+    /// negative radius, or no parts or too many; [`Error::NonFinite`] for a
+    /// coordinate that is not finite.
+    pub fn new(parts: Vec<Part>) -> Result<Self> {
+        if parts.is_empty() || parts.len() > MAX_PARTS {
+            return Err(Error::InvalidParameter {
+                name: "parts".into(),
+                detail: format!("has {} parts; an arm needs 1 to {MAX_PARTS}", parts.len()),
+            });
+        }
+        for (i, p) in parts.iter().enumerate() {
+            let named = |e: Error| match e {
+                Error::InvalidParameter { name, detail } => {
+                    Error::InvalidParameter { name: format!("parts[{i}] ({}).{name}", p.kind), detail }
+                }
+                Error::NonFinite { name, index, value } => Error::InvalidParameter {
+                    name: format!("parts[{i}] ({}).{name}[{index}]", p.kind),
+                    detail: format!("is {value}, which is not a finite number"),
+                },
+                other => other,
+            };
+            if p.frame >= FRAME_COUNT {
+                return Err(Error::InvalidParameter {
+                    name: format!("parts[{i}] ({}).frame", p.kind),
+                    detail: format!("is {}; frames are 0 (base) to 6 (hand)", p.frame),
+                });
+            }
+            check_point("a", &p.a).map_err(named)?;
+            check_point("b", &p.b).map_err(named)?;
+            check_length("radius", p.radius, false, "m").map_err(named)?;
+        }
+        // Grown by 1e-9 relative and 1e-12 m: a frame's rotation is taken as
+        // given, and one that is orthonormal only to 1e-9 (what
+        // `check_rotation` accepts) stretches the posed axis by as much.
+        let ball_radii = parts.iter().map(|p| (0.5 * (p.b - p.a).norm() + p.radius) * (1.0 + 1e-9) + 1e-12).collect();
+        Ok(Self { parts, ball_radii })
+    }
+
+    /// The thesis's model (Section 2.4): one sphere of `radius` (m, > 0)
+    /// about the hand-frame origin.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a radius that is not positive.
+    pub fn wrist_sphere(radius: f64) -> Result<Self> {
+        check_length("radius", radius, true, "m")?;
+        Self::new(vec![Part { kind: PartKind::WristSphere, frame: 6, a: V3::zeros(), b: V3::zeros(), radius }])
+    }
+
+    /// The PUMA 560 of the thesis, one capsule per link 1..6 in the
+    /// Appendix A link frames ([`crate::puma560::thesis_chain`]).
+    ///
+    /// Source of every number: the PUMA 560 link meshes that Robotics
+    /// Toolbox for Python ships for its `Puma560` model (package rtb-data
+    /// 2.0.0, `meshes/UNIMATE/puma560/link1.stl` .. `link6.stl`, from
+    /// A. Gil's ARTE toolbox), each in the toolbox's DH frame of its link.
+    /// They were mapped into the thesis's frames by the constant transforms
+    /// between the two DH conventions (x and y negated for links 1, 3, 4, 5,
+    /// 6; frame 2 shifted by the shoulder offset d2 along z; the hand frame
+    /// d6 beyond the toolbox's frame 6; see `PUMA560.md` of the project
+    /// notes), and each capsule was fitted to enclose every vertex of its
+    /// link: the axis along the link's long direction through the centre of
+    /// the mesh's cross-section, the ends and radius chosen for the least
+    /// capsule volume, then the radius enlarged by 5 mm and rounded up to
+    /// the mm, the ends rounded outwards to the mm. The margin covers the
+    /// toolbox's slightly different link lengths (d2 0.15005 against the
+    /// thesis's 0.1485 m, a2 and d4 0.4318 against 0.432 m). A mesh is the
+    /// convex hull of its faces' vertices locally, so a convex capsule that
+    /// holds every vertex holds the mesh. Link 6's mesh carries a
+    /// two-finger gripper beyond z6 = 0.03 m; it is left out (a tool is the
+    /// scenario's, [`ArmGeometry::with_tool`]). The fit and the enclosure
+    /// are checked in `tests/test_collide_bindings.py`
+    /// (`test_puma560_capsules_enclose_the_toolbox_meshes`).
+    ///
+    /// | link | frame axis | ends (m, link frame) | radius (m) | what it holds |
+    /// |---|---|---|---|---|
+    /// | 1 | z1 | z = -0.017 .. 0.109 | 0.113 | the shoulder housing on the column |
+    /// | 2 | x2 | x = -0.584 .. -0.090 at z = 0.0683 | 0.173 | upper arm, shoulder hub and rear housing |
+    /// | 3 | z3 | z = -0.095 .. 0.300 | 0.093 | forearm, from behind the elbow to the wrist |
+    /// | 4 | y4 | y = 0.006 .. 0.056 | 0.070 | wrist housing |
+    /// | 5 | z5 | z = -0.001 .. 0.006 | 0.049 | wrist bend |
+    /// | 6 | z6 | z = 0.008 .. 0.017 | 0.032 | tool flange |
+    ///
+    /// The base column (frame 0) is [`ArmGeometry::puma560_pedestal`], left
+    /// out here: it is fixed, so it matters to the other arm only.
+    pub fn puma560() -> Self {
+        let link = |i: usize, a: [f64; 3], b: [f64; 3], radius: f64| Part {
+            kind: PartKind::Link(i),
+            frame: i,
+            a: V3::from(a),
+            b: V3::from(b),
+            radius,
+        };
+        Self::new(vec![
+            link(1, [0.0, 0.0, -0.017], [0.0, 0.0, 0.109], 0.113),
+            link(2, [-0.584, 0.0, 0.0683], [-0.090, 0.0, 0.0683], 0.173),
+            link(3, [0.0, 0.0, -0.095], [0.0, 0.0, 0.300], 0.093),
+            link(4, [0.0, 0.006, 0.0], [0.0, 0.056, 0.0], 0.070),
+            link(5, [0.0, 0.0, -0.001], [0.0, 0.0, 0.006], 0.049),
+            link(6, [0.0, 0.0, 0.008], [0.0, 0.0, 0.017], 0.032),
+        ])
+        .expect("the PUMA 560 geometry is valid")
+    }
+
+    /// The PUMA 560's base column as a part on frame 0 (fixed): fitted like
+    /// [`ArmGeometry::puma560`] to the toolbox's `link0.stl`, which reaches
+    /// from the mounting surface (0.67183 m below the shoulder, the
+    /// toolbox's 26.45 in) up to z0 = -0.076 m. Its lower cap reaches below
+    /// the mounting surface; a fixed part is checked against the other arm
+    /// only, never against the cell's obstacles.
+    pub fn puma560_pedestal() -> Part {
+        Part {
+            kind: PartKind::Link(0),
+            frame: 0,
+            a: V3::new(0.0131, 0.0, -0.625),
+            b: V3::new(0.0131, 0.0, -0.311),
+            radius: 0.261,
+        }
+    }
+
+    /// This geometry with `tool` added at the hand (frame 6).
+    ///
+    /// # Errors
+    /// As [`ArmGeometry::new`].
+    pub fn with_tool(&self, tool: Tool) -> Result<Self> {
+        let part = match tool {
+            Tool::Capsule { a, b, radius } => Part { kind: PartKind::Tool, frame: 6, a, b, radius },
+            Tool::Sphere { centre, radius } => Part { kind: PartKind::Tool, frame: 6, a: centre, b: centre, radius },
+        };
+        self.with_part(part)
+    }
+
+    /// This geometry with one more part.
+    ///
+    /// # Errors
+    /// As [`ArmGeometry::new`].
+    pub fn with_part(&self, part: Part) -> Result<Self> {
+        let mut parts = self.parts.clone();
+        parts.push(part);
+        Self::new(parts)
+    }
+
+    /// The parts, in order (indices are what distances report).
+    pub fn parts(&self) -> &[Part] {
+        &self.parts
+    }
+
+    /// Number of parts.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// Always false: a geometry has a part at least.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The parts in the world at the frames `frames` (base frame) of an arm
+    /// whose base is at `base` (world).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::InvalidParameter`] for a frame or
+    /// base with a coordinate that is not finite or too large (rotations are
+    /// taken as given).
+    pub fn pose(&self, base: &Pose, frames: &[Pose; FRAME_COUNT]) -> Result<PosedArm> {
+        let mut out = PosedArm::default();
+        self.pose_into(base, frames, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`ArmGeometry::pose`] into `out`, reusing its storage.
+    ///
+    /// # Errors
+    /// As [`ArmGeometry::pose`]: a NaN or infinity in a frame or the base
+    /// reaches the posed parts, which are checked (and named).
+    pub fn pose_into(&self, base: &Pose, frames: &[Pose; FRAME_COUNT], out: &mut PosedArm) -> Result<()> {
+        self.pose_unchecked(base, frames, out);
+        // Branch-free test of all six coordinates (NaN fails every comparison).
+        let within = |p: &V3| {
+            const M: f64 = super::MAX_COORDINATE;
+            (p.x.abs() <= M) & (p.y.abs() <= M) & (p.z.abs() <= M)
+        };
+        let all_ok = out.capsules.iter().fold(true, |ok, c| ok & within(&c.a) & within(&c.b));
+        if all_ok {
+            return Ok(());
+        }
+        for (i, c) in out.capsules.iter().enumerate() {
+            if !(within(&c.a) && within(&c.b)) {
+                let p = &self.parts[i];
+                return Err(Error::InvalidParameter {
+                    name: format!("frames[{}]", p.frame),
+                    detail: format!(
+                        "places part {i} ({}) at {:?} .. {:?}: not finite or beyond {:e} m (check the frame and the base)",
+                        p.kind,
+                        c.a.as_slice(),
+                        c.b.as_slice(),
+                        super::MAX_COORDINATE
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Posing without the checks (inputs validated by the caller).
+    #[inline]
+    pub(crate) fn pose_unchecked(&self, base: &Pose, frames: &[Pose; FRAME_COUNT], out: &mut PosedArm) {
+        // What the parts are depends on the geometry only.
+        if out.kinds.len() != self.parts.len()
+            || out.kinds.iter().zip(&out.frames).zip(&self.parts).any(|((k, f), p)| *k != p.kind || *f != p.frame)
+        {
+            out.kinds.clear();
+            out.kinds.extend(self.parts.iter().map(|p| p.kind));
+            out.frames.clear();
+            out.frames.extend(self.parts.iter().map(|p| p.frame));
+        }
+        out.capsules.clear();
+        out.segs.clear();
+        out.balls.clear();
+        // Part ends go through their frame and then the base: two
+        // matrix-vector products each, cheaper than composing the frames
+        // with the base, and one when the base is the world frame.
+        let identity = base.position == V3::zeros() && base.rotation == nalgebra::Matrix3::identity();
+        for (p, &reach) in self.parts.iter().zip(&self.ball_radii) {
+            let f = &frames[p.frame];
+            let (mut a, mut b) = (f.rotation * p.a + f.position, f.rotation * p.b + f.position);
+            if !identity {
+                a = base.rotation * a + base.position;
+                b = base.rotation * b + base.position;
+            }
+            out.capsules.push(Capsule { a, b, radius: p.radius });
+            out.segs.push(Seg::new(&a, &b, p.radius));
+            out.balls.push(((a + b) * 0.5, reach));
+        }
+    }
+}
+
+/// An arm's parts in the world at one instant.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PosedArm {
+    pub(crate) capsules: Vec<Capsule>,
+    /// The same prepared for the segment kernel.
+    pub(crate) segs: Vec<Seg>,
+    /// Each capsule's bounding ball (centre, radius), for pruning.
+    pub(crate) balls: Vec<(V3, f64)>,
+
+    pub(crate) kinds: Vec<PartKind>,
+    pub(crate) frames: Vec<usize>,
+}
+
+impl PosedArm {
+    /// The parts' capsules (m, world), in the geometry's order.
+    pub fn capsules(&self) -> &[Capsule] {
+        &self.capsules
+    }
+
+    /// What each part stands for.
+    pub fn kinds(&self) -> &[PartKind] {
+        &self.kinds
+    }
+
+    /// The frame each part is fixed in (0 = base: fixed).
+    pub fn frames(&self) -> &[usize] {
+        &self.frames
+    }
+}
+
+/// The closest pair of parts of two arms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmSeparation {
+    /// Signed distance and closest points (a = the first arm).
+    pub separation: Separation,
+    /// Index of the first arm's part.
+    pub part_a: usize,
+    /// Index of the second arm's part.
+    pub part_b: usize,
+}
+
+/// The closest pair of an arm's part and a fixed obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObstacleSeparation {
+    /// Signed distance and closest points (a = the arm's part, b = the obstacle).
+    pub separation: Separation,
+    /// Index of the part.
+    pub part: usize,
+    /// Index of the obstacle.
+    pub obstacle: usize,
+}
+
+/// Whether two solids inside the balls (ca, ra) and (cb, rb) can have a
+/// signed distance below `best` (m). Their signed distance is at least
+/// |ca - cb| - ra - rb: apart, by the triangle inequality; overlapping,
+/// because separating the balls separates the solids, so the penetration
+/// depth is at most ra + rb - |ca - cb|. Tested without a square root.
+#[inline]
+pub(crate) fn may_beat(ca: &V3, ra: f64, cb: &V3, rb: f64, best: f64) -> bool {
+    let reach = best + ra + rb;
+    reach > 0.0 && (ca - cb).norm_squared() < reach * reach
+}
+
+/// Exact whole-arm distance: the closest pair over all parts of `a` and all
+/// parts of `b` (the earliest pair in order on a tie), signed as in
+/// [`super::separation`]. Pairs are pruned by bounding balls, which
+/// changes no result.
+pub fn arm_arm_distance(a: &PosedArm, b: &PosedArm) -> ArmSeparation {
+    let (i, j, _) = closest_pair(&a.segs, &a.balls, &b.segs, &b.balls);
+    ArmSeparation { separation: seg_separation(&a.segs[i], &b.segs[j]), part_a: i, part_b: j }
+}
+
+/// The closest pair (indices) of two sets of prepared capsules with their
+/// bounding balls, and its signed distance.
+///
+/// The balls' bounds |ca - cb| - ra - rb (see [`may_beat`]) are computed
+/// for all pairs first; the pair of least bound is evaluated first, and
+/// every other pair only if its bound does not exceed the best distance so
+/// far (an equal bound is evaluated, so ties keep the earliest pair in
+/// order, as a plain double loop would).
+#[inline]
+pub(crate) fn closest_pair(a: &[Seg], balls_a: &[(V3, f64)], b: &[Seg], balls_b: &[(V3, f64)]) -> (usize, usize, f64) {
+    const STACK: usize = 64;
+    let (na, nb) = (a.len(), b.len());
+    let mut stack = [0.0f64; STACK];
+    let mut heap = Vec::new();
+    let bounds: &mut [f64] = if na * nb <= STACK {
+        &mut stack[..na * nb]
+    } else {
+        heap.resize(na * nb, 0.0);
+        &mut heap
+    };
+    let mut seed = (0, f64::INFINITY);
+    for (i, (ma, ra)) in balls_a.iter().enumerate() {
+        for (j, (mb, rb)) in balls_b.iter().enumerate() {
+            let lb = (ma - mb).norm() - ra - rb;
+            bounds[i * nb + j] = lb;
+            if lb < seed.1 {
+                seed = (i * nb + j, lb);
+            }
+        }
+    }
+    let (si, sj) = (seed.0 / nb, seed.0 % nb);
+    let mut best = (si, sj, seg_seg_distance(&a[si], &b[sj]));
+    for (k, &lb) in bounds.iter().enumerate() {
+        if lb > best.2 || k == seed.0 {
+            continue;
+        }
+        let (i, j) = (k / nb, k % nb);
+        let d = seg_seg_distance(&a[i], &b[j]);
+        if d < best.2 || d == best.2 && (i, j) < (best.0, best.1) {
+            best = (i, j, d);
+        }
+    }
+    best
+}
+
+/// Exact distance from an arm to a set of fixed obstacles: the closest
+/// (part, obstacle) pair over the moving parts (frames 1..6; a part fixed
+/// to the base does not move, and where a cell puts it is the cell's
+/// business), or None without obstacles or moving parts.
+pub fn arm_obstacle_distance(arm: &PosedArm, obstacles: &[Shape]) -> Option<ObstacleSeparation> {
+    let mut best: Option<(usize, usize, f64)> = None;
+    for (i, c) in arm.capsules.iter().enumerate() {
+        if arm.frames[i] == 0 {
+            continue;
+        }
+        for (j, o) in obstacles.iter().enumerate() {
+            let bound = best.map_or(f64::INFINITY, |b| b.2);
+            if let Some((m, r)) = o.bounding_ball() {
+                let (mc, rc) = arm.balls[i];
+                if !may_beat(&mc, rc, &m, r, bound) {
+                    continue;
+                }
+            }
+            let d = capsule_shape_distance(c, o);
+            if d < bound {
+                best = Some((i, j, d));
+            }
+        }
+    }
+    best.map(|(i, j, _)| ObstacleSeparation {
+        separation: capsule_shape(&arm.capsules[i], &obstacles[j]),
+        part: i,
+        obstacle: j,
+    })
+}

@@ -1,0 +1,422 @@
+//! The whole-arm collision map (issue 14): the thesis's map of Section
+//! 4.3.3 (eq. 4.29) with both robots' whole geometry, and the stretches of
+//! a path where an arm meets the cell's fixed obstacles.
+//!
+//! The other robot (the thesis's robot 1) is an [`ArmTrack`] sampled at its
+//! servo instants k; the yielding robot is an [`ArmPath`], its arm posed at
+//! samples along its path at traveled lengths s_j. Column k of the map
+//! holds the traveled lengths s at which the yielding arm may come closer
+//! than the clearance c to the other arm, found per pair of parts and
+//! united. The result is the same [`CollisionMap`] (intervals, regions
+//! with their windows, and the curve test) as the wrist-sphere map's.
+//!
+//! # Conservative intervals
+//!
+//! Between two path samples (a *cell*) the yielding arm's parts follow the
+//! chord model in the cell's parameter u, within their deviation bounds
+//! ([`super::motion`]); so for a pair of parts, with D_j the exact distance
+//! at sample j, S the path part's chord over the cell and E its deviation
+//! plus the other part's pad, the true distance on the cell is at least
+//! max(D_j - u S, D_{j+1} - (1 - u) S) - E, and the cell is refined as the
+//! swept check refines a servo interval ([`super::arm_swept`], to
+//! [`super::arm_swept::REFINE_DEPTH`] halvings, or to a chord of
+//! [`super::arm_swept::REFINE_CHORD`]). What is reported contains every s
+//! of true distance below c: no colliding (t, s) is missed. It exceeds them
+//! as the swept check's contacts do: where the chord model comes within
+//! E + max(REFINE_CHORD, S / 2^REFINE_DEPTH) of c, or on a run of cells whose
+//! samples are all within E of contact (reported whole).
+//!
+//! With [`MapTime::Cells`], column k covers robot 1's whole *time cell*
+//! [t_k - T/2, t_k + T/2] (clipped to its span; it rests outside): each of
+//! its parts is padded by the larger, over the two servo intervals next to
+//! k, of half its chord plus its deviation, which bounds how far the true
+//! part strays from its position at t_k within the cell. Then every
+//! colliding (t, s) lies in the column of the instant nearest t, and the
+//! regions are unions of the collision set's connected components (see
+//! [`CollisionMap`]'s construction from columns). A window (k_s, k_e, l_s,
+//! l_e) then covers times [t_{k_s} - T/2, t_{k_e} + T/2]. With
+//! [`MapTime::Instants`] column k is robot 1 exactly at t_k, as the
+//! wrist-sphere map is.
+//!
+//! # Cost
+//!
+//! Pairs are screened per column by bounding balls (the path part's ball
+//! holds it along the whole path). A pair that passes is swept along the
+//! path: from a sample at distance D with slack D - pad - E_max - c > 0,
+//! every following cell whose cumulative chord stays within the slack is
+//! clear without evaluation (a binary search on the chords' prefix sums),
+//! and likewise every cell that stays nearer than the clearance by the
+//! cumulative chord is reported whole at once; so only cells near the
+//! boundary of contact are evaluated one by one.
+
+use nalgebra::Vector3;
+
+use super::arm::may_beat;
+use super::map::CollisionMap;
+use super::motion::{lerp_capsule, lerp_seg, ArmPath, ArmSamples, ArmTrack};
+use super::separation::{capsule_shape_distance, seg_seg_distance, Seg};
+use super::shape::{Capsule, Shape};
+use super::{check_length, LENGTH_MERGE};
+use crate::error::Result;
+
+type V3 = Vector3<f64>;
+
+/// Which times a column of the whole-arm map stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapTime {
+    /// Robot 1 at its servo instant t_k only.
+    Instants,
+    /// Robot 1 anywhere in [t_k - T/2, t_k + T/2]: no colliding (t, s) missed.
+    Cells,
+}
+
+/// A stretch of the path where a part of the arm may come closer than the
+/// clearance to a fixed obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathContact {
+    /// Start (m of traveled length).
+    pub lo: f64,
+    /// End (m).
+    pub hi: f64,
+    /// The arm's part (index into its geometry).
+    pub part: usize,
+    /// The obstacle (index).
+    pub obstacle: usize,
+    /// The least lower bound of the true distance on the stretch (m).
+    pub lower_bound: f64,
+    /// The least exact distance at the path samples in or next to the stretch
+    /// (m): minus the penetration depth when negative.
+    pub min_distance: f64,
+}
+
+/// Per path part: prefix sums of its chords, its largest deviation, and a
+/// ball holding it along the whole path (chord model and deviation).
+struct PartSweep {
+    prefix: Vec<f64>,
+    max_deviation: f64,
+    ball: (V3, f64),
+}
+
+fn part_sweeps(s: &ArmSamples) -> Vec<PartSweep> {
+    let n = s.len();
+    (0..s.part_count())
+        .map(|p| {
+            let mut prefix = Vec::with_capacity(n);
+            let mut acc = 0.0;
+            prefix.push(0.0);
+            for l in 0..n - 1 {
+                acc += s.chord(l, p);
+                prefix.push(acc);
+            }
+            let max_deviation = s.max_deviation(p);
+            let (mut lo, mut hi) = (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY));
+            for l in 0..n {
+                let m = s.at(l)[p].centre();
+                lo = lo.inf(&m);
+                hi = hi.sup(&m);
+            }
+            let centre = (lo + hi) * 0.5;
+            // A ball holding every sample's capsule holds the chord model
+            // between them (a ball is convex), and the deviation on top.
+            let radius = (0..n)
+                .map(|l| (s.at(l)[p].centre() - centre).norm() + s.at(l)[p].bounding_radius())
+                .fold(0.0, f64::max)
+                + max_deviation;
+            PartSweep { prefix, max_deviation, ball: (centre, radius) }
+        })
+        .collect()
+}
+
+/// Leaves of possible contact along the path: (s_lo, s_hi, bound).
+type Leaves = Vec<(f64, f64, f64)>;
+
+/// Appends a leaf, extending the last one when they meet (a sweep visits
+/// the path in order, so most leaves continue the one before).
+#[inline]
+fn push_leaf(leaves: &mut Leaves, leaf: (f64, f64, f64)) {
+    if let Some(last) = leaves.last_mut() {
+        if leaf.0 >= last.0 && leaf.0 - last.1 <= LENGTH_MERGE {
+            last.1 = last.1.max(leaf.1);
+            last.2 = last.2.min(leaf.2);
+            return;
+        }
+    }
+    leaves.push(leaf);
+}
+
+/// The largest index L >= j with prefix[L] <= target (< target when
+/// `strict`), prefix non-decreasing and prefix[j] within the target; by
+/// galloping from j, so a short jump costs a few comparisons.
+#[inline]
+fn gallop(prefix: &[f64], j: usize, target: f64, strict: bool) -> usize {
+    let within = |x: f64| if strict { x < target } else { x <= target };
+    let n = prefix.len();
+    let mut step = 1;
+    let mut lo = j; // within
+    let mut hi = j + 1; // first candidate
+    while hi < n && within(prefix[hi]) {
+        lo = hi;
+        step *= 2;
+        hi = lo + step;
+    }
+    // prefix[lo] within; prefix[hi] beyond (or hi >= n).
+    let hi = hi.min(n);
+    lo + prefix[lo + 1..hi].partition_point(|&x| within(x))
+}
+
+/// How a sweep reads a path part: as a capsule (for obstacles) or prepared
+/// for the segment kernel (for another arm).
+trait PathPart: Copy {
+    fn at(s: &ArmSamples, l: usize, p: usize) -> Self;
+    fn lerp(c0: &Self, c1: &Self, u: f64) -> Self;
+}
+
+impl PathPart for Capsule {
+    #[inline]
+    fn at(s: &ArmSamples, l: usize, p: usize) -> Self {
+        s.at(l)[p]
+    }
+    #[inline]
+    fn lerp(c0: &Self, c1: &Self, u: f64) -> Self {
+        lerp_capsule(c0, c1, u)
+    }
+}
+
+impl PathPart for Seg {
+    #[inline]
+    fn at(s: &ArmSamples, l: usize, p: usize) -> Self {
+        s.segs_at(l)[p]
+    }
+    #[inline]
+    fn lerp(c0: &Self, c1: &Self, u: f64) -> Self {
+        lerp_seg(c0, c1, u)
+    }
+}
+
+/// Sweeps path part `p` against a fixed object at distance `dist(capsule)`
+/// from the part's capsule, the object padded by `pad` (m). Pushes the
+/// stretches where the true distance may fall below `clearance`, with their
+/// bound; returns the least exact distance at the samples evaluated.
+#[allow(clippy::too_many_arguments)]
+fn sweep_part<T: PathPart>(
+    samples: &ArmSamples,
+    lengths: &[f64],
+    p: usize,
+    sweep: &PartSweep,
+    pad: f64,
+    clearance: f64,
+    dist: &impl Fn(&T) -> f64,
+    leaves: &mut Leaves,
+) -> f64 {
+    let n = samples.len();
+    let mut dj = dist(&T::at(samples, 0, p));
+    let mut least = dj;
+    if n == 1 {
+        if dj - pad < clearance {
+            push_leaf(leaves, (lengths[0], lengths[0], dj - pad));
+        }
+        return least;
+    }
+    let mut j = 0;
+    while j < n - 1 {
+        let slack = dj - pad - sweep.max_deviation - clearance;
+        if slack > 0.0 {
+            // Cells j..L-1 hold points within prefix[L] - prefix[j] <= slack of
+            // sample j: all clear. L is the last sample within the slack.
+            let last = gallop(&sweep.prefix, j, sweep.prefix[j] + slack, false);
+            if last > j {
+                j = last.min(n - 1);
+                dj = dist(&T::at(samples, j, p));
+                least = least.min(dj);
+                continue;
+            }
+        }
+        let depth = clearance - (dj - pad);
+        if depth > 0.0 {
+            // Deep in contact: at every sample within prefix[L] - prefix[j] <
+            // depth of sample j the chord model is nearer than c + pad, so the
+            // refinement would report cells j..L-1 whole; report them at once.
+            let last = gallop(&sweep.prefix, j, sweep.prefix[j] + depth, true);
+            if last > j + 1 {
+                let last = last.min(n - 1);
+                let moved = sweep.prefix[last] - sweep.prefix[j];
+                push_leaf(leaves, (lengths[j], lengths[last], dj - moved - pad - sweep.max_deviation));
+                j = last;
+                dj = dist(&T::at(samples, j, p));
+                least = least.min(dj);
+                continue;
+            }
+        }
+        let (c0, c1) = (T::at(samples, j, p), T::at(samples, j + 1, p));
+        let d1 = dist(&c1);
+        least = least.min(d1);
+        let (chord, e) = (samples.chord(j, p), samples.deviation(j, p) + pad);
+        if 0.5 * (dj + d1 - chord) - e >= clearance {
+            j += 1;
+            dj = d1;
+            continue;
+        }
+        refine_cell(
+            (lengths[j], lengths[j + 1]),
+            (0.0, 1.0),
+            (dj, d1),
+            chord,
+            e,
+            clearance,
+            0,
+            &|u| dist(&T::lerp(&c0, &c1, u)),
+            leaves,
+        );
+        j += 1;
+        dj = d1;
+    }
+    least
+}
+
+/// The refinement of [`super::arm_swept`] on a path cell [s0, s1].
+#[allow(clippy::too_many_arguments)]
+fn refine_cell(
+    (s0, s1): (f64, f64),
+    (u0, u1): (f64, f64),
+    (d0, d1): (f64, f64),
+    chord: f64,
+    e: f64,
+    c: f64,
+    depth: u32,
+    dist: &impl Fn(f64) -> f64,
+    leaves: &mut Leaves,
+) {
+    let w = u1 - u0;
+    let s_sub = w * chord;
+    let lb = 0.5 * (d0 + d1 - s_sub) - e;
+    if lb >= c {
+        return;
+    }
+    let both_ends = d0 - e < c && d1 - e < c;
+    if both_ends || depth >= super::arm_swept::REFINE_DEPTH || s_sub <= super::arm_swept::REFINE_CHORD {
+        let (x0, x1) = if s_sub > 0.0 {
+            (((d0 - e - c) / s_sub).clamp(0.0, 1.0), ((d1 - e - c) / s_sub).clamp(0.0, 1.0))
+        } else {
+            (0.0, 0.0)
+        };
+        let (lo, hi) = (u0 + w * x0, u1 - w * x1);
+        let (lo, hi) = (lo.min(hi), hi.max(lo));
+        let at = |u: f64| if u >= 1.0 { s1 } else { (s0 + u * (s1 - s0)).min(s1) };
+        push_leaf(leaves, (at(lo), at(hi), lb));
+        return;
+    }
+    let mid = 0.5 * (u0 + u1);
+    let dm = dist(mid);
+    refine_cell((s0, s1), (u0, mid), (d0, dm), chord, e, c, depth + 1, dist, leaves);
+    refine_cell((s0, s1), (mid, u1), (dm, d1), chord, e, c, depth + 1, dist, leaves);
+}
+
+/// The whole-arm collision map of robot 1 `other` (its instants are the
+/// map's columns) against the yielding robot's `path`, for the clearance
+/// `clearance` (m, >= 0): see the module documentation. The map's
+/// `radius_sum()` reports the clearance.
+///
+/// # Errors
+/// [`crate::error::Error::InvalidParameter`] or `NonFinite` for a negative
+/// or non-finite clearance.
+pub fn arm_collision_map(other: &ArmTrack, path: &ArmPath, clearance: f64, time: MapTime) -> Result<CollisionMap> {
+    check_length("clearance", clearance, false, "m")?;
+    let (so, sp) = (other.samples(), path.samples());
+    let (po, pp) = (so.part_count(), sp.part_count());
+    let k_count = so.len();
+    let sweeps = part_sweeps(sp);
+    let lengths = path.lengths();
+    let mut columns: Vec<Vec<(f64, f64)>> = Vec::with_capacity(k_count);
+    let mut leaves: Leaves = Vec::new();
+    let mut pads = vec![0.0; po];
+    for k in 0..k_count {
+        if time == MapTime::Cells {
+            for (i, pad) in pads.iter_mut().enumerate() {
+                let side = |l: usize| 0.5 * so.chord(l, i) + so.deviation(l, i);
+                let before = if k > 0 { side(k - 1) } else { 0.0 };
+                let after = if k + 1 < k_count { side(k) } else { 0.0 };
+                *pad = before.max(after);
+            }
+        }
+        leaves.clear();
+        for (i, c_other) in so.segs_at(k).iter().enumerate() {
+            let (m, r) = (c_other.p + c_other.d * 0.5, so.ball_radii()[i] + pads[i]);
+            for (p, sweep) in sweeps.iter().enumerate().take(pp) {
+                if !may_beat(&m, r, &sweep.ball.0, sweep.ball.1, clearance) {
+                    continue;
+                }
+                let fixed = *c_other;
+                sweep_part(
+                    sp,
+                    lengths,
+                    p,
+                    sweep,
+                    pads[i],
+                    clearance,
+                    &|c: &Seg| seg_seg_distance(&fixed, c),
+                    &mut leaves,
+                );
+            }
+        }
+        columns.push(leaves.iter().map(|&(lo, hi, _)| (lo, hi)).collect());
+    }
+    Ok(CollisionMap::from_columns(columns, path.total_length(), clearance))
+}
+
+/// The stretches of `path` where a moving part (frames 1..6) of the arm may
+/// come closer than `clearance` (m, >= 0) to one of the fixed `obstacles`,
+/// conservatively as the map's intervals; per (part, obstacle) pair the
+/// stretches are merged (within [`LENGTH_MERGE`]) and listed by start.
+///
+/// # Errors
+/// As [`arm_collision_map`].
+pub fn path_obstacle_contacts(path: &ArmPath, obstacles: &[Shape], clearance: f64) -> Result<Vec<PathContact>> {
+    check_length("clearance", clearance, false, "m")?;
+    let sp = path.samples();
+    let sweeps = part_sweeps(sp);
+    let lengths = path.lengths();
+    let mut out = Vec::new();
+    let mut leaves: Leaves = Vec::new();
+    for (p, sweep) in sweeps.iter().enumerate() {
+        if sp.part_frames()[p] == 0 {
+            continue;
+        }
+        for (o, obstacle) in obstacles.iter().enumerate() {
+            if let Some((m, r)) = obstacle.bounding_ball() {
+                if !may_beat(&m, r, &sweep.ball.0, sweep.ball.1, clearance) {
+                    continue;
+                }
+            }
+            leaves.clear();
+            let dist = |c: &Capsule| capsule_shape_distance(c, obstacle);
+            sweep_part(sp, lengths, p, sweep, 0.0, clearance, &dist, &mut leaves);
+            leaves.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut merged: Vec<PathContact> = Vec::new();
+            for &(lo, hi, lb) in &leaves {
+                match merged.last_mut() {
+                    Some(last) if lo - last.hi <= LENGTH_MERGE => {
+                        last.hi = last.hi.max(hi);
+                        last.lower_bound = last.lower_bound.min(lb);
+                    }
+                    _ => merged.push(PathContact {
+                        lo,
+                        hi,
+                        part: p,
+                        obstacle: o,
+                        lower_bound: lb,
+                        min_distance: f64::INFINITY,
+                    }),
+                }
+            }
+            for c in &mut merged {
+                // The samples bracketing the stretch.
+                let first = lengths.partition_point(|&s| s < c.lo).saturating_sub(1);
+                let last = lengths.partition_point(|&s| s <= c.hi).min(lengths.len() - 1);
+                c.min_distance = (first..=last).map(|j| dist(&sp.at(j)[p])).fold(f64::INFINITY, f64::min);
+            }
+            out.extend(merged);
+        }
+    }
+    out.sort_by(|x, y| x.lo.total_cmp(&y.lo).then(x.part.cmp(&y.part)).then(x.obstacle.cmp(&y.obstacle)));
+    Ok(out)
+}
