@@ -38,6 +38,13 @@ __all__ = [
     "stationary_detour",
     "via_count",
     "corner_angle",
+    "ArmGeometry",
+    "capsule_distance",
+    "capsule_sphere_distance",
+    "capsule_box_distance",
+    "capsule_half_space_distance",
+    "arm_distance",
+    "arm_obstacle_distance",
     "Puma560",
     "Payload",
     "IkSolution",
@@ -453,6 +460,71 @@ def via_count(measure: str, phi: float, radius_sum: float, allowable: float) -> 
 
 def corner_angle(radius_sum: float, allowable: float) -> float:
     """Measure (2)'s corner angle delta (rad), eq. (4.22); radius_sum and allowable in m."""
+
+# ----------------------------------------------------------------------------- whole arms (collide.rs, issue 14)
+
+def capsule_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, b0: ArrayLike, b1: ArrayLike, radius_b: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules a0-a1 and b0-b1 ((3,) or (N, 3); radii scalar or (N,)): distance,
+    point_a, point_b, normal (from b towards a); negative = minus the penetration depth. a0 = a1 is a sphere."""
+
+def capsule_sphere_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, centre: ArrayLike, radius_b: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules and spheres, as capsule_distance."""
+
+def capsule_box_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, box_pose: ArrayLike, half_extents: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules and boxes (pose (4, 4) or (N, 4, 4), half extents m)."""
+
+def capsule_half_space_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, normal: ArrayLike, offset: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules and half-spaces {x : normal . x <= offset}."""
+
+@final
+class ArmGeometry:
+    """An arm's collision capsules in its link frames (0 = base .. 6 = hand), a tool, or the wrist sphere."""
+
+    def __new__(cls, parts: list[dict[str, Any]]) -> ArmGeometry: ...
+    def __len__(self) -> int: ...
+    @staticmethod
+    def puma560() -> ArmGeometry:
+        """The PUMA 560's six link capsules (Appendix A frames; fitted to the toolbox meshes, 5 mm margin)."""
+    @staticmethod
+    def puma560_pedestal() -> dict[str, Any]:
+        """The PUMA 560's base column as a part dict on frame 0."""
+    @staticmethod
+    def wrist_sphere(radius: float) -> ArmGeometry:
+        """The thesis's model: one sphere of radius (m) at the hand origin."""
+    def with_tool_capsule(self, a: ArrayLike, b: ArrayLike, radius: float) -> ArmGeometry:
+        """This geometry with a tool capsule a-b (m, hand frame)."""
+    def with_tool_sphere(self, centre: ArrayLike, radius: float) -> ArmGeometry:
+        """This geometry with a tool sphere (m, hand frame)."""
+    def with_part(self, part: dict[str, Any]) -> ArmGeometry:
+        """This geometry with one more part {frame, a, b, radius, kind}."""
+    @property
+    def parts(self) -> list[dict[str, Any]]:
+        """The parts {kind, frame, a, b, radius}, in the order distances report."""
+    def pose(self, frames: ArrayLike, base: ArrayLike | None = None) -> dict[str, Any]:
+        """The parts in the world from frames (7, 4, 4) or (N, 7, 4, 4) and base (4, 4): a, b, radius, kind."""
+
+def arm_distance(
+    geometry_a: ArmGeometry,
+    frames_a: ArrayLike,
+    geometry_b: ArmGeometry,
+    frames_b: ArrayLike,
+    base_a: ArrayLike | None = None,
+    base_b: ArrayLike | None = None,
+) -> dict[str, Any]:
+    """Exact whole-arm distance (m) over all part pairs: distance, part_a, part_b, point_a, point_b, normal."""
+
+def arm_obstacle_distance(
+    geometry: ArmGeometry, frames: ArrayLike, obstacles: list[dict[str, Any]], base: ArrayLike | None = None
+) -> dict[str, Any]:
+    """Exact distance (m) from an arm's moving parts to fixed obstacles: distance, part, obstacle, points, normal."""
 
 def resolve_conflict(
     robot: Puma560,

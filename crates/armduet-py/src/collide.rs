@@ -1,20 +1,26 @@
 //! Wrist-sphere collision geometry for Python (thesis Sections 2.4-2.5 and
 //! 4.2-4.3): detection on the common time grid, the swept check, chord
 //! deviation bounds, the collision map, and via points around a stationary
-//! robot. Conversions and error mapping only; every algorithm lives in
-//! `armduet_core::collide`.
+//! robot; and whole arms (issue 14): exact capsule distances on arrays, arm
+//! geometries posed from frames, whole-arm distances to another arm and to
+//! fixed obstacles. Conversions and error mapping only; every algorithm
+//! lives in `armduet_core::collide`.
 //!
 //! Units: m, s, rad. Point sets are numpy arrays of shape (N, 3).
 
+use armduet_core::collide::arm::FRAME_COUNT;
 use armduet_core::collide::stationary::{
     corner_angle as core_corner_angle, via_count_curve_deviation, via_count_path_deviation,
 };
 use armduet_core::collide::{
-    chord_deviation as core_chord_deviation, chord_deviation_from_samples as core_chord_from_samples, detect,
-    detect_swept as core_detect_swept, CollisionMap, Crossing, Detour, Measure, Plane, Polyline, StationaryProblem,
-    Track,
+    arm_arm_distance, arm_obstacle_distance as core_arm_obstacle_distance, capsule_box, capsule_capsule,
+    capsule_half_space, capsule_sphere, chord_deviation as core_chord_deviation,
+    chord_deviation_from_samples as core_chord_from_samples, detect, detect_swept as core_detect_swept, ArmGeometry,
+    ArmSeparation, Capsule, CollisionMap, Crossing, Cuboid, Detour, HalfSpace, Measure, Part, PartKind, Plane,
+    Polyline, PosedArm, Separation, Shape, Sphere, StationaryProblem, Tool, Track,
 };
 use armduet_core::error::Error;
+use armduet_core::pose::Pose;
 use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
@@ -529,6 +535,556 @@ pub(crate) fn corner_angle(radius_sum: f64, allowable: f64) -> PyResult<f64> {
     core_corner_angle(radius_sum, allowable).map_err(|e| renamed(e, &[]))
 }
 
+// ------------------------------------------------------------------ whole arms (issue 14)
+
+/// Reads (3,) or (N, 3) points as (points, batch).
+fn points_or_one(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec<V3>, bool)> {
+    let r = crate::convert::rows(name, obj, 3)?;
+    Ok((r.data.chunks_exact(3).map(V3::from_column_slice).collect(), r.batch))
+}
+
+/// Reads a scalar or (N,) values.
+fn scalars(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(v) = obj.extract::<f64>() {
+        return Ok(vec![v]);
+    }
+    let v = values(name, obj)?;
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(to_py(Error::NonFinite { name, index: i, value: v[i] }, None));
+    }
+    Ok(v)
+}
+
+/// The common batch size N of several inputs (each 1 or N long).
+fn batch_size(sizes: &[(&str, usize)]) -> PyResult<usize> {
+    let n = sizes.iter().map(|s| s.1).max().unwrap_or(1);
+    for (name, len) in sizes {
+        if *len != 1 && *len != n {
+            return Err(InvalidInputError::new_err(format!(
+                "{name} has {len} rows; every input must have 1 or the same N = {n} rows"
+            )));
+        }
+    }
+    Ok(n)
+}
+
+fn pick<T: Copy>(v: &[T], i: usize) -> T {
+    v[if v.len() == 1 { 0 } else { i }]
+}
+
+/// Axis ends, radii, and whether any input was a batch.
+type CapsuleRows = (Vec<V3>, Vec<V3>, Vec<f64>, bool);
+
+fn capsules_in(
+    name: (&'static str, &'static str, &'static str),
+    a0: &Bound<'_, PyAny>,
+    a1: &Bound<'_, PyAny>,
+    radius: &Bound<'_, PyAny>,
+) -> PyResult<CapsuleRows> {
+    let (p0, b0) = points_or_one(name.0, a0)?;
+    let (p1, b1) = points_or_one(name.1, a1)?;
+    let r = scalars(name.2, radius)?;
+    Ok((p0, p1, r, b0 || b1))
+}
+
+/// Validated capsule i of a batch.
+fn capsule_at(p0: &[V3], p1: &[V3], r: &[f64], i: usize, row: bool) -> PyResult<Capsule> {
+    Capsule::new(pick(p0, i), pick(p1, i), pick(r, i)).map_err(|e| to_py(e, row.then(|| format!("row {i}"))))
+}
+
+/// A dict of separations: distance (N,) or scalar, point_a, point_b, normal (N, 3) or (3,).
+fn separations<'py>(py: Python<'py>, batch: bool, seps: &[Separation]) -> PyResult<Bound<'py, PyDict>> {
+    let n = seps.len();
+    let d = PyDict::new(py);
+    if batch {
+        d.set_item("distance", output(py, true, n, &[], seps.iter().map(|s| s.distance).collect()))?;
+    } else {
+        d.set_item("distance", seps[0].distance)?;
+    }
+    let vecs = |f: fn(&Separation) -> V3| -> Vec<f64> {
+        seps.iter()
+            .flat_map(|s| {
+                let v = f(s);
+                [v.x, v.y, v.z]
+            })
+            .collect()
+    };
+    d.set_item("point_a", output(py, batch, n, &[3], vecs(|s| s.point_a)))?;
+    d.set_item("point_b", output(py, batch, n, &[3], vecs(|s| s.point_b)))?;
+    d.set_item("normal", output(py, batch, n, &[3], vecs(|s| s.normal)))?;
+    Ok(d)
+}
+
+/// Exact signed distance between capsules a (axis a0-a1, radius_a) and b
+/// (b0-b1, radius_b), m. Points (3,) or (N, 3), radii scalars or (N,);
+/// a sphere is a capsule with a0 = a1. Distance > 0 apart; <= 0 overlapping,
+/// minus the penetration depth (the shortest separating translation).
+///
+/// Returns a dict: distance (N,) or float; point_a, point_b (closest
+/// points, on the surfaces when apart; the deepest points along the normal
+/// when overlapping); normal (unit, from b towards a), with
+/// point_a - point_b = distance * normal.
+#[pyfunction]
+pub(crate) fn capsule_distance<'py>(
+    py: Python<'py>,
+    a0: &Bound<'py, PyAny>,
+    a1: &Bound<'py, PyAny>,
+    radius_a: &Bound<'py, PyAny>,
+    b0: &Bound<'py, PyAny>,
+    b1: &Bound<'py, PyAny>,
+    radius_b: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (pa0, pa1, ra, ba) = capsules_in(("a0", "a1", "radius_a"), a0, a1, radius_a)?;
+    let (pb0, pb1, rb, bb) = capsules_in(("b0", "b1", "radius_b"), b0, b1, radius_b)?;
+    let n = batch_size(&[
+        ("a0", pa0.len()),
+        ("a1", pa1.len()),
+        ("radius_a", ra.len()),
+        ("b0", pb0.len()),
+        ("b1", pb1.len()),
+        ("radius_b", rb.len()),
+    ])?;
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = capsule_at(&pa0, &pa1, &ra, i, n > 1)?;
+        let b = capsule_at(&pb0, &pb1, &rb, i, n > 1)?;
+        out.push(capsule_capsule(&a, &b));
+    }
+    separations(py, ba || bb || n > 1, &out)
+}
+
+/// Exact signed distance between capsules (a0-a1, radius_a) and spheres
+/// (centre, radius_b), as `capsule_distance`.
+#[pyfunction]
+pub(crate) fn capsule_sphere_distance<'py>(
+    py: Python<'py>,
+    a0: &Bound<'py, PyAny>,
+    a1: &Bound<'py, PyAny>,
+    radius_a: &Bound<'py, PyAny>,
+    centre: &Bound<'py, PyAny>,
+    radius_b: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (pa0, pa1, ra, ba) = capsules_in(("a0", "a1", "radius_a"), a0, a1, radius_a)?;
+    let (c, bc) = points_or_one("centre", centre)?;
+    let rb = scalars("radius_b", radius_b)?;
+    let n = batch_size(&[
+        ("a0", pa0.len()),
+        ("a1", pa1.len()),
+        ("radius_a", ra.len()),
+        ("centre", c.len()),
+        ("radius_b", rb.len()),
+    ])?;
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = capsule_at(&pa0, &pa1, &ra, i, n > 1)?;
+        let s = Sphere::new(pick(&c, i), pick(&rb, i)).map_err(|e| to_py(e, (n > 1).then(|| format!("row {i}"))))?;
+        out.push(capsule_sphere(&a, &s));
+    }
+    separations(py, ba || bc || n > 1, &out)
+}
+
+/// Exact signed distance between capsules (a0-a1, radius_a) and boxes:
+/// `box_pose` (4, 4) or (N, 4, 4) homogeneous (the box's centre and axes,
+/// a rotation to 1e-9), `half_extents` (3,) or (N, 3) (m, >= 0); as
+/// `capsule_distance`. When they overlap, the depth is the least overlap
+/// over the separating axes of a segment and a box, exact.
+#[pyfunction]
+pub(crate) fn capsule_box_distance<'py>(
+    py: Python<'py>,
+    a0: &Bound<'py, PyAny>,
+    a1: &Bound<'py, PyAny>,
+    radius_a: &Bound<'py, PyAny>,
+    box_pose: &Bound<'py, PyAny>,
+    half_extents: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (pa0, pa1, ra, ba) = capsules_in(("a0", "a1", "radius_a"), a0, a1, radius_a)?;
+    let (poses, bp) = crate::convert::poses("box_pose", box_pose)?;
+    let (h, bh) = points_or_one("half_extents", half_extents)?;
+    let n = batch_size(&[
+        ("a0", pa0.len()),
+        ("a1", pa1.len()),
+        ("radius_a", ra.len()),
+        ("box_pose", poses.len()),
+        ("half_extents", h.len()),
+    ])?;
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = capsule_at(&pa0, &pa1, &ra, i, n > 1)?;
+        let b = Cuboid::new(pick(&poses, i), pick(&h, i)).map_err(|e| to_py(e, (n > 1).then(|| format!("row {i}"))))?;
+        out.push(capsule_box(&a, &b));
+    }
+    separations(py, ba || bp || bh || n > 1, &out)
+}
+
+/// Exact signed distance between capsules (a0-a1, radius_a) and the
+/// half-spaces {x : normal . x <= offset} (`normal` (3,) or (N, 3), any
+/// non-zero length, normalised with the offset; `offset` m), as
+/// `capsule_distance`. The floor z >= h is normal (0, 0, 1), offset h.
+#[pyfunction]
+pub(crate) fn capsule_half_space_distance<'py>(
+    py: Python<'py>,
+    a0: &Bound<'py, PyAny>,
+    a1: &Bound<'py, PyAny>,
+    radius_a: &Bound<'py, PyAny>,
+    normal: &Bound<'py, PyAny>,
+    offset: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (pa0, pa1, ra, ba) = capsules_in(("a0", "a1", "radius_a"), a0, a1, radius_a)?;
+    let (nv, bn) = points_or_one("normal", normal)?;
+    let off = scalars("offset", offset)?;
+    let n = batch_size(&[
+        ("a0", pa0.len()),
+        ("a1", pa1.len()),
+        ("radius_a", ra.len()),
+        ("normal", nv.len()),
+        ("offset", off.len()),
+    ])?;
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let a = capsule_at(&pa0, &pa1, &ra, i, n > 1)?;
+        let h =
+            HalfSpace::new(pick(&nv, i), pick(&off, i)).map_err(|e| to_py(e, (n > 1).then(|| format!("row {i}"))))?;
+        out.push(capsule_half_space(&a, &h));
+    }
+    separations(py, ba || bn || n > 1, &out)
+}
+
+fn kind_name(k: PartKind) -> String {
+    match k {
+        PartKind::Link(i) => format!("link{i}"),
+        PartKind::Tool => "tool".into(),
+        PartKind::WristSphere => "wrist_sphere".into(),
+    }
+}
+
+fn part_from_dict(i: usize, d: &Bound<'_, PyAny>) -> PyResult<Part> {
+    let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+        d.get_item(key).map_err(|_| InvalidInputError::new_err(format!("parts[{i}] has no key {key:?}")))
+    };
+    let frame: usize = get("frame")?.extract()?;
+    let kind = match d.get_item("kind").ok() {
+        None => PartKind::Link(frame),
+        Some(k) => match k.extract::<String>()?.as_str() {
+            "link" => PartKind::Link(frame),
+            "tool" => PartKind::Tool,
+            "wrist_sphere" => PartKind::WristSphere,
+            other => {
+                return Err(InvalidInputError::new_err(format!(
+                    "parts[{i}].kind is {other:?}; use \"link\", \"tool\" or \"wrist_sphere\""
+                )))
+            }
+        },
+    };
+    Ok(Part { kind, frame, a: vec3("a", &get("a")?)?, b: vec3("b", &get("b")?)?, radius: get("radius")?.extract()? })
+}
+
+fn part_dict<'py>(py: Python<'py>, p: &Part) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("kind", kind_name(p.kind))?;
+    d.set_item("frame", p.frame)?;
+    d.set_item("a", arr3(py, &p.a))?;
+    d.set_item("b", arr3(py, &p.b))?;
+    d.set_item("radius", p.radius)?;
+    Ok(d)
+}
+
+/// An arm's collision geometry (issue 14): capsules fixed in its link
+/// frames (frame 0 = base, i = link i, 6 = hand), an optional tool, or the
+/// thesis's wrist sphere. Build one with `ArmGeometry.puma560()`,
+/// `ArmGeometry.wrist_sphere(radius)` or `ArmGeometry(parts)` with parts
+/// a list of dicts {frame, a (3,), b (3,), radius, kind ("link", "tool",
+/// "wrist_sphere"; default "link")} in m.
+#[pyclass(module = "armduet._core", name = "ArmGeometry", frozen)]
+#[derive(Debug, Clone)]
+pub(crate) struct PyArmGeometry {
+    inner: ArmGeometry,
+}
+
+#[pymethods]
+impl PyArmGeometry {
+    #[new]
+    fn new(parts: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let list: Vec<Bound<'_, PyAny>> = parts.try_iter()?.collect::<PyResult<_>>()?;
+        let parts = list.iter().enumerate().map(|(i, d)| part_from_dict(i, d)).collect::<PyResult<Vec<_>>>()?;
+        Ok(Self { inner: ArmGeometry::new(parts).map_err(|e| to_py(e, None))? })
+    }
+
+    /// The PUMA 560's six link capsules in the thesis's Appendix A frames,
+    /// fitted to the link meshes of Robotics Toolbox for Python with a 5 mm
+    /// margin (see the core's `ArmGeometry::puma560`).
+    #[staticmethod]
+    fn puma560() -> Self {
+        Self { inner: ArmGeometry::puma560() }
+    }
+
+    /// The PUMA 560's base column as a part dict (frame 0), to add with
+    /// `with_part` where the other arm must keep clear of it.
+    #[staticmethod]
+    fn puma560_pedestal<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        part_dict(py, &ArmGeometry::puma560_pedestal())
+    }
+
+    /// The thesis's model (Section 2.4): one sphere of `radius` (m) at the hand origin.
+    #[staticmethod]
+    fn wrist_sphere(radius: f64) -> PyResult<Self> {
+        Ok(Self { inner: ArmGeometry::wrist_sphere(radius).map_err(|e| to_py(e, None))? })
+    }
+
+    /// This geometry with a tool capsule a-b (m, hand frame) of `radius` (m).
+    fn with_tool_capsule(&self, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        let tool = Tool::Capsule { a: vec3("a", a)?, b: vec3("b", b)?, radius };
+        Ok(Self { inner: self.inner.with_tool(tool).map_err(|e| to_py(e, None))? })
+    }
+
+    /// This geometry with a tool sphere about `centre` (m, hand frame) of `radius` (m).
+    fn with_tool_sphere(&self, centre: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        let tool = Tool::Sphere { centre: vec3("centre", centre)?, radius };
+        Ok(Self { inner: self.inner.with_tool(tool).map_err(|e| to_py(e, None))? })
+    }
+
+    /// This geometry with one more part (a dict as in the constructor).
+    fn with_part(&self, part: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let p = part_from_dict(self.inner.len(), part)?;
+        Ok(Self { inner: self.inner.with_part(p).map_err(|e| to_py(e, None))? })
+    }
+
+    /// The parts as dicts {kind ("link1".. "link6", "link0" for the base,
+    /// "tool", "wrist_sphere"), frame, a, b, radius}, in order: the indices
+    /// distances report.
+    #[getter]
+    fn parts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        for p in self.inner.parts() {
+            out.append(part_dict(py, p)?)?;
+        }
+        Ok(out)
+    }
+
+    /// The parts in the world: `frames` (7, 4, 4) or (N, 7, 4, 4), the
+    /// arm's frames 0..6 in its base frame (as a DH chain gives them; the
+    /// rotations taken as given), `base` (4, 4) the base in the world
+    /// (identity by default).
+    ///
+    /// Returns a dict: a, b (P, 3) or (N, P, 3) axis ends (m); radius (P,);
+    /// kind (list of P names).
+    #[pyo3(signature = (frames, base = None))]
+    fn pose<'py>(
+        &self,
+        py: Python<'py>,
+        frames: &Bound<'py, PyAny>,
+        base: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (fr, batch) = frame_sets("frames", frames)?;
+        let base = base_pose(base)?;
+        let p = self.inner.len();
+        let (mut a, mut b) = (Vec::with_capacity(fr.len() * p * 3), Vec::with_capacity(fr.len() * p * 3));
+        let mut posed = PosedArm::default();
+        for (i, f) in fr.iter().enumerate() {
+            self.inner.pose_into(&base, f, &mut posed).map_err(|e| to_py(e, batch.then(|| format!("row {i}"))))?;
+            for c in posed.capsules() {
+                a.extend_from_slice(c.a().as_slice());
+                b.extend_from_slice(c.b().as_slice());
+            }
+        }
+        let d = PyDict::new(py);
+        let item = [p, 3];
+        d.set_item("a", output(py, batch, fr.len(), &item, a))?;
+        d.set_item("b", output(py, batch, fr.len(), &item, b))?;
+        d.set_item("radius", self.inner.parts().iter().map(|q| q.radius).collect::<Vec<_>>().into_pyarray(py))?;
+        d.set_item("kind", self.inner.parts().iter().map(|q| kind_name(q.kind)).collect::<Vec<_>>())?;
+        Ok(d)
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let kinds: Vec<String> = self.inner.parts().iter().map(|p| kind_name(p.kind)).collect();
+        format!("ArmGeometry({} parts: {})", self.inner.len(), kinds.join(", "))
+    }
+}
+
+/// Reads (7, 4, 4) or (N, 7, 4, 4) frame sets: finite, last row (0, 0, 0, 1);
+/// rotations taken as given (as the core does).
+fn frame_sets(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec<[Pose; FRAME_COUNT]>, bool)> {
+    let a = array(obj)?;
+    let view = a.as_array();
+    let shape = view.shape().to_vec();
+    let batch = match shape.as_slice() {
+        [7, 4, 4] => false,
+        [_, 7, 4, 4] => true,
+        _ => {
+            return Err(InvalidInputError::new_err(format!(
+                "{name} has shape {shape:?}; expected (7, 4, 4) or (N, 7, 4, 4)"
+            )))
+        }
+    };
+    let data = flat(&a);
+    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+        let err = Error::NonFinite { name, index: i % 112, value: data[i] };
+        return Err(to_py(err, batch.then(|| format!("row {}", i / 112))));
+    }
+    let mut out = Vec::with_capacity(data.len() / 112);
+    for (r, set) in data.chunks_exact(112).enumerate() {
+        let mut frames = [Pose::identity(); FRAME_COUNT];
+        for (k, m) in set.chunks_exact(16).enumerate() {
+            if m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0 {
+                let at = if batch { format!("row {r}, frame {k}") } else { format!("frame {k}") };
+                return Err(InvalidInputError::new_err(format!(
+                    "{at}: {name}'s last row is {:?}, not [0, 0, 0, 1]",
+                    &m[12..16]
+                )));
+            }
+            frames[k] = Pose {
+                position: V3::new(m[3], m[7], m[11]),
+                rotation: nalgebra::Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]),
+            };
+        }
+        out.push(frames);
+    }
+    Ok((out, batch))
+}
+
+fn base_pose(base: Option<&Bound<'_, PyAny>>) -> PyResult<Pose> {
+    match base {
+        None => Ok(Pose::identity()),
+        Some(b) => {
+            let (p, batch) = crate::convert::poses("base", b)?;
+            if batch {
+                return Err(InvalidInputError::new_err("base must have shape (4, 4)"));
+            }
+            Ok(p[0])
+        }
+    }
+}
+
+/// Exact whole-arm distance between arm a (`geometry_a` at `frames_a`
+/// (7, 4, 4) or (N, 7, 4, 4), base `base_a` (4, 4)) and arm b, over every
+/// pair of parts; a single frame set of one arm is used against every row
+/// of the other.
+///
+/// Returns a dict: distance (N,) or float (m, signed as
+/// `capsule_distance`); part_a, part_b (N,) int or int (the closest pair,
+/// indices into each geometry's parts); point_a, point_b, normal as
+/// `capsule_distance`.
+#[pyfunction]
+#[pyo3(signature = (geometry_a, frames_a, geometry_b, frames_b, base_a = None, base_b = None))]
+pub(crate) fn arm_distance<'py>(
+    py: Python<'py>,
+    geometry_a: &PyArmGeometry,
+    frames_a: &Bound<'py, PyAny>,
+    geometry_b: &PyArmGeometry,
+    frames_b: &Bound<'py, PyAny>,
+    base_a: Option<&Bound<'py, PyAny>>,
+    base_b: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (fa, batch_a) = frame_sets("frames_a", frames_a)?;
+    let (fb, batch_b) = frame_sets("frames_b", frames_b)?;
+    let (base_a, base_b) = (base_pose(base_a)?, base_pose(base_b)?);
+    let n = batch_size(&[("frames_a", fa.len()), ("frames_b", fb.len())])?;
+    let batch = batch_a || batch_b;
+    let (ga, gb) = (&geometry_a.inner, &geometry_b.inner);
+    let result: Result<Vec<ArmSeparation>, PyErr> = py.detach(|| {
+        let (mut pa, mut pb) = (PosedArm::default(), PosedArm::default());
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let row = |e| to_py(e, batch.then(|| format!("row {i}")));
+            ga.pose_into(&base_a, &fa[if fa.len() == 1 { 0 } else { i }], &mut pa).map_err(row)?;
+            gb.pose_into(&base_b, &fb[if fb.len() == 1 { 0 } else { i }], &mut pb).map_err(row)?;
+            out.push(arm_arm_distance(&pa, &pb));
+        }
+        Ok(out)
+    });
+    let result = result?;
+    let seps: Vec<Separation> = result.iter().map(|r| r.separation).collect();
+    let d = separations(py, batch, &seps)?;
+    if batch {
+        d.set_item("part_a", result.iter().map(|r| r.part_a as i64).collect::<Vec<_>>().into_pyarray(py))?;
+        d.set_item("part_b", result.iter().map(|r| r.part_b as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    } else {
+        d.set_item("part_a", result[0].part_a)?;
+        d.set_item("part_b", result[0].part_b)?;
+    }
+    Ok(d)
+}
+
+fn obstacle_from_dict(i: usize, d: &Bound<'_, PyAny>) -> PyResult<Shape> {
+    let ctx = |e: Error| to_py(e, Some(format!("obstacles[{i}]")));
+    let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+        d.get_item(key).map_err(|_| InvalidInputError::new_err(format!("obstacles[{i}] has no key {key:?}")))
+    };
+    let kind: String = get("type")?.extract()?;
+    Ok(match kind.as_str() {
+        "sphere" => {
+            Shape::Sphere(Sphere::new(vec3("centre", &get("centre")?)?, get("radius")?.extract()?).map_err(ctx)?)
+        }
+        "capsule" => Shape::Capsule(
+            Capsule::new(vec3("a", &get("a")?)?, vec3("b", &get("b")?)?, get("radius")?.extract()?).map_err(ctx)?,
+        ),
+        "box" => {
+            let (p, batch) = crate::convert::poses("pose", &get("pose")?)?;
+            if batch {
+                return Err(InvalidInputError::new_err(format!("obstacles[{i}].pose must have shape (4, 4)")));
+            }
+            Shape::Box(Cuboid::new(p[0], vec3("half_extents", &get("half_extents")?)?).map_err(ctx)?)
+        }
+        "half_space" => {
+            Shape::HalfSpace(HalfSpace::new(vec3("normal", &get("normal")?)?, get("offset")?.extract()?).map_err(ctx)?)
+        }
+        other => {
+            return Err(InvalidInputError::new_err(format!(
+                "obstacles[{i}].type is {other:?}; use \"sphere\", \"capsule\", \"box\" or \"half_space\""
+            )))
+        }
+    })
+}
+
+/// Exact distance from an arm (`geometry` at `frames` (7, 4, 4) or
+/// (N, 7, 4, 4), base `base`) to fixed obstacles, a list of dicts:
+/// {"type": "sphere", "centre", "radius"}, {"type": "capsule", "a", "b",
+/// "radius"}, {"type": "box", "pose" (4, 4), "half_extents"},
+/// {"type": "half_space", "normal", "offset"} (m, world frame). Parts on
+/// frame 0 (fixed to the base) are not checked.
+///
+/// Returns a dict: distance, part, obstacle (the closest pair), point_a
+/// (on the part), point_b (on the obstacle), normal, as `arm_distance`.
+#[pyfunction]
+#[pyo3(signature = (geometry, frames, obstacles, base = None))]
+pub(crate) fn arm_obstacle_distance<'py>(
+    py: Python<'py>,
+    geometry: &PyArmGeometry,
+    frames: &Bound<'py, PyAny>,
+    obstacles: &Bound<'py, PyAny>,
+    base: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (fr, batch) = frame_sets("frames", frames)?;
+    let base = base_pose(base)?;
+    let list: Vec<Bound<'_, PyAny>> = obstacles.try_iter()?.collect::<PyResult<_>>()?;
+    let shapes = list.iter().enumerate().map(|(i, d)| obstacle_from_dict(i, d)).collect::<PyResult<Vec<_>>>()?;
+    if shapes.is_empty() {
+        return Err(InvalidInputError::new_err("obstacles is empty; give at least one"));
+    }
+    let mut posed = PosedArm::default();
+    let mut out = Vec::with_capacity(fr.len());
+    for (i, f) in fr.iter().enumerate() {
+        geometry.inner.pose_into(&base, f, &mut posed).map_err(|e| to_py(e, batch.then(|| format!("row {i}"))))?;
+        let s = core_arm_obstacle_distance(&posed, &shapes)
+            .ok_or_else(|| InvalidInputError::new_err("the geometry has no moving part (all on frame 0)"))?;
+        out.push(s);
+    }
+    let seps: Vec<Separation> = out.iter().map(|r| r.separation).collect();
+    let d = separations(py, batch, &seps)?;
+    if batch {
+        d.set_item("part", out.iter().map(|r| r.part as i64).collect::<Vec<_>>().into_pyarray(py))?;
+        d.set_item("obstacle", out.iter().map(|r| r.obstacle as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    } else {
+        d.set_item("part", out[0].part)?;
+        d.set_item("obstacle", out[0].obstacle)?;
+    }
+    Ok(d)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCollisionMap>()?;
     m.add_function(wrap_pyfunction!(detect_spheres, m)?)?;
@@ -540,5 +1096,13 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stationary_detour, m)?)?;
     m.add_function(wrap_pyfunction!(via_count, m)?)?;
     m.add_function(wrap_pyfunction!(corner_angle, m)?)?;
+    // whole arms (issue 14)
+    m.add_class::<PyArmGeometry>()?;
+    m.add_function(wrap_pyfunction!(capsule_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(capsule_sphere_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(capsule_box_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(capsule_half_space_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(arm_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(arm_obstacle_distance, m)?)?;
     Ok(())
 }

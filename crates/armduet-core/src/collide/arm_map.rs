@@ -95,6 +95,27 @@ struct PartSweep {
     prefix: Vec<f64>,
     max_deviation: f64,
     ball: (V3, f64),
+    /// Balls holding the part over each block of [`BLOCK`] cells.
+    blocks: Vec<(V3, f64)>,
+}
+
+/// Cells per block of the path, screened together by one ball.
+const BLOCK: usize = 16;
+
+/// A ball about the midpoint of the bounding box of the part's ball centres
+/// at samples `range` that holds its capsules there, and therefore the
+/// chord model between them (a ball is convex), grown by `deviation`.
+fn ball_over(s: &ArmSamples, p: usize, range: std::ops::RangeInclusive<usize>, deviation: f64) -> (V3, f64) {
+    let (mut lo, mut hi) = (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY));
+    for l in range.clone() {
+        let m = s.at(l)[p].centre();
+        lo = lo.inf(&m);
+        hi = hi.sup(&m);
+    }
+    let centre = (lo + hi) * 0.5;
+    let radius =
+        range.map(|l| (s.at(l)[p].centre() - centre).norm() + s.at(l)[p].bounding_radius()).fold(0.0, f64::max);
+    (centre, radius + deviation)
 }
 
 fn part_sweeps(s: &ArmSamples) -> Vec<PartSweep> {
@@ -109,20 +130,15 @@ fn part_sweeps(s: &ArmSamples) -> Vec<PartSweep> {
                 prefix.push(acc);
             }
             let max_deviation = s.max_deviation(p);
-            let (mut lo, mut hi) = (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY));
-            for l in 0..n {
-                let m = s.at(l)[p].centre();
-                lo = lo.inf(&m);
-                hi = hi.sup(&m);
-            }
-            let centre = (lo + hi) * 0.5;
-            // A ball holding every sample's capsule holds the chord model
-            // between them (a ball is convex), and the deviation on top.
-            let radius = (0..n)
-                .map(|l| (s.at(l)[p].centre() - centre).norm() + s.at(l)[p].bounding_radius())
-                .fold(0.0, f64::max)
-                + max_deviation;
-            PartSweep { prefix, max_deviation, ball: (centre, radius) }
+            let ball = ball_over(s, p, 0..=n - 1, max_deviation);
+            let blocks = (0..(n - 1).div_ceil(BLOCK).max(1))
+                .map(|b| {
+                    let (first, last) = (b * BLOCK, ((b + 1) * BLOCK).min(n - 1));
+                    let dev = (first..last).map(|l| s.deviation(l, p)).fold(0.0, f64::max);
+                    ball_over(s, p, first..=last, dev)
+                })
+                .collect();
+            PartSweep { prefix, max_deviation, ball, blocks }
         })
         .collect()
 }
@@ -193,41 +209,75 @@ impl PathPart for Seg {
     }
 }
 
-/// Sweeps path part `p` against a fixed object at distance `dist(capsule)`
-/// from the part's capsule, the object padded by `pad` (m). Pushes the
-/// stretches where the true distance may fall below `clearance`, with their
-/// bound; returns the least exact distance at the samples evaluated.
+/// Sweeps path part `p` against a fixed object at distance `dist(part)`
+/// from the part, the object padded by `pad` (m) and held by the ball
+/// `screen` (None: unbounded, a half-space). Pushes the stretches where the
+/// true distance may fall below `clearance`, with their bound. Blocks of
+/// cells whose ball the object's cannot reach are skipped unevaluated.
 #[allow(clippy::too_many_arguments)]
 fn sweep_part<T: PathPart>(
     samples: &ArmSamples,
     lengths: &[f64],
     p: usize,
     sweep: &PartSweep,
+    screen: Option<(V3, f64)>,
     pad: f64,
     clearance: f64,
     dist: &impl Fn(&T) -> f64,
     leaves: &mut Leaves,
-) -> f64 {
+) {
     let n = samples.len();
-    let mut dj = dist(&T::at(samples, 0, p));
-    let mut least = dj;
     if n == 1 {
-        if dj - pad < clearance {
-            push_leaf(leaves, (lengths[0], lengths[0], dj - pad));
+        let d = dist(&T::at(samples, 0, p));
+        if d - pad < clearance {
+            push_leaf(leaves, (lengths[0], lengths[0], d - pad));
         }
-        return least;
+        return;
     }
-    let mut j = 0;
-    while j < n - 1 {
+    let reachable =
+        |b: usize| screen.is_none_or(|(m, r)| may_beat(&m, r, &sweep.blocks[b].0, sweep.blocks[b].1, clearance));
+    let count = sweep.blocks.len();
+    let mut b = 0;
+    while b < count {
+        if !reachable(b) {
+            b += 1;
+            continue;
+        }
+        let mut e = b + 1;
+        while e < count && reachable(e) {
+            e += 1;
+        }
+        sweep_cells(samples, lengths, p, sweep, (b * BLOCK, (e * BLOCK).min(n - 1)), pad, clearance, dist, leaves);
+        b = e;
+    }
+}
+
+/// [`sweep_part`] over the cells between samples `j0` and `j1`.
+#[allow(clippy::too_many_arguments)]
+fn sweep_cells<T: PathPart>(
+    samples: &ArmSamples,
+    lengths: &[f64],
+    p: usize,
+    sweep: &PartSweep,
+    (j0, j1): (usize, usize),
+    pad: f64,
+    clearance: f64,
+    dist: &impl Fn(&T) -> f64,
+    leaves: &mut Leaves,
+) {
+    let mut j = j0;
+    let mut dj = dist(&T::at(samples, j, p));
+    while j < j1 {
         let slack = dj - pad - sweep.max_deviation - clearance;
         if slack > 0.0 {
             // Cells j..L-1 hold points within prefix[L] - prefix[j] <= slack of
             // sample j: all clear. L is the last sample within the slack.
-            let last = gallop(&sweep.prefix, j, sweep.prefix[j] + slack, false);
+            let last = gallop(&sweep.prefix, j, sweep.prefix[j] + slack, false).min(j1);
             if last > j {
-                j = last.min(n - 1);
-                dj = dist(&T::at(samples, j, p));
-                least = least.min(dj);
+                j = last;
+                if j < j1 {
+                    dj = dist(&T::at(samples, j, p));
+                }
                 continue;
             }
         }
@@ -236,41 +286,36 @@ fn sweep_part<T: PathPart>(
             // Deep in contact: at every sample within prefix[L] - prefix[j] <
             // depth of sample j the chord model is nearer than c + pad, so the
             // refinement would report cells j..L-1 whole; report them at once.
-            let last = gallop(&sweep.prefix, j, sweep.prefix[j] + depth, true);
+            let last = gallop(&sweep.prefix, j, sweep.prefix[j] + depth, true).min(j1);
             if last > j + 1 {
-                let last = last.min(n - 1);
                 let moved = sweep.prefix[last] - sweep.prefix[j];
                 push_leaf(leaves, (lengths[j], lengths[last], dj - moved - pad - sweep.max_deviation));
                 j = last;
-                dj = dist(&T::at(samples, j, p));
-                least = least.min(dj);
+                if j < j1 {
+                    dj = dist(&T::at(samples, j, p));
+                }
                 continue;
             }
         }
         let (c0, c1) = (T::at(samples, j, p), T::at(samples, j + 1, p));
         let d1 = dist(&c1);
-        least = least.min(d1);
         let (chord, e) = (samples.chord(j, p), samples.deviation(j, p) + pad);
-        if 0.5 * (dj + d1 - chord) - e >= clearance {
-            j += 1;
-            dj = d1;
-            continue;
+        if 0.5 * (dj + d1 - chord) - e < clearance {
+            refine_cell(
+                (lengths[j], lengths[j + 1]),
+                (0.0, 1.0),
+                (dj, d1),
+                chord,
+                e,
+                clearance,
+                0,
+                &|u| dist(&T::lerp(&c0, &c1, u)),
+                leaves,
+            );
         }
-        refine_cell(
-            (lengths[j], lengths[j + 1]),
-            (0.0, 1.0),
-            (dj, d1),
-            chord,
-            e,
-            clearance,
-            0,
-            &|u| dist(&T::lerp(&c0, &c1, u)),
-            leaves,
-        );
         j += 1;
         dj = d1;
     }
-    least
 }
 
 /// The refinement of [`super::arm_swept`] on a path cell [s0, s1].
@@ -293,7 +338,9 @@ fn refine_cell(
         return;
     }
     let both_ends = d0 - e < c && d1 - e < c;
-    if both_ends || depth >= super::arm_swept::REFINE_DEPTH || s_sub <= super::arm_swept::REFINE_CHORD {
+    // Halving below the deviation allowance e buys little: the bound is
+    // e below the chord model anyway.
+    if both_ends || depth >= super::arm_swept::REFINE_DEPTH || s_sub <= super::arm_swept::REFINE_CHORD.max(e) {
         let (x0, x1) = if s_sub > 0.0 {
             (((d0 - e - c) / s_sub).clamp(0.0, 1.0), ((d1 - e - c) / s_sub).clamp(0.0, 1.0))
         } else {
@@ -351,6 +398,7 @@ pub fn arm_collision_map(other: &ArmTrack, path: &ArmPath, clearance: f64, time:
                     lengths,
                     p,
                     sweep,
+                    Some((m, r)),
                     pads[i],
                     clearance,
                     &|c: &Seg| seg_seg_distance(&fixed, c),
@@ -389,7 +437,7 @@ pub fn path_obstacle_contacts(path: &ArmPath, obstacles: &[Shape], clearance: f6
             }
             leaves.clear();
             let dist = |c: &Capsule| capsule_shape_distance(c, obstacle);
-            sweep_part(sp, lengths, p, sweep, 0.0, clearance, &dist, &mut leaves);
+            sweep_part(sp, lengths, p, sweep, obstacle.bounding_ball(), 0.0, clearance, &dist, &mut leaves);
             leaves.sort_by(|x, y| x.0.total_cmp(&y.0));
             let mut merged: Vec<PathContact> = Vec::new();
             for &(lo, hi, lb) in &leaves {

@@ -237,7 +237,9 @@ impl Refiner {
         // Contact cannot be excluded at either end: the linear bounds exclude
         // nothing in between, so the whole piece is reported without halving.
         let both_ends = d0 - e < c && d1 - e < c;
-        if both_ends || depth >= REFINE_DEPTH || s_sub <= REFINE_CHORD {
+        // Halving below the deviation allowance e buys little: the bound is
+        // e below the chord model anyway.
+        if both_ends || depth >= REFINE_DEPTH || s_sub <= REFINE_CHORD.max(e) {
             // Below the clearance somewhere here: by the linear bounds,
             // exactly on ((d0 - e - c) / s_sub, 1 - (d1 - e - c) / s_sub).
             let (x0, x1) = if s_sub > 0.0 {
