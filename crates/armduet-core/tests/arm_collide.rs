@@ -471,12 +471,29 @@ impl Motion {
     }
 }
 
+/// The thesis's joint speed bounds are 1.66-2.62 rad/s (Table 6.2); a
+/// `slow` motion keeps every joint below `SLOW_SPEED`, the others move from
+/// one random joint vector to another within the motion's few periods (up
+/// to hundreds of rad/s: a stress test of the deviation bound).
+const SLOW_SPEED: f64 = 2.0;
+
 fn random_motion(rng: &mut ChaCha8Rng, n: usize, period: f64, start: f64) -> Motion {
-    let (qa, qb) = (random_q(rng), random_q(rng));
+    random_motion_at(rng, n, period, start, false)
+}
+
+fn random_motion_at(rng: &mut ChaCha8Rng, n: usize, period: f64, start: f64, slow: bool) -> Motion {
     let span = (n - 1) as f64 * period;
+    let qa = random_q(rng);
+    let qb = if slow {
+        let dir = V6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        qa + dir * (0.5 * SLOW_SPEED * span)
+    } else {
+        random_q(rng)
+    };
+    let wobble = if slow { 0.02 * span } else { 0.05 };
     if rng.random_bool(0.5) {
         // Set points on a smooth path with a wobble; linear in between.
-        let wob = V6::from_fn(|_, _| rng.random_range(-0.05..0.05));
+        let wob = V6::from_fn(|_, _| rng.random_range(-wobble..wobble));
         let q = (0..n)
             .map(|l| {
                 let u = l as f64 / (n - 1).max(1) as f64;
@@ -486,8 +503,8 @@ fn random_motion(rng: &mut ChaCha8Rng, n: usize, period: f64, start: f64) -> Mot
         Motion { kind: TrueMotion::Linear, n, q, period, start }
     } else {
         let v = (qb - qa) / span.max(period);
-        let amp = V6::from_fn(|_, _| rng.random_range(-0.05..0.05));
-        let w = rng.random_range(2.0..25.0);
+        let (amp_max, w) = if slow { (0.01, rng.random_range(2.0..25.0)) } else { (0.05, rng.random_range(2.0..25.0)) };
+        let amp = V6::from_fn(|_, _| rng.random_range(-amp_max..amp_max));
         let phase = V6::from_fn(|_, _| rng.random_range(0.0..2.0 * PI));
         let kind = TrueMotion::Smooth { q0: qa, v, amp, w, phase };
         let mut m = Motion { kind, n, q: Vec::new(), period, start };
@@ -548,66 +565,79 @@ fn swept_check_never_misses_a_contact_of_the_true_motion() {
     // periods and start times (the union grid).
     let mut rng = ChaCha8Rng::seed_from_u64(144);
     let total = motions();
-    let (mut colliding, mut clear, mut reported_clear, mut refined) = (0, 0, 0, 0);
-    let (mut true_contact_time, mut reported_time) = (0.0, 0.0);
+    // Counts per kind of motion: [fast, slow].
+    let (mut colliding, mut clear, mut reported_clear) = ([0; 2], [0; 2], [0; 2]);
+    let (mut true_contact_time, mut reported_time) = ([0.0; 2], [0.0; 2]);
     for case in 0..total {
         progress("whole-arm swept", case, total);
-        let arg_c = rng.random_range(0.9..1.6);
-        let c = cell(&mut rng, arg_c);
-        let period = rng.random_range(0.005..0.03);
-        let n = rng.random_range(2..12);
-        let ma = random_motion(&mut rng, n, period, 0.0);
-        let (pb, sb) = if case % 4 == 3 {
-            (period * rng.random_range(0.6..1.6), rng.random_range(-0.02..0.02))
-        } else {
-            (period, 0.0)
+        let slow = case % 2 == 1;
+        // A slow motion moves little, so it is drawn again (up to 100 times)
+        // until the arms pass within 5 cm of touching half-way: the
+        // motions near contact are the ones that test the bound.
+        let (c, ma, mb, period, pb) = loop {
+            let arg_c = rng.random_range(0.9..1.6);
+            let c = cell(&mut rng, arg_c);
+            let period = rng.random_range(0.005..0.03);
+            let n = if slow { rng.random_range(10..40) } else { rng.random_range(2..12) };
+            let ma = random_motion_at(&mut rng, n, period, 0.0, slow);
+            let (pb, sb) = if case % 4 >= 2 {
+                (period * rng.random_range(0.6..1.6), rng.random_range(-0.02..0.02))
+            } else {
+                (period, 0.0)
+            };
+            let nb = (((n - 1) as f64 * period) / pb).ceil() as usize + 1;
+            let mb = random_motion_at(&mut rng, nb.clamp(2, 60), pb, sb, slow);
+            let mid = 0.5 * (n - 1) as f64 * period;
+            let d = arm_arm_distance(&posed(&c, 0, &ma.at(mid)), &posed(&c, 1, &mb.at(mid))).separation.distance;
+            if !slow || d.abs() < 0.05 || rng.random_range(0..100) == 0 {
+                break (c, ma, mb, period, pb);
+            }
         };
-        let nb = (((n - 1) as f64 * period) / pb).ceil() as usize + 1;
-        let mb = random_motion(&mut rng, nb.clamp(2, 40), pb, sb);
         let clearance = if rng.random_bool(0.5) { 0.0 } else { rng.random_range(0.0..0.03) };
         let (ta, tb) = (track(&c, 0, &ma), track(&c, 1, &mb));
         let sw = detect_swept_arms(&ta, &tb, clearance).unwrap();
         let (t0, t1) = (ta.start().min(tb.start()), ta.end().max(tb.end()));
         let steps = (((t1 - t0) / period.min(pb)) * 1000.0).ceil() as usize;
+        let kind = usize::from(slow);
         let mut hit = false;
-        let mut true_min = f64::INFINITY;
         for k in 0..=steps {
             let t = t0 + (t1 - t0) * k as f64 / steps as f64;
             let d = arm_arm_distance(&posed(&c, 0, &ma.at(t)), &posed(&c, 1, &mb.at(t))).separation.distance;
-            true_min = true_min.min(d);
             assert!(sw.lower_bound <= d + 1e-12, "case {case}: lower bound {} above true {d} at {t}", sw.lower_bound);
             if d < clearance {
                 hit = true;
-                true_contact_time += (t1 - t0) / steps as f64;
+                true_contact_time[kind] += (t1 - t0) / steps as f64;
                 let inside =
                     sw.contacts.iter().any(|ct| ct.interval.start - 1e-12 <= t && t <= ct.interval.end + 1e-12);
                 assert!(inside, "case {case}: true distance {d} < {clearance} at t = {t} outside {:?}", sw.contacts);
             }
         }
-        reported_time += sw.contacts.iter().map(|ct| ct.interval.end - ct.interval.start).sum::<f64>();
-        if sw.contacts.iter().any(|ct| ct.lower_bound < clearance && ct.interval.end > ct.interval.start) {
-            refined += 1;
-        }
+        reported_time[kind] += sw.contacts.iter().map(|ct| ct.interval.end - ct.interval.start).sum::<f64>();
         assert_eq!(sw.collides(), sw.lower_bound < clearance, "case {case}");
         assert!(sw.min_distance >= sw.lower_bound, "case {case}");
         if hit {
-            colliding += 1;
+            colliding[kind] += 1;
         } else {
-            clear += 1;
+            clear[kind] += 1;
             if sw.collides() {
-                reported_clear += 1;
+                reported_clear[kind] += 1;
             }
         }
     }
-    eprintln!(
-        "whole-arm swept vs 1000x sampling, {total} motions: {colliding} colliding (all reported), {clear} clear \
-         ({reported_clear} reported: near misses within the bound), {refined} refined; reported contact time \
-         {reported_time:.4} s for {true_contact_time:.4} s of true contact"
-    );
-    assert!(colliding >= total / 10 && clear >= total / 10, "colliding {colliding}, clear {clear}");
-    // The draw includes very fast motions (up to ~100 rad/s), whose
-    // deviation bounds reach centimetres; near misses within them are reported.
-    assert!(reported_clear * 2 < clear, "{reported_clear} of {clear} clear motions reported");
+    for (kind, name) in [(0, "fast (up to ~100s of rad/s)"), (1, "slow (joints <= 2 rad/s)")] {
+        eprintln!(
+            "whole-arm swept vs 1000x sampling, {name}: {} colliding (all reported), {} clear ({} of them \
+             reported: near misses within the bound); reported contact time {:.4} s for {:.4} s of true contact",
+            colliding[kind], clear[kind], reported_clear[kind], reported_time[kind], true_contact_time[kind]
+        );
+    }
+    let (all_colliding, all_clear) = (colliding[0] + colliding[1], clear[0] + clear[1]);
+    assert!(all_colliding >= total / 10 && all_clear >= total / 10, "colliding {colliding:?}, clear {clear:?}");
+    // Fast motions have deviation bounds of centimetres, and near misses
+    // within them are reported; at the thesis's speeds the bound is a
+    // fraction of a millimetre and few clear motions are reported.
+    assert!(reported_clear[0] * 2 < clear[0].max(1), "fast: {} of {} clear reported", reported_clear[0], clear[0]);
+    assert!(reported_clear[1] * 10 <= clear[1], "slow: {} of {} clear reported", reported_clear[1], clear[1]);
 }
 
 #[test]
