@@ -434,14 +434,20 @@ def whole_arms(reps: int) -> int:
         model, data, gmodel, gdata = pinocchio_two_pumas(pin, coal, geom.parts, base_b)
         q12 = np.hstack([qa, qb])
 
-        def pin_loop() -> np.ndarray:
+        def pin_min() -> np.ndarray:
             out = np.empty(m)
             for k in range(m):
                 pin.computeDistances(model, data, gmodel, gdata, q12[k])
                 out[k] = min(r.min_distance for r in gdata.distanceResults)
             return out
 
-        ref = pin_loop()
+        def pin_loop() -> None:
+            # The C++ call alone (the minimum over its 36 results read from
+            # Python would cost as much again).
+            for k in range(m):
+                pin.computeDistances(model, data, gmodel, gdata, q12[k])
+
+        ref = pin_min()
         assert np.abs(ref - got["distance"]).max() < 1e-9, np.abs(ref - got["distance"]).max()
         pc = add("pinocchio computeDistances: FK + 36 coal pairs (per state pair)", m, pin_loop, 3)
     w = max(len(r[0]) for r in rows)

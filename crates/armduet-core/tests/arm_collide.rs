@@ -798,6 +798,90 @@ fn whole_arm_map_never_misses_a_colliding_cell() {
 }
 
 #[test]
+fn whole_arm_map_is_tight_on_a_crossing_at_the_thesis_speeds() {
+    // Two PUMAs 1.3 m apart, arm 1 swinging about its waist in front of arm
+    // 2 at up to 1.6 rad/s (10 ms servo), arm 2's path sampled at 150 set
+    // points. The true collision set is sampled at 5 times per time cell and
+    // 8 points per path cell; the map must hold it (conservative) and not
+    // by much more: reported length per column within 5 mm of traveled
+    // length, summed, of the sampled true length plus one path cell per
+    // boundary.
+    let chain = thesis_chain();
+    let g = ArmGeometry::puma560();
+    let bases = [Pose::identity(), yaw(PI, V3::new(1.3, 0.0, 0.0))];
+    let k = 150;
+    let smooth = |a: V6, b: V6, n: usize| -> Vec<V6> {
+        (0..n)
+            .map(|i| {
+                let u = i as f64 / (n - 1) as f64;
+                a + (b - a) * (u * u * (3.0 - 2.0 * u))
+            })
+            .collect()
+    };
+    let q1 = smooth(V6::new(-1.3, -0.5, 1.2, 0.0, 0.3, 0.0), V6::new(0.3, -0.3, 1.0, 0.5, 0.6, 0.3), k);
+    let q2 = smooth(V6::new(0.4, -0.8, 1.6, 0.0, 0.2, 0.0), V6::new(-0.4, -0.4, 1.1, -0.4, 0.5, 0.2), k);
+    let speed = q1.windows(2).map(|w| (w[1] - w[0]).abs().max() / 0.01).fold(0.0, f64::max);
+    assert!(speed < 2.0, "{speed} rad/s");
+    let t1 =
+        ArmTrack::new(ArmSamples::linear(&g, &bases[0], &frames_of(&chain, &q1), &q1).unwrap(), 0.01, 0.0).unwrap();
+    let mut lengths = vec![0.0];
+    for w in q2.windows(2) {
+        let step = (chain.fk(&w[1]).position - chain.fk(&w[0]).position).norm();
+        lengths.push(lengths.last().unwrap() + step);
+    }
+    let path = ArmPath::new(ArmSamples::linear(&g, &bases[1], &frames_of(&chain, &q2), &q2).unwrap(), lengths.clone())
+        .unwrap();
+    let clearance = 0.01;
+    const SUB: usize = 8;
+    let map = arm_collision_map(&t1, &path, clearance, MapTime::Cells).unwrap();
+    let (mut true_len, mut reported_len, mut boundaries) = (0.0, 0.0, 0usize);
+    let mut max_cell = 0.0f64;
+    for kk in 0..k {
+        // The union over the time cell of the sampled colliding s.
+        let mut hit = vec![false; (k - 1) * SUB + 1];
+        for it in 0..5 {
+            let t = (kk as f64 * 0.01 - 0.005 + 0.01 * it as f64 / 4.0).clamp(0.0, (k - 1) as f64 * 0.01);
+            let l = (t / 0.01).floor().min((k - 2) as f64) as usize;
+            let u = t / 0.01 - l as f64;
+            let qa = q1[l] + (q1[l + 1] - q1[l]) * u;
+            let arm1 = g.pose(&bases[0], &chain.frames(&qa)).unwrap();
+            for (m, h) in hit.iter_mut().enumerate() {
+                let (j, v) = ((m / SUB).min(k - 2), (m as f64 / SUB as f64) - (m / SUB).min(k - 2) as f64);
+                let qb = q2[j] + (q2[j + 1] - q2[j]) * v;
+                let d = arm_arm_distance(&arm1, &g.pose(&bases[1], &chain.frames(&qb)).unwrap()).separation.distance;
+                if d < clearance {
+                    *h = true;
+                    let s = lengths[j] + (lengths[j + 1] - lengths[j]) * v;
+                    assert!(map.interval_containing(kk, s).is_some(), "column {kk}: s = {s} ({d} m) not in the map");
+                }
+            }
+        }
+        for m in 0..hit.len() - 1 {
+            let j = (m / SUB).min(k - 2);
+            let ds = (lengths[j + 1] - lengths[j]) / SUB as f64;
+            max_cell = max_cell.max(lengths[j + 1] - lengths[j]);
+            if hit[m] && hit[m + 1] {
+                true_len += ds;
+            }
+            if hit[m] != hit[m + 1] {
+                boundaries += 1;
+            }
+        }
+        reported_len += map.intervals_at(kk).iter().map(|iv| iv.hi - iv.lo).sum::<f64>();
+    }
+    eprintln!(
+        "whole-arm map, {k} x {k} crossing at <= {speed:.2} rad/s: reported {reported_len:.4} m of traveled length \
+         over all columns, sampled true {true_len:.4} m, {boundaries} boundaries, largest path cell {max_cell:.4} m"
+    );
+    assert!(true_len > 1.0, "the crossing should collide ({true_len} m)");
+    assert!(reported_len >= true_len, "conservative: {reported_len} < {true_len}");
+    assert!(
+        reported_len <= true_len + boundaries as f64 * (0.005 + max_cell),
+        "loose: {reported_len} m reported for {true_len} m"
+    );
+}
+
+#[test]
 fn path_obstacle_contacts_never_miss() {
     let mut rng = ChaCha8Rng::seed_from_u64(147);
     let table = Cuboid::axis_aligned(V3::new(0.55, 0.0, -0.3), V3::new(0.25, 0.35, 0.04)).unwrap();
