@@ -23,8 +23,11 @@
 //! [`super::arm_swept::REFINE_CHORD`]). What is reported contains every s
 //! of true distance below c: no colliding (t, s) is missed. It exceeds them
 //! as the swept check's contacts do: where the chord model comes within
-//! E + max(REFINE_CHORD, S / 2^REFINE_DEPTH) of c, or on a run of cells whose
-//! samples are all within E of contact (reported whole).
+//! E + max(REFINE_CHORD, E, S / 2^REFINE_DEPTH) of c, or on a run of cells
+//! whose samples are all within E of contact (reported whole). Measured on
+//! a crossing of two PUMAs at the thesis's speeds: 1.8 % more traveled
+//! length than the sampled collision set, about 3 mm per boundary
+//! (`tests/arm_collide.rs`).
 //!
 //! With [`MapTime::Cells`], column k covers robot 1's whole *time cell*
 //! [t_k - T/2, t_k + T/2] (clipped to its span; it rests outside): each of
@@ -41,10 +44,11 @@
 //! # Cost
 //!
 //! Pairs are screened per column by bounding balls (the path part's ball
-//! holds it along the whole path). A pair that passes is swept along the
-//! path: from a sample at distance D with slack D - pad - E_max - c > 0,
-//! every following cell whose cumulative chord stays within the slack is
-//! clear without evaluation (a binary search on the chords' prefix sums),
+//! holds it along the whole path), then per block of 16 path cells. A pair
+//! that passes is swept along the reachable blocks: from a sample at
+//! distance D with slack D - pad - E_max - c > 0, every following cell
+//! whose cumulative chord stays within the slack is clear without
+//! evaluation (a galloping search on the chords' prefix sums),
 //! and likewise every cell that stays nearer than the clearance by the
 //! cumulative chord is reported whole at once; so only cells near the
 //! boundary of contact are evaluated one by one.

@@ -26,7 +26,9 @@
 //! between*. Where that fails, the sub-interval is halved, D evaluated
 //! exactly at the chord model's midpoint, and the halves tested again, to
 //! [`REFINE_DEPTH`] levels or until the chords over a piece sum to at most
-//! [`REFINE_CHORD`]; at the last level, or as soon as contact cannot
+//! the larger of [`REFINE_CHORD`] and E (halving further buys little, the
+//! bound being E below the chord model anyway); at the last level, or as
+//! soon as contact cannot
 //! be excluded at both ends of a piece (then the bounds exclude nothing in
 //! it), the times where the linear bounds fall below the clearance,
 //! tau in ((D0 - E - c) / S, 1 - (D1 - E - c) / S), are reported as
@@ -39,7 +41,7 @@
 //! on a piece of chord sum S', the chord model's distance is within S' of
 //! the linear bounds (D is S'-Lipschitz from above as well), so a reported
 //! time has a chord-model distance below c + E + S', where S' is at most
-//! max([`REFINE_CHORD`], S / 2^[`REFINE_DEPTH`]); except on a piece whose
+//! max([`REFINE_CHORD`], E, S / 2^[`REFINE_DEPTH`]); except on a piece whose
 //! two ends are both within E of contact, which is reported whole (a gap
 //! shorter than the piece between two contacts is not looked for).
 //! Pairs are screened by bounding balls first: a part stays within its
@@ -62,8 +64,9 @@ type V3 = Vector3<f64>;
 pub const REFINE_DEPTH: u32 = 8;
 
 /// A piece is not halved further once the parts' chords over it sum to at
-/// most this (m): the linear bounds are then within 0.05 mm of the chord
-/// model's distance, far below any clearance a cell would ask for.
+/// most this (m) (or to the deviation allowance, if larger): the linear
+/// bounds are then within 0.1 mm of the chord model's distance, far below
+/// any clearance a cell would ask for.
 pub const REFINE_CHORD: f64 = 1e-4;
 
 /// One interval of possible contact.
