@@ -32,6 +32,7 @@ from armduet._core import (
     euler_rate_map,
     rotation_from_euler,
 )
+from armduet.errors import InputFileError, OutputError, ScenarioError, SimulationError
 from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
 from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
 
@@ -47,13 +48,17 @@ __all__ = [
     "read_csv",
     "IkSolution",
     "InfeasibleError",
+    "InputFileError",
     "InvalidInputError",
     "JointLimitError",
     "NoSolutionError",
+    "OutputError",
     "ParameterError",
     "PathError",
     "Payload",
     "Puma560",
+    "ScenarioError",
+    "SimulationError",
     "SingularError",
     "UnreachableError",
     "__version__",

@@ -447,13 +447,19 @@ def write_outputs(
 ) -> list[str]:
     """tracking_<controller>.csv per run (one row per servo instant and robot),
     summary.json (metrics, clearances, inputs) and, with ``plots``, figures
-    (errors over time, torques, estimates) as PNG and SVG."""
-    import csv
-    import json
+    (errors over time, torques, estimates) as PNG and SVG. Each file is
+    written atomically by :mod:`armduet.outputs`; a NaN or infinite value
+    raises :class:`armduet.OutputError` naming it (``armduet simulate``
+    stages the whole folder, so then nothing is written)."""
     from pathlib import Path
 
+    from armduet import outputs
+
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise armduet.OutputError(f"{out}: cannot create the folder ({err.strerror or err})") from None
     peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
     written = []
     summary = {
@@ -462,41 +468,55 @@ def write_outputs(
         "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
         "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12",
     }
+    header = (
+        ["robot", "k", "t", "position_error", "orientation_error"]
+        + [f"q{i}" for i in range(1, 7)]
+        + [f"q_n{i}" for i in range(1, 7)]
+        + [f"tau{i}" for i in range(1, 7)]
+        + [f"tau_n{i}" for i in range(1, 7)]
+        + ["saturated", "prediction_error_norm"]
+        + [f"E{i}" for i in range(1, 13)]
+    )
     for s in sims:
         path = out / f"tracking_{s.controller}.csv"
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(
-                ["robot", "k", "t", "position_error", "orientation_error"]
-                + [f"q{i}" for i in range(1, 7)]
-                + [f"q_n{i}" for i in range(1, 7)]
-                + [f"tau{i}" for i in range(1, 7)]
-                + [f"tau_n{i}" for i in range(1, 7)]
-                + ["saturated", "prediction_error_norm"]
-                + [f"E{i}" for i in range(1, 13)]
+        for r in s.robots:
+            # The cells below are formatted text; the one CSV writer sees no
+            # floats, so the finiteness of every number is checked here.
+            numeric = np.column_stack(
+                [r.t, r.position_error, r.orientation_error, r.q, r.q_n, r.torque, r.nominal]
+                + ([] if r.prediction_error is None else [r.prediction_error])
+                + ([] if r.bias is None else [r.bias])
             )
-            for r in s.robots:
-                for k in range(len(r.t)):
-                    pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
-                    e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
-                    w.writerow(
-                        [
-                            r.name,
-                            k,
-                            f"{r.t[k]:.6f}",
-                            f"{r.position_error[k]:.9g}",
-                            f"{r.orientation_error[k]:.9g}",
-                        ]
-                        + [f"{v:.12g}" for v in r.q[k]]
-                        + [f"{v:.12g}" for v in r.q_n[k]]
-                        + [f"{v:.9g}" for v in r.torque[k]]
-                        + [f"{v:.9g}" for v in r.nominal[k]]
-                        + [int(r.saturated[k]), pe]
-                        + e
-                    )
+            cols = (
+                header[2:29]
+                + ([] if r.prediction_error is None else [f"prediction_error[{i}]" for i in range(12)])
+                + ([] if r.bias is None else header[31:])
+            )
+            outputs.check_finite(f"{outputs.shown(path)} (robot {r.name})", cols, numeric)
+        rows = []
+        for r in s.robots:
+            for k in range(len(r.t)):
+                pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
+                e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
+                rows.append(
+                    [
+                        r.name,
+                        k,
+                        f"{r.t[k]:.6f}",
+                        f"{r.position_error[k]:.9g}",
+                        f"{r.orientation_error[k]:.9g}",
+                    ]
+                    + [f"{v:.12g}" for v in r.q[k]]
+                    + [f"{v:.12g}" for v in r.q_n[k]]
+                    + [f"{v:.9g}" for v in r.torque[k]]
+                    + [f"{v:.9g}" for v in r.nominal[k]]
+                    + [int(r.saturated[k]), pe]
+                    + e
+                )
+        outputs.write_csv(path, header, rows)
         written.append(str(path))
     jpath = out / "summary.json"
-    jpath.write_text(json.dumps(summary, indent=2))
+    outputs.write_json(jpath, summary)
     written.append(str(jpath))
     if plots:
         from armduet import control_plots

@@ -18,7 +18,6 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -60,7 +59,7 @@ def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: floa
 
 
 def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
-    from armduet import plots
+    from armduet import outputs, plots
 
     s_rad = np.concatenate([start[:3], np.radians(start[3:])])
     e_rad = np.concatenate([THESIS_END[:3], np.radians(THESIS_END[3:])])
@@ -75,7 +74,7 @@ def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
             f"max distance from the line {ver['max_line_deviation_m']:.1e} m, {s['compute_time_s'] * 1e3:.0f} ms"
         )
         traj.to_csv(out / f"line_{method}.csv")
-        (out / f"line_{method}_summary.json").write_text(json.dumps(s, indent=2))
+        outputs.write_json(out / f"line_{method}_summary.json", s)
         plots.joint_figures(traj, out / f"figures_{method}")
 
 
@@ -191,16 +190,20 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
 
 
 def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Path = "armduet_demo") -> int:
-    """Runs the demo and writes its files to ``out_dir``."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    robot = armduet.Puma560()
-    print(f"armduet {armduet.__version__}: the thesis scenario")
-    _model(robot, pose_m_deg, payload_kg)
-    _lines(robot, pose_m_deg, out)
-    cell, res = _two_robots(out)
-    sims = _control(res, out) if res.solved else []
-    report = _report(cell, res, sims, out)
-    print(f"5. Report: {report.resolve()} (self-contained; open it in a browser)")
-    print(f"wrote trajectories, decisions, tracking data and figures to {out.resolve()}")
+    """Runs the demo and writes its files to ``out_dir``: staged, and moved
+    there only when everything succeeded (:func:`armduet.outputs.transaction`)."""
+    from armduet import outputs
+
+    with outputs.transaction() as tx:
+        out = tx.folder(out_dir, "demo output folder")
+        robot = armduet.Puma560()
+        print(f"armduet {armduet.__version__}: the thesis scenario")
+        _model(robot, pose_m_deg, payload_kg)
+        _lines(robot, pose_m_deg, out)
+        cell, res = _two_robots(out)
+        sims = _control(res, out) if res.solved else []
+        report = _report(cell, res, sims, out)
+        final = tx.final(report)
+    print(f"5. Report: {final} (self-contained; open it in a browser)")
+    print(f"wrote trajectories, decisions, tracking data and figures to {Path(out_dir).resolve()}")
     return 0 if res.solved and res.check["passed"] else 1

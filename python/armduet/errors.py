@@ -11,3 +11,19 @@ class ScenarioError(_core.ParameterError):
 
 class LimitsError(_core.ParameterError):
     """A limits file or value is missing, malformed or non-positive (names the key)."""
+
+
+class InputFileError(_core.InvalidInputError):
+    """A file cannot be read as what it should be: missing, a folder, not a regular file, unreadable,
+    binary, not UTF-8, too large, truncated or malformed (names the file and the line, column or key)."""
+
+
+class OutputError(_core.Error):
+    """An output cannot be written: the path is of the wrong kind (a folder where a file goes, or the
+    reverse) or not writable, or a value to write is NaN or infinite (names the path and the quantity).
+    Nothing at the output path has changed when it is raised."""
+
+
+class SimulationError(_core.Error):
+    """The simulated plant became unstable (MuJoCo reported NaN, infinite or huge accelerations,
+    velocities or positions): names the time, the robot's degree of freedom and MuJoCo's warning."""

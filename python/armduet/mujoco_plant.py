@@ -58,6 +58,26 @@ import armduet
 #: Link 3 I_zz passed to MuJoCo (kg m^2): the published 0.0125 violates
 #: 0.066 + 0.0125 >= 0.086; 0.086 - 0.066 = 0.020 is the least change that satisfies it.
 LINK3_IZZ_FIX = 0.020
+
+#: MuJoCo's warnings in this process, newest last (at most 100). MuJoCo's
+#: default handler prints them and appends them to MUJOCO_LOG.TXT in the
+#: working directory, the user's folder; armduet takes them over instead
+#: (:func:`_take_over_warnings`), and a plant that became unstable raises
+#: :class:`armduet.SimulationError`.
+WARNINGS: list[str] = []
+
+
+def _take_over_warnings(mujoco: Any) -> None:
+    def keep(message: str) -> None:
+        WARNINGS.append(message)
+        del WARNINGS[:-100]
+
+    if getattr(_take_over_warnings, "done", False):
+        return
+    mujoco.set_mju_user_warning(keep)
+    _take_over_warnings.done = True  # type: ignore[attr-defined]
+
+
 #: Link 1 mass passed to MuJoCo (kg), at its origin on the joint-1 axis (published: 0).
 LINK1_MASS_FIX = 1e-9
 
@@ -193,6 +213,7 @@ class MujocoPlant:
         import mujoco  # the plant's only dependency; imported here so the package imports without it
 
         self._mj = mujoco
+        _take_over_warnings(mujoco)
         self.robot = robot or armduet.Puma560()
         self.arms = arms or [ArmSpec("arm")]
         if not (math.isfinite(timestep) and timestep > 0):
@@ -259,6 +280,34 @@ class MujocoPlant:
             self.data.qfrc_applied[d] = np.asarray(tau, dtype=float)
         for _ in range(n):
             self._mj.mj_step(self.model, self.data)
+        self._check_stable()
+
+    def _check_stable(self) -> None:
+        """Raises :class:`armduet.SimulationError` if MuJoCo found NaN, infinite
+        or huge positions, velocities or accelerations (it then resets the
+        state to the model's reference pose and carries on, which would make
+        every later sample wrong)."""
+        mj = self._mj
+        for kind in (
+            mj.mjtWarning.mjWARN_BADQACC,
+            mj.mjtWarning.mjWARN_BADQVEL,
+            mj.mjtWarning.mjWARN_BADQPOS,
+        ):
+            w = self.data.warning[kind]
+            if w.number > 0:
+                dof = int(w.lastinfo)
+                where = next(
+                    (
+                        f"{s.name} joint {list(d).index(dof) + 1}"
+                        for s, d in zip(self.arms, self._dofs)
+                        if dof in d
+                    ),
+                    f"degree of freedom {dof}",
+                )
+                raise armduet.SimulationError(
+                    f"the MuJoCo plant became unstable at t = {self.data.time:.4f} s ({where}): "
+                    f"{WARNINGS[-1] if WARNINGS else kind.name}; the torques or the payload are beyond what it can integrate"
+                )
 
     def mass_matrix(self, arm: int, q: ArrayLike) -> NDArray[np.float64]:
         """MuJoCo's joint-space inertia of arm ``arm`` at q (kg m^2), armature included."""

@@ -10,10 +10,7 @@ only the rotation: give the 6-vector to control it.
 
 from __future__ import annotations
 
-import csv
-import json
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -21,9 +18,11 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from armduet import _core
+from armduet import _core, inputs, outputs, readers
 from armduet._core import Payload, Puma560, euler_from_rotation
 from armduet.errors import LimitsError
+from armduet.inputs import boundary
+from armduet.readers import read_toml  # noqa: F401  (the TOML reader's old home)
 
 Method = Literal["optimal", "thesis"]
 RelaxationKind = Literal["stop", "spline", "printed"]
@@ -46,15 +45,14 @@ CSV_COLUMNS: list[tuple[str, str]] = (
 )
 
 
-def read_toml(path: Path, error: type[Exception], what: str) -> dict[str, Any]:
-    """The parsed TOML file at ``path``; a missing file or bad TOML raises
-    ``error`` with the path (``what`` names the kind of file)."""
+def _positive(x: Any) -> bool:
+    """Whether ``x`` is a finite positive number (ints too large for a float are not)."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+        return False
     try:
-        return tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise error(f"{path}: no such {what} file") from None
-    except tomllib.TOMLDecodeError as err:
-        raise error(f"{path}: not valid TOML: {err}") from None
+        return math.isfinite(float(x)) and x > 0
+    except OverflowError:
+        return False
 
 
 @dataclass(frozen=True)
@@ -72,17 +70,26 @@ class Limits:
 
     def __post_init__(self) -> None:
         for name in ("velocity", "acceleration", "jerk"):
-            value = np.asarray(getattr(self, name), dtype=float)
+            raw = getattr(self, name)
+            try:
+                value = np.array(raw, dtype=float)
+            except (TypeError, ValueError, OverflowError):
+                raise LimitsError(f"limits.{name} must be 6 numbers, got {inputs._fmt(raw)}") from None
             if value.shape != (6,):
                 raise LimitsError(f"limits.{name} must have 6 entries, got shape {value.shape}")
             for i, v in enumerate(value):
                 if not (math.isfinite(v) and v > 0):
                     raise LimitsError(f"limits.{name}[{i + 1}] must be finite and positive, got {v}")
             object.__setattr__(self, name, value)
+        if not isinstance(self.torque, (bool, np.bool_)):
+            raise LimitsError(f"limits.torque must be True or False, got {inputs._fmt(self.torque)}")
+        object.__setattr__(self, "torque", bool(self.torque))
         for name in ("hand_speed", "hand_angular_speed"):
             v = getattr(self, name)
-            if v is not None and not (math.isfinite(v) and v > 0):
-                raise LimitsError(f"limits.{name} must be positive, got {v}")
+            if v is not None:
+                if not _positive(v):
+                    raise LimitsError(f"limits.{name} must be positive, got {inputs._fmt(v)}")
+                object.__setattr__(self, name, float(v))
 
     @classmethod
     def table_6_2(cls, torque: bool = False) -> Limits:
@@ -92,6 +99,7 @@ class Limits:
         return cls(np.array(v), np.array(a), np.array(j), torque=torque)
 
     @classmethod
+    @boundary
     def from_file(cls, path: str | Path) -> Limits:
         """Reads a TOML limits file. Every key is required except the hand speed limits:
 
@@ -105,12 +113,16 @@ class Limits:
             hand_speed = 0.5       # optional, m/s
             hand_angular_speed = 1 # optional, rad/s (deg/s when units = "deg")
         """
-        path = Path(path)
-        return cls.from_mapping(read_toml(path, LimitsError, "limits"), source=str(path))
+        return cls.from_mapping(readers.read_toml(path, LimitsError, "limits"), source=str(path))
 
     @classmethod
+    @boundary
     def from_mapping(cls, data: dict[str, Any], source: str = "limits") -> Limits:
         """Limits from a mapping with the keys of :meth:`from_file`."""
+        if not isinstance(data, dict):
+            raise LimitsError(
+                f"{source}: must be a table of limits (keys units, velocity, ...), got {inputs._fmt(data)}"
+            )
         known = {"units", "velocity", "acceleration", "jerk", "torque", "hand_speed", "hand_angular_speed"}
         unknown = sorted(set(data) - known)
         if unknown:
@@ -119,7 +131,7 @@ class Limits:
             if key not in data:
                 raise LimitsError(f"{source}: missing key {key!r}")
         units = data["units"]
-        if units not in ("deg", "rad"):
+        if not isinstance(units, str) or units not in ("deg", "rad"):
             raise LimitsError(f"{source}: units must be 'deg' or 'rad', got {units!r}")
         scale = math.pi / 180 if units == "deg" else 1.0
         values = {}
@@ -132,15 +144,15 @@ class Limits:
             ):
                 raise LimitsError(f"{source}: {key} must be a list of 6 numbers, got {v!r}")
             for i, x in enumerate(v):
-                if not (math.isfinite(x) and x > 0):
-                    raise LimitsError(f"{source}: {key}[{i + 1}] must be positive, got {x}")
+                if not _positive(x):
+                    raise LimitsError(f"{source}: {key}[{i + 1}] must be positive, got {inputs._fmt(x)}")
             values[key] = np.array(v, dtype=float) * scale
         if not isinstance(data["torque"], bool):
             raise LimitsError(f"{source}: torque must be true or false, got {data['torque']!r}")
         hand = data.get("hand_speed")
         hand_w = data.get("hand_angular_speed")
         for key, v in (("hand_speed", hand), ("hand_angular_speed", hand_w)):
-            if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool) or not v > 0):
+            if v is not None and not _positive(v):
                 raise LimitsError(f"{source}: {key} must be a positive number, got {v!r}")
         return cls(
             values["velocity"],
@@ -164,16 +176,83 @@ class Limits:
         }
 
 
-def as_waypoint(pose: ArrayLike) -> NDArray[np.float64]:
-    """(x, y, z, alpha, beta, gamma) in m and rad from a 6-vector or a 4x4 pose."""
-    a = np.asarray(pose, dtype=float)
-    if a.shape == (6,):
-        return a
+def as_waypoint(pose: ArrayLike, name: str = "pose") -> NDArray[np.float64]:
+    """(x, y, z, alpha, beta, gamma) in m and rad from a 6-vector or a 4x4 pose
+    (positions within +-100 m, angles within +-3600 deg: :mod:`armduet.inputs`)."""
+    a = inputs.array(pose, name, shapes=((6,), (4, 4)))
     if a.shape == (4, 4):
-        return np.concatenate([a[:3, 3], euler_from_rotation(a[:3, :3])])
-    raise _core.InvalidInputError(
-        f"a pose must be (x, y, z, alpha, beta, gamma) or a 4x4 matrix, got shape {a.shape}"
+        a = np.concatenate([a[:3, 3], euler_from_rotation(a[:3, :3])])
+    return inputs.pose(a, name, degrees=False)
+
+
+#: The planner's tuning keys (see :func:`plan_line`) and what each must be.
+_TUNING_FLOATS = ("rho1_fw", "rho2_fw", "rho1_mfw", "rho2_mfw", "delta1", "delta2", "kd")
+
+
+def _tuning(tuning: Any) -> dict[str, Any]:
+    """The ``tuning`` mapping checked key by key: unknown keys, wrong kinds and
+    integers that do not fit the core's are refused with the key named."""
+    if tuning is None:
+        return {}
+    if not isinstance(tuning, dict):
+        raise _core.InvalidInputError(f"tuning: must be a dict of tuning values, got {inputs._fmt(tuning)}")
+    known = (*_TUNING_FLOATS, "max_bisections", "strict_estimate", "max_periods")
+    out: dict[str, Any] = {}
+    for key, v in tuning.items():
+        where = f"tuning[{key!r}]"
+        if key in _TUNING_FLOATS:
+            out[key] = inputs.number(v, where, lo=-1e6, hi=1e6, error=_core.ParameterError)
+        elif key == "max_bisections":
+            # 64 halvings take a bracket below a double's resolution of its estimate.
+            out[key] = inputs.integer(v, where, lo=1, hi=64, error=_core.ParameterError)
+        elif key == "max_periods":
+            out[key] = inputs.integer(v, where, lo=1, hi=2**32, error=_core.ParameterError)
+        elif key == "strict_estimate":
+            if not isinstance(v, (bool, np.bool_)):
+                raise _core.ParameterError(f"{where}: must be True or False, got {inputs._fmt(v)}")
+            out[key] = bool(v)
+        else:
+            raise _core.ParameterError(f"tuning: unknown key {key!r}; known: {', '.join(known)}")
+    return out
+
+
+def _flags(flags: Any) -> tuple[int, int, int] | None:
+    if flags is None:
+        return None
+    if (
+        not isinstance(flags, (list, tuple, np.ndarray))
+        or len(flags) != 3
+        or any(isinstance(f, (bool, np.bool_)) or f not in (1, -1) for f in flags)
+    ):
+        raise _core.InvalidInputError(
+            f"flags: must be (ARM, ELBOW, WRIST), each +1 or -1, got {inputs._fmt(flags)}"
+        )
+    return (int(flags[0]), int(flags[1]), int(flags[2]))
+
+
+def _options(
+    period: Any,
+    limits: Any,
+    payload: Any,
+    orientation: Any,
+    *,
+    method: Any = "optimal",
+    relaxation: Any = "stop",
+) -> tuple[float, Limits]:
+    """The options every planning and checking function shares, checked once."""
+    period = inputs.number(
+        period, "period", unit="s", lo=0.0, lo_open=True, hi=inputs.MAX_PERIOD_S, error=_core.ParameterError
     )
+    if limits is not None and not isinstance(limits, Limits):
+        raise _core.InvalidInputError(f"limits: must be an armduet.Limits or None, got {inputs._fmt(limits)}")
+    if payload is not None and not isinstance(payload, Payload):
+        raise _core.InvalidInputError(
+            f"payload: must be an armduet.Payload or None, got {inputs._fmt(payload)}"
+        )
+    inputs.choice(orientation, "orientation", ("euler", "slerp"))
+    inputs.choice(method, "method", ("optimal", "thesis"))
+    inputs.choice(relaxation, "relaxation", ("stop", "spline", "printed"))
+    return period, Limits.table_6_2() if limits is None else limits
 
 
 @dataclass
@@ -253,9 +332,10 @@ class Trajectory:
     def to_csv(self, path: str | Path) -> Path:
         """Writes one row per set point (columns :data:`CSV_COLUMNS`, 17
         significant digits so that values read back exactly) and a sidecar
-        ``<path>.json`` with the units of every column and the inputs."""
+        ``<path>.json`` with the units of every column and the inputs. Each
+        file is written atomically (:mod:`armduet.outputs`); a NaN or infinite
+        value raises :class:`armduet.OutputError` naming it, and nothing is written."""
         path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
         blocks = [
             self.k[:, None],
             self.t[:, None],
@@ -274,14 +354,20 @@ class Trajectory:
             self.tau,
         ]
         numeric = np.hstack(blocks)
-        with tmp.open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow([c for c, _ in CSV_COLUMNS])
-            for row, phase, seg in zip(numeric, self.phase, self.segment):
-                w.writerow([f"{int(row[0])}"] + [repr(float(x)) for x in row[1:]] + [phase, int(seg)])
-        tmp.replace(path)
-        sidecar = path.with_name(path.name + ".json")
-        sidecar.write_text(json.dumps({"columns": dict(CSV_COLUMNS), "inputs": self.inputs()}, indent=2))
+        columns = [c for c, _ in CSV_COLUMNS]
+        outputs.check_finite(str(path), columns, numeric)
+        sidecar_text = outputs.json_text(
+            {"columns": dict(CSV_COLUMNS), "inputs": self.inputs()}, f"{path}.json"
+        )
+        outputs.write_csv(
+            path,
+            columns,
+            (
+                [f"{int(row[0])}", *row[1:].tolist(), phase, int(seg)]
+                for row, phase, seg in zip(numeric, self.phase, self.segment)
+            ),
+        )
+        outputs.write_text(path.with_name(path.name + ".json"), sidecar_text)
         return path
 
 
@@ -299,7 +385,10 @@ def _plan(
     q_start: ArrayLike | None,
     tuning: dict[str, Any] | None,
 ) -> Trajectory:
-    limits = Limits.table_6_2() if limits is None else limits
+    period, limits = _options(period, limits, payload, orientation, method=method, relaxation=relaxation)
+    flags = _flags(flags)
+    if q_start is not None:
+        q_start = inputs.array(q_start, "q_start", shapes=((6,),), max_abs=inputs.MAX_ANGLE_RAD)
     native = _core.plan_path(
         robot,
         waypoints,
@@ -313,14 +402,15 @@ def _plan(
         relaxation=relaxation,
         orientation=orientation,
         flags=flags,
-        q_start=None if q_start is None else np.asarray(q_start, dtype=float),
+        q_start=q_start,
         hand_speed=limits.hand_speed,
         hand_angular_speed=limits.hand_angular_speed,
-        **(tuning or {}),
+        **_tuning(tuning),
     )
     return Trajectory(native, waypoints, limits, orientation, payload, robot.name, method, relaxation)
 
 
+@boundary
 def plan_line(
     robot: Puma560,
     start: ArrayLike,
@@ -366,6 +456,7 @@ def plan_line(
     )
 
 
+@boundary
 def plan_path(
     robot: Puma560,
     poses: ArrayLike,
@@ -382,7 +473,13 @@ def plan_path(
 ) -> Trajectory:
     """Connected straight lines through ``poses`` with a stop at each corner
     (Section 6.3). Arguments as :func:`plan_line`."""
-    waypoints = np.vstack([as_waypoint(p) for p in poses])
+    if isinstance(poses, np.ndarray) and poses.ndim >= 2:
+        poses = list(poses)
+    if not isinstance(poses, (list, tuple)) or len(poses) < 2:
+        raise _core.InvalidInputError(
+            f"poses: must be a list of at least 2 poses (start and end), got {inputs._fmt(poses)}"
+        )
+    waypoints = np.vstack([as_waypoint(p, f"poses[{i}]") for i, p in enumerate(poses)])
     return _plan(
         robot,
         waypoints,
@@ -398,6 +495,7 @@ def plan_path(
     )
 
 
+@boundary
 def check(
     robot: Puma560,
     q: ArrayLike,
@@ -415,48 +513,47 @@ def check(
     ``limits.torque``), distance from the path and orientation error (rows
     where ``off_path`` is true are exempt), progress and end points. Returns a
     dict with ``passed`` and every violation (set point, joint, bound, value, limit)."""
-    limits = Limits.table_6_2() if limits is None else limits
+    period, limits = _options(period, limits, payload, orientation)
+    q = inputs.array(q, "q", shapes=((None, 6),), max_abs=inputs.MAX_ANGLE_RAD)
+    if len(q) == 0:
+        raise _core.InvalidInputError("q: no set points")
+    if waypoints is not None:
+        waypoints = inputs.array(waypoints, "waypoints", shapes=((None, 6),))
+        if len(waypoints) < 2:
+            raise _core.InvalidInputError(f"waypoints: at least 2 poses, got {len(waypoints)}")
+        waypoints = np.array(
+            [inputs.pose(w, f"waypoints[{i}]", degrees=False) for i, w in enumerate(waypoints)]
+        )
+    if off_path is not None:
+        if isinstance(off_path, (str, bytes)) or not hasattr(off_path, "__len__") or len(off_path) != len(q):
+            raise _core.InvalidInputError(
+                f"off_path: must be {len(q)} booleans (one per set point), got {inputs._fmt(off_path)}"
+            )
+        off_path = [bool(x) for x in off_path]
+    if not isinstance(rest_after, (bool, np.bool_)):
+        raise _core.InvalidInputError(f"rest_after: must be True or False, got {inputs._fmt(rest_after)}")
     return _core.verify_trajectory(
         robot,
-        np.asarray(q, dtype=float),
+        q,
         period=period,
         velocity=limits.velocity,
         acceleration=limits.acceleration,
         jerk=limits.jerk,
-        waypoints=None if waypoints is None else np.asarray(waypoints, dtype=float),
+        waypoints=waypoints,
         orientation=orientation,
         torque=limits.torque,
         payload=payload,
-        off_path=None if off_path is None else [bool(x) for x in off_path],
-        rest_after=rest_after,
+        off_path=off_path,
+        rest_after=bool(rest_after),
         hand_speed=limits.hand_speed,
         hand_angular_speed=limits.hand_angular_speed,
     )
 
 
+@boundary
 def read_csv(path: str | Path) -> dict[str, Any]:
     """Reads a trajectory CSV written by :meth:`Trajectory.to_csv`: the q
-    columns (N, 6), the times, the phases, and the sidecar's inputs if present."""
-    path = Path(path)
-    with path.open(newline="") as f:
-        reader = csv.DictReader(f)
-        fields = reader.fieldnames or []
-        missing = [c for c in ("t", *[f"q{i}" for i in range(1, 7)]) if c not in fields]
-        if missing:
-            raise _core.InvalidInputError(f"{path}: missing column(s) {missing}")
-        rows = list(reader)
-    if not rows:
-        raise _core.InvalidInputError(f"{path}: no set points")
-    try:
-        q = np.array([[float(r[f"q{i}"]) for i in range(1, 7)] for r in rows])
-        t = np.array([float(r["t"]) for r in rows])
-    except ValueError as err:
-        raise _core.InvalidInputError(f"{path}: {err}") from None
-    sidecar = path.with_name(path.name + ".json")
-    inputs = json.loads(sidecar.read_text())["inputs"] if sidecar.exists() else None
-    return {
-        "q": q,
-        "t": t,
-        "phase": [r.get("phase", "") for r in rows],
-        "inputs": inputs,
-    }
+    columns (N, 6), the times, the phases, and the sidecar's inputs if present.
+    A damaged file or sidecar raises :class:`armduet.InputFileError` naming the
+    line, column or key (:mod:`armduet.readers`)."""
+    return readers.read_trajectory_csv(path)

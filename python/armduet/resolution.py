@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from armduet import _core
-from armduet.errors import ScenarioError
+from armduet import _core, inputs
+from armduet.errors import OutputError, ScenarioError
 from armduet.outputs import write_json
 from armduet.planning import Trajectory
 from armduet.workcell import (
@@ -253,10 +253,28 @@ class Resolution:
     def write(self, out_dir: str | Path, plots: bool = True) -> list[Path]:
         """Writes ``<robot>.csv`` (with ``.json`` sidecars) for each final
         trajectory, ``decision.json``, and the collision maps before and after
-        (PNG and SVG) when ``plots``. Files are written to a temporary name
-        first, so a failure leaves no half-written file."""
+        (PNG and SVG) when ``plots``. Each file is written atomically; file
+        names come only from robot names that pass :func:`armduet.inputs.robot_name`
+        (checked again here, for workcells built in Python), and two robots
+        never write the same file. ``armduet plan`` stages the whole folder
+        (:func:`armduet.outputs.transaction`)."""
+        import json
+
         out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
+        stems: dict[str, str] = {}
+        for name, plan in self.final.items():
+            inputs.robot_name(name, f"robot {name!r}", OutputError)
+            for i in range(len(plan.trajectories)):
+                stem = name if len(plan.trajectories) == 1 else f"{name}_move{i + 1}"
+                if stem.casefold() in stems:
+                    raise OutputError(
+                        f"{out}: robots {stems[stem.casefold()]!r} and {name!r} would both write {stem}.csv"
+                    )
+                stems[stem.casefold()] = name
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise OutputError(f"{out}: cannot create the folder ({err.strerror or err})") from None
         written: list[Path] = []
         for name, plan in self.final.items():
             for i, (traj, start) in enumerate(zip(plan.trajectories, plan.start_times)):
@@ -265,16 +283,14 @@ class Resolution:
                 suffix = "" if len(plan.trajectories) == 1 else f"_move{i + 1}"
                 written.append(traj.to_csv(out / f"{name}{suffix}.csv"))
                 sidecar = out / f"{name}{suffix}.csv.json"
-                meta = __import__("json").loads(sidecar.read_text())
+                meta = json.loads(sidecar.read_text())
                 meta["start_time_s"] = start
                 meta["note"] = (
                     "t is the time within the move; the move starts at start_time_s on the workcell clock"
                 )
                 write_json(sidecar, meta)
         decision = out / "decision.json"
-        tmp = decision.with_name("decision.json.tmp")
-        write_json(tmp, self.summary())
-        tmp.replace(decision)
+        write_json(decision, self.summary())
         written.append(decision)
         if plots:
             written += self.map_figures(out)

@@ -48,41 +48,79 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from armduet import inputs
 from armduet.errors import LimitsError, ScenarioError
-from armduet.planning import Limits, read_toml
+from armduet.inputs import boundary
+from armduet.planning import Limits
+from armduet.readers import read_toml
 from armduet.workcell import Move, ResolveSettings, Robot, Workcell
 
 __all__ = ["ScenarioError", "builtin_scenarios", "load_scenario", "scenario_from_mapping", "scenario_path"]
 
 
 def _need(table: dict[str, Any], key: str, where: str) -> Any:
+    _table(table, where)
     if key not in table:
         raise ScenarioError(f"{where}: missing key {key!r}")
     return table[key]
 
 
-def _number(value: Any, where: str, positive: bool = False, nonneg: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+def _number(
+    value: Any,
+    where: str,
+    positive: bool = False,
+    nonneg: bool = False,
+    hi: float | None = None,
+    lo: float | None = None,
+) -> float:
+    """A finite number; ``hi``/``lo`` are the documented bounds of :mod:`armduet.inputs`."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(f"{where}: must be a number, got {inputs._fmt(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ScenarioError(
+            f"{where}: must be a number, got an integer of {len(str(value))} digits"
+        ) from None
+    if not math.isfinite(x):
         raise ScenarioError(f"{where}: must be a number, got {value!r}")
-    if positive and not value > 0:
+    if positive and not x > 0:
         raise ScenarioError(f"{where}: must be positive, got {value!r}")
-    if nonneg and value < 0:
+    if nonneg and x < 0:
         raise ScenarioError(f"{where}: must be >= 0, got {value!r}")
-    return float(value)
+    if hi is not None and x > hi:
+        raise ScenarioError(f"{where}: must be at most {hi:g}, got {value!r}")
+    if lo is not None and x < lo:
+        raise ScenarioError(f"{where}: must be at least {lo:g}, got {value!r}")
+    return x
 
 
-def _vector(value: Any, n: int, where: str) -> NDArray[np.float64]:
+def _vector(value: Any, n: int, where: str, bound: float | None = None) -> NDArray[np.float64]:
     if not isinstance(value, list) or len(value) != n:
-        raise ScenarioError(f"{where}: must be a list of {n} numbers, got {value!r}")
-    return np.array([_number(v, f"{where}[{i}]") for i, v in enumerate(value)])
+        raise ScenarioError(f"{where}: must be a list of {n} numbers, got {inputs._fmt(value)}")
+    lo = None if bound is None else -bound
+    return np.array([_number(v, f"{where}[{i}]", hi=bound, lo=lo) for i, v in enumerate(value)])
 
 
 def _pose(value: Any, where: str) -> NDArray[np.float64]:
-    v = _vector(value, 6, where + " (x, y, z in m; alpha, beta, gamma in deg)")
+    label = where + " (x, y, z in m; alpha, beta, gamma in deg)"
+    v = _vector(value, 6, label)
+    for i in range(6):
+        bound = inputs.MAX_POSITION_M if i < 3 else inputs.MAX_ANGLE_DEG
+        _number(v[i], f"{label}[{i}]", hi=bound, lo=-bound)
     return np.concatenate([v[:3], np.radians(v[3:])])
 
 
+def _table(value: Any, where: str) -> dict[str, Any]:
+    """``value`` if it is a TOML table; an entry of another kind (``scenario = 7``,
+    ``robot = [1, 2]``, ``move = [1]``) is refused with what was found."""
+    if not isinstance(value, dict):
+        raise ScenarioError(f"{where}: must be a table, got {inputs._fmt(value)}")
+    return value
+
+
 def _check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
+    _table(table, where)
     unknown = sorted(set(table) - allowed)
     if unknown:
         raise ScenarioError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
@@ -98,27 +136,40 @@ def builtin_scenarios() -> dict[str, Path]:
 
 def scenario_path(name_or_path: str | Path) -> Path:
     """A scenario file, or a built-in scenario's file when given its name."""
+    if not isinstance(name_or_path, (str, Path)):
+        raise ScenarioError(f"a scenario is a file path or a built-in name, got {inputs._fmt(name_or_path)}")
     p = Path(name_or_path)
-    if p.exists():
+    try:
+        if p.exists():
+            return p
+    except (OSError, ValueError):
         return p
     builtin = builtin_scenarios()
     return builtin.get(str(name_or_path), p)
 
 
+@boundary
 def load_scenario(path: str | Path) -> Workcell:
     """Reads and validates a scenario TOML file (see the module docstring)."""
-    path = Path(path)
     return scenario_from_mapping(read_toml(path, ScenarioError, "scenario"), str(path))
 
 
+@boundary
 def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Workcell:
     """A workcell from a parsed scenario mapping; errors name ``source`` and the key."""
     _check_keys(data, {"scenario", "robot", "resolve", "simulate"}, source)
     sc = _need(data, "scenario", source)
     _check_keys(sc, {"name", "period", "description"}, f"{source}: [scenario]")
     period = _number(
-        _need(sc, "period", f"{source}: [scenario]"), f"{source}: scenario.period", positive=True
+        _need(sc, "period", f"{source}: [scenario]"),
+        f"{source}: scenario.period",
+        positive=True,
+        hi=inputs.MAX_PERIOD_S,
+        lo=inputs.MIN_PERIOD_S,
     )
+    for key in ("name", "description"):
+        if key in sc and not isinstance(sc[key], str):
+            raise ScenarioError(f"{source}: scenario.{key}: must be a string, got {inputs._fmt(sc[key])}")
     robots_raw = _need(data, "robot", source)
     if not isinstance(robots_raw, list) or not robots_raw:
         raise ScenarioError(f"{source}: [[robot]] must list at least one robot")
@@ -148,8 +199,10 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         )
         name = _need(rr, "name", where)
         if not isinstance(name, str) or not name or name in names:
-            raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {name!r}")
+            raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {inputs._fmt(name)}")
+        inputs.robot_name(name, f"{where}.name", ScenarioError)
         names.add(name)
+        inputs.unique_names(sorted(names), f"{where}.name", ScenarioError)
         where = f"{source}: robot {name!r}"
         model = rr.get("model", "puma560")
         if model != "puma560":
@@ -160,12 +213,23 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 f"{where}.base: must be a table with position (m) and euler_deg, got {base!r}"
             )
         _check_keys(base, {"position", "euler_deg"}, f"{where}.base")
-        base_p = _vector(_need(base, "position", f"{where}.base"), 3, f"{where}.base.position (m)")
-        base_e = np.radians(_vector(_need(base, "euler_deg", f"{where}.base"), 3, f"{where}.base.euler_deg"))
-        radius = _number(_need(rr, "sphere_radius", where), f"{where}.sphere_radius (m)", positive=True)
+        base_p = _vector(
+            _need(base, "position", f"{where}.base"), 3, f"{where}.base.position (m)", inputs.MAX_POSITION_M
+        )
+        base_e = np.radians(
+            _vector(
+                _need(base, "euler_deg", f"{where}.base"), 3, f"{where}.base.euler_deg", inputs.MAX_ANGLE_DEG
+            )
+        )
+        radius = _number(
+            _need(rr, "sphere_radius", where),
+            f"{where}.sphere_radius (m)",
+            positive=True,
+            hi=inputs.MAX_LENGTH_M,
+        )
         lim = _need(rr, "limits", where)
         try:
-            if lim == "table_6_2":
+            if isinstance(lim, str) and lim == "table_6_2":
                 limits = Limits.table_6_2()
             elif isinstance(lim, dict):
                 limits = Limits.from_mapping(lim, source=f"{where}.limits")
@@ -173,18 +237,26 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 raise ScenarioError(f'{where}.limits: must be "table_6_2" or a table of limits, got {lim!r}')
         except LimitsError as err:
             raise ScenarioError(str(err)) from None
-        payload = _number(rr.get("payload_kg", 0.0), f"{where}.payload_kg", nonneg=True)
+        payload = _number(
+            rr.get("payload_kg", 0.0), f"{where}.payload_kg", nonneg=True, hi=inputs.MAX_PAYLOAD_KG
+        )
         method = rr.get("method", "optimal")
-        if method not in ("optimal", "thesis"):
+        if not isinstance(method, str) or method not in ("optimal", "thesis"):
             raise ScenarioError(f"{where}.method: must be 'optimal' or 'thesis', got {method!r}")
         flags = rr.get("flags")
         if flags is not None:
-            if not isinstance(flags, list) or len(flags) != 3 or any(f not in (1, -1) for f in flags):
+            if (
+                not isinstance(flags, list)
+                or len(flags) != 3
+                or any(isinstance(f, bool) or not isinstance(f, int) or f not in (1, -1) for f in flags)
+            ):
                 raise ScenarioError(f"{where}.flags: must be [ARM, ELBOW, WRIST] of +1/-1, got {flags!r}")
             flags = tuple(int(f) for f in flags)
         priority = rr.get("priority", 0)
-        if isinstance(priority, bool) or not isinstance(priority, int):
-            raise ScenarioError(f"{where}.priority: must be an integer, got {priority!r}")
+        if isinstance(priority, bool) or not isinstance(priority, int) or abs(priority) > 10**9:
+            raise ScenarioError(
+                f"{where}.priority: must be an integer within +-10^9, got {inputs._fmt(priority)}"
+            )
         moves_raw = _need(rr, "move", where)
         if not isinstance(moves_raw, list) or not moves_raw:
             raise ScenarioError(f"{where}: [[robot.move]] must list at least one move")
@@ -194,14 +266,16 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             _check_keys(mm, {"start", "end", "via", "start_time"}, mw)
             via = mm.get("via", [])
             if not isinstance(via, list):
-                raise ScenarioError(f"{mw}.via: must be a list of poses")
+                raise ScenarioError(f"{mw}.via: must be a list of poses, got {inputs._fmt(via)}")
             st = mm.get("start_time")
             moves.append(
                 Move(
                     _pose(_need(mm, "start", mw), f"{mw}.start"),
                     _pose(_need(mm, "end", mw), f"{mw}.end"),
                     [_pose(v, f"{mw}.via[{k}]") for k, v in enumerate(via)],
-                    None if st is None else _number(st, f"{mw}.start_time (s)", nonneg=True),
+                    None
+                    if st is None
+                    else _number(st, f"{mw}.start_time (s)", nonneg=True, hi=inputs.MAX_TIME_S),
                 )
             )
         for j in range(1, len(moves)):
@@ -218,10 +292,12 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 rules[key] = rr[key]
         if "max_start_delay" in rr:
             rules["max_start_delay"] = _number(
-                rr["max_start_delay"], f"{where}.max_start_delay (s)", nonneg=True
+                rr["max_start_delay"], f"{where}.max_start_delay (s)", nonneg=True, hi=inputs.MAX_TIME_S
             )
         if "deadline" in rr:
-            rules["deadline"] = _number(rr["deadline"], f"{where}.deadline (s)", positive=True)
+            rules["deadline"] = _number(
+                rr["deadline"], f"{where}.deadline (s)", positive=True, hi=2 * inputs.MAX_TIME_S
+            )
         robots.append(
             Robot(name, base_p, base_e, radius, limits, moves, payload, method, flags, priority, **rules)
         )
@@ -238,7 +314,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
 def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings:
     where = f"{source}: [resolve]"
     if not isinstance(raw, dict):
-        raise ScenarioError(f"{where}: must be a table, got {raw!r}")
+        raise ScenarioError(f"{where}: must be a table, got {inputs._fmt(raw)}")
     _check_keys(
         raw, {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows"}, where
     )
@@ -251,7 +327,9 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
             )
         settings.yield_mode = mode
     if "clearance" in raw:
-        settings.clearance = _number(raw["clearance"], f"{where}.clearance (m)", nonneg=True)
+        settings.clearance = _number(
+            raw["clearance"], f"{where}.clearance (m)", nonneg=True, hi=inputs.MAX_LENGTH_M
+        )
     for key, hi in (("max_segments", 64), ("bisections", 60)):
         if key in raw:
             v = raw[key]
@@ -260,7 +338,7 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
             setattr(settings, key, v)
     if "detour_allowance" in raw:
         settings.detour_allowance = _number(
-            raw["detour_allowance"], f"{where}.detour_allowance (m)", positive=True
+            raw["detour_allowance"], f"{where}.detour_allowance (m)", positive=True, hi=inputs.MAX_LENGTH_M
         )
     windows = raw.get("windows", [])
     if not isinstance(windows, list):
@@ -275,7 +353,7 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
             )
         _check_keys(w, {"t", "length"}, ww)
         t = _vector(_need(w, "t", ww), 2, f"{ww}.t (s)")
-        length = _vector(_need(w, "length", ww), 2, f"{ww}.length (m)")
+        length = _vector(_need(w, "length", ww), 2, f"{ww}.length (m)", 10 * inputs.MAX_POSITION_M)
         if max(abs(t[0]), abs(t[1])) > 3600.0:
             raise ScenarioError(
                 f"{ww}.t (s): must lie within +-3600 s (one hour) of the workcell clock, got {t.tolist()}"

@@ -383,10 +383,8 @@ class Report:
                         (figdir / f"{f.name}.svg").write_bytes(f.svg)
                     if f.png is not None:
                         (figdir / f"{f.name}.png").write_bytes(f.png)
-        from armduet.outputs import to_jsonable
+        from armduet import outputs
 
-        path.with_suffix(".tables.json").write_text(json.dumps(to_jsonable(self.tables()), indent=1))
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(self.html(), encoding="utf-8")
-        tmp.replace(path)
+        outputs.write_json(path.with_suffix(".tables.json"), self.tables(), indent=1)
+        outputs.write_text(path, self.html())
         return path
