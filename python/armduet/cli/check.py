@@ -7,7 +7,7 @@ import dataclasses
 from typing import Any
 
 import armduet
-from armduet.cli.common import POSE_ARGS, pose_rad
+from armduet.cli.common import PAYLOAD, PERIOD, POSE_ARGS, pose_rad
 
 
 def add(sub: Any) -> None:
@@ -25,12 +25,14 @@ def add(sub: Any) -> None:
     chk.add_argument("--start", help="start pose", **POSE_ARGS)
     chk.add_argument("--end", help="end pose", **POSE_ARGS)
     chk.add_argument("--via", action="append", default=None, help="corner pose, repeatable", **POSE_ARGS)
-    chk.add_argument("--period", type=float, help="servo period (s); default: from the t column")
+    chk.add_argument(
+        "--period", type=PERIOD, help="servo period (s); default: recorded, else from the t column"
+    )
     chk.add_argument(
         "--limits", metavar="TOML", help="limits file (see README); default: recorded, else Table 6.2"
     )
     chk.add_argument("--torque", action="store_true", default=None, help="check the torque envelope")
-    chk.add_argument("--payload", type=float, metavar="KG", help="point mass at the hand origin (kg)")
+    chk.add_argument("--payload", type=PAYLOAD, metavar="KG", help="point mass at the hand origin (kg)")
     chk.set_defaults(run=run)
 
 
@@ -41,25 +43,36 @@ def run(args: argparse.Namespace) -> int:
     if args.start is not None or args.end is not None:
         if args.start is None or args.end is None:
             raise armduet.InvalidInputError("give both --start and --end")
-        waypoints = [pose_rad(args.start), *(pose_rad(v) for v in (args.via or [])), pose_rad(args.end)]
-    elif rec.get("waypoints"):
+        waypoints = [
+            pose_rad(args.start, "--start"),
+            *(pose_rad(v, f"--via[{i}]") for i, v in enumerate(args.via or [])),
+            pose_rad(args.end, "--end"),
+        ]
+    elif rec.get("waypoints") is not None:
         waypoints = rec["waypoints"]
     else:
         raise armduet.InvalidInputError(f"{args.csv}: no recorded path; give --start and --end")
     if args.limits:
         limits = armduet.Limits.from_file(args.limits)
-    elif rec.get("limits"):
+    elif rec.get("limits") is not None:
         limits = armduet.Limits.from_mapping(rec["limits"], source=f"{args.csv}.json limits")
     else:
         limits = armduet.Limits.table_6_2()
     if args.torque:
         limits = dataclasses.replace(limits, torque=True)
     t = data["t"]
-    period = (
-        args.period if args.period else (rec.get("period_s") or (float(t[1] - t[0]) if len(t) > 1 else None))
-    )
-    if not period:
-        raise armduet.InvalidInputError("give --period")
+    period = args.period or rec.get("period_s")
+    if period is None:
+        if len(t) < 2:
+            raise armduet.InvalidInputError(
+                f"{args.csv}: one set point and no recorded period; give --period"
+            )
+        period = float(t[1] - t[0])
+        if not period > 0:
+            raise armduet.InvalidInputError(
+                f"{args.csv}: the t column does not increase (t[1] - t[0] = {period} s) and no period is "
+                "recorded; give --period"
+            )
     mass = args.payload if args.payload is not None else ((rec.get("payload") or {}).get("mass") or 0.0)
     payload = armduet.Payload(mass) if mass > 0 else None
     report = armduet.check(

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 import armduet
+from armduet.cli.common import moving_and_other
 
 
 def add(sub: Any) -> None:
@@ -35,20 +36,27 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from armduet import outputs
+
+    # Staged, and moved into --out only when everything was written (armduet.outputs).
+    with outputs.transaction() as tx:
+        status = _run(args, tx.folder(args.out, "--out folder"))
+    print(f"wrote {args.out}/map.json, map.npz, map.png, map.svg")
+    return status
+
+
+def _run(args: argparse.Namespace, out: Path) -> int:
     from armduet import outputs, plots, scenario, workcell
 
     cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
     if len(cell.robots) < 2:
         raise armduet.InvalidInputError(f"{args.scenario}: a map needs two robots")
-    moving = args.moving or cell.robots[0].name
-    other = args.other or next(r.name for r in cell.robots if r.name != moving)
+    moving, other = moving_and_other(cell, args.moving, args.other)
     rep = workcell.map_report(cell, moving, other)
     a, b = rep["plans"]
     det = rep["detection"]
     cmap = rep["map"]
     check = rep["curve_check"]
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     data = {
         "workcell": cell.describe(),
         "moving": moving,
@@ -101,5 +109,4 @@ def run(args: argparse.Namespace) -> int:
             f"{other}'s curve {'enters' if check['enters'] else 'touches'} a region first at k = {check['first_contact_k']} "
             f"(t = {check['first_contact_k'] * cell.period:.2f} s), length {check['first_contact_length'] * 100:.2f} cm"
         )
-    print(f"wrote {out}/map.json, map.npz, map.png, map.svg")
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from armduet.cli.common import POSE_ARGS, THESIS_START
+from armduet.cli.common import PAYLOAD, POSE_ARGS, THESIS_START, pose_rad
 
 
 def add(sub: Any) -> None:
@@ -29,7 +29,7 @@ def add(sub: Any) -> None:
         **POSE_ARGS,
     )
     p.add_argument(
-        "--payload", type=float, default=0.0, metavar="KG", help="point mass at the hand origin (kg)"
+        "--payload", type=PAYLOAD, default=0.0, metavar="KG", help="point mass at the hand origin (kg)"
     )
     p.add_argument(
         "--out", default="armduet_demo", help="folder for the files it writes (default armduet_demo)"
@@ -40,4 +40,5 @@ def add(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from armduet import demo
 
+    pose_rad(args.pose, "--pose")  # the bounds of armduet.inputs, before anything runs
     return demo.run(args.pose, payload_kg=args.payload, out_dir=args.out)

@@ -8,7 +8,8 @@ from typing import Any
 import numpy as np
 
 import armduet
-from armduet.cli.common import POSE_ARGS
+from armduet import inputs
+from armduet.cli.common import POSE_ARGS, number, pose_rad
 
 
 def add(sub: Any) -> None:
@@ -18,13 +19,20 @@ def add(sub: Any) -> None:
     ik.set_defaults(run=run_ik)
 
     fk = sub.add_parser("fk", help="forward kinematics of one joint vector")
-    fk.add_argument("q", nargs=6, type=float, metavar="Q", help="joint angles in degrees")
+    fk.add_argument(
+        "q",
+        nargs=6,
+        type=number("deg", -inputs.MAX_ANGLE_DEG, inputs.MAX_ANGLE_DEG),
+        metavar=("Q1", "Q2", "Q3", "Q4", "Q5", "Q6"),
+        help="joint angles in degrees",
+    )
     fk.set_defaults(run=run_fk)
 
 
 def run_ik(args: argparse.Namespace) -> int:
     robot = armduet.Puma560()
-    pose = armduet.pose_from_euler_deg(args.pose[:3], args.pose[3:])
+    p = pose_rad(args.pose, "pose")
+    pose = armduet.pose_from_euler(p[:3], p[3:])
     for s in robot.ik(pose, ignore_ranges=args.all):
         flags = f"ARM={s.arm:+d} ELBOW={s.elbow:+d} WRIST={s.wrist:+d}"
         print(f"{flags}  q = " + " ".join(f"{v:9.4f}" for v in np.degrees(s.q)) + " deg")

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
-from pathlib import Path
 from typing import Any
 
 import armduet
+from armduet import outputs
 from armduet.cli.common import POSE_ARGS, add_plan_options, limits_of, pose_rad
 
 
@@ -38,10 +37,32 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # Every output is staged and moved into place only when all succeeded
+    # (armduet.outputs): an error leaves --out, --summary and --plot as they were.
+    with outputs.transaction() as tx:
+        status = _run(args, tx)
+    for path in (args.out, args.summary):
+        if path:
+            print(f"wrote {path}" + (f" (+ {path}.json)" if path == args.out else ""))
+    if args.plot:
+        print(f"wrote the figures to {args.plot}")
+    return status
+
+
+def _run(args: argparse.Namespace, tx: outputs.Transaction) -> int:
+    out = tx.file(args.out, "--out CSV") if args.out else None
+    if out is not None:
+        tx.reserve(args.out + ".json", "the sidecar of --out")
+    summary = tx.file(args.summary, "--summary JSON") if args.summary else None
+    plot = tx.folder(args.plot, "--plot folder") if args.plot else None
     robot = armduet.Puma560()
     limits = limits_of(args)
     payload = armduet.Payload(args.payload) if args.payload > 0 else None
-    poses = [pose_rad(args.start), *(pose_rad(v) for v in args.via), pose_rad(args.end)]
+    poses = [
+        pose_rad(args.start, "--start"),
+        *(pose_rad(v, f"--via[{i}]") for i, v in enumerate(args.via)),
+        pose_rad(args.end, "--end"),
+    ]
     traj = armduet.plan_path(
         robot,
         poses,
@@ -75,15 +96,12 @@ def run(args: argparse.Namespace) -> int:
     print(f"verified: {'yes' if ver['passed'] else 'NO'} ({len(ver['violations'])} violations)")
     for v in ver["violations"][:20]:
         print("  " + v["message"])
-    if args.out:
-        traj.to_csv(args.out)
-        print(f"wrote {args.out} (+ {args.out}.json)")
-    if args.summary:
-        Path(args.summary).write_text(json.dumps(s, indent=2))
-        print(f"wrote {args.summary}")
-    if args.plot:
+    if out is not None:
+        traj.to_csv(out)
+    if summary is not None:
+        outputs.write_json(summary, s)
+    if plot is not None:
         from armduet import plots
 
-        paths = plots.joint_figures(traj, args.plot)
-        print(f"wrote {len(paths)} figures to {args.plot}")
+        plots.joint_figures(traj, plot)
     return 0 if ver["passed"] else 1

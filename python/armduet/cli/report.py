@@ -30,10 +30,27 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from armduet import outputs
+
+    # Staged, and moved into --out only when everything was written (armduet.outputs).
+    with outputs.transaction() as tx:
+        name, path, size = _run(args, tx.folder(args.out, "--out folder"))
+        final = tx.final(path)
+    print(
+        f"{name}: wrote {final} ({size:.1f} MB, self-contained; open it in a browser) and its figures in "
+        f"{final.parent / 'figures'}"
+    )
+    return 0
+
+
+def _run(args: argparse.Namespace, out: Any) -> tuple[str, Any, float]:
     from armduet import resolution, scenario, workcell
+    from armduet.cli.common import moving_and_other
     from armduet.report import sections, write_scenario_report
 
     cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
+    if args.moving is not None or args.other is not None:
+        moving_and_other(cell, args.moving, args.other)
     plans = cell.plan_all()
     moving = [
         n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
@@ -53,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     )
     path = write_scenario_report(
         cell,
-        args.out,
+        out,
         moving=args.moving,
         other=args.other,
         resolved=resolved,
@@ -62,9 +79,4 @@ def run(args: argparse.Namespace) -> int:
         thesis_tables=not args.no_thesis_tables,
         quiet=True if args.quiet else None,
     )
-    size = path.stat().st_size / 1e6
-    print(
-        f"{cell.name}: wrote {path} ({size:.1f} MB, self-contained; open it in a browser) and its figures in "
-        f"{path.parent / 'figures'}"
-    )
-    return 0
+    return cell.name, path, path.stat().st_size / 1e6

@@ -30,11 +30,14 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from armduet import resolution, scenario
+    from armduet import outputs, resolution, scenario
 
-    cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
-    res = resolution.resolve(cell)
-    written = res.write(args.out, plots=not args.no_plots)
+    # Staged, and moved into --out only when everything was written (armduet.outputs).
+    with outputs.transaction() as tx:
+        out = tx.folder(args.out, "--out folder")
+        cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
+        res = resolution.resolve(cell)
+        written = res.write(out, plots=not args.no_plots)
     for name, plan in res.original.items():
         print(f"{cell.name}: {name} planned {plan.start:.2f}-{plan.end:.2f} s")
     print(res.account())

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from armduet import inputs
+from armduet.cli.common import PAYLOAD, number
+
 
 def add(sub: Any) -> None:
     sim = sub.add_parser(
@@ -27,14 +30,18 @@ def add(sub: Any) -> None:
         help="controller(s) to run (default all)",
     )
     sim.add_argument(
-        "--payload", type=float, default=2.5, metavar="KG", help="payload picked up, unknown (default 2.5)"
+        "--payload", type=PAYLOAD, default=2.5, metavar="KG", help="payload picked up, unknown (default 2.5)"
     )
     sim.add_argument(
-        "--pick-time", type=float, default=0.0, metavar="S", help="time of the pick-up (default 0)"
+        "--pick-time",
+        type=number("s", 0.0, inputs.MAX_TIME_S),
+        default=0.0,
+        metavar="S",
+        help="time of the pick-up (default 0)",
     )
     sim.add_argument(
         "--noise",
-        type=float,
+        type=number("", 0.0, inputs.MAX_NOISE),
         nargs=2,
         default=(0.0, 0.0),
         metavar=("Q_RAD", "QD_RAD_S"),
@@ -45,18 +52,21 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from armduet import control
+    from armduet import control, outputs
 
     kinds = list(control.CONTROLLERS) if args.controller == "all" else [args.controller]
-    _, sims, info = control.run_scenario(
-        args.scenario,
-        kinds,
-        payload_kg=args.payload,
-        pick_time=args.pick_time,
-        noise_q=args.noise[0],
-        noise_qd=args.noise[1],
-    )
-    files = control.write_outputs(sims, args.out, info, plots=not args.no_plots)
+    # Staged, and moved into --out only when everything was written (armduet.outputs).
+    with outputs.transaction() as tx:
+        out = tx.folder(args.out, "--out folder")
+        _, sims, info = control.run_scenario(
+            args.scenario,
+            kinds,
+            payload_kg=args.payload,
+            pick_time=args.pick_time,
+            noise_q=args.noise[0],
+            noise_qd=args.noise[1],
+        )
+        files = control.write_outputs(sims, str(out), info, plots=not args.no_plots)
     if "resolution" in info:
         r = info["resolution"]
         print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
