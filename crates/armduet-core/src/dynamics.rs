@@ -256,7 +256,10 @@ impl RigidBodyModel {
     ///
     /// # Errors
     /// [`Error::Singular`] if D(q) is not positive definite (only possible
-    /// for user-supplied parameters without rotor inertia and with massless links).
+    /// for user-supplied parameters without rotor inertia and with massless links);
+    /// [`Error::NonFinite`] when velocities or torques so large that the
+    /// Coriolis terms overflow (|qd| near 1e154 rad/s and beyond) give a
+    /// non-finite acceleration: no NaN leaves the core.
     pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
         let bias = self.inverse_dynamics(q, qd, &Joints::zeros(), payload);
         let d = self.mass_matrix(q, payload);
@@ -264,7 +267,9 @@ impl RigidBodyModel {
             what: "the mass matrix D(q)",
             detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
         })?;
-        Ok(chol.solve(&(tau - bias)))
+        let qdd = chol.solve(&(tau - bias));
+        crate::error::ensure_finite("forward dynamics qdd (from qd and tau)", qdd.as_slice())?;
+        Ok(qdd)
     }
 
     /// Rotation of frame i in frame i-1 for each link.

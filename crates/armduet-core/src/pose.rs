@@ -181,8 +181,10 @@ pub fn angular_velocity_map(euler: Vector3<f64>) -> Matrix3<f64> {
 ///
 /// # Errors
 /// [`Error::Singular`] when |cos beta| < 1e-9, where sec(beta) would be divided
-/// by (beta = +-90 deg, the thesis's start orientation among them).
+/// by (beta = +-90 deg, the thesis's start orientation among them);
+/// [`Error::NonFinite`] for a NaN or infinite angle.
 pub fn euler_rate_map(euler: Vector3<f64>) -> Result<Matrix3<f64>> {
+    crate::error::ensure_finite("euler", euler.as_slice())?;
     let (sb, cb) = euler.y.sin_cos();
     if cb.abs() < crate::tolerance::EULER_RATE_SINGULAR_COS {
         return Err(Error::Singular {
