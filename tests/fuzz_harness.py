@@ -229,6 +229,10 @@ def record(family: str, case: str, rep: dict[str, Any], expect: str = "any") -> 
         _examples[key].append(detail[:1500])
     if TALLY_FILE is None:
         assert outcome in ACCEPTABLE, f"family {family}: {outcome}: {detail}"
+        # The contract for a refused command: one line on stderr.
+        assert rep.get("lines", 1) == 1, (
+            f"family {family}: {rep.get('lines')} lines on stderr: {rep.get('stderr')}"
+        )
     return outcome
 
 

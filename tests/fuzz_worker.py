@@ -260,8 +260,11 @@ def run_cli(req: dict[str, Any]) -> dict[str, Any]:
             rep["outcome"], rep["detail"] = "panic", stderr.strip()[-600:]
         elif "Traceback" in stderr or "internal error" in stderr:
             rep["outcome"], rep["detail"] = "traceback", stderr.strip()[-600:]
-        elif status == 2 and len(lines) == 1 and lines[0].startswith("armduet"):
-            rep["outcome"], rep["detail"] = "clean_error", lines[0]
+        elif status == 2 and lines and lines[-1].startswith("armduet"):
+            # A usage message above the error line is argparse's style, not a
+            # traceback; the harness asserts one line separately (rep["lines"]).
+            rep["outcome"], rep["detail"] = "clean_error", lines[-1]
+            rep["lines"] = len(lines)
         elif status == 2:
             rep["outcome"], rep["detail"] = (
                 "traceback",
@@ -285,8 +288,13 @@ def run_parse(req: dict[str, Any]) -> dict[str, Any]:
         lines = [line for line in err.getvalue().splitlines() if line.strip()]
         if e.code in (0, None):
             return {"outcome": "ok", "values": {}, "stderr": ""}  # --help, --version
-        if e.code == 2 and len(lines) == 1:
-            return {"outcome": "clean_error", "detail": lines[0], "stderr": err.getvalue()}
+        if e.code == 2 and lines and lines[-1].startswith("armduet") and "Traceback" not in err.getvalue():
+            return {
+                "outcome": "clean_error",
+                "detail": lines[-1],
+                "stderr": err.getvalue(),
+                "lines": len(lines),
+            }
         return {
             "outcome": "traceback",
             "detail": f"exit {e.code}: {err.getvalue()[-600:]}",
