@@ -40,6 +40,10 @@ from armduet._core import (
     euler_rate_map,
     rotation_from_euler,
 )
+from armduet.errors import InputFileError, OutputError, ScenarioError, SimulationError
+
+from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
+from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
 
 
 def arm(name: str, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Arm:
@@ -55,9 +59,6 @@ def Puma560(*, motor_inertia: bool = True, friction: bool = False, gravity: floa
     """The thesis's PUMA 560 (shorthand for ``arm("puma560")``)."""
     return Arm.puma560(motor_inertia=motor_inertia, friction=friction, gravity=gravity)
 
-
-from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
-from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
 
 __all__ = [
     "Arm",
@@ -76,13 +77,17 @@ __all__ = [
     "read_csv",
     "IkSolution",
     "InfeasibleError",
+    "InputFileError",
     "InvalidInputError",
     "JointLimitError",
     "NoSolutionError",
+    "OutputError",
     "ParameterError",
     "PathError",
     "Payload",
     "Puma560",
+    "ScenarioError",
+    "SimulationError",
     "SingularError",
     "UnreachableError",
     "__version__",
