@@ -852,11 +852,6 @@ def test_family10_bad_values_refused(
     record("10 bad values accepted", f"{argv}", rep, "ok" if valid else "error")
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="NaN out of the bindings: the arms workstream's binding boundary (crates/armduet-py/src/) must refuse "
-    "non-finite results of inverse_dynamics and the other model maps",
-)
 @fuzz_settings(40)
 @given(scale=st.sampled_from([1e100, 1e150, 1e200, 1e300, 1e308]), joint=st.integers(0, 5))
 def test_family10_inverse_dynamics_never_returns_nan(sandbox: Sandbox, scale: float, joint: int) -> None:

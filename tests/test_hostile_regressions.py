@@ -478,10 +478,6 @@ def test_family10_mujoco_log_stays_out_of_the_working_folder(
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists() and list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="the arms workstream's binding boundary (crates/armduet-py/src/) must refuse non-finite model outputs",
-)
 def test_family10_inverse_dynamics_refuses_what_gives_nan() -> None:
     robot = armduet.Puma560()
     try:

@@ -98,6 +98,30 @@ pub(crate) fn output<'py>(
     ArrayD::from_shape_vec(IxDyn(&shape), data).expect("shape matches data").into_pyarray(py)
 }
 
+/// [`output`] for a model map's results (torques, inertias, frames): refuses a
+/// NaN or infinite entry, which only inputs so large that the arithmetic
+/// overflows produce (velocities of ~1e154 rad/s square past f64's range),
+/// naming the quantity and the row instead of handing Python a NaN.
+pub(crate) fn finite_output<'py>(
+    py: Python<'py>,
+    quantity: &str,
+    batch: bool,
+    n: usize,
+    item: &[usize],
+    data: Vec<f64>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Some(at) = data.iter().position(|v| !v.is_finite()) {
+        let per_row = item.iter().product::<usize>().max(1);
+        let row = if batch { format!(" row {}", at / per_row) } else { String::new() };
+        return Err(InvalidInputError::new_err(format!(
+            "{quantity}{row}: entry {} is {} (the inputs are so large that the arithmetic overflows)",
+            at % per_row,
+            data[at]
+        )));
+    }
+    Ok(output(py, batch, n, item, data))
+}
+
 /// Reads a 3-vector.
 pub(crate) fn vec3(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
     let r = rows(name, obj, 3)?;

@@ -15,7 +15,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyDict};
 
-use crate::convert::{mat3, output, pose_to_vec, poses, rows, same_layout, vec3, Rows};
+use crate::convert::{finite_output, mat3, output, pose_to_vec, poses, rows, same_layout, vec3, Rows};
 use crate::errors::{guard, to_py, IntoPyResult, InvalidInputError};
 
 /// A load held rigidly by the hand: mass (kg), centre of mass (m, hand
@@ -308,7 +308,7 @@ impl PyArm {
                 data.extend_from_slice(&f(&q.joints(i)));
             }
         });
-        Ok(output(py, q.batch, n, item, data))
+        finite_output(py, "result", q.batch, n, item, data)
     }
 }
 
@@ -699,7 +699,7 @@ impl PyArm {
             let data = py.detach(|| {
                 (0..q.len()).flat_map(|i| arr6(&self.arm().jdot_qdot(&q.joints(i), &qd.joints(i)))).collect()
             });
-            Ok(output(py, q.batch, q.len(), &[6], data))
+            finite_output(py, "jdot_qdot", q.batch, q.len(), &[6], data)
         })
     }
 
@@ -727,7 +727,7 @@ impl PyArm {
                     })
                     .collect()
             });
-            Ok(output(py, q.batch, q.len(), &[6], data))
+            finite_output(py, "inverse_dynamics", q.batch, q.len(), &[6], data)
         })
     }
 
@@ -782,7 +782,7 @@ impl PyArm {
             let data = py.detach(|| {
                 (0..q.len()).flat_map(|i| arr6(&self.arm().coriolis(&q.joints(i), &qd.joints(i), &load))).collect()
             });
-            Ok(output(py, q.batch, q.len(), &[6], data))
+            finite_output(py, "coriolis", q.batch, q.len(), &[6], data)
         })
     }
 
