@@ -6,7 +6,7 @@ use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, Str
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
 use armduet_core::schedule::{
-    resolve, AssumedWindows, Case, Mover, MovingRobot, Resolution, Rules, Strategy, Wait, Window,
+    resolve, AssumedWindows, Case, Mover, MovingRobot, Rejection, Resolution, Rules, Strategy, Wait, Window,
 };
 use armduet_core::verify::LINE_TOLERANCE;
 use nalgebra::{Matrix3, Vector3};
@@ -36,7 +36,7 @@ fn thesis_options() -> PlanOptions {
 
 /// Every chosen plan: verified, on its own path, and clear.
 fn assert_sound(r: &Resolution, what: &str) {
-    let p = r.chosen().unwrap_or_else(|| panic!("{what}: no solution: {:?}", r.reason));
+    let p = r.chosen().unwrap_or_else(|| panic!("{what}: no solution: {:?}", r.reason()));
     let v = &p.trajectory.summary.verification;
     assert!(
         v.passed(),
@@ -47,12 +47,12 @@ fn assert_sound(r: &Resolution, what: &str) {
     // 1e-9 m: the verifier's path tolerance (set points are exactly on their lines).
     assert!(v.max_line_deviation <= LINE_TOLERANCE, "{what}: {} m off the path", v.max_line_deviation);
     assert!(p.assessment.clear && p.assessment.margin >= 0.0, "{what}: {:?}", p.assessment);
-    assert!(p.admissible, "{what}: {:?}", p.inadmissible);
+    assert!(p.admissible(), "{what}: {:?}", p.inadmissible());
 }
 
 fn planned(r: &Resolution, strategy: Strategy) -> &armduet_core::schedule::Planned {
     let c = r.candidates.iter().find(|c| c.strategy == strategy).unwrap_or_else(|| panic!("{strategy:?} not tried"));
-    c.outcome.as_ref().unwrap_or_else(|e| panic!("{strategy:?}: {e}"))
+    c.planned().unwrap_or_else(|| panic!("{strategy:?}: {:?}", c.rejection().map(|r| r.to_string())))
 }
 
 #[test]
@@ -144,7 +144,8 @@ fn built_in_cell_resolves_by_passing_the_settled_robot() {
     let chosen = &res.candidates[res.chosen.unwrap()];
     assert_eq!(chosen.strategy, Strategy::AroundSettled);
     let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();
-    assert!(delay.outcome.as_ref().is_err_and(|e| e.contains("settled")), "{:?}", delay.outcome.as_ref().err());
+    // Typed: no wait up to robot 1's settling clears robot 2's path.
+    assert!(matches!(delay.rejection(), Some(Rejection::NoWait { .. })), "{:?}", delay.outcome);
 }
 
 #[test]
@@ -155,7 +156,7 @@ fn case_four_cannot_yield() {
     let res =
         resolve(&mover, &obstacle, &Rules { may_retime: false, may_change_path: false, ..Rules::default() }).unwrap();
     assert_eq!(res.case, Case::Four);
-    assert!(res.chosen.is_none() && res.reason.as_deref().unwrap().contains("case 4"));
+    assert!(res.chosen.is_none() && res.reason().unwrap().contains("case 4"));
 }
 
 fn cases() -> usize {
@@ -261,13 +262,13 @@ fn random_conflicts(seed: u64, total: usize, label: &str) -> Tally {
                     eprintln!(
                         "case {n} ({:?}): {}",
                         res.case,
-                        res.reason.as_deref().unwrap_or("").chars().take(900).collect::<String>()
+                        res.reason().unwrap_or_default().chars().take(900).collect::<String>()
                     );
                 }
                 assert!(
-                    res.reason.as_deref().is_some_and(|r| r.starts_with("no solution under these constraints")),
+                    res.reason().is_some_and(|r| r.starts_with("no solution under these constraints")),
                     "case {n}: {:?}",
-                    res.reason
+                    res.reason()
                 );
             }
             Some(p) => {
@@ -377,6 +378,6 @@ fn a_wait_inside_an_assumed_window_is_not_clear() {
     let mover = Mover { arm: &puma, base: Pose::identity(), original: &original, options, start_time: 0.0 };
     let res = resolve(&mover, &boxes, &Rules::default()).unwrap();
     let delay = res.candidates.iter().find(|c| c.strategy == Strategy::DelayAtStart).unwrap();
-    assert!(delay.outcome.is_err(), "{:?}", delay.outcome.as_ref().map(|p| p.start_delay));
+    assert!(delay.planned().is_none(), "{:?}", delay.planned().map(|p| p.start_delay));
     assert!(res.chosen.is_none());
 }

@@ -1,0 +1,106 @@
+//! Several obstacles at once: a motion is clear when it is clear of each.
+//!
+//! The union of their collision windows, the worst of their assessments,
+//! the latest time any of them settles. The geometric strategies (the C2
+//! detour, via points around a settled robot) are built against one of them,
+//! named by index, and judged against all.
+
+use super::occupancy::{Assessment, Motion, Occupancy, Window};
+use crate::collide::Polyline;
+use crate::error::{Error, Result};
+
+/// What the yielding robot must keep clear of: one or more [`Occupancy`].
+#[derive(Clone, Copy)]
+pub struct Obstacles<'a> {
+    parts: &'a [&'a dyn Occupancy],
+}
+
+impl std::fmt::Debug for Obstacles<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Obstacles({} parts)", self.parts.len())
+    }
+}
+
+impl<'a> Obstacles<'a> {
+    /// # Errors
+    /// [`Error::InvalidParameter`] for no obstacle.
+    pub fn new(parts: &'a [&'a dyn Occupancy]) -> Result<Self> {
+        if parts.is_empty() {
+            return Err(Error::InvalidParameter {
+                name: "obstacles".into(),
+                detail: "is empty; give at least one robot track or set of windows to keep clear of".into(),
+            });
+        }
+        Ok(Self { parts })
+    }
+
+    /// The obstacles.
+    pub fn parts(&self) -> &'a [&'a dyn Occupancy] {
+        self.parts
+    }
+
+    /// One obstacle.
+    pub fn part(&self, i: usize) -> &'a dyn Occupancy {
+        self.parts[i]
+    }
+
+    /// Every obstacle's windows on `path`, tagged with the obstacle's index.
+    ///
+    /// # Errors
+    /// Invalid geometry.
+    pub fn windows(&self, path: &Polyline, period: f64, pad: f64) -> Result<Vec<(usize, Window)>> {
+        let mut out = Vec::new();
+        for (i, p) in self.parts.iter().enumerate() {
+            out.extend(p.windows(path, period, pad)?.into_iter().map(|w| (i, w)));
+        }
+        Ok(out)
+    }
+
+    /// The verdict against all: clear when clear of each; the smallest
+    /// margin, the earliest contact, and the swept check of the obstacle
+    /// with the smallest margin. Also that obstacle's index.
+    ///
+    /// # Errors
+    /// Invalid geometry.
+    pub fn assess(&self, motion: &Motion<'_>) -> Result<(Assessment, usize)> {
+        let mut worst: Option<(Assessment, usize)> = None;
+        let mut first_contact: Option<f64> = None;
+        let mut clear = true;
+        for (i, p) in self.parts.iter().enumerate() {
+            let a = p.assess(motion)?;
+            clear &= a.clear;
+            if let Some(t) = a.first_contact {
+                first_contact = Some(first_contact.map_or(t, |f: f64| f.min(t)));
+            }
+            if worst.as_ref().is_none_or(|(w, _)| a.margin < w.margin) {
+                worst = Some((a, i));
+            }
+        }
+        let (mut a, i) = worst.expect("at least one obstacle");
+        a.clear = clear;
+        a.first_contact = first_contact;
+        Ok((a, i))
+    }
+
+    /// Whether `motion` is clear of every obstacle; stops at the first that
+    /// it is not clear of, trying `first` (a likely culprit) before the rest.
+    ///
+    /// # Errors
+    /// Invalid geometry.
+    pub fn is_clear(&self, motion: &Motion<'_>, first: &mut usize) -> Result<bool> {
+        let n = self.parts.len();
+        for j in 0..n {
+            let i = (*first + j) % n;
+            if !self.parts[i].assess(motion)?.clear {
+                *first = i;
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// The latest time any obstacle still moves (s): a delay beyond it cannot help.
+    pub fn settles_at(&self) -> f64 {
+        self.parts.iter().map(|p| p.settles_at()).fold(f64::NEG_INFINITY, f64::max)
+    }
+}
