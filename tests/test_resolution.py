@@ -289,11 +289,11 @@ def test_several_regions_several_segments_and_the_auto_mode(tmp_path: Path, mode
     assert len(before.windows) >= 2
     _independent_check(res)
     if mode == "auto":
-        # Robot 1 has two moves, so it cannot be the yielding robot; auto says so and keeps robot 2's plan.
-        assert [a.yielding for a in res.attempts] == ["robot1", "robot2"]
-        assert not res.attempts[0].solved and "2 moves" in res.attempts[0].reason
+        # Robot 2 yields to robot 1's two moves and still arrives before robot 1 is done: the makespan is
+        # robot 1's own arrival, which no order can beat, so the search ends with the first order.
+        assert res.order.robots == ["robot1", "robot2"] and len(res.orders) == 1
         assert res.decision.yielding == "robot2"
-        assert res.decision.makespan == min(a.makespan for a in res.attempts)
+        assert abs(res.makespan - res.lower_bound) < 1e-9
 
 
 def test_execution_of_the_resolved_built_in_cell_keeps_the_margin(resolved: dict) -> None:

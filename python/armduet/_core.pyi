@@ -25,6 +25,7 @@ __all__ = [
     "InfeasibleError",
     "ConflictError",
     "resolve_conflict",
+    "resolve_cell",
     "Controller",
     "control_reference",
     "control_operation_counts",
@@ -481,6 +482,20 @@ def resolve_conflict(
     """Section 4.4 for one yielding robot against another robot's track (world, m, s) or assumed windows
     (t_start, t_end, length_start, length_end in s and m); every alternative planned, swept-checked and
     verified; "no solution" is an answer (chosen None, reason), not an exception."""
+
+def resolve_cell(
+    robots: list[dict[str, Any]],
+    *,
+    order: list[int],
+    search: str = "first_solved",
+    clearance: float = 1e-3,
+    max_orders: int = 32,
+    baselines: bool = True,
+) -> dict[str, Any]:
+    """Coordinates the robots of a cell (2 to 8, each with a task of moves): each robot of an order resolved
+    against all before it, move by move; orders from ``order`` (robot indices) by ``search`` ("first_solved"
+    or "best"); with ``baselines``, also one robot at a time and interference zones with interlocks. "No
+    order works" is an answer (kept None, a failure per order), not an exception."""
 
 # ----------------------------------------------------------------------------- control (control.rs)
 

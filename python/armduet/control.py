@@ -135,6 +135,8 @@ class Simulation:
     robots: list[RobotRun]
     plan_clearance: float | None  # m: min over k of |c1 - c2| - r1 - r2, planned
     executed_clearance: float | None  # m: the same, executed
+    #: Every pair: its robots, and its planned and executed clearance (m), as above.
+    pairs: list[dict[str, Any]] = field(default_factory=list)
 
     def summary(self, peak: NDArray[np.float64]) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -153,6 +155,7 @@ class Simulation:
                 "bound_m": self.plan_clearance - err,
                 "holds": bool(self.executed_clearance >= self.plan_clearance - err - 1e-12),
             }
+            out["pair_clearances"] = self.pairs
         return out
 
 
@@ -317,28 +320,45 @@ def simulate(
             )
         )
     plan_c = exec_c = None
+    pairs = []
     if m >= 2:
         radii = [p.sphere_radius for p in plans]
-        plan_c = _min_clearance([r.centres_n for r in runs], radii, period)
-        exec_c = _min_clearance([r.centres for r in runs], radii, period)
-    return Simulation(controller, period, payload_kg, pick_time, runs, plan_c, exec_c)
+        planned = _pair_clearances([r.centres_n for r in runs], radii, period)
+        done = _pair_clearances([r.centres for r in runs], radii, period)
+        plan_c, exec_c = min(planned.values()), min(done.values())
+        pairs = [
+            {
+                "robots": [plans[a].name, plans[b].name],
+                "plan_min_m": planned[a, b],
+                "executed_min_m": done[a, b],
+            }
+            for a, b in planned
+        ]
+    return Simulation(controller, period, payload_kg, pick_time, runs, plan_c, exec_c, pairs)
 
 
-def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], period: float) -> float:
+def _pair_clearances(
+    centres: list[NDArray[np.float64]], radii: list[float], period: float
+) -> dict[tuple[int, int], float]:
     """Smallest |c_a - c_b| - r_a - r_b (m) over the servo instants of
-    centre rows that share one grid, over every pair: the core's
+    centre rows that share one grid, for every pair (a, b): the core's
     per-instant detection (:func:`armduet.collision.detect_spheres`)."""
     from armduet import collision
 
-    return min(
-        float(
+    return {
+        (a, b): float(
             collision.detect_spheres(centres[a], period, 0.0, centres[b], period, 0.0, radii[a], radii[b])[
                 "min_margin"
             ]
         )
         for a in range(len(centres))
         for b in range(a + 1, len(centres))
-    )
+    }
+
+
+def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], period: float) -> float:
+    """Smallest |c_a - c_b| - r_a - r_b (m) over every pair (see :func:`_pair_clearances`)."""
+    return min(_pair_clearances(centres, radii, period).values())
 
 
 def thesis_line_plan(period: float = 0.01, robot: armduet.Puma560 | None = None) -> ArmPlan:
@@ -374,10 +394,11 @@ def run_scenario(
     resolve: bool = True,
     options: dict[str, Any] | None = None,
 ) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
-    """Plans a scenario, resolves the conflict of its two robots when their
-    plans collide (:func:`armduet.resolution.resolve`, when ``resolve``), and
-    simulates the resulting plans once per controller kind. ``delays`` (s by
-    robot name) shift robots' starts further, after resolution.
+    """Plans a scenario, coordinates its robots when their plans collide
+    (:func:`armduet.resolution.resolve`, when ``resolve``; two to eight robots),
+    and simulates the resulting plans once per controller kind, every robot at
+    once. ``delays`` (s by robot name) shift robots' starts further, after
+    resolution.
 
     Raises :class:`armduet.ConflictError` when the plans collide and no
     resolution exists under the scenario's rules."""
@@ -387,9 +408,9 @@ def run_scenario(
     timed = cell.plan_all()
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
     moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]
-    if resolve and (len(moving) == 2 or cell.resolve.windows):
-        res = resolution.resolve(cell, timed)
-        if res.attempts and res.attempts[0].conflict:
+    if resolve and ((len(moving) >= 2 and len(moving) == len(timed)) or cell.resolve.windows):
+        res = resolution.resolve(cell, timed, baselines=False)
+        if any(a.conflict for a in res.attempts):
             res.require()
             d = res.decision
             alt = d.alternatives[d.chosen]
@@ -399,6 +420,9 @@ def run_scenario(
                 "strategy": alt.strategy,
                 "start_delay_s": alt.start_delay,
                 "arrival_s": alt.arrival,
+                "order": res.order.robots if res.order else None,
+                "waits_s": res.waits(),
+                "makespan_s": res.makespan,
                 "planned_swept_margin_m": [p["swept_min_margin_m"] for p in res.check["pairs"]],
             }
         timed = res.final
@@ -439,6 +463,12 @@ def describe_runs(sims: list[Simulation]) -> list[str]:
                 f"{'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
                 f"{s.executed_clearance * 1e3:.2f} mm"
             )
+            if len(s.pairs) > 1:
+                lines += [
+                    f"{'':16s}   {p['robots'][0]}-{p['robots'][1]}: planned {p['plan_min_m'] * 1e3:.2f} mm, "
+                    f"executed {p['executed_min_m'] * 1e3:.2f} mm"
+                    for p in s.pairs
+                ]
     return lines
 
 

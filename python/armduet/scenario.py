@@ -22,15 +22,22 @@ Scenario file (TOML)::
     may_change_path = false             # optional: its path may change (cases 2, 3)
     max_start_delay = 0.5               # optional, s: Delta k_allow, the longest wait at the start
     deadline = 3.0                      # optional, s: latest arrival (absolute time)
+    may_reduce_speed = true             # optional: Procedure TS may slow it down (false: only waits)
+    cycles = 1                          # optional: the list of moves runs this many times (its last
+                                        # move must end where its first starts)
 
     [[robot.move]]                      # one or more straight-line moves, in order
     start = [-0.14, 0.56, 0.39, 0, 90, 90]   # x, y, z (m), alpha, beta, gamma (deg), base frame
     end = [0.0, 0.44, 0.48, 30, 60, 60]
     via = []                            # optional corner poses (connected segments)
     start_time = 0.0                    # optional, s; default: when the previous move ends
+    dwell = 0.5                         # optional, s: rest after the move (a pick, a gripper action),
+                                        # in whole servo periods
 
     [resolve]                           # optional: conflict resolution (Section 4.4)
-    yield = "priority"                  # "priority" (the lower yields), "auto" (try both), or a robot's name
+    yield = "priority"                  # "priority" (the lower yields), "auto" (try orders, keep the
+                                        # smallest makespan), or a robot's name (it yields to all others)
+    max_orders = 32                     # optional: orders the search evaluates above four robots
     clearance = 0.001                   # m of swept margin required beyond touching
     max_segments = 3                    # delta 4 of Procedure TS
     bisections = 6                      # delta 5 of Procedure PM
@@ -80,6 +87,17 @@ def _vector(value: Any, n: int, where: str) -> NDArray[np.float64]:
 def _pose(value: Any, where: str) -> NDArray[np.float64]:
     v = _vector(value, 6, where + " (x, y, z in m; alpha, beta, gamma in deg)")
     return np.concatenate([v[:3], np.radians(v[3:])])
+
+
+def _dwell(value: Any, period: float, where: str) -> float:
+    """A dwell (s, >= 0) that is a whole number of servo periods."""
+    d = _number(value, where, nonneg=True)
+    n = round(d / period)
+    if abs(n * period - d) > 1e-9 * max(1.0, d):
+        raise ScenarioError(f"{where}: must be a whole number of servo periods ({period} s), got {d!r}")
+    if d > 3600.0:
+        raise ScenarioError(f"{where}: must be at most 3600 s (one hour), got {d!r}")
+    return n * period
 
 
 def _check_keys(table: dict[str, Any], allowed: set[str], where: str) -> None:
@@ -143,6 +161,8 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 "may_change_path",
                 "max_start_delay",
                 "deadline",
+                "cycles",
+                "may_reduce_speed",
             },
             where,
         )
@@ -191,7 +211,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         moves = []
         for j, mm in enumerate(moves_raw):
             mw = f"{where}.move[{j}]"
-            _check_keys(mm, {"start", "end", "via", "start_time"}, mw)
+            _check_keys(mm, {"start", "end", "via", "start_time", "dwell"}, mw)
             via = mm.get("via", [])
             if not isinstance(via, list):
                 raise ScenarioError(f"{mw}.via: must be a list of poses")
@@ -202,6 +222,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                     _pose(_need(mm, "end", mw), f"{mw}.end"),
                     [_pose(v, f"{mw}.via[{k}]") for k, v in enumerate(via)],
                     None if st is None else _number(st, f"{mw}.start_time (s)", nonneg=True),
+                    _dwell(mm.get("dwell", 0.0), period, f"{mw}.dwell (s)"),
                 )
             )
         for j in range(1, len(moves)):
@@ -210,8 +231,18 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 raise ScenarioError(
                     f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)"
                 )
-        rules: dict[str, Any] = {}
-        for key in ("may_retime", "may_change_path"):
+        cycles = rr.get("cycles", 1)
+        if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= 100:
+            raise ScenarioError(f"{where}.cycles: must be an integer from 1 to 100, got {cycles!r}")
+        if cycles > 1:
+            gap = float(np.linalg.norm(moves[0].start - moves[-1].end))
+            if gap > 1e-9:
+                raise ScenarioError(
+                    f"{where}.cycles: a repeated task must end where it starts; the last move ends "
+                    f"{gap:.6f} (m and rad) from the first move's start"
+                )
+        rules: dict[str, Any] = {"cycles": cycles}
+        for key in ("may_retime", "may_change_path", "may_reduce_speed"):
             if key in rr:
                 if not isinstance(rr[key], bool):
                     raise ScenarioError(f"{where}.{key}: must be true or false, got {rr[key]!r}")
@@ -240,7 +271,9 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
     if not isinstance(raw, dict):
         raise ScenarioError(f"{where}: must be a table, got {raw!r}")
     _check_keys(
-        raw, {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows"}, where
+        raw,
+        {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows", "max_orders"},
+        where,
     )
     settings = ResolveSettings()
     if "yield" in raw:
@@ -252,7 +285,7 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
         settings.yield_mode = mode
     if "clearance" in raw:
         settings.clearance = _number(raw["clearance"], f"{where}.clearance (m)", nonneg=True)
-    for key, hi in (("max_segments", 64), ("bisections", 60)):
+    for key, hi in (("max_segments", 64), ("bisections", 60), ("max_orders", 10_000)):
         if key in raw:
             v = raw[key]
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:

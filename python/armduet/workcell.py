@@ -31,12 +31,16 @@ def _rotation(euler: ArrayLike) -> NDArray[np.float64]:
 @dataclass
 class Move:
     """A straight-line move (or connected lines) in the robot's base frame.
-    Poses are (x, y, z, alpha, beta, gamma) in m and rad."""
+    Poses are (x, y, z, alpha, beta, gamma) in m and rad; ``start_time`` (s)
+    is the earliest start (default: when the previous move and its dwell are
+    over), ``dwell`` (s) the rest after the move (a pick, a place, a gripper
+    action)."""
 
     start: NDArray[np.float64]
     end: NDArray[np.float64]
     via: list[NDArray[np.float64]] = field(default_factory=list)
     start_time: float | None = None
+    dwell: float = 0.0
 
     def poses(self) -> list[NDArray[np.float64]]:
         """Start, corners and end as (x, y, z, alpha, beta, gamma) in m and rad, base frame."""
@@ -64,6 +68,14 @@ class Robot:
     may_change_path: bool = False
     max_start_delay: float | None = None
     deadline: float | None = None
+    cycles: int = 1
+    may_reduce_speed: bool = True
+
+    def task(self) -> list[Move]:
+        """Its moves in the order they run: the list of moves ``cycles`` times
+        (a move's ``start_time`` holds for the first cycle only)."""
+        later = [Move(m.start, m.end, m.via, None, m.dwell) for m in self.moves]
+        return list(self.moves) + later * (self.cycles - 1)
 
     @property
     def base_rotation(self) -> NDArray[np.float64]:
@@ -94,14 +106,17 @@ class Robot:
             "priority": self.priority,
             "may_retime": self.may_retime,
             "may_change_path": self.may_change_path,
+            "may_reduce_speed": self.may_reduce_speed,
             "max_start_delay_s": self.max_start_delay,
             "deadline_s": self.deadline,
+            "cycles": self.cycles,
             "moves": [
                 {
                     "start": m.start.tolist(),
                     "end": m.end.tolist(),
                     "via": [v.tolist() for v in m.via],
                     "start_time_s": m.start_time,
+                    "dwell_s": m.dwell,
                     "units": "x, y, z in m; alpha, beta, gamma in rad; base frame",
                 }
                 for m in self.moves
@@ -140,7 +155,14 @@ class TimedPlan:
     #: Corner positions (V, 3) in the base frame when the path is not the
     #: robot's task as written (a path changed by conflict resolution).
     path_override: NDArray[np.float64] | None = None
+    #: The moves the trajectories run, one each (default: the robot's task,
+    #: :meth:`Robot.task`); a resolved plan gives the moves with its new corners.
+    moves: list[Move] | None = None
     _cache: dict[str, NDArray[np.float64]] = field(default_factory=dict, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.moves is None:
+            self.moves = self.robot.task()
 
     def _joined(self, name: str, per_move: Any) -> NDArray[np.float64]:
         """Per-move sample arrays joined on the task's servo grid (k = 0 .. N-1):
@@ -177,7 +199,7 @@ class TimedPlan:
     def path_vertices(self) -> NDArray[np.float64]:
         """The task's path (all corner points) in the world frame, (V, 3)."""
         corners = (
-            [p for m in self.robot.moves for p in m.poses()]
+            [p for m in self.moves for p in m.poses()]
             if self.path_override is None
             else list(self.path_override)
         )
@@ -194,7 +216,7 @@ class TimedPlan:
         planner), offset by the lengths of the moves before it."""
         move_lengths = [
             float(np.sum(np.linalg.norm(np.diff([p[:3] for p in m.poses()], axis=0), axis=1)))
-            for m in self.robot.moves
+            for m in self.moves
         ]
         offsets = np.concatenate([[0.0], np.cumsum(move_lengths)])
         return self._joined("length", lambda i, traj: offsets[i] + np.asarray(traj.length))
@@ -211,8 +233,10 @@ def _chord_deviation(period: float, hand_acceleration: NDArray[np.float64]) -> f
 @dataclass
 class ResolveSettings:
     """How conflicts are resolved (Section 4.4): who yields (``"priority"``:
-    the robot with the lower priority; ``"auto"``: try both and keep the
-    smaller makespan; or a robot's name), the swept margin required (m), the
+    robots in order of priority, the lower yielding to the higher; ``"auto"``:
+    try orders and keep the smallest makespan; or a robot's name: it yields to
+    all others), the orders the search evaluates above four robots
+    (``max_orders``), the swept margin required (m), the
     thesis's delta 4 (segments of Procedure TS) and delta 5 (bisections of
     Procedure PM), the via-point allowance around a settled robot (m), and
     collision windows given directly as (t_start, t_end, length_start,
@@ -223,6 +247,7 @@ class ResolveSettings:
     max_segments: int = 3
     bisections: int = 6
     detour_allowance: float = 0.02
+    max_orders: int = 32
     windows: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def describe(self) -> dict[str, Any]:
@@ -232,6 +257,7 @@ class ResolveSettings:
             "max_segments": self.max_segments,
             "bisections": self.bisections,
             "detour_allowance_m": self.detour_allowance,
+            "max_orders": self.max_orders,
             "windows": [{"t_s": [w[0], w[1]], "length_m": [w[2], w[3]]} for w in self.windows],
         }
 
@@ -303,30 +329,43 @@ class Workcell:
     def plan(self, robot: Robot | str) -> TimedPlan:
         """Plans every move of one robot (the planner's verifier runs on each)."""
         r = self.robot(robot) if isinstance(robot, str) else robot
-        trajs: list[Trajectory] = []
+        trajs: list[Any] = []
         starts: list[float] = []
         t = 0.0
-        for m in r.moves:
+        # Each move of the list is planned once; later cycles run the same plan.
+        planned: dict[int, Any] = {}
+        task = r.task()
+        for i, m in enumerate(task):
             start = m.start_time if m.start_time is not None else t
+            if start < t - 1e-9:
+                raise ScenarioError(
+                    f"robot {r.name!r} move {i + 1}: start_time {start} s is before the previous move and its "
+                    f"dwell are over ({t:.4f} s)"
+                )
             poses = m.poses()
             if all(np.array_equal(poses[0], p) for p in poses[1:]):
                 # A robot that holds its pose: a stationary obstacle (Section 4.2).
                 trajs.append(StandStill(m.start[None, :3], self.period))
                 starts.append(start)
+                t = start + m.dwell if m.dwell else t
                 continue
-            tr = plan_path(
-                r.model,
-                m.poses(),
-                period=self.period,
-                limits=r.limits,
-                method=r.method,
-                payload=r.payload(),
-                flags=r.flags,
-            )
+            key = i % len(r.moves)
+            if key not in planned:
+                planned[key] = plan_path(
+                    r.model,
+                    m.poses(),
+                    period=self.period,
+                    limits=r.limits,
+                    method=r.method,
+                    payload=r.payload(),
+                    flags=r.flags,
+                )
+            tr = planned[key]
             trajs.append(tr)
             starts.append(start)
-            t = start + tr.duration
-        return TimedPlan(r, trajs, starts, self.period)
+            # Dwells are whole servo periods, as every time on the grid.
+            t = start + tr.duration + round(m.dwell / self.period) * self.period
+        return TimedPlan(r, trajs, starts, self.period, moves=task)
 
     def plan_all(self) -> dict[str, TimedPlan]:
         """Every robot's :meth:`plan`, by robot name (times in s, centres in m, world frame)."""

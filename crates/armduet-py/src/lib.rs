@@ -3,6 +3,7 @@
 
 use pyo3::prelude::*;
 
+mod cell;
 mod collide;
 // control (issue 6)
 mod control;
@@ -26,6 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::verify_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(plan::table_6_2, m)?)?;
     m.add_function(wrap_pyfunction!(schedule::resolve_conflict, m)?)?;
+    m.add_function(wrap_pyfunction!(cell::resolve_cell, m)?)?;
     m.add_function(wrap_pyfunction!(pose::rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(pose::euler_from_rotation, m)?)?;
     m.add_function(wrap_pyfunction!(pose::angular_velocity_map, m)?)?;

@@ -5,7 +5,9 @@
 
 use armduet_core::collide::{Polyline, Track};
 use armduet_core::pose::Pose;
-use armduet_core::schedule::{self, AssumedWindows, Candidate, DetourGeometry, MovingRobot, Occupancy, Rules, Window};
+use armduet_core::schedule::{
+    self, Alternative, AssumedWindows, DetourGeometry, MovingRobot, Occupancy, Outcome, Rules, Window,
+};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -20,7 +22,7 @@ fn v3(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-fn window_dict<'py>(py: Python<'py>, w: &Window) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn window_dict<'py>(py: Python<'py>, w: &Window) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t_start", w.t_start)?;
     d.set_item("t_end", w.t_end)?;
@@ -29,7 +31,7 @@ fn window_dict<'py>(py: Python<'py>, w: &Window) -> PyResult<Bound<'py, PyDict>>
     Ok(d)
 }
 
-fn geometry_dict<'py>(py: Python<'py>, g: &DetourGeometry) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn geometry_dict<'py>(py: Python<'py>, g: &DetourGeometry) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("k1", v3(&g.k1))?;
     d.set_item("k2", v3(&g.k2))?;
@@ -43,24 +45,27 @@ fn geometry_dict<'py>(py: Python<'py>, g: &DetourGeometry) -> PyResult<Bound<'py
     Ok(d)
 }
 
-fn candidate_dict<'py>(
+/// One alternative; its trajectory only when `options` are given (the plan's options, kept with it).
+pub(crate) fn candidate_dict<'py>(
     py: Python<'py>,
-    c: &Candidate,
-    options: &armduet_core::plan::PlanOptions,
+    c: &Alternative,
+    options: Option<&armduet_core::plan::PlanOptions>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("strategy", c.strategy.name())?;
     match &c.outcome {
-        Err(e) => {
+        Outcome::Rejected(e) => {
             d.set_item("ok", false)?;
-            d.set_item("error", e)?;
+            d.set_item("error", e.to_string())?;
         }
-        Ok(p) => {
+        Outcome::Planned(p) => {
             d.set_item("ok", true)?;
-            d.set_item(
-                "trajectory",
-                Py::new(py, PyTrajectory { inner: p.trajectory.clone(), options: options.clone() })?,
-            )?;
+            if let Some(options) = options {
+                d.set_item(
+                    "trajectory",
+                    Py::new(py, PyTrajectory { inner: p.trajectory.clone(), options: options.clone() })?,
+                )?;
+            }
             d.set_item("start_time", p.start_time)?;
             d.set_item("start_delay", p.start_delay)?;
             d.set_item("wait", p.wait.map(|w| w.0))?;
@@ -74,8 +79,8 @@ fn candidate_dict<'py>(
             d.set_item("first_contact", p.assessment.first_contact)?;
             d.set_item("min_distance", p.assessment.swept.as_ref().map(|s| s.min_distance))?;
             d.set_item("verified", p.trajectory.summary.verification.passed())?;
-            d.set_item("admissible", p.admissible)?;
-            d.set_item("inadmissible", p.inadmissible.clone())?;
+            d.set_item("admissible", p.admissible())?;
+            d.set_item("inadmissible", p.inadmissible())?;
         }
     }
     Ok(d)
@@ -170,8 +175,16 @@ pub(crate) fn resolve_conflict<'py>(
             "give either obstacle_centres (another robot) or windows (assumed collision boxes), not both or neither",
         )),
     };
-    let rules =
-        Rules { may_retime, may_change_path, max_start_delay, deadline, max_segments, bisections, detour_allowance };
+    let rules = Rules {
+        may_retime,
+        may_change_path,
+        max_start_delay,
+        deadline,
+        max_segments,
+        bisections,
+        detour_allowance,
+        ..Rules::default()
+    };
     let arm = robot.core().clone();
     let traj = original.inner.clone();
     let options = original.options.clone();
@@ -182,17 +195,28 @@ pub(crate) fn resolve_conflict<'py>(
             schedule::resolve(&mover, occupancy.as_ref(), &rules)
         })
         .py()?;
+    resolution_dict(py, &res, Some(&options))
+}
+
+/// A resolution: case, conflict, first window and its OM1 delay, every
+/// candidate (with trajectories when `options` are given), the choice and why
+/// nothing was chosen, the C2 construction.
+pub(crate) fn resolution_dict<'py>(
+    py: Python<'py>,
+    res: &schedule::Resolution,
+    options: Option<&armduet_core::plan::PlanOptions>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("case", res.case.number())?;
     d.set_item("conflict", res.conflict)?;
     d.set_item("window", res.window.as_ref().map(|w| window_dict(py, w)).transpose()?)?;
     d.set_item("window_delay", res.window_delay)?;
     d.set_item("chosen", res.chosen)?;
-    d.set_item("reason", res.reason.clone())?;
+    d.set_item("reason", res.reason())?;
     d.set_item("geometry", res.geometry.as_ref().map(|g| geometry_dict(py, g)).transpose()?)?;
     let list = PyList::empty(py);
     for c in &res.candidates {
-        list.append(candidate_dict(py, c, &options)?)?;
+        list.append(candidate_dict(py, c, options)?)?;
     }
     d.set_item("candidates", list)?;
     Ok(d)

@@ -12,10 +12,11 @@ def add(sub: Any) -> None:
         help="plan a scenario and write the HTML report with its 3D view",
         description=(
             "Plans every robot of SCENARIO.toml (or a built-in scenario by name), detects their "
-            "wrist-sphere conflict, builds the collision map, and writes DIR/report.html: one "
+            "wrist-sphere conflicts, coordinates the robots, and writes DIR/report.html: one "
             "self-contained page (works offline) with joint, traveled-length, torque and collision-map "
-            "figures, the thesis's Tables 6.3, 6.4 and 6.6 beside ours, and an interactive 3D view of the "
-            "arms. Figures are also written as PNG and SVG to DIR/figures."
+            "figures (a map per pair of robots, before and after), the schedule as a Gantt chart beside "
+            "the baselines, the thesis's Tables 6.3, 6.4 and 6.6 beside ours, and an interactive 3D view of "
+            "all arms. Figures are also written as PNG and SVG to DIR/figures."
         ),
     )
     rp.add_argument(
@@ -31,19 +32,21 @@ def add(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from armduet import resolution, scenario, workcell
-    from armduet.report import sections, write_scenario_report
+    from armduet.report import cells, sections, write_scenario_report
 
     cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
     plans = cell.plan_all()
     moving = [
         n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
     ]
-    res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) == 2 and moving)) else None
+    res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) >= 2 and moving)) else None
     d = res.decision if res is not None else None
 
     def extend(rep: Any) -> None:
         if res is not None:
             sections.add_resolution(rep, res)
+            if len(plans) >= 2:
+                cells.add_cell(rep, res)
 
     resolved = (
         res.final if res is not None and res.solved and d is not None and d.keeping is not None else None

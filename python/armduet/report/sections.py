@@ -255,7 +255,11 @@ def add_resolution(rep: Report, res: Any) -> None:
     else:
         text = f"No collision-free plan under the constraints: {res.reason}"
     rep.add_section("Conflict resolution (Section 4.4)", text)
-    for attempt in res.attempts:
+    # The kept order's conflicts, and where each other order failed.
+    shown = [a for a in (res.order.attempts if res.order else []) if a.conflict]
+    shown += [o.attempts[-1] for o in res.orders if o is not res.order and o.attempts and not o.solved]
+    several = {a.yielding for a in shown if res.move_count(a.yielding) > 1}
+    for attempt in shown:
         rows = [
             [
                 a.strategy,
@@ -270,8 +274,9 @@ def add_resolution(rep: Report, res: Any) -> None:
             for a in attempt.alternatives
         ]
         if rows:
+            move = f", move {attempt.move + 1}" if attempt.yielding in several else ""
             rep.add_table(
-                f"Alternatives with {attempt.yielding} yielding (case {attempt.case})",
+                f"Alternatives with {attempt.yielding} yielding (case {attempt.case}{move})",
                 [
                     "strategy",
                     "planned",

@@ -1,17 +1,7 @@
-"""Conflict resolution between two robots of a workcell (thesis Sections 2.5,
-4.3.2, 4.4 and 6.4).
+"""The decision for a workcell: every order of the robots tried, the one
+kept, the plans before and after, the baselines, and the independent check.
 
-One robot yields: it keeps its start and end poses but may wait, slow down
-or change its path, according to its rules (``may_retime``,
-``may_change_path``, ``max_start_delay``, ``deadline``), which put it in one
-of the thesis's four cases. The other keeps its plan. Every alternative the
-case admits is planned and verified in the Rust core
-(:func:`armduet._core.resolve_conflict`); the earliest admissible arrival
-wins. The result is checked once more here, independently: both final
-trajectories by the planner's verifier, and the pair by the swept sphere
-check between servo instants.
-
-Units: s, m, rad; positions in the world frame unless a name says ``base``.
+Units: s, m; positions in the world frame unless a name says ``base``.
 """
 
 from __future__ import annotations
@@ -20,22 +10,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
 from armduet import _core
-from armduet.errors import ScenarioError
-from armduet.outputs import write_json
-from armduet.planning import Trajectory
-from armduet.workcell import (
-    StandStill,
-    TimedPlan,
-    Workcell,
-    _chord_deviation,
-    collision_map,
-    curve_on_grid,
-    detect,
-)
+from armduet.resolution.model import Attempt, Order
+from armduet.workcell import TimedPlan, Workcell
 
 # No collision-free plan under the constraints; raised by the core for a
 # construction that does not exist, and by :meth:`Resolution.require`.
@@ -43,142 +20,78 @@ ConflictError = _core.ConflictError
 
 
 @dataclass
-class Alternative:
-    """One alternative of Fig. 4.12 or Section 4.4.2, planned and judged.
-
-    ``strategy`` names it (``delay_at_start``, ``speed_reduction_2``,
-    ``speed_reduction_1_wait_at_ls``, ``detour_c2``, ``path_modification``,
-    ``around_settled_robot``, ...). When ``ok``: the new trajectory (base
-    frame), its start time and start delay (s), any wait at an intermediate
-    point (s) and the traveled length there (m), the arrival time (s), the
-    corner of a modified path (world, m) and its deviation from the original
-    path (m), the swept margin beyond the required clearance (m), and whether
-    the rules' limits hold (``admissible``, else ``inadmissible`` says why).
-    Otherwise ``error`` says why there is no such plan."""
-
-    strategy: str
-    ok: bool
-    error: str | None = None
-    trajectory: Trajectory | None = None
-    start_time: float | None = None
-    start_delay: float | None = None
-    wait: float | None = None
-    wait_length: float | None = None
-    arrival: float | None = None
-    via: list[float] | None = None
-    deviation: float = 0.0
-    clear: bool = False
-    margin: float | None = None
-    min_distance: float | None = None
-    verified: bool = False
-    admissible: bool = False
-    inadmissible: str | None = None
-
-    def describe(self) -> dict[str, Any]:
-        d = {
-            k: getattr(self, k)
-            for k in (
-                "strategy",
-                "ok",
-                "error",
-                "start_time",
-                "start_delay",
-                "wait",
-                "wait_length",
-                "arrival",
-                "via",
-                "deviation",
-                "clear",
-                "margin",
-                "min_distance",
-                "verified",
-                "admissible",
-                "inadmissible",
-            )
-        }
-        d["units"] = "s, m (world frame)"
-        if self.trajectory is not None:
-            d["duration"] = self.trajectory.duration
-            d["set_points"] = len(self.trajectory)
-        return d
-
-
-@dataclass
-class Attempt:
-    """The resolution with one particular robot yielding."""
-
-    yielding: str
-    keeping: str | None
-    case: int
-    conflict: bool
-    window: dict[str, float] | None
-    window_delay: float | None
-    alternatives: list[Alternative]
-    chosen: int | None
-    reason: str | None
-    geometry: dict[str, Any] | None
-    plans: dict[str, TimedPlan] = field(default_factory=dict)
-
-    @property
-    def solved(self) -> bool:
-        return self.chosen is not None
-
-    @property
-    def makespan(self) -> float:
-        """The later arrival of the two robots (s); infinite when unsolved."""
-        if not self.solved:
-            return float("inf")
-        return max(p.end for p in self.plans.values())
-
-    def describe(self) -> dict[str, Any]:
-        return {
-            "yielding": self.yielding,
-            "keeping": self.keeping,
-            "case": self.case,
-            "conflict": self.conflict,
-            "window": self.window,
-            "window_delay_s": self.window_delay,
-            "chosen": None if self.chosen is None else self.alternatives[self.chosen].strategy,
-            "reason": self.reason,
-            "makespan_s": self.makespan if self.solved else None,
-            "geometry": self.geometry,
-            "alternatives": [a.describe() for a in self.alternatives],
-        }
-
-
-@dataclass
 class Resolution:
-    """The decision for a workcell: the attempt kept (``attempts[kept]``),
-    every attempt made (one per robot tried as the yielding one), the plans
-    before and after, and the independent check of the final plans."""
+    """The decision for a workcell: the order kept (``orders[kept]``), every
+    order tried (each robot resolved against all before it, move by move),
+    the plans before and after, the baselines run beside it (``baselines``:
+    ``sequential`` and ``interlocks``, each with its makespan, s), and the
+    independent check of the final plans."""
 
     cell: Workcell
     original: dict[str, TimedPlan]
-    attempts: list[Attempt]
+    orders: list[Order]
     kept: int | None
     check: dict[str, Any]
+    baselines: dict[str, Any] = field(default_factory=dict)
+    lower_bound: float | None = None
+    deadlock: bool = False
 
     @property
     def solved(self) -> bool:
         return self.kept is not None
 
     @property
+    def attempts(self) -> list[Attempt]:
+        """Every move resolution made, order by order, in the order tried."""
+        return [a for o in self.orders for a in o.attempts]
+
+    @property
+    def order(self) -> Order | None:
+        """The kept order."""
+        return None if self.kept is None else self.orders[self.kept]
+
+    @property
     def decision(self) -> Attempt | None:
-        return None if self.kept is None else self.attempts[self.kept]
+        """The kept order's first move resolution that had a conflict (else its first)."""
+        o = self.order
+        if o is None or not o.attempts:
+            return None
+        return next((a for a in o.attempts if a.conflict), o.attempts[0])
 
     @property
     def final(self) -> dict[str, TimedPlan]:
-        """The plans to run: the kept attempt's, or the originals when unsolved."""
-        return self.decision.plans if self.decision is not None else self.original
+        """The plans to run: the kept order's, or the originals when unsolved."""
+        o = self.order
+        if o is None:
+            return self.original
+        return {n: o.plans.get(n, p) for n, p in self.original.items()}
+
+    @property
+    def makespan(self) -> float | None:
+        """The latest arrival of the kept order (s)."""
+        return None if self.order is None else self.order.makespan
 
     @property
     def reason(self) -> str | None:
         if self.solved:
             return None
-        return (
-            "; ".join(f"with {a.yielding!r} yielding: {a.reason}" for a in self.attempts)
-            or "no robot may yield"
-        )
+        lines = []
+        for o in self.orders:
+            if o.failure is not None:
+                f = o.failure
+                move = "" if f.move is None or self.move_count(f.robot) == 1 else f" (move {f.move + 1})"
+                pair = f" [in the way: {f.blocking}]" if f.blocking and len(self.original) > 2 else ""
+                lines.append(f"with {f.robot!r} yielding{move}{pair}: {f.reason}")
+            else:
+                lines.extend(f"with {a.yielding!r} yielding: {a.reason}" for a in o.attempts if a.reason)
+        text = "; ".join(lines) or "no robot may yield"
+        if self.deadlock:
+            text = "deadlock: in every order a robot is blocked by another at rest; " + text
+        return text
+
+    def move_count(self, name: str) -> int:
+        """How many moves robot ``name`` makes (standing still is none)."""
+        return sum(1 for t in self.original[name].trajectories if hasattr(t, "q"))
 
     def require(self) -> Resolution:
         """Self, or :class:`ConflictError` when there is no solution."""
@@ -186,13 +99,18 @@ class Resolution:
             raise ConflictError(f"no collision-free plan for {self.cell.name!r}: {self.reason}")
         return self
 
+    def waits(self) -> dict[str, list[float]]:
+        """Each robot's wait before each of its moves beyond its dwell (s), in the kept order."""
+        return {} if self.order is None else self.order.waits
+
     def account(self) -> str:
         """A short account for a terminal: the decision, the alternatives that
-        worked, and the final check of each pair."""
+        worked, the order and the baselines, and the final check of each pair."""
         lines = []
         d = self.decision
         first = self.attempts[0] if self.attempts else None
-        if first is not None and not first.conflict:
+        conflicting = [a for a in (self.order.attempts if self.order else []) if a.conflict]
+        if first is not None and not first.conflict and not conflicting:
             lines.append(
                 "no conflict: the planned trajectories are clear (swept check)"
                 if self.solved
@@ -201,27 +119,25 @@ class Resolution:
         elif d is None:
             lines.append(f"NO SOLUTION under the constraints: {self.reason}")
         else:
-            alt = d.alternatives[d.chosen]
-            how = alt.strategy
-            extra = []
-            if alt.start_delay:
-                extra.append(f"start delay {alt.start_delay:.2f} s")
-            if alt.wait:
-                extra.append(f"wait {alt.wait:.2f} s at {alt.wait_length * 100:.1f} cm")
-            if alt.deviation:
-                extra.append(f"path deviation {alt.deviation * 100:.1f} cm")
-            lines.append(
-                f"case {d.case}: {d.yielding} yields by {how}"
-                + (f" ({', '.join(extra)})" if extra else "")
-                + f"; arrives {alt.arrival:.2f} s; makespan {d.makespan:.2f} s"
-            )
-            ok = [a for a in d.alternatives[1:] if a.ok]
-            lines.append(
-                "alternatives: "
-                + ", ".join(
-                    f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}" for a in ok
+            for a in conflicting:
+                lines.append(_attempt_line(a, self.move_count(a.yielding) > 1))
+            if len(conflicting) == 1:
+                ok = [a for a in d.alternatives[1:] if a.ok]
+                lines.append(
+                    "alternatives: "
+                    + ", ".join(
+                        f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}"
+                        for a in ok
+                    )
                 )
-            )
+        if self.order is not None and len(self.original) > 2:
+            lines.append(f"order: {' > '.join(self.order.robots)}; makespan {self.order.makespan:.2f} s")
+        for name, b in self.baselines.items():
+            if b is not None:
+                span = "-" if b["makespan"] is None else f"{b['makespan']:.2f} s"
+                lines.append(
+                    f"baseline {name}: makespan {span}" + ("" if b["clear"] else f" ({b['failure']})")
+                )
         chk = self.check
         for pair in chk["pairs"]:
             lines.append(
@@ -233,298 +149,88 @@ class Resolution:
 
     def summary(self) -> dict[str, Any]:
         """Everything recorded in decision.json: the workcell (base poses,
-        sphere radii, rules), each attempt with every alternative, the choice,
-        durations before and after, and the final check."""
+        sphere radii, rules), every order tried with its failure or makespan,
+        the kept order with every robot's waits, each attempt with every
+        alternative, the choice, durations before and after, the baselines,
+        every pair's margin, and the final check."""
         before = {n: {"start_s": p.start, "end_s": p.end} for n, p in self.original.items()}
         after = {n: {"start_s": p.start, "end_s": p.end} for n, p in self.final.items()}
+        o = self.order
         return {
             "workcell": self.cell.describe(),
             "solved": self.solved,
             "reason": self.reason,
+            "deadlock": self.deadlock,
+            "order": None if o is None else o.robots,
+            "waits_s": self.waits(),
+            "schedule": None if o is None else o.timelines,
             "decision": None if self.decision is None else self.decision.describe(),
             "attempts": [a.describe() for a in self.attempts],
+            "orders": [x.describe() for x in self.orders],
             "before": before,
             "after": after,
             "makespan_before_s": max(p.end for p in self.original.values()),
             "makespan_after_s": max(p.end for p in self.final.values()),
+            "lower_bound_s": self.lower_bound,
+            "baselines": self.baselines,
+            "pairs": [
+                {"robots": p["robots"], "swept_min_margin_m": p["swept_min_margin_m"]}
+                for p in self.check["pairs"]
+            ],
             "check": self.check,
         }
 
     def write(self, out_dir: str | Path, plots: bool = True) -> list[Path]:
         """Writes ``<robot>.csv`` (with ``.json`` sidecars) for each final
-        trajectory, ``decision.json``, and the collision maps before and after
-        (PNG and SVG) when ``plots``. Files are written to a temporary name
-        first, so a failure leaves no half-written file."""
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        written: list[Path] = []
-        for name, plan in self.final.items():
-            for i, (traj, start) in enumerate(zip(plan.trajectories, plan.start_times)):
-                if isinstance(traj, StandStill):
-                    continue
-                suffix = "" if len(plan.trajectories) == 1 else f"_move{i + 1}"
-                written.append(traj.to_csv(out / f"{name}{suffix}.csv"))
-                sidecar = out / f"{name}{suffix}.csv.json"
-                meta = __import__("json").loads(sidecar.read_text())
-                meta["start_time_s"] = start
-                meta["note"] = (
-                    "t is the time within the move; the move starts at start_time_s on the workcell clock"
-                )
-                write_json(sidecar, meta)
-        decision = out / "decision.json"
-        tmp = decision.with_name("decision.json.tmp")
-        write_json(tmp, self.summary())
-        tmp.replace(decision)
-        written.append(decision)
-        if plots:
-            written += self.map_figures(out)
-        return written
+        trajectory, ``decision.json``, and, when ``plots``, the collision maps
+        before and after (PNG and SVG) of every pair and the schedule's Gantt
+        chart. Files are written to a temporary name first, so a failure leaves
+        no half-written file."""
+        from armduet.resolution import files
+
+        return files.write(self, Path(out_dir), plots)
 
     def maps(self) -> dict[str, Any]:
         """The collision map of the keeping robot's timed trajectory against
         the yielding robot's path, with the yielder's traveled-length curve,
-        before and after (``None`` for a one-robot scenario with windows)."""
+        before and after (``{}`` for a one-robot scenario with windows)."""
+        from armduet.resolution import files
+
         d = self.decision or (self.attempts[0] if self.attempts else None)
         if d is None or d.keeping is None:
             return {}
-        out = {}
-        for label, plans in (("before", self.original), ("after", self.final)):
-            keep, move = plans[d.keeping], plans[d.yielding]
-            out[label] = {
-                "map": collision_map(keep, move),
-                "curve": curve_on_grid(keep, move),
-                "start": keep.start,
-                "period": keep.period,
-            }
-        return out
+        return files.pair_maps(self, d.keeping, d.yielding)
+
+    def pairs(self) -> list[tuple[str, str]]:
+        """Every pair of robots as (earlier, later) in the kept (else the first) order."""
+        names = (
+            self.order.robots
+            if self.order
+            else (self.orders[0].robots if self.orders else list(self.original))
+        )
+        return [(a, b) for i, a in enumerate(names) for b in names[i + 1 :]]
 
     def map_figures(self, out: Path) -> list[Path]:
-        from armduet import plots
+        from armduet.resolution import files
 
-        paths: list[Path] = []
-        for label, m in self.maps().items():
-            title = (
-                f"Collision map {label} resolution ({self.decision.yielding if self.decision else ''} yields)"
-            )
-            paths += plots.collision_map_figure(
-                m["map"],
-                m["period"],
-                out,
-                curve=m["curve"],
-                name=f"map_{label}",
-                title=title,
-                start=m["start"],
-            )
-        return paths
+        return files.map_figures(self, out)
 
 
-def _moving(plans: dict[str, TimedPlan]) -> list[str]:
-    return [n for n, p in plans.items() if any(not isinstance(t, StandStill) for t in p.trajectories)]
-
-
-def _order(cell: Workcell, names: list[str]) -> list[str]:
-    """Which robots to try as the yielding one, in order."""
-    mode = cell.resolve.yield_mode
-    if mode == "auto":
-        return names
-    if mode != "priority":
-        return [mode] + [n for n in names if n != mode]
-    # The lower priority yields; on a tie the later-listed robot does.
-    ranked = sorted(names, key=lambda n: (cell.robot(n).priority, -names.index(n)))
-    return ranked
-
-
-def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping: str | None) -> Attempt:
-    robot = cell.robot(yielding)
-    plan = plans[yielding]
-    if len(plan.trajectories) != 1 or isinstance(plan.trajectories[0], StandStill):
-        what = (
-            "it stands still"
-            if all(isinstance(t, StandStill) for t in plan.trajectories)
-            else f"it has {len(plan.trajectories)} moves"
-        )
-        reason = (
-            f"robot {yielding!r} cannot yield: conflict resolution changes a robot with one move (connected "
-            f"segments allowed), and {what}"
-        )
-        return Attempt(yielding, keeping, 0, True, None, None, [], None, reason, None)
-    traj: Trajectory = plan.trajectories[0]
-    settings = cell.resolve
-    kwargs: dict[str, Any] = dict(
-        base_position=robot.base_position,
-        base_rotation=robot.base_rotation,
-        start_time=plan.start,
-        radius=robot.sphere_radius,
-        clearance=settings.clearance,
-        may_retime=robot.may_retime,
-        may_change_path=robot.may_change_path,
-        max_start_delay=robot.max_start_delay,
-        deadline=robot.deadline,
-        max_segments=settings.max_segments,
-        bisections=settings.bisections,
-        detour_allowance=settings.detour_allowance,
+def _attempt_line(a: Attempt, several: bool) -> str:
+    alt = a.alternatives[a.chosen] if a.chosen is not None else None
+    who = f"{a.yielding}" + (f" move {a.move + 1}" if several else "")
+    if alt is None:
+        return f"case {a.case}: {who} finds no plan: {a.reason}"
+    extra = []
+    if alt.start_delay:
+        extra.append(f"start delay {alt.start_delay:.2f} s")
+    if alt.wait:
+        extra.append(f"wait {alt.wait:.2f} s at {alt.wait_length * 100:.1f} cm")
+    if alt.deviation:
+        extra.append(f"path deviation {alt.deviation * 100:.1f} cm")
+    tail = f"; makespan {a.makespan:.2f} s" if a.plans else ""
+    return (
+        f"case {a.case}: {who} yields by {alt.strategy}"
+        + (f" ({', '.join(extra)})" if extra else "")
+        + f"; arrives {alt.arrival:.2f} s{tail}"
     )
-    if keeping is None:
-        kwargs["windows"] = settings.windows
-    else:
-        other = plans[keeping]
-        acc = [t.vdot for t in other.trajectories]
-        kwargs.update(
-            obstacle_centres=other.centres(),
-            obstacle_period=other.period,
-            obstacle_start=other.start,
-            obstacle_path=other.path_vertices(),
-            obstacle_radius=cell.robot(keeping).sphere_radius,
-            obstacle_deviation=_chord_deviation(other.period, np.vstack(acc)),
-        )
-    raw = _core.resolve_conflict(robot.model, traj.native, **kwargs)
-    alternatives = []
-    for c in raw["candidates"]:
-        native = c.pop("trajectory", None)
-        wrapped = None
-        if native is not None:
-            wrapped = Trajectory(
-                native,
-                np.asarray(native.waypoints),
-                traj.limits,
-                traj.orientation,
-                traj.payload,
-                traj.robot_name,
-                traj.method,
-                traj.relaxation,
-            )
-        alternatives.append(
-            Alternative(
-                trajectory=wrapped, **{k: c.get(k) for k in c if k in Alternative.__dataclass_fields__}
-            )
-        )
-    attempt = Attempt(
-        yielding,
-        keeping,
-        raw["case"],
-        raw["conflict"],
-        raw["window"],
-        raw["window_delay"],
-        alternatives,
-        raw["chosen"],
-        raw["reason"],
-        raw["geometry"],
-    )
-    if attempt.solved:
-        alt = alternatives[attempt.chosen]
-        new = dict(plans)
-        # The path may have changed: the map after resolution is drawn on the new one.
-        new[yielding] = TimedPlan(
-            robot,
-            [alt.trajectory],
-            [alt.start_time],
-            cell.period,
-            path_override=np.asarray(alt.trajectory.native.waypoints)[:, :3],
-        )
-        attempt.plans = new
-    return attempt
-
-
-def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> dict[str, Any]:
-    """The independent check of final plans: every trajectory verified, and
-    each pair of robots clear by the swept check."""
-    out: dict[str, Any] = {"verified": {}, "pairs": []}
-    for name, plan in plans.items():
-        out["verified"][name] = all(
-            isinstance(t, StandStill) or t.summary()["verification"]["passed"] for t in plan.trajectories
-        )
-    names = list(plans)
-    for i, a in enumerate(names):
-        for b in names[i + 1 :]:
-            det = detect(plans[a], plans[b])
-            sw = det["swept"]
-            out["pairs"].append(
-                {
-                    "robots": [a, b],
-                    "collides_at_instants": bool(det["collides"]),
-                    "min_margin_at_instants_m": det["min_margin"],
-                    "swept_collides": bool(sw["collides"]),
-                    "swept_min_margin_m": sw["min_margin"],
-                    "swept_min_distance_m": sw["min_distance"],
-                    "swept_min_distance_time_s": sw["min_distance_time"],
-                    "chord_deviation_m": det["chord_deviation_m"],
-                }
-            )
-    out["windows_only"] = windows_mode
-    out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"])
-    out["passed"] = out["collision_free"] and all(out["verified"].values())
-    return out
-
-
-def _windows_clear(plan: TimedPlan, windows: list[tuple[float, float, float, float]]) -> bool:
-    """Step TS4 checked here, independently of the core: at every servo
-    instant on the plan's grid from the earliest window start to the latest
-    window end, the robot's (time, traveled length) lies in no closed window;
-    before its start it rests at length 0, after its end at its last length."""
-    lengths = plan.traveled_length()
-    t0 = min(min(w[0] for w in windows), plan.start)
-    t1 = max(max(w[1] for w in windows), plan.end)
-    k = np.arange(np.floor((t0 - plan.start) / plan.period) - 1, np.ceil((t1 - plan.start) / plan.period) + 2)
-    t = plan.start + k * plan.period
-    s = lengths[np.clip(k, 0, len(lengths) - 1).astype(int)]
-    return not any(np.any((t >= a) & (t <= b) & (s >= lo) & (s <= hi)) for a, b, lo, hi in windows)
-
-
-def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None) -> Resolution:
-    """Plans every robot (unless ``plans`` are given), and resolves the
-    conflict between the two moving robots (or, in a one-robot scenario, of
-    the robot with the workcell's assumed collision windows).
-
-    Who yields follows ``cell.resolve.yield_mode``: by priority (the lower
-    yields; if it may change neither its timing nor its path, case 4, the
-    other yields), ``"auto"`` (both tried, the smaller makespan kept), or a
-    robot's name. Returns a :class:`Resolution` whether or not a solution
-    exists; :meth:`Resolution.require` raises when it does not."""
-    plans = dict(plans) if plans is not None else cell.plan_all()
-    moving = _moving(plans)
-    windows_mode = bool(cell.resolve.windows)
-    if windows_mode:
-        if len(moving) != 1:
-            raise ScenarioError(
-                f"{cell.name}: [resolve].windows is for a scenario with one moving robot; it has {len(moving)}"
-            )
-        order: list[tuple[str, str | None]] = [(moving[0], None)]
-    else:
-        if len(moving) > 2 or len(plans) > 2:
-            raise ScenarioError(
-                f"{cell.name}: conflict resolution handles two robots; the workcell has {len(plans)}"
-            )
-        if len(plans) < 2:
-            raise ScenarioError(
-                f"{cell.name}: conflict resolution needs two robots (or [resolve].windows for one)"
-            )
-        names = list(plans)
-        order = [
-            (n, next(m for m in names if m != n)) for n in _order(cell, [n for n in names if n in moving])
-        ]
-    attempts: list[Attempt] = []
-    for yielding, keeping in order:
-        attempt = _attempt(cell, plans, yielding, keeping)
-        attempts.append(attempt)
-        if not attempt.conflict:
-            break
-        if attempt.solved and cell.resolve.yield_mode != "auto":
-            break
-    solved = [i for i, a in enumerate(attempts) if a.solved]
-    kept = min(solved, key=lambda i: attempts[i].makespan) if solved else None
-    final = attempts[kept].plans if kept is not None else plans
-    check = _check(cell, final, windows_mode)
-    if windows_mode:
-        clear = _windows_clear(final[moving[0]], cell.resolve.windows)
-        check["windows_clear"] = clear
-        check["passed"] = check["passed"] and clear
-    return Resolution(cell, plans, attempts, kept, check)
-
-
-def curve_against_windows(plan: TimedPlan) -> NDArray[np.float64]:
-    """(t, traveled length) rows of a one-robot plan, for drawing it over assumed windows."""
-    t = plan.start + np.arange(len(plan.traveled_length())) * plan.period
-    return np.column_stack([t, plan.traveled_length()])
-
-
-__all__ = ["Alternative", "Attempt", "ConflictError", "Resolution", "resolve", "curve_against_windows"]

@@ -1,0 +1,58 @@
+"""The independent final check of resolved plans, in Python: every
+trajectory by the planner's verifier, every pair of robots by the swept
+sphere check between servo instants (recomputed here from the plans, not
+taken from the resolver), and assumed windows by step TS4 at every instant.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from armduet.workcell import StandStill, TimedPlan, Workcell, detect
+
+
+def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> dict[str, Any]:
+    """The independent check of final plans: every trajectory verified, and
+    each pair of robots clear by the swept check."""
+    out: dict[str, Any] = {"verified": {}, "pairs": []}
+    for name, plan in plans.items():
+        out["verified"][name] = all(
+            isinstance(t, StandStill) or t.summary()["verification"]["passed"] for t in plan.trajectories
+        )
+    names = list(plans)
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            det = detect(plans[a], plans[b])
+            sw = det["swept"]
+            out["pairs"].append(
+                {
+                    "robots": [a, b],
+                    "collides_at_instants": bool(det["collides"]),
+                    "min_margin_at_instants_m": det["min_margin"],
+                    "swept_collides": bool(sw["collides"]),
+                    "swept_min_margin_m": sw["min_margin"],
+                    "swept_min_distance_m": sw["min_distance"],
+                    "swept_min_distance_time_s": sw["min_distance_time"],
+                    "chord_deviation_m": det["chord_deviation_m"],
+                }
+            )
+    out["windows_only"] = windows_mode
+    out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"])
+    out["passed"] = out["collision_free"] and all(out["verified"].values())
+    return out
+
+
+def _windows_clear(plan: TimedPlan, windows: list[tuple[float, float, float, float]]) -> bool:
+    """Step TS4 checked here, independently of the core: at every servo
+    instant on the plan's grid from the earliest window start to the latest
+    window end, the robot's (time, traveled length) lies in no closed window;
+    before its start it rests at length 0, after its end at its last length."""
+    lengths = plan.traveled_length()
+    t0 = min(min(w[0] for w in windows), plan.start)
+    t1 = max(max(w[1] for w in windows), plan.end)
+    k = np.arange(np.floor((t0 - plan.start) / plan.period) - 1, np.ceil((t1 - plan.start) / plan.period) + 2)
+    t = plan.start + k * plan.period
+    s = lengths[np.clip(k, 0, len(lengths) - 1).astype(int)]
+    return not any(np.any((t >= a) & (t <= b) & (s >= lo) & (s <= hi)) for a, b, lo, hi in windows)
