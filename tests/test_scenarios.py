@@ -1,6 +1,6 @@
 """Every scenario shipped in scenarios/ runs and verifies: each robot's plan
 passes the verifier, and where the scenario has a conflict to resolve (two
-robots, or assumed collision windows) the resolution is solved and its
+robots or more, or assumed collision windows) the resolution is solved and its
 final check passes."""
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ def test_the_chapter_6_and_two_robot_scenarios_are_all_there() -> None:
         "case4_other_yields",
         "stationary_robot",
         "two_pumas_table",
+        "three_pumas_table",
     }
     assert expected <= set(NAMES)
 
@@ -40,7 +41,7 @@ def test_scenario_runs_and_verifies(name: str, resolved_scenario) -> None:
     moving = [
         n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
     ]
-    if cell.resolve.windows or (len(plans) == 2 and moving):
+    if cell.resolve.windows or (len(plans) >= 2 and moving):
         res = resolved_scenario(name)[2]
         assert res.solved, res.reason
         assert res.check["passed"], res.check

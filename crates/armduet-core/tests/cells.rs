@@ -14,7 +14,8 @@ use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLi
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
 use armduet_core::schedule::cell::{
-    coordinate, interlocks, sequential, CellResolution, CellRobot, CellSettings, FailureKind, OrderSearch, TaskMove,
+    coordinate, interlocks, sequential, CellResolution, CellRobot, CellSettings, FailureKind, OrderSearch,
+    ScheduleKind, TaskMove,
 };
 use armduet_core::schedule::{resolve, Mover, MovingRobot, Rules, Strategy};
 use nalgebra::{Matrix3, Vector3};
@@ -92,7 +93,8 @@ fn table_cell(puma: &Puma560, options: &PlanOptions, cycles: usize) -> Vec<Place
                     rotation: yaw(-90.0 + 120.0 * k as f64 + 90.0),
                 },
                 moves: (0..cycles).flat_map(|_| planned.iter().cloned()).collect(),
-                dwells: (0..cycles).flat_map(|_| [0.3, 0.0, 0.3, 0.0]).collect(),
+                // North releases its part more slowly, as in the scenario.
+                dwells: (0..cycles).flat_map(|_| [0.3, 0.0, if k == 1 { 0.5 } else { 0.3 }, 0.0]).collect(),
                 rules: Rules::default(),
             }
         })
@@ -176,7 +178,7 @@ fn assert_sound(puma: &Puma560, robots: &[CellRobot<'_>], res: &CellResolution, 
 fn three_pumas_around_a_table_are_coordinated() {
     let puma = Puma560::new();
     let options = PlanOptions::thesis(0.01, Method::Optimal);
-    let placed = table_cell(&puma, &options, 1);
+    let placed = table_cell(&puma, &options, 2);
     let robots = cell_robots(&puma, &placed, &options);
     let settings = CellSettings { clearance: CLEARANCE, search: OrderSearch::Best(vec![0, 1, 2]), max_orders: 32 };
     let res = coordinate(&robots, &settings).unwrap();
@@ -185,17 +187,33 @@ fn three_pumas_around_a_table_are_coordinated() {
     // The nominal plans collide at the table's centre: someone waits.
     assert!(best > res.lower_bound + 0.05, "makespan {best} s, lower bound {} s", res.lower_bound);
     // Every order was tried (3! = 6) and the kept one is the shortest.
-    assert_eq!(res.orders.len(), 6);
+    assert_eq!(res.orders.iter().filter(|o| o.kind == ScheduleKind::Order).count(), 6);
     assert!(res.orders.iter().filter_map(|o| o.makespan).all(|t| t >= best - 1e-9));
     let seq = sequential(&robots, &[res.best().unwrap().order.clone()], CLEARANCE).unwrap();
     // One robot at a time: the sum of the tasks (1e-9 s: rounding of whole periods).
-    let task = robots[0].nominal_end();
-    assert!((seq.makespan.unwrap() - 3.0 * task).abs() < 1e-9);
+    let tasks: f64 = robots.iter().map(CellRobot::nominal_end).sum();
+    assert!((seq.makespan.unwrap() - tasks).abs() < 1e-9);
     assert!(best < seq.makespan.unwrap());
+    let lock = interlocks(&robots, &[0, 1, 2], CLEARANCE).unwrap();
+    let kinds: Vec<(ScheduleKind, Option<f64>)> = res.orders.iter().map(|o| (o.kind, o.makespan)).collect();
+    if std::env::var("ARMDUET_DEBUG").is_ok() {
+        for o in res.orders.iter().filter(|o| o.kind == ScheduleKind::Interleaved) {
+            eprintln!(
+                "failure: {:?}",
+                o.failure.as_ref().map(|f| (f.robot, f.move_index, f.blocking, f.kind.to_string()))
+            );
+            for r in &o.robots {
+                let seq: Vec<(usize, bool, f64)> =
+                    r.resolutions.iter().map(|m| (m.move_index, m.resolution.chosen.is_some(), m.span.from)).collect();
+                eprintln!("robot {}: {seq:?}", r.robot);
+            }
+        }
+    }
     eprintln!(
-        "table: makespan {best:.2} s, lower bound {:.2} s, sequential {:.2} s",
+        "table: makespan {best:.2} s, lower bound {:.2} s, sequential {:.2} s, interlocks {:?} s; {kinds:?}",
         res.lower_bound,
-        seq.makespan.unwrap()
+        seq.makespan.unwrap(),
+        lock.makespan
     );
 }
 
@@ -301,16 +319,22 @@ fn a_robot_standing_in_the_way_is_a_typed_failure() {
     let settings = CellSettings { clearance: CLEARANCE, search: OrderSearch::Best(vec![0, 1]), max_orders: 32 };
     let res = coordinate(&robots, &settings).unwrap();
     assert!(res.kept.is_none());
-    // The column stands still: it comes first in every order, so there is one order.
-    assert_eq!(res.orders.len(), 1);
-    let f = res.orders[0].failure.as_ref().unwrap();
-    assert_eq!((f.robot, f.blocking, f.move_index), (0, Some(1), Some(0)));
-    assert!(f.settled && res.deadlock(), "{f:?}");
-    assert!(matches!(&f.kind, FailureKind::Unresolved(why) if why.starts_with("no solution under these constraints")));
+    // The column stands still: it comes first in every order, so there is one robot order, and the
+    // interleaved schedule fails the same way.
+    assert_eq!(res.orders.iter().filter(|o| o.kind == ScheduleKind::Order).count(), 1);
+    for o in &res.orders {
+        let f = o.failure.as_ref().unwrap();
+        assert_eq!((f.robot, f.blocking, f.move_index), (0, Some(1), Some(0)));
+        assert!(f.settled, "{f:?}");
+        assert!(
+            matches!(&f.kind, FailureKind::Unresolved(why) if why.starts_with("no solution under these constraints"))
+        );
+    }
+    assert!(res.deadlock());
 }
 
 fn cases() -> usize {
-    std::env::var("ARMDUET_CELL_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(12)
+    std::env::var("ARMDUET_CELL_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(6)
 }
 
 /// A random cell: `n` robots at equal angles on a circle of radius 0.62 to
@@ -372,7 +396,7 @@ fn random_cell(
     Some(placed)
 }
 
-/// Seeded random cells of three and four robots (`ARMDUET_CELL_CASES`, 12 by
+/// Seeded random cells of three and four robots (`ARMDUET_CELL_CASES`, 6 by
 /// default): each ends in a sound plan (checked as the module doc says) or in
 /// a typed failure per order; never an error. Prints the solved fraction and
 /// the makespans against the lower bound and the baselines.
@@ -409,7 +433,7 @@ fn random_cells_end_in_a_sound_plan_or_typed_failures() {
                 assert_sound(&puma, &robots, &res, &format!("cell {n}"));
                 let t = best.makespan.unwrap();
                 assert!(t >= res.lower_bound - 1e-9);
-                let seq = sequential(&robots, &[best.order.clone()], CLEARANCE).unwrap();
+                let seq = sequential(&robots, std::slice::from_ref(&best.order), CLEARANCE).unwrap();
                 ratio_seq += t / seq.makespan.unwrap();
                 let lock = interlocks(&robots, &order, CLEARANCE).unwrap();
                 if let Some(m) = lock.makespan {

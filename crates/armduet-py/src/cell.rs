@@ -293,11 +293,12 @@ fn cell_dict<'py>(
     let res = &found.cell;
     // Orders share the outcomes of their first robots: each outcome once, by
     // number; trajectories only for the kept order (or the first, if none).
-    let shown = res.kept.unwrap_or(0);
+    let shown: Vec<*const RobotOutcome> =
+        res.orders.get(res.kept.unwrap_or(0)).map_or_else(Vec::new, |o| o.robots.iter().map(Arc::as_ptr).collect());
     let mut index: HashMap<*const RobotOutcome, usize> = HashMap::new();
     let outcomes = PyList::empty(py);
     let orders = PyList::empty(py);
-    for (k, o) in res.orders.iter().enumerate() {
+    for o in &res.orders {
         let mut ids = Vec::new();
         for r in &o.robots {
             let key = Arc::as_ptr(r);
@@ -305,7 +306,7 @@ fn cell_dict<'py>(
                 Some(&id) => id,
                 None => {
                     let id = outcomes.len();
-                    outcomes.append(outcome_dict(py, r, names, options, k == shown)?)?;
+                    outcomes.append(outcome_dict(py, r, names, options, shown.contains(&key))?)?;
                     index.insert(key, id);
                     id
                 }
@@ -316,6 +317,14 @@ fn cell_dict<'py>(
         od.set_item("order", o.order.iter().map(|&i| names[i].clone()).collect::<Vec<_>>())?;
         od.set_item("outcomes", ids)?;
         od.set_item("makespan", o.makespan)?;
+        od.set_item(
+            "kind",
+            match o.kind {
+                cell::ScheduleKind::Order => "order",
+                cell::ScheduleKind::Refined => "refined",
+                cell::ScheduleKind::Interleaved => "interleaved",
+            },
+        )?;
         od.set_item("failure", o.failure.as_ref().map(|f| failure_dict(py, f, names)).transpose()?)?;
         orders.append(od)?;
     }

@@ -89,7 +89,7 @@ def gantt_figure(res: Any) -> Any:
         bbox_to_anchor=(1, 1),
     )
     ax.set_xlabel("time (s)")
-    order = " > ".join(res.order.robots) if res.order else ""
+    order = res.order.label if res.order else ""
     ax.set_title(f"Schedule (order {order}; the first keeps its plan)")
     ax.grid(axis="x", alpha=0.3)
     fig.tight_layout()
@@ -121,17 +121,16 @@ def add_cell(rep: Report, res: Any) -> None:
     base = {k: v for k, v in (res.baselines or {}).items() if v is not None}
     if o is not None:
         text = (
-            f"The robots in the order {' > '.join(o.robots)}: the first keeps its plan, each later one yields to "
-            f"all before it, move by move. Makespan {o.makespan:.2f} s (no order can finish before "
+            f"The robots in the order {o.label}: the first keeps its plan, each later one yields to "
+            f"all before it, move by move"
+            + (" (then, refined, each robot resolved again against all the others)" if o.refined else "")
+            + f". Makespan {o.makespan:.2f} s (no order can finish before "
             f"{res.lower_bound:.2f} s, every robot's own arrival)."
         )
     else:
         text = f"No order of the robots can be completed: {res.reason}"
     rep.add_section("Coordination of the cell", text)
-    rows = [
-        [" > ".join(x.robots), x.makespan, None if x.failure is None else x.failure.line()[:200]]
-        for x in res.orders
-    ]
+    rows = [[x.label, x.makespan, None if x.failure is None else x.failure.line()[:200]] for x in res.orders]
     rep.add_table("Orders tried", ["order", "makespan (s)", "why not"], rows, formats=[None, ".2f", None])
     if base:
         rows = [["ours", res.makespan, True, ""]] + [

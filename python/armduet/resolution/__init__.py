@@ -143,7 +143,7 @@ __all__ = [
     "Failure",
     "Order",
     "Resolution",
-    "resolve",
-    "curve_against_windows",
     "_check",
+    "curve_against_windows",
+    "resolve",
 ]

@@ -184,7 +184,16 @@ def orders(raw: dict[str, Any], plans: dict[str, TimedPlan]) -> list[Order]:
             for a in attempts:
                 a.plans = final
         out.append(
-            Order(list(o["order"]), attempts, o["makespan"], _failure(o["failure"]), final, waits, timelines)
+            Order(
+                list(o["order"]),
+                attempts,
+                o["makespan"],
+                _failure(o["failure"]),
+                final,
+                waits,
+                timelines,
+                o.get("kind", "order"),
+            )
         )
     return out
 

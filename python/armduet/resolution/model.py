@@ -171,14 +171,32 @@ class Order:
     #: Per robot, its moves as run: start, earliest, arrival, wait, strategy,
     #: deviation, wait_inside (s) and wait_inside_length (m) of each (s, m).
     timelines: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
+    #: How it was made: "order" (robot after robot, each against all before
+    #: it), "interleaved" (moves first come, first served, ties by the order)
+    #: or "refined" (the best schedule, each robot resolved again against all
+    #: the others).
+    kind: str = "order"
+
+    @property
+    def refined(self) -> bool:
+        return self.kind == "refined"
 
     @property
     def solved(self) -> bool:
         return self.makespan is not None
 
+    @property
+    def label(self) -> str:
+        """The order as text, e.g. "a > b > c", "a > b > c (refined)"."""
+        order = " > ".join(self.robots)
+        if self.kind == "interleaved":
+            return f"moves first come, first served (ties: {order})"
+        return order + (" (refined)" if self.kind == "refined" else "")
+
     def describe(self) -> dict[str, Any]:
         return {
             "order": self.robots,
+            "kind": self.kind,
             "solved": self.solved,
             "makespan_s": self.makespan,
             "failure": None if self.failure is None else self.failure.describe(),

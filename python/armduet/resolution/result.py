@@ -104,34 +104,51 @@ class Resolution:
         return {} if self.order is None else self.order.waits
 
     def account(self) -> str:
-        """A short account for a terminal: the decision, the alternatives that
-        worked, the order and the baselines, and the final check of each pair."""
+        """A short account for a terminal: the decision (for two robots with
+        one move each, the alternatives that worked; for a cell, the order and
+        each robot's waits and changed moves), the baselines, and the final
+        check of each pair."""
         lines = []
         d = self.decision
         first = self.attempts[0] if self.attempts else None
-        conflicting = [a for a in (self.order.attempts if self.order else []) if a.conflict]
+        o = self.order
+        conflicting = [a for a in (o.attempts if o else []) if a.conflict]
+        simple = len(self.original) <= 2 and all(self.move_count(n) <= 1 for n in self.original)
         if first is not None and not first.conflict and not conflicting:
             lines.append(
                 "no conflict: the planned trajectories are clear (swept check)"
                 if self.solved
                 else f"NO SOLUTION under the constraints: {self.reason}"
             )
-        elif d is None:
+        elif d is None or o is None:
             lines.append(f"NO SOLUTION under the constraints: {self.reason}")
-        else:
-            for a in conflicting:
-                lines.append(_attempt_line(a, self.move_count(a.yielding) > 1))
-            if len(conflicting) == 1:
-                ok = [a for a in d.alternatives[1:] if a.ok]
-                lines.append(
-                    "alternatives: "
-                    + ", ".join(
-                        f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}"
-                        for a in ok
-                    )
+        elif simple:
+            lines.append(_attempt_line(d, False))
+            ok = [a for a in d.alternatives[1:] if a.ok]
+            lines.append(
+                "alternatives: "
+                + ", ".join(
+                    f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}" for a in ok
                 )
-        if self.order is not None and len(self.original) > 2:
-            lines.append(f"order: {' > '.join(self.order.robots)}; makespan {self.order.makespan:.2f} s")
+            )
+        else:
+            lines.append(
+                f"order: {o.label}; makespan {o.makespan:.2f} s (no order can finish before {self.lower_bound:.2f} s)"
+            )
+            for name in o.robots:
+                parts = []
+                for i, m in enumerate(o.timelines.get(name, [])):
+                    bits = []
+                    if m["wait"] > 1e-9:
+                        bits.append(f"waits {m['wait']:.2f} s")
+                    if m["strategy"] != "original":
+                        bits.append(m["strategy"])
+                    if m.get("wait_inside"):
+                        bits.append(f"waits {m['wait_inside']:.2f} s on the way")
+                    if bits:
+                        parts.append(f"move {i + 1} {', '.join(bits)}")
+                end = self.final[name].end
+                lines.append(f"  {name}: {'; '.join(parts) or 'its plan as it was'}; done at {end:.2f} s")
         for name, b in self.baselines.items():
             if b is not None:
                 span = "-" if b["makespan"] is None else f"{b['makespan']:.2f} s"

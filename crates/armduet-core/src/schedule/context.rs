@@ -170,7 +170,7 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
         if original.is_empty() {
             return Err(Error::InvalidParameter { name: "original".into(), detail: "has no set points".into() });
         }
-        if span.from.is_nan() || span.from > mover.start_time || !(span.hold >= 0.0) {
+        if span.from.is_nan() || span.from > mover.start_time || span.hold.is_nan() || span.hold < 0.0 {
             return Err(Error::InvalidParameter {
                 name: "span".into(),
                 detail: format!(

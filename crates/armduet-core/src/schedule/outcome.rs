@@ -39,6 +39,8 @@ impl Alternative {
 }
 
 /// A plan, or why there is none.
+// Most alternatives are planned: boxing the plan would only add an allocation each.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Outcome {
     /// Planned, verified and judged (it may still break a rule: see

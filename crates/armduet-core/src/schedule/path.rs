@@ -166,7 +166,8 @@ pub fn detour_geometry(
     let mut c2 = a2 + u * s;
     let lambda_bar = ((c2 - a2).dot(&w) / w.dot(&w)).clamp(0.0, 1.0);
     let c2_bar = a2 + w * lambda_bar;
-    if !((c2 - c2_bar).norm() > 0.0) {
+    let off = (c2 - c2_bar).norm();
+    if off.is_nan() || off <= 0.0 {
         return Err(no_c2("C2 lies on A2B2"));
     }
     // The tangent construction is exact for lines in one plane; for skew

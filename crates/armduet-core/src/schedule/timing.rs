@@ -135,6 +135,9 @@ pub(crate) fn family<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, conflict: &Confl
     Ok(out)
 }
 
+/// Corners of a path: position (m) and Euler angles (rad), base frame.
+pub(crate) type Waypoints = Vec<(Vector3<f64>, Vector3<f64>)>;
+
 /// The last rest set point at the corner that starts segment `segment` (>= 1).
 fn corner_rest(traj: &Trajectory, segment: usize) -> Option<usize> {
     (1..traj.len()).rev().find(|&k| traj.segment[k] == segment && traj.phase[k] == Phase::Dwell)
@@ -144,7 +147,7 @@ fn corner_rest(traj: &Trajectory, segment: usize) -> Option<usize> {
 /// collinear corners at the traveled lengths `at` (m, increasing, inside the
 /// path), and the waypoint index of each cut (the segment that starts there);
 /// a cut on an existing corner reuses it.
-pub(crate) fn split_at(lines: &[StraightLine], at: &[f64]) -> (Vec<(Vector3<f64>, Vector3<f64>)>, Vec<usize>) {
+pub(crate) fn split_at(lines: &[StraightLine], at: &[f64]) -> (Waypoints, Vec<usize>) {
     let mut out = vec![(lines[0].p0, lines[0].euler0)];
     let mut cut_index = Vec::with_capacity(at.len());
     let mut offset = 0.0;
@@ -173,7 +176,7 @@ pub(crate) fn split_at(lines: &[StraightLine], at: &[f64]) -> (Vec<(Vector3<f64>
 }
 
 /// The corners (position, Euler angles; base frame) of `lines`.
-pub(crate) fn waypoints_of(lines: &[StraightLine]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+pub(crate) fn waypoints_of(lines: &[StraightLine]) -> Waypoints {
     split_at(lines, &[]).0
 }
 

@@ -16,6 +16,7 @@
 //! ([`baseline`]): one robot at a time, and interference zones with interlocks.
 
 pub mod baseline;
+pub mod interleave;
 pub mod order;
 pub mod task;
 pub mod timeline;
@@ -27,6 +28,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 pub use baseline::{interlocks, sequential, Baseline, BaselineFailure};
+pub use interleave::interleave;
 pub use order::{coordinate, EXHAUSTIVE_UP_TO};
 pub use timeline::{TimedMove, Timeline};
 
@@ -235,6 +237,19 @@ pub struct OrderOutcome {
     pub makespan: Option<f64>,
     /// The first failure, otherwise.
     pub failure: Option<Failure>,
+    /// How the schedule was made.
+    pub kind: ScheduleKind,
+}
+
+/// How an [`OrderOutcome`] was made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScheduleKind {
+    /// Robot after robot in the order, each against all before it.
+    Order,
+    /// The best schedule found, each robot resolved again against all the others ([`order`]).
+    Refined,
+    /// Moves interleaved first come first served, ties by the order ([`interleave`]).
+    Interleaved,
 }
 
 impl OrderOutcome {

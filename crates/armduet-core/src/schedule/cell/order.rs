@@ -10,13 +10,21 @@
 //! still come first in every order (they cannot yield). Orders that share
 //! their first robots share those robots' resolutions, and an order that
 //! reaches the lower bound (every robot's nominal arrival) ends the search.
+//!
+//! When searching, the moves of all robots interleaved first come first
+//! served ([`super::interleave`]) are tried too, and the best schedule is
+//! then refined ([`REFINE_ROUNDS`]). With a given order, the interleaved
+//! schedule is the last resort when no robot order can be completed.
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use super::interleave::interleave;
 use super::task::{period_of, resolve_task};
 use super::timeline::Timeline;
-use super::{CellResolution, CellRobot, CellSettings, OrderOutcome, OrderSearch, PairMargin, RobotOutcome};
+use super::{
+    CellResolution, CellRobot, CellSettings, OrderOutcome, OrderSearch, PairMargin, RobotOutcome, ScheduleKind,
+};
 use crate::collide::detect_swept;
 use crate::error::{Error, Result};
 use crate::schedule::PlanCache;
@@ -111,7 +119,7 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
             }
             let t = search.evaluate(&full(&seed))?;
             if done(&search) {
-                return Ok(search.finish(lower_bound, first_only));
+                break;
             }
             if best.as_ref().is_none_or(|b| t < b.0) {
                 best = Some((t, seed));
@@ -146,8 +154,23 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
             }
         }
     }
+    let at_bound = search.orders.iter().any(|o| o.makespan.is_some_and(|t| t <= lower_bound + 1e-9));
+    let solved = search.orders.iter().any(|o| o.makespan.is_some());
+    if !at_bound && (!first_only || !solved) {
+        // Moves interleaved, first come first served: beside the robot orders
+        // when searching, after them when none could be completed.
+        let priority: Vec<usize> = standing.iter().chain(&moving).copied().collect();
+        let shared = interleave(robots, &priority, settings.clearance, &search.caches)?;
+        search.orders.push(shared);
+        if !first_only {
+            search.refine(lower_bound, REFINE_ROUNDS)?;
+        }
+    }
     Ok(search.finish(lower_bound, first_only))
 }
+
+/// Rounds of [`Search::refine`] after the order search.
+pub const REFINE_ROUNDS: usize = 3;
 
 /// Permutations of 0..m in lexicographic order (the identity first).
 fn permutations(m: usize) -> Vec<Vec<usize>> {
@@ -201,8 +224,74 @@ impl Search<'_, '_> {
         let makespan = failure.is_none().then(|| {
             outcomes.iter().filter_map(|o| o.timeline.as_ref()).map(Timeline::end).fold(f64::NEG_INFINITY, f64::max)
         });
-        self.orders.push(OrderOutcome { order: order.to_vec(), robots: outcomes, makespan, failure });
+        self.orders.push(OrderOutcome {
+            order: order.to_vec(),
+            robots: outcomes,
+            makespan,
+            failure,
+            kind: ScheduleKind::Order,
+        });
         Ok(makespan.unwrap_or(f64::INFINITY))
+    }
+
+    /// From the best order found: every robot in turn resolved again against
+    /// all the others (not only those before it), the others as they are; a
+    /// new schedule is kept when the robot arrives earlier and the makespan
+    /// does not grow (so the sum of the arrivals falls, and the rounds end). Each kept schedule is clear of every robot,
+    /// so the result is as safe as an order's; it is recorded as one more
+    /// order outcome (the same order) when it shortens the makespan.
+    fn refine(&mut self, lower_bound: f64, rounds: usize) -> Result<()> {
+        let Some((k, mut best)) = self.orders.iter().enumerate().filter_map(|(i, o)| o.makespan.map(|t| (i, t))).fold(
+            None,
+            |b: Option<(usize, f64)>, (i, t)| if b.is_some_and(|b| b.1 <= t + 1e-9) { b } else { Some((i, t)) },
+        ) else {
+            return Ok(());
+        };
+        let order = self.orders[k].order.clone();
+        let start = best;
+        let mut outcomes = self.orders[k].robots.clone();
+        let end = |o: &RobotOutcome| o.timeline.as_ref().map_or(f64::NEG_INFINITY, Timeline::end);
+        for _ in 0..rounds {
+            let mut improved = false;
+            for pos in 0..outcomes.len() {
+                if best <= lower_bound + 1e-9 {
+                    break;
+                }
+                let r = outcomes[pos].robot;
+                if self.robots[r].moves.is_empty() {
+                    continue;
+                }
+                let others: Vec<(usize, &Timeline)> = outcomes
+                    .iter()
+                    .filter(|o| o.robot != r)
+                    .map(|o| (o.robot, o.timeline.as_ref().expect("a solved order")))
+                    .collect();
+                let again = resolve_task(self.robots, r, &others, self.clearance, &self.caches[r])?;
+                if again.failure.is_some() {
+                    continue;
+                }
+                let (old, new) = (end(&outcomes[pos]), end(&again));
+                let makespan = others.iter().map(|o| o.1.end()).fold(new, f64::max);
+                if makespan <= best + 1e-9 && new < old - 1e-9 {
+                    best = makespan;
+                    outcomes[pos] = Arc::new(again);
+                    improved = true;
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        if best < start - 1e-9 {
+            self.orders.push(OrderOutcome {
+                order,
+                robots: outcomes,
+                makespan: Some(best),
+                failure: None,
+                kind: ScheduleKind::Refined,
+            });
+        }
+        Ok(())
     }
 
     fn finish(self, lower_bound: f64, first_only: bool) -> CellResolution {

@@ -4,7 +4,9 @@
 //! ([`resolve_among`]). A move is judged from the robot's arrival at its
 //! start (the end of the previous move) until its dwell after the move is
 //! over; the next move is judged from there. When a move finds no plan
-//! because the robot cannot leave the previous move's end in time, that
+//! because the robot cannot leave the previous move's end in time, the moves
+//! before it (up to [`CHUNK_MOVES`] in all) go with it, unchanged, after the
+//! least wait before the first that keeps them all clear; failing that, the
 //! previous move is resolved again so that its end stays clear for good (a
 //! robot can then wait there as long as it needs), and the task goes on.
 

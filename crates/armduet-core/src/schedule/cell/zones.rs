@@ -3,8 +3,8 @@
 //! sweeps, grouped into zones (the connected overlap regions).
 //!
 //! A robot's step k (the chord between samples k and k+1 of its track) is in
-//! a zone when it comes within r_a + r_b + both chord deviations + the
-//! clearance of some step of another robot; two steps that come that close
+//! a zone when it comes within r_a + r_b, plus both chord deviations and the
+//! clearance, of some step of another robot; two steps that come that close
 //! are in one zone, and so are, through them, the steps of a third robot
 //! that come close to either (a table centre three robots reach is one zone
 //! for all three, as a cell engineer would draw it). Two robots that never
