@@ -117,9 +117,14 @@ def test_three_pumas_around_a_table(table) -> None:
 
 
 def test_plan_writes_the_order_pairs_waits_and_gantt(tmp_path: Path) -> None:
+    # One cycle of the built-in cell: the same files, half the moves.
+    path = tmp_path / "one_cycle.toml"
+    path.write_text(
+        scenario.scenario_path("three_pumas_table").read_text().replace("cycles = 2", "cycles = 1")
+    )
     out = tmp_path / "plan"
     proc = subprocess.run(
-        [sys.executable, "-m", "armduet.cli", "plan", "three_pumas_table", "--out", str(out)],
+        [sys.executable, "-m", "armduet.cli", "plan", str(path), "--out", str(out)],
         capture_output=True,
         text=True,
         check=False,
@@ -130,11 +135,13 @@ def test_plan_writes_the_order_pairs_waits_and_gantt(tmp_path: Path) -> None:
     assert sorted(data["order"]) == ["east", "north", "west"]
     assert len(data["pairs"]) == 3 and all(p["swept_min_margin_m"] >= 0 for p in data["pairs"])
     assert set(data["waits_s"]) == {"east", "north", "west"} and all(
-        len(w) == 8 for w in data["waits_s"].values()
+        len(w) == 4 for w in data["waits_s"].values()
     )
     assert data["baselines"]["sequential"]["makespan"] > data["makespan_after_s"]
-    for f in ("schedule.png", "schedule.svg", "west_move8.csv", "map_west_north_before.png"):
-        assert any(p.name == f for p in out.iterdir()), f
+    for f in ("schedule.png", "schedule.svg", "west_move4.csv"):
+        assert (out / f).exists(), f
+    # A map per pair, before and after.
+    assert len(list(out.glob("map_*_*_before.png"))) == 3 and len(list(out.glob("map_*_*_after.svg"))) == 3
     # Each move's CSV starts when decision.json says.
     side = json.loads((out / "east_move2.csv.json").read_text())
     assert side["start_time_s"] == pytest.approx(data["schedule"]["east"][1]["start"])
@@ -177,8 +184,8 @@ def test_simulate_runs_all_arms_with_per_pair_clearances(table) -> None:
 
 
 BROKEN = {
-    "cycles = 2": ("cycles = 0", "cycles: must be an integer from 1 to 100"),
-    "dwell = 0.3\n": ("dwell = 0.305\n", "dwell (s): must be a whole number of servo periods"),
+    "\ncycles = 2\n": ("\ncycles = 0\n", "cycles: must be an integer from 1 to 100"),
+    "\ndwell = 0.3\n": ("\ndwell = 0.305\n", "dwell (s): must be a whole number of servo periods"),
 }
 
 

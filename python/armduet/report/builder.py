@@ -287,9 +287,10 @@ class Report:
 
     def _scene_html(self) -> str:
         names = self._scene.robots if self._scene else []
-        colors = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1"]
+        # One colour per robot, up to the eight of a cell (as in viewer.js).
+        colors = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1", "#b7791f", "#00838f", "#b83280", "#4a5568"]
         legend = "".join(
-            f'<span style="color:{colors[i % 4]}">&#9679; {html.escape(r["name"])}</span>'
+            f'<span style="color:{colors[i % len(colors)]}">&#9679; {html.escape(r["name"])}</span>'
             for i, r in enumerate(names)
         )
         return (

@@ -32,8 +32,8 @@ def _pyplot() -> Any:
 def schedule_rows(res: Any) -> list[dict[str, Any]]:
     """Per robot of the kept order (in that order): its bars as
     (kind, start s, end s, label), kind one of "move", "changed" (a move on a
-    new timing or path), "wait" (before a move, beyond its dwell), "dwell",
-    "inside" (a wait inside a move, at l_s)."""
+    new timing or path: speed reduction, a detour), "wait" (before a move,
+    beyond its dwell), "dwell", "inside" (a wait inside a move, at l_s)."""
     o = res.order
     if o is None:
         return []
@@ -45,7 +45,8 @@ def schedule_rows(res: Any) -> list[dict[str, Any]]:
         for i, m in enumerate(moves):
             if m["wait"] > 1e-9:
                 bars.append(("wait", m["earliest"], m["start"], f"wait {m['wait']:.2f} s"))
-            kind = "move" if m["strategy"] == "original" else "changed"
+            # A delay shows as the wait before the move; "changed" is a new timing or path of the move itself.
+            kind = "move" if m["strategy"] in ("original", "delay_at_start") else "changed"
             bars.append((kind, m["start"], m["arrival"], f"move {i + 1}: {m['strategy']}"))
             if m.get("wait_inside"):
                 mid = m["start"] + 0.5 * (m["arrival"] - m["start"])
@@ -58,9 +59,9 @@ def schedule_rows(res: Any) -> list[dict[str, Any]]:
 
 
 def gantt_figure(res: Any) -> Any:
-    """The Gantt chart of the kept order's schedule: a row per robot (the
-    first keeps its plan), bars for moves (changed ones in violet), waits
-    (grey), dwells (orange); the makespan and the baselines' as lines."""
+    """The Gantt chart of the kept schedule: a row per robot, bars for moves
+    (changed ones in violet), waits (grey), dwells (orange); the makespan and
+    the baselines' as lines."""
     plt = _pyplot()
     rows = schedule_rows(res)
     fig, ax = plt.subplots(figsize=(9, 0.6 * len(rows) + 1.8))
@@ -89,8 +90,11 @@ def gantt_figure(res: Any) -> Any:
         bbox_to_anchor=(1, 1),
     )
     ax.set_xlabel("time (s)")
-    order = res.order.label if res.order else ""
-    ax.set_title(f"Schedule (order {order}; the first keeps its plan)")
+    o = res.order
+    if o is not None and o.kind == "interleaved":
+        ax.set_title(f"Schedule: {o.label}")
+    else:
+        ax.set_title(f"Schedule (order {o.label if o else ''}; the first keeps its plan)")
     ax.grid(axis="x", alpha=0.3)
     fig.tight_layout()
     return fig

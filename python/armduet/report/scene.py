@@ -78,7 +78,7 @@ def _plan_joints(plan: Any) -> NDArray[np.float64]:
     def per_move(i: int, traj: Any) -> Any:
         if hasattr(traj, "q"):
             return np.asarray(traj.q)
-        pose = robot.moves[i].start
+        pose = plan.moves[i].start
         flags = dict(zip(("arm", "elbow", "wrist"), robot.flags)) if robot.flags else {}
         sol = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)[0]
         return np.asarray(sol.q)[None, :]

@@ -599,7 +599,8 @@ def scenario_report(
         "time in the style of Figs. 6.1-6.6, and the traveled length against time (Fig. 6.7).",
     )
     for r in cell.robots:
-        for i, traj in enumerate(plans[r.name].trajectories):
+        # A repeated cycle runs the same plans: each distinct move once.
+        for i, traj in enumerate(plans[r.name].trajectories[: len(r.moves)]):
             if hasattr(traj, "q"):
                 add_trajectory(rep, traj, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
         bar.update(1, f"figures of {r.name}")
@@ -609,7 +610,7 @@ def scenario_report(
         "torque envelope of eq. (3.23). Torque bounds bind only where a robot's limits enable them.",
     )
     for r in cell.robots:
-        for i, traj in enumerate(plans[r.name].trajectories):
+        for i, traj in enumerate(plans[r.name].trajectories[: len(r.moves)]):
             if hasattr(traj, "q"):
                 add_torques(rep, traj, r.model, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
     bar.update(1, "torques")

@@ -19,7 +19,7 @@
   var speedSel = el("armduet-speed");
   var ticks = el("armduet-ticks");
   var status = el("armduet-status");
-  var COLORS = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1"];
+  var COLORS = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1", "#b7791f", "#00838f", "#b83280", "#4a5568"];
   var RED = "#e53e3e";
   var LINK_DIAMETER = 0.07;      // m, drawn thickness of the links (display only)
   var PEDESTAL_DIAMETER = 0.16;  // m
