@@ -110,14 +110,19 @@ def study(cells: int, seed: int) -> int:
     return 0
 
 
-def _speed_cell(rng: np.random.Generator, n: int, moves: int) -> armduet.workcell.Workcell:
+def _speed_cell(rng: np.random.Generator, n: int, moves: int) -> tuple[armduet.workcell.Workcell, dict]:
+    """A plannable random cell of ``n`` robots with exactly ``moves`` moves each, and its plans."""
     while True:
         # Eight robots on one circle need a larger table.
-        cell = cellgen.random_cell(rng, n, False, period=0.01, radius=0.68 if n <= 4 else 1.0)
-        for r in cell.robots:
-            r.moves = r.moves[:moves] if len(r.moves) >= moves else r.moves
-        if all(len(r.moves) == moves for r in cell.robots) and cellgen.apart(cell):
-            return cell
+        cell = cellgen.random_cell(
+            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 1.0, move_count=moves
+        )
+        if not cellgen.apart(cell):
+            continue
+        try:
+            return cell, cell.plan_all()
+        except armduet.Error:
+            continue
 
 
 def speed(repeats: int) -> int:
@@ -126,8 +131,7 @@ def speed(repeats: int) -> int:
     rng = np.random.default_rng(7)
     print(_header() + "; pinned to CPU 0")
     for n, limit in ((4, 1.0), (8, 10.0)):
-        cell = _speed_cell(rng, n, 4)
-        plans = cell.plan_all()
+        cell, plans = _speed_cell(rng, n, 4)
         times = []
         for _ in range(repeats):
             t0 = time.perf_counter()

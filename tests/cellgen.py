@@ -54,6 +54,7 @@ def random_cell(
     period: float = 0.02,
     name: str = "random cell",
     radius: float | None = None,
+    move_count: int | None = None,
 ) -> Workcell:
     """``n`` robots at equal angles on a circle of radius 0.62 to 0.72 m about
     the table's centre, each facing it, with 2 to 4 connected moves across the
@@ -62,13 +63,14 @@ def random_cell(
     centre, the first and last point on its side) and dwells of 0 to 0.3 s. Rules:
     ``delays_only`` (no speed reduction, no path change), else speed
     reduction allowed and, for one robot in three, path changes too; the
-    order is searched (``yield = "auto"``). ``radius`` (m) overrides the circle's."""
+    order is searched (``yield = "auto"``). ``radius`` (m) overrides the
+    circle's, ``move_count`` the number of moves of each robot."""
     radius = rng.uniform(0.62, 0.72) if radius is None else radius
     robots = []
     for k in range(n):
         phi = 360.0 * k / n - 90.0
         base = radius * np.array([math.cos(math.radians(phi)), math.sin(math.radians(phi)), 0.0])
-        count = int(rng.integers(2, 5))
+        count = int(rng.integers(2, 5)) if move_count is None else move_count
         # Across the table and back: the points alternate between the robot's
         # own side and beyond the table's centre, so that the moves cross the
         # middle, where all robots work; the task starts and ends on its own

@@ -53,3 +53,18 @@ def test_05_conflict_resolution(tmp_path: Path) -> None:
     assert out.stdout.count("-> PASSED") == 2
     assert "chosen: delay_at_start" in out.stdout and "chosen: path_modification" in out.stdout
     assert (tmp_path / "case1_delay" / "decision.json").exists()
+
+
+def test_06_robot_cell(tmp_path: Path) -> None:
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / "06_robot_cell.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert "-> PASSED" in text and text.count("final check") == 3
+    # Six orders of three robots, and the moves interleaved.
+    assert text.count(" > ") >= 6 and "first come, first served" in text
+    assert (tmp_path / "schedule.svg").exists() and (tmp_path / "decision.json").exists()

@@ -14,8 +14,9 @@ def add(sub: Any) -> None:
             "Plans every robot of SCENARIO.toml, then runs all robots at once on one MuJoCo world, each "
             "with its own controller called every servo period on measured q, qd. Each hand picks up "
             "--payload kg at --pick-time s, which no controller is told of. If the plans' wrist spheres "
-            "collide, the later robots are delayed until they do not. Writes tracking_<controller>.csv, "
-            "summary.json (errors, torque use, sphere clearances) and figures (errors, torques, estimates)."
+            "collide, the robots are coordinated first (as armduet plan does). Writes tracking_<controller>.csv, "
+            "summary.json (errors, torque use, sphere clearances, planned and executed for every pair) and "
+            "figures (errors, torques, estimates)."
         ),
     )
     sim.add_argument("scenario", help="scenario TOML file, or a built-in name (e.g. two_pumas_apart)")
@@ -59,7 +60,12 @@ def run(args: argparse.Namespace) -> int:
     files = control.write_outputs(sims, args.out, info, plots=not args.no_plots)
     if "resolution" in info:
         r = info["resolution"]
-        print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
+        if r.get("order") and len(r["order"]) > 2:
+            print(
+                f"robots coordinated first: order {' > '.join(r['order'])}, makespan {r['makespan_s']:.2f} s"
+            )
+        else:
+            print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
     print("\n".join(control.describe_runs(sims)))
     print(f"wrote {len(files)} files to {args.out}")
     return 0

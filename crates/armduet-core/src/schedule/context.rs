@@ -241,12 +241,9 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
     }
 
     /// The smallest number of periods of waiting — at the start (`rest_at`
-    /// None) or after set point `rest_at` — that makes the motion clear.
-    fn smallest_wait(
-        &self,
-        s: &Sampled,
-        rest_at: Option<usize>,
-    ) -> Result<std::result::Result<(usize, Assessment), Assessment>> {
+    /// None) or after set point `rest_at` — that makes the motion clear, with
+    /// its verdict; None and the verdict at the longest wait when none does.
+    fn smallest_wait(&self, s: &Sampled, rest_at: Option<usize>) -> Result<(Option<usize>, Assessment)> {
         let waited = |n: usize| match rest_at {
             None => (None, self.mover.start_time + n as f64 * self.period),
             Some(at) => (
@@ -265,11 +262,11 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
             let (shifted, start) = waited(n);
             let m = self.motion(shifted.as_ref().unwrap_or(s), start);
             if self.obstacles.is_clear(&m, &mut culprit)? {
-                return Ok(Ok((n, self.obstacles.assess(&m)?.0)));
+                return Ok((Some(n), self.obstacles.assess(&m)?.0));
             }
         }
         let (shifted, start) = waited(self.max_delay);
-        Ok(Err(self.obstacles.assess(&self.motion(shifted.as_ref().unwrap_or(s), start))?.0))
+        Ok((None, self.obstacles.assess(&self.motion(shifted.as_ref().unwrap_or(s), start))?.0))
     }
 
     /// A planned alternative with its waits, judged against the rules.
@@ -325,7 +322,7 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
                 if !a.clear {
                     return Ok(Outcome::Rejected(Rejection::StillCollides { margin: a.margin, at: a.first_contact }));
                 }
-                Ok((0, a))
+                (Some(0), a)
             }
             Wait::Start => self.smallest_wait(&s, None)?,
             Wait::CollisionStart => match rest_at {
@@ -334,12 +331,12 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
             },
         };
         Ok(match found {
-            Err(a) => Outcome::Rejected(Rejection::NoWait {
+            (None, a) => Outcome::Rejected(Rejection::NoWait {
                 longest: self.max_delay as f64 * self.period,
                 margin: a.margin,
                 at: a.first_contact,
             }),
-            Ok((n, a)) => {
+            (Some(n), a) => {
                 let (start_periods, rest) = match wait {
                     Wait::CollisionStart => (0, rest_at.map(|at| (at, n))),
                     Wait::Start => (n, None),
