@@ -6,6 +6,8 @@ input's shape. tests/test_stubs.py checks that these names match the
 runtime module exactly and runs mypy's stubtest on the signatures.
 """
 
+import os
+from collections.abc import Sequence
 from typing import Any, final
 
 import numpy as np
@@ -29,6 +31,7 @@ __all__ = [
     "Controller",
     "control_reference",
     "control_operation_counts",
+    "tune_baseline_gain",
     "CollisionMap",
     "detect_spheres",
     "detect_swept",
@@ -39,7 +42,17 @@ __all__ = [
     "stationary_detour",
     "via_count",
     "corner_angle",
-    "Puma560",
+    "Arm",
+    "arm_names",
+    "ModelError",
+    "InternalError",
+    "ArmGeometry",
+    "capsule_distance",
+    "capsule_sphere_distance",
+    "capsule_box_distance",
+    "capsule_half_space_distance",
+    "arm_distance",
+    "arm_obstacle_distance",
     "Payload",
     "IkSolution",
     "Trajectory",
@@ -86,6 +99,12 @@ class InfeasibleError(Error):
 class ConflictError(Error):
     """No collision-free construction or plan exists under the given constraints."""
 
+class ModelError(ParameterError):
+    """A robot description cannot be used; the message names the element."""
+
+class InternalError(Error):
+    """A bug in armduet (a Rust panic caught at the binding boundary)."""
+
 # ----------------------------------------------------------------------------- robot (robot.rs)
 
 @final
@@ -115,7 +134,10 @@ class IkSolution:
         """Joint vector (rad), shape (6,)."""
     @property
     def arm(self) -> int:
-        """ARM: +1 right arm, -1 left arm."""
+        """ARM: +1 right arm, -1 left arm (the shoulder flag)."""
+    @property
+    def shoulder(self) -> int:
+        """Shoulder: +1 front, -1 back (= arm)."""
     @property
     def elbow(self) -> int:
         """ELBOW: +1 above, -1 below."""
@@ -130,15 +152,85 @@ class IkSolution:
         """(ARM, ELBOW, WRIST)."""
 
 @final
-class Puma560:
-    """The thesis's PUMA 560 (Appendix A geometry, CAH94 inertias, AKB86 /
-    Corke 1996 torque envelope). SI units and radians."""
+class Arm:
+    """A six-axis arm: the thesis's PUMA 560, a built-in one, or one from a
+    URDF file, a data file, a DH table or OPW parameters. SI units and radians."""
 
-    def __new__(
-        cls, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81
-    ) -> Puma560: ...
+    @staticmethod
+    def puma560(*, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Arm:
+        """The thesis's PUMA 560 (Appendix A geometry, CAH94 inertias, AKB86 / Corke 1996 envelope)."""
+    @staticmethod
+    def builtin(
+        name: str, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81
+    ) -> Arm:
+        """A built-in arm by name (arm_names())."""
+    @staticmethod
+    def from_urdf(
+        path: str | os.PathLike[str],
+        *,
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        motor_inertia: bool = True,
+        gravity: float = 9.81,
+    ) -> Arm:
+        """An arm from a URDF file between base_link and tip_link (six revolute joints)."""
+    @staticmethod
+    def from_urdf_string(
+        text: str,
+        *,
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        source: str = "urdf",
+        motor_inertia: bool = True,
+        gravity: float = 9.81,
+    ) -> Arm:
+        """As from_urdf, from URDF text."""
+    @staticmethod
+    def from_file(path: str | os.PathLike[str], *, motor_inertia: bool = True, gravity: float = 9.81) -> Arm:
+        """An arm from a data file in the registry's TOML format."""
+    @staticmethod
+    def from_dh(
+        table: ArrayLike,
+        *,
+        modified: bool = False,
+        joint_ranges: ArrayLike | None = None,
+        masses: ArrayLike | None = None,
+        coms: ArrayLike | None = None,
+        inertias: ArrayLike | None = None,
+        armature: ArrayLike | None = None,
+        name: str = "DH arm",
+        gravity: float = 9.81,
+    ) -> Arm:
+        """An arm from a (6, 4) DH table (a, alpha, d, offset), standard or modified."""
+    @staticmethod
+    def from_opw(
+        a1: float,
+        a2: float,
+        b: float,
+        c1: float,
+        c2: float,
+        c3: float,
+        c4: float,
+        *,
+        offsets: Sequence[float] | None = None,
+        sign_corrections: Sequence[int] | None = None,
+        joint_ranges: ArrayLike | None = None,
+        masses: ArrayLike | None = None,
+        coms: ArrayLike | None = None,
+        inertias: ArrayLike | None = None,
+        armature: ArrayLike | None = None,
+        name: str = "OPW arm",
+        gravity: float = 9.81,
+    ) -> Arm:
+        """An arm from the seven OPW parameters (m), offsets (rad) and sign corrections."""
+    def with_numeric_ik(self) -> Arm:
+        """The same arm with its inverse kinematics by damped least squares."""
     def fk(self, q: ArrayLike, *, check_range: bool = True) -> _F:
         """Hand pose(s) in the base frame: (4, 4) or (N, 4, 4); q in rad."""
+    def link_frames(self, q: ArrayLike, *, check_range: bool = True) -> _F:
+        """Base frame and link frames 1..6: (7, 4, 4) or (N, 7, 4, 4)."""
+    def skeleton(self, q: ArrayLike, *, check_range: bool = False) -> _F:
+        """Points that draw the arm (m, base frame): (14, 3) or (N, 14, 3)."""
     def ik(
         self,
         pose: ArrayLike,
@@ -150,10 +242,10 @@ class Puma560:
         ignore_ranges: bool = False,
     ) -> list[IkSolution]:
         """Every in-range solution of one (4, 4) pose (m), filtered by flags, nearest-first to ``nearest`` (rad)."""
-    def ik_branches(self, pose: ArrayLike) -> tuple[_F, NDArray[np.int8]]:
-        """All eight branches of (4, 4) or (N, 4, 4) poses: q (8, 6) or (N, 8, 6) rad, flags (8, 3)."""
+    def ik_branches(self, pose: ArrayLike) -> tuple[_F, NDArray[np.int8], NDArray[np.bool_]]:
+        """Every branch of (4, 4) or (N, 4, 4) poses: q (8, 6) or (N, 8, 6) rad, flags (8, 3), found (8,) or (N, 8)."""
     def configuration(self, q: ArrayLike) -> tuple[int, int, int]:
-        """Flags (ARM, ELBOW, WRIST) of a joint vector (6,) rad."""
+        """Flags (arm/shoulder, elbow, wrist) of a joint vector (6,) rad."""
     def jacobian(self, q: ArrayLike, *, check_range: bool = True) -> _F:
         """Geometric Jacobian (v; Omega) at the hand origin, base frame, eq. (2.6): (6, 6) or (N, 6, 6)."""
     def jdot_qdot(self, q: ArrayLike, qd: ArrayLike, *, check_range: bool = True) -> _F:
@@ -190,9 +282,16 @@ class Puma560:
         """(tau_min, tau_max) (N m) at (q, qd), eq. (3.23)."""
     def set_torque_envelope(self, peak: ArrayLike, stall: ArrayLike, no_load_speed: ArrayLike) -> None:
         """Replaces the envelope: peak tau_I, stall tau_0 (N m), no-load speed (rad/s), each (6,)."""
+    def describe(self) -> dict[str, Any]:
+        """Sources, notes, names, links without inertial, estimates, collision capsules."""
+    def to_urdf(self, name: str | None = None) -> str:
+        """The arm as URDF text (canonical frames)."""
     @property
     def torque_envelope(self) -> dict[str, _F]:
         """peak, stall (N m) and no_load_speed (rad/s), each (6,)."""
+    @property
+    def smoothness_limits(self) -> dict[str, _F] | None:
+        """velocity, acceleration, jerk bounds (rad/s, rad/s^2, rad/s^3) of the arm's data, or None."""
     @property
     def dh(self) -> _F:
         """Standard DH table (6, 4): a (m), alpha (rad), d (m), offset (rad)."""
@@ -200,14 +299,32 @@ class Puma560:
     def joint_limits(self) -> _F:
         """Joint ranges (rad), (6, 2): [min, max]."""
     @property
+    def joint_origins(self) -> _F:
+        """Joint frames X_i in the previous body frame, (6, 4, 4)."""
+    @property
+    def joint_offsets(self) -> _F:
+        """Constant joint offsets (rad), (6,)."""
+    @property
+    def tip_frame(self) -> _F:
+        """The hand frame in body frame 6, (4, 4)."""
+    @property
+    def link_in_body(self) -> _F:
+        """Link frame i in body frame i, (6, 4, 4)."""
+    @property
     def link_masses(self) -> _F:
         """Link masses (kg), (6,)."""
     @property
     def link_coms(self) -> _F:
-        """Link centres of mass in their DH frames (m), (6, 3)."""
+        """Link centres of mass in their link frames (m), (6, 3)."""
     @property
     def link_inertias(self) -> _F:
-        """Link inertias about their centres of mass (kg m^2), (6, 3, 3)."""
+        """Link inertias about their centres of mass, link-frame axes (kg m^2), (6, 3, 3)."""
+    @property
+    def body_coms(self) -> _F:
+        """Link centres of mass in their body frames (m), (6, 3)."""
+    @property
+    def body_inertias(self) -> _F:
+        """Link inertias about their centres of mass, body-frame axes (kg m^2), (6, 3, 3)."""
     @property
     def motor_inertias(self) -> _F:
         """Rotor inertias, motor side (kg m^2), (6,)."""
@@ -232,6 +349,15 @@ class Puma560:
     @property
     def name(self) -> str:
         """The arm's name."""
+    @property
+    def key(self) -> str:
+        """The registry name or file stem."""
+    @property
+    def family(self) -> str:
+        """The inverse-kinematics solver: puma560, opw, ur or numeric."""
+
+def arm_names() -> list[str]:
+    """Names of the built-in arms, puma560 first."""
 
 # ----------------------------------------------------------------------------- planning (plan.rs)
 
@@ -301,7 +427,7 @@ class Trajectory:
         """Phase per set point: acceleration, deceleration, relaxation, dwell."""
 
 def plan_path(
-    robot: Puma560,
+    robot: Arm,
     waypoints: ArrayLike,
     *,
     period: float,
@@ -332,7 +458,7 @@ def plan_path(
     period (s); bounds in rad/s, rad/s^2, rad/s^3; hand_speed m/s, hand_angular_speed rad/s."""
 
 def verify_trajectory(
-    robot: Puma560,
+    robot: Arm,
     q: ArrayLike,
     *,
     period: float,
@@ -455,8 +581,73 @@ def via_count(measure: str, phi: float, radius_sum: float, allowable: float) -> 
 def corner_angle(radius_sum: float, allowable: float) -> float:
     """Measure (2)'s corner angle delta (rad), eq. (4.22); radius_sum and allowable in m."""
 
+# ----------------------------------------------------------------------------- whole arms (collide.rs, issue 14)
+
+def capsule_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, b0: ArrayLike, b1: ArrayLike, radius_b: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules a0-a1 and b0-b1 ((3,) or (N, 3); radii scalar or (N,)): distance,
+    point_a, point_b, normal (from b towards a); negative = minus the penetration depth. a0 = a1 is a sphere."""
+
+def capsule_sphere_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, centre: ArrayLike, radius_b: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules and spheres, as capsule_distance."""
+
+def capsule_box_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, box_pose: ArrayLike, half_extents: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules and boxes (pose (4, 4) or (N, 4, 4), half extents m)."""
+
+def capsule_half_space_distance(
+    a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, normal: ArrayLike, offset: ArrayLike
+) -> dict[str, Any]:
+    """Exact signed distance (m) of capsules and half-spaces {x : normal . x <= offset}."""
+
+@final
+class ArmGeometry:
+    """An arm's collision capsules in its link frames (0 = base .. 6 = hand), a tool, or the wrist sphere."""
+
+    def __new__(cls, parts: list[dict[str, Any]]) -> ArmGeometry: ...
+    def __len__(self) -> int: ...
+    @staticmethod
+    def puma560() -> ArmGeometry:
+        """The PUMA 560's six link capsules (Appendix A frames; fitted to the toolbox meshes, 5 mm margin)."""
+    @staticmethod
+    def puma560_pedestal() -> dict[str, Any]:
+        """The PUMA 560's base column as a part dict on frame 0."""
+    @staticmethod
+    def wrist_sphere(radius: float) -> ArmGeometry:
+        """The thesis's model: one sphere of radius (m) at the hand origin."""
+    def with_tool_capsule(self, a: ArrayLike, b: ArrayLike, radius: float) -> ArmGeometry:
+        """This geometry with a tool capsule a-b (m, hand frame)."""
+    def with_tool_sphere(self, centre: ArrayLike, radius: float) -> ArmGeometry:
+        """This geometry with a tool sphere (m, hand frame)."""
+    def with_part(self, part: dict[str, Any]) -> ArmGeometry:
+        """This geometry with one more part {frame, a, b, radius, kind}."""
+    @property
+    def parts(self) -> list[dict[str, Any]]:
+        """The parts {kind, frame, a, b, radius}, in the order distances report."""
+    def pose(self, frames: ArrayLike, base: ArrayLike | None = None) -> dict[str, Any]:
+        """The parts in the world from frames (7, 4, 4) or (N, 7, 4, 4) and base (4, 4): a, b, radius, kind."""
+
+def arm_distance(
+    geometry_a: ArmGeometry,
+    frames_a: ArrayLike,
+    geometry_b: ArmGeometry,
+    frames_b: ArrayLike,
+    base_a: ArrayLike | None = None,
+    base_b: ArrayLike | None = None,
+) -> dict[str, Any]:
+    """Exact whole-arm distance (m) over all part pairs: distance, part_a, part_b, point_a, point_b, normal."""
+
+def arm_obstacle_distance(
+    geometry: ArmGeometry, frames: ArrayLike, obstacles: list[dict[str, Any]], base: ArrayLike | None = None
+) -> dict[str, Any]:
+    """Exact distance (m) from an arm's moving parts to fixed obstacles: distance, part, obstacle, points, normal."""
+
 def resolve_conflict(
-    robot: Puma560,
+    robot: Arm,
     original: Trajectory,
     *,
     base_position: ArrayLike,
@@ -502,30 +693,38 @@ def resolve_cell(
 @final
 class Controller:
     """A joint-torque controller for one PUMA 560, stepped once per servo period T (s): "adaptive"
-    (Chapter 5), "feedforward", "pd" or "computed_torque". ``payload`` is what it believes the hand holds."""
+    (Chapter 5), "feedforward", "pd" or "computed_torque". ``payload`` is what it believes the hand holds.
+    ``omega`` None: the baseline's tuned bandwidth at the period (:func:`tune_baseline_gain`).
+    ``printed``: start the adaptive options from the thesis's printed forms."""
 
     def __new__(
         cls,
         kind: str,
         period: float,
-        robot: Puma560 | None = None,
+        robot: Arm | None = None,
         payload: Payload | None = None,
         *,
         q0: ArrayLike | None = None,
-        omega: float = 20.0,
+        omega: float | None = None,
         zeta: float = 1.0,
+        printed: bool = False,
         sigma: float | None = None,
         sigma_blocks: ArrayLike | None = None,
         rho: float | None = None,
         q: ArrayLike | None = None,
         r: ArrayLike | None = None,
-        bias_in_control: bool = True,
+        bias_in_control: bool | None = None,
         adapt: bool = True,
         trace_bound: float | None = None,
+        gain_model: str | None = None,
+        bias_drift: float | None = None,
     ) -> Controller: ...
     @property
     def name(self) -> str:
         """The controller's kind."""
+    @property
+    def omega(self) -> float | None:
+        """The bandwidth (rad/s) of a pd or computed_torque baseline, tuned or given; None otherwise."""
     def step(
         self, q_n: ArrayLike, qd_n: ArrayLike, qdd_n: ArrayLike, q: ArrayLike, qd: ArrayLike
     ) -> NDArray[np.float64]:
@@ -556,3 +755,15 @@ def control_reference(
 
 def control_operation_counts() -> dict[str, Any]:
     """Multiplications and additions per stage of one control cycle, ours beside Table 5.1's."""
+
+def tune_baseline_gain(
+    kind: str,
+    period: float,
+    robot: Arm | None = None,
+    payload: Payload | None = None,
+    *,
+    q0: ArrayLike | None = None,
+    zeta: float = 1.0,
+) -> dict[str, Any]:
+    """The pd or computed_torque bandwidth whose nominal closed loop decays fastest at period T (s):
+    {kind, period_s, zeta, omega, spectral_radius, stability_limit, scan (N, 2)}."""

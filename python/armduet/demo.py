@@ -18,7 +18,6 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -30,7 +29,7 @@ import armduet
 THESIS_END = (0.0, 0.44, 0.48, 30.0, 60.0, 60.0)
 
 
-def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: float) -> None:
+def _model(robot: armduet.Arm, pose_m_deg: Sequence[float], payload_kg: float) -> None:
     pose = armduet.pose_from_euler_deg(pose_m_deg[:3], pose_m_deg[3:])
     payload = armduet.Payload(payload_kg) if payload_kg > 0 else None
     x, y, z, a, b, g = pose_m_deg
@@ -59,8 +58,8 @@ def _model(robot: armduet.Puma560, pose_m_deg: Sequence[float], payload_kg: floa
         )
 
 
-def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
-    from armduet import plots
+def _lines(robot: armduet.Arm, start: Sequence[float], out: Path) -> None:
+    from armduet import outputs, plots
 
     s_rad = np.concatenate([start[:3], np.radians(start[3:])])
     e_rad = np.concatenate([THESIS_END[:3], np.radians(THESIS_END[3:])])
@@ -75,7 +74,7 @@ def _lines(robot: armduet.Puma560, start: Sequence[float], out: Path) -> None:
             f"max distance from the line {ver['max_line_deviation_m']:.1e} m, {s['compute_time_s'] * 1e3:.0f} ms"
         )
         traj.to_csv(out / f"line_{method}.csv")
-        (out / f"line_{method}_summary.json").write_text(json.dumps(s, indent=2))
+        outputs.write_json(out / f"line_{method}_summary.json", s)
         plots.joint_figures(traj, out / f"figures_{method}")
 
 
@@ -137,7 +136,7 @@ def _control(res: Any, out: Path) -> list[Any]:
     print(
         "4. Executing the resolved plans on MuJoCo (T = 10 ms), 2.5 kg picked up at the start, unknown to the controllers:"
     )
-    print("   " + "\n   ".join(control.describe_runs(sims)))
+    print("   " + "\n   ".join(control.describe_runs(sims) + control.ratio_lines(sims)))
     return sims
 
 
@@ -149,7 +148,7 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
     def extend(rep: Any) -> None:
         sections.add_resolution(rep, res)
         if sims:
-            from armduet import control_plots
+            from armduet import control, control_plots
 
             rep.add_section(
                 "Execution under control (Chapter 5)",
@@ -174,6 +173,34 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
                 rows,
                 formats=[None, None, ".3f", ".3f", ".4f"],
             )
+            ratios = control.baseline_ratios(sims)
+            if ratios:
+                rep.add_table(
+                    "The adaptive controller against the tuned baseline",
+                    [
+                        "baseline",
+                        "robot",
+                        "tuned omega (rad/s)",
+                        "baseline RMS (mm)",
+                        "adaptive RMS (mm)",
+                        "ratio",
+                    ],
+                    [
+                        [
+                            r["baseline"],
+                            r["robot"],
+                            r["omega"],
+                            r["baseline_rms_mm"],
+                            r["adaptive_rms_mm"],
+                            r["ratio"],
+                        ]
+                        for r in ratios
+                    ],
+                    formats=[None, None, ".1f", ".3f", ".3f", ".1f"],
+                    note="The baseline's gain is the fastest-decaying stable one at the servo period on the nominal "
+                    "model (armduet._core.tune_baseline_gain); ratio: its RMS hand position error over the "
+                    "adaptive controller's.",
+                )
             for p in control_plots.tracking_figures(sims, out / "control"):
                 if p.suffix == ".svg" and p.stem.startswith("errors_"):
                     rep.add_figure(p, f"Hand errors over time: {p.stem[len('errors_') :]}")
@@ -191,16 +218,20 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
 
 
 def run(pose_m_deg: Sequence[float], payload_kg: float = 0.0, out_dir: str | Path = "armduet_demo") -> int:
-    """Runs the demo and writes its files to ``out_dir``."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    robot = armduet.Puma560()
-    print(f"armduet {armduet.__version__}: the thesis scenario")
-    _model(robot, pose_m_deg, payload_kg)
-    _lines(robot, pose_m_deg, out)
-    cell, res = _two_robots(out)
-    sims = _control(res, out) if res.solved else []
-    report = _report(cell, res, sims, out)
-    print(f"5. Report: {report.resolve()} (self-contained; open it in a browser)")
-    print(f"wrote trajectories, decisions, tracking data and figures to {out.resolve()}")
+    """Runs the demo and writes its files to ``out_dir``: staged, and moved
+    there only when everything succeeded (:func:`armduet.outputs.transaction`)."""
+    from armduet import outputs
+
+    with outputs.transaction() as tx:
+        out = tx.folder(out_dir, "demo output folder")
+        robot = armduet.arm("puma560")
+        print(f"armduet {armduet.__version__}: the thesis scenario")
+        _model(robot, pose_m_deg, payload_kg)
+        _lines(robot, pose_m_deg, out)
+        cell, res = _two_robots(out)
+        sims = _control(res, out) if res.solved else []
+        report = _report(cell, res, sims, out)
+        final = tx.final(report)
+    print(f"5. Report: {final} (self-contained; open it in a browser)")
+    print(f"wrote trajectories, decisions, tracking data and figures to {Path(out_dir).resolve()}")
     return 0 if res.solved and res.check["passed"] else 1

@@ -18,9 +18,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{mat3, vec3};
-use crate::errors::{IntoPyResult, InvalidInputError};
+use crate::errors::{guard, IntoPyResult, InvalidInputError};
 use crate::plan::PyTrajectory;
-use crate::robot::PyPuma560;
+use crate::robot::PyArm;
 use crate::schedule::resolution_dict;
 
 struct MoveIn {
@@ -33,7 +33,7 @@ struct MoveIn {
 
 struct RobotIn {
     name: String,
-    arm: armduet_core::prelude::Puma560,
+    arm: Arc<dyn Arm>,
     base: Pose,
     radius: f64,
     start_time: f64,
@@ -57,7 +57,7 @@ fn robot_in(d: &Bound<'_, PyDict>, index: usize) -> PyResult<RobotIn> {
     let what = format!("robots[{index}]");
     let name: String = need(d, "name", &what)?.extract()?;
     let model = need(d, "model", &what)?;
-    let arm = model.extract::<PyRef<'_, PyPuma560>>()?.core().clone();
+    let arm = model.extract::<PyRef<'_, PyArm>>()?.shared();
     let position = vec3("base_position", &need(d, "base_position", &what)?)?;
     let rotation = mat3("base_rotation", &need(d, "base_rotation", &what)?)?;
     armduet_core::pose::check_rotation("base_rotation", &rotation).py()?;
@@ -133,67 +133,69 @@ pub(crate) fn resolve_cell<'py>(
     max_orders: usize,
     baselines: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let inputs: Vec<RobotIn> = robots.iter().enumerate().map(|(i, d)| robot_in(d, i)).collect::<PyResult<_>>()?;
-    let search = match search {
-        "first_solved" => OrderSearch::FirstSolved(order),
-        "best" => OrderSearch::Best(order),
-        other => {
-            return Err(InvalidInputError::new_err(format!(
-                "search must be \"first_solved\" or \"best\", got {other:?}"
-            )))
-        }
-    };
-    let settings = CellSettings { clearance, search, max_orders };
-    let found = py
-        .detach(|| -> armduet_core::error::Result<Found> {
-            let cell_robots: Vec<CellRobot<'_>> = inputs
-                .iter()
-                .map(|r| CellRobot {
-                    name: r.name.clone(),
-                    arm: &r.arm as &dyn Arm,
-                    base: r.base,
-                    radius: r.radius,
-                    start_time: r.start_time,
-                    moves: r
-                        .moves
-                        .iter()
-                        .map(|m| TaskMove {
-                            trajectory: &m.trajectory,
-                            options: m.options.clone(),
-                            dwell: m.dwell,
-                            earliest_start: m.earliest_start,
-                            plan: m.plan,
-                        })
-                        .collect(),
-                    stands_at: r.stands_at,
-                    rules: r.rules.clone(),
-                })
-                .collect();
-            let res = cell::coordinate(&cell_robots, &settings)?;
-            let (sequential, interlocks) = if baselines {
-                let preferred = match &settings.search {
-                    OrderSearch::FirstSolved(p) | OrderSearch::Best(p) => p.clone(),
-                };
-                let mut orders: Vec<Vec<usize>> = res.best().map(|o| vec![o.order.clone()]).unwrap_or_default();
-                for o in std::iter::once(&preferred).chain(res.orders.iter().map(|o| &o.order)) {
-                    if !orders.contains(o) {
-                        orders.push(o.clone());
+    guard(|| {
+        let inputs: Vec<RobotIn> = robots.iter().enumerate().map(|(i, d)| robot_in(d, i)).collect::<PyResult<_>>()?;
+        let search = match search {
+            "first_solved" => OrderSearch::FirstSolved(order),
+            "best" => OrderSearch::Best(order),
+            other => {
+                return Err(InvalidInputError::new_err(format!(
+                    "search must be \"first_solved\" or \"best\", got {other:?}"
+                )))
+            }
+        };
+        let settings = CellSettings { clearance, search, max_orders };
+        let found = py
+            .detach(|| -> armduet_core::error::Result<Found> {
+                let cell_robots: Vec<CellRobot<'_>> = inputs
+                    .iter()
+                    .map(|r| CellRobot {
+                        name: r.name.clone(),
+                        arm: r.arm.as_ref(),
+                        base: r.base,
+                        radius: r.radius,
+                        start_time: r.start_time,
+                        moves: r
+                            .moves
+                            .iter()
+                            .map(|m| TaskMove {
+                                trajectory: &m.trajectory,
+                                options: m.options.clone(),
+                                dwell: m.dwell,
+                                earliest_start: m.earliest_start,
+                                plan: m.plan,
+                            })
+                            .collect(),
+                        stands_at: r.stands_at,
+                        rules: r.rules.clone(),
+                    })
+                    .collect();
+                let res = cell::coordinate(&cell_robots, &settings)?;
+                let (sequential, interlocks) = if baselines {
+                    let preferred = match &settings.search {
+                        OrderSearch::FirstSolved(p) | OrderSearch::Best(p) => p.clone(),
+                    };
+                    let mut orders: Vec<Vec<usize>> = res.best().map(|o| vec![o.order.clone()]).unwrap_or_default();
+                    for o in std::iter::once(&preferred).chain(res.orders.iter().map(|o| &o.order)) {
+                        if !orders.contains(o) {
+                            orders.push(o.clone());
+                        }
                     }
-                }
-                (
-                    Some(cell::sequential(&cell_robots, &orders, clearance)?),
-                    Some(cell::interlocks(&cell_robots, &preferred, clearance)?),
-                )
-            } else {
-                (None, None)
-            };
-            Ok(Found { cell: res, sequential, interlocks })
-        })
-        .py()?;
-    let names: Vec<String> = inputs.iter().map(|r| r.name.clone()).collect();
-    let options: Vec<Vec<PlanOptions>> =
-        inputs.iter().map(|r| r.moves.iter().map(|m| m.options.clone()).collect()).collect();
-    cell_dict(py, &found, &names, &options)
+                    (
+                        Some(cell::sequential(&cell_robots, &orders, clearance)?),
+                        Some(cell::interlocks(&cell_robots, &preferred, clearance)?),
+                    )
+                } else {
+                    (None, None)
+                };
+                Ok(Found { cell: res, sequential, interlocks })
+            })
+            .py()?;
+        let names: Vec<String> = inputs.iter().map(|r| r.name.clone()).collect();
+        let options: Vec<Vec<PlanOptions>> =
+            inputs.iter().map(|r| r.moves.iter().map(|m| m.options.clone()).collect()).collect();
+        cell_dict(py, &found, &names, &options)
+    })
 }
 
 fn failure_dict<'py>(py: Python<'py>, f: &Failure, names: &[String]) -> PyResult<Bound<'py, PyDict>> {

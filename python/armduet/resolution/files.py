@@ -8,6 +8,8 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from armduet import inputs
+from armduet.errors import OutputError
 from armduet.outputs import write_json
 from armduet.workcell import StandStill, collision_map, curve_on_grid
 
@@ -16,7 +18,22 @@ if TYPE_CHECKING:
 
 
 def write(res: Resolution, out: Path, plots: bool) -> list[Path]:
-    out.mkdir(parents=True, exist_ok=True)
+    # File names come only from robot names that pass armduet.inputs.robot_name (checked again here,
+    # for workcells built in Python), and two robots never write the same file.
+    stems: dict[str, str] = {}
+    for name, plan in res.final.items():
+        inputs.robot_name(name, f"robot {name!r}", OutputError)
+        for i in range(len(plan.trajectories)):
+            stem = name if len(plan.trajectories) == 1 else f"{name}_move{i + 1}"
+            if stem.casefold() in stems:
+                raise OutputError(
+                    f"{out}: robots {stems[stem.casefold()]!r} and {name!r} would both write {stem}.csv"
+                )
+            stems[stem.casefold()] = name
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise OutputError(f"{out}: cannot create the folder ({err.strerror or err})") from None
     written: list[Path] = []
     for name, plan in res.final.items():
         for i, (traj, start) in enumerate(zip(plan.trajectories, plan.start_times)):
@@ -32,9 +49,7 @@ def write(res: Resolution, out: Path, plots: bool) -> list[Path]:
             )
             write_json(sidecar, meta)
     decision = out / "decision.json"
-    tmp = decision.with_name("decision.json.tmp")
-    write_json(tmp, res.summary())
-    tmp.replace(decision)
+    write_json(decision, res.summary())
     written.append(decision)
     if plots:
         written += map_figures(res, out)

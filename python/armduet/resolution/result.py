@@ -201,8 +201,11 @@ class Resolution:
         """Writes ``<robot>.csv`` (with ``.json`` sidecars) for each final
         trajectory, ``decision.json``, and, when ``plots``, the collision maps
         before and after (PNG and SVG) of every pair and the schedule's Gantt
-        chart. Files are written to a temporary name first, so a failure leaves
-        no half-written file."""
+        chart. Each file is written atomically; file names come only from robot
+        names that pass :func:`armduet.inputs.robot_name` (checked again here,
+        for workcells built in Python), and two robots never write the same
+        file. ``armduet plan`` stages the whole folder
+        (:func:`armduet.outputs.transaction`)."""
         from armduet.resolution import files
 
         return files.write(self, Path(out_dir), plots)
