@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -183,6 +184,34 @@ def test_simulate_runs_all_arms_with_per_pair_clearances(table) -> None:
     assert sim.executed_clearance == min(p["executed_min_m"] for p in sim.pairs)
 
 
+@pytest.fixture(scope="module")
+def conveyor(resolved_scenario) -> tuple[workcell.Workcell, resolution.Resolution]:
+    cell, _, res = resolved_scenario("four_arms_conveyor")
+    return cell, res
+
+
+def test_four_mixed_arms_around_a_conveyor(conveyor) -> None:
+    from armduet import control
+
+    cell, res = conveyor
+    assert sorted(r.model.key for r in cell.robots) == ["kuka_kr6_r900", "puma560", "ur10e", "ur5e"]
+    assert res.solved, res.reason
+    assert res.check["passed"] and len(res.check["pairs"]) == 6
+    _independent_check(res)
+    # Somebody waits; the schedule beats both baselines run on the same plans.
+    assert any(w > 0 for ws in res.waits().values() for w in ws)
+    assert res.makespan < res.baselines["interlocks"]["makespan"] < res.baselines["sequential"]["makespan"]
+    # All four arms executed at once on MuJoCo, each from its own chain and inertias.
+    sim = control.simulate(control.plans_from_workcell(res.final), "computed_torque", payload_kg=0.0)
+    assert len(sim.robots) == 4 and len(sim.pairs) == 6
+    errs = {r.name: r.position_error.max() for r in sim.robots}
+    for p in sim.pairs:
+        a, b = p["robots"]
+        # As for the table: executed clearance within both tracking errors of the planned (1e-12 m: rounding).
+        assert p["executed_min_m"] >= p["plan_min_m"] - errs[a] - errs[b] - 1e-12
+        assert p["executed_min_m"] > 0.0, p
+
+
 BROKEN = {
     "\ncycles = 2\n": ("\ncycles = 0\n", "cycles: must be an integer from 1 to 100"),
     "\ndwell = 0.3\n": ("\ndwell = 0.305\n", "dwell (s): must be a whole number of servo periods"),
@@ -233,3 +262,45 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
     assert check["collision_free"]
     # Issue 15's target: within 5 % of the optimum over waits.
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
+
+
+# Issue 15's property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the issue's count (about
+# 20 minutes on two loaded cores; `bench/bench_cells.py study` prints the same study's figures).
+STUDY_CASES = int(os.environ.get("ARMDUET_CELL_STUDY_CASES", "4"))
+
+
+def test_random_cells_end_sound_or_typed_and_near_the_optimum() -> None:
+    """Seeded random cells of 3 and 4 robots with 2 to 4 moves each (every
+    third with delays only): each ends in a plan that passes the core's
+    check and the independent one (FK of q, every pair at every servo
+    instant and ten sub-steps between), or in a failure per order with its
+    reason; a solved cell never finishes before its lower bound, and the
+    delays-only ones are within 5 % of the MILP optimum over waits."""
+    rng = np.random.default_rng(20261217)
+    done = solved = 0
+    while done < STUDY_CASES:
+        n = 3 + done % 2
+        delays_only = done % 3 == 0
+        cell = cellgen.random_cell(rng, n, delays_only)
+        if not cellgen.apart(cell):
+            continue
+        try:
+            plans = cell.plan_all()
+        except armduet.Error:
+            continue
+        done += 1
+        res = resolution.resolve(cell, plans)
+        if not res.solved:
+            assert res.orders and all(o.failure is not None and o.failure.reason for o in res.orders)
+            assert res.reason
+            continue
+        solved += 1
+        assert res.check["passed"], res.check
+        assert _independent_check(res) > 0.0
+        # 1e-9 s: whole periods.
+        assert res.makespan >= res.lower_bound - 1e-9
+        if delays_only:
+            opt = cellgen.milp_optimum(cell, plans)
+            assert opt.makespan is not None, opt.message
+            assert res.makespan <= 1.05 * opt.makespan + 1e-9, (done, res.makespan, opt.makespan)
+    assert solved > 0

@@ -24,6 +24,7 @@ def test_the_chapter_6_and_two_robot_scenarios_are_all_there() -> None:
         "stationary_robot",
         "two_pumas_table",
         "three_pumas_table",
+        "four_arms_conveyor",
     }
     assert expected <= set(NAMES)
 
