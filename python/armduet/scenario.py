@@ -24,15 +24,22 @@ Scenario file (TOML)::
     may_change_path = false             # optional: its path may change (cases 2, 3)
     max_start_delay = 0.5               # optional, s: Delta k_allow, the longest wait at the start
     deadline = 3.0                      # optional, s: latest arrival (absolute time)
+    may_reduce_speed = true             # optional: Procedure TS may slow it down (false: only waits)
+    cycles = 1                          # optional: the list of moves runs this many times (its last
+                                        # move must end where its first starts)
 
     [[robot.move]]                      # one or more straight-line moves, in order
     start = [-0.14, 0.56, 0.39, 0, 90, 90]   # x, y, z (m), alpha, beta, gamma (deg), base frame
     end = [0.0, 0.44, 0.48, 30, 60, 60]
     via = []                            # optional corner poses (connected segments)
     start_time = 0.0                    # optional, s; default: when the previous move ends
+    dwell = 0.5                         # optional, s: rest after the move (a pick, a gripper action),
+                                        # in whole servo periods
 
     [resolve]                           # optional: conflict resolution (Section 4.4)
-    yield = "priority"                  # "priority" (the lower yields), "auto" (try both), or a robot's name
+    yield = "priority"                  # "priority" (the lower yields), "auto" (try orders, keep the
+                                        # smallest makespan), or a robot's name (it yields to all others)
+    max_orders = 32                     # optional: orders the search evaluates above four robots
     clearance = 0.001                   # m of swept margin required beyond touching
     max_segments = 3                    # delta 4 of Procedure TS
     bisections = 6                      # delta 5 of Procedure PM
@@ -112,6 +119,15 @@ def _pose(value: Any, where: str) -> NDArray[np.float64]:
         bound = inputs.MAX_POSITION_M if i < 3 else inputs.MAX_ANGLE_DEG
         _number(v[i], f"{label}[{i}]", hi=bound, lo=-bound)
     return np.concatenate([v[:3], np.radians(v[3:])])
+
+
+def _dwell(value: Any, period: float, where: str) -> float:
+    """A dwell (s, >= 0) that is a whole number of servo periods."""
+    d = _number(value, where, nonneg=True, hi=inputs.MAX_TIME_S)
+    n = round(d / period)
+    if abs(n * period - d) > 1e-9 * max(1.0, d):
+        raise ScenarioError(f"{where}: must be a whole number of servo periods ({period} s), got {d!r}")
+    return n * period
 
 
 def _table(value: Any, where: str) -> dict[str, Any]:
@@ -197,6 +213,8 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 "may_change_path",
                 "max_start_delay",
                 "deadline",
+                "cycles",
+                "may_reduce_speed",
             },
             where,
         )
@@ -268,7 +286,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         moves = []
         for j, mm in enumerate(moves_raw):
             mw = f"{where}.move[{j}]"
-            _check_keys(mm, {"start", "end", "via", "start_time"}, mw)
+            _check_keys(mm, {"start", "end", "via", "start_time", "dwell"}, mw)
             via = mm.get("via", [])
             if not isinstance(via, list):
                 raise ScenarioError(f"{mw}.via: must be a list of poses, got {inputs._fmt(via)}")
@@ -281,6 +299,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                     None
                     if st is None
                     else _number(st, f"{mw}.start_time (s)", nonneg=True, hi=inputs.MAX_TIME_S),
+                    _dwell(mm.get("dwell", 0.0), period, f"{mw}.dwell (s)"),
                 )
             )
         for j in range(1, len(moves)):
@@ -289,8 +308,18 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 raise ScenarioError(
                     f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)"
                 )
-        rules: dict[str, Any] = {}
-        for key in ("may_retime", "may_change_path"):
+        cycles = rr.get("cycles", 1)
+        if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= 100:
+            raise ScenarioError(f"{where}.cycles: must be an integer from 1 to 100, got {cycles!r}")
+        if cycles > 1:
+            gap = float(np.linalg.norm(moves[0].start - moves[-1].end))
+            if gap > 1e-9:
+                raise ScenarioError(
+                    f"{where}.cycles: a repeated task must end where it starts; the last move ends "
+                    f"{gap:.6f} (m and rad) from the first move's start"
+                )
+        rules: dict[str, Any] = {"cycles": cycles}
+        for key in ("may_retime", "may_change_path", "may_reduce_speed"):
             if key in rr:
                 if not isinstance(rr[key], bool):
                     raise ScenarioError(f"{where}.{key}: must be true or false, got {rr[key]!r}")
@@ -361,7 +390,9 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
     if not isinstance(raw, dict):
         raise ScenarioError(f"{where}: must be a table, got {inputs._fmt(raw)}")
     _check_keys(
-        raw, {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows"}, where
+        raw,
+        {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows", "max_orders"},
+        where,
     )
     settings = ResolveSettings()
     if "yield" in raw:
@@ -375,7 +406,7 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
         settings.clearance = _number(
             raw["clearance"], f"{where}.clearance (m)", nonneg=True, hi=inputs.MAX_LENGTH_M
         )
-    for key, hi in (("max_segments", 64), ("bisections", 60)):
+    for key, hi in (("max_segments", 64), ("bisections", 60), ("max_orders", 10_000)):
         if key in raw:
             v = raw[key]
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:

@@ -271,7 +271,11 @@ def add_resolution(rep: Report, res: Any) -> None:
     else:
         text = f"No collision-free plan under the constraints: {res.reason}"
     rep.add_section("Conflict resolution (Section 4.4)", text)
-    for attempt in res.attempts:
+    # The kept order's conflicts, and where each other order failed.
+    shown = [a for a in (res.order.attempts if res.order else []) if a.conflict]
+    shown += [o.attempts[-1] for o in res.orders if o is not res.order and o.attempts and not o.solved]
+    several = {a.yielding for a in shown if res.move_count(a.yielding) > 1}
+    for attempt in shown:
         rows = [
             [
                 a.strategy,
@@ -286,8 +290,9 @@ def add_resolution(rep: Report, res: Any) -> None:
             for a in attempt.alternatives
         ]
         if rows:
+            move = f", move {attempt.move + 1}" if attempt.yielding in several else ""
             rep.add_table(
-                f"Alternatives with {attempt.yielding} yielding (case {attempt.case})",
+                f"Alternatives with {attempt.yielding} yielding (case {attempt.case}{move})",
                 [
                     "strategy",
                     "planned",
@@ -625,7 +630,8 @@ def scenario_report(
         "time in the style of Figs. 6.1-6.6, and the traveled length against time (Fig. 6.7).",
     )
     for r in cell.robots:
-        for i, traj in enumerate(plans[r.name].trajectories):
+        # A repeated cycle runs the same plans: each distinct move once.
+        for i, traj in enumerate(plans[r.name].trajectories[: len(r.moves)]):
             if hasattr(traj, "q"):
                 add_trajectory(rep, traj, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
         bar.update(1, f"figures of {r.name}")
@@ -635,7 +641,7 @@ def scenario_report(
         "torque envelope of eq. (3.23). Torque bounds bind only where a robot's limits enable them.",
     )
     for r in cell.robots:
-        for i, traj in enumerate(plans[r.name].trajectories):
+        for i, traj in enumerate(plans[r.name].trajectories[: len(r.moves)]):
             if hasattr(traj, "q"):
                 add_torques(rep, traj, r.model, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
     bar.update(1, "torques")
