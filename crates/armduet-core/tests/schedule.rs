@@ -2,7 +2,7 @@
 //! box, the cases of two moving robots, and seeded random conflicts.
 
 use armduet_core::collide::{Polyline, Track};
-use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, StraightLine, Trajectory};
+use armduet_core::plan::{plan_line, Method, Orientation, Phase, PlanOptions, Start, StraightLine, Trajectory};
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
 use armduet_core::schedule::{
@@ -75,17 +75,68 @@ fn section_6_4_with_its_assumed_box() {
     let formula = r.window_delay.unwrap();
     assert!((delay.start_delay - formula).abs() < 1e-9, "scan {} s, k_e - k_1 = {formula} s", delay.start_delay);
     assert!((delay.arrival - (original.summary.duration + formula)).abs() < 1e-9);
-    // Procedure TS: the first segment (0 to l_s) ends at rest after the box
-    // closes, so the thesis's single split suffices.
+    // Procedure TS as printed: the first segment (0 to l_s) hands over to
+    // the second without a stop, and the curve clears the box with one split.
     let ts = planned(&r, Strategy::SpeedReduction { segments: 1, wait: Wait::None });
     assert!(ts.assessment.clear && ts.start_delay == 0.0);
-    assert!(ts.trajectory.summary.verification.passed());
+    let v = &ts.trajectory.summary.verification;
+    assert!(v.passed(), "{:?}", v.violations.first().map(|x| x.to_string()));
+    let tr = &ts.trajectory;
+    // One line, no rest set point before the final relaxation (no stop at l_s).
+    assert_eq!(tr.segments.len(), 1);
+    let first_move = tr.q.iter().position(|q| (q - tr.q[0]).norm() > 0.0).unwrap();
+    let relax_from = tr.phase.iter().position(|p| *p == Phase::Relaxation).unwrap_or(tr.len());
+    for k in first_move..relax_from {
+        // 1e-12 rad: any servo step of the moving arm is orders of magnitude larger.
+        assert!((tr.q[k] - tr.q[k - 1]).norm() > 1e-12, "the TS trajectory stands still at set point {k}");
+    }
+    // Table 6.7's phases: ACC-DEC (B), DEC-ACC (C, the hand-over short of l_s), ACC-DEC (D).
+    let changes: Vec<(usize, Phase, Phase)> = (1..relax_from)
+        .filter(|&k| tr.phase[k] != tr.phase[k - 1] && tr.phase[k - 1] != Phase::Dwell)
+        .map(|k| (k - 1, tr.phase[k - 1], tr.phase[k]))
+        .collect();
+    let kinds: Vec<(Phase, Phase)> = changes.iter().map(|c| (c.1, c.2)).collect();
+    assert_eq!(
+        kinds,
+        vec![
+            (Phase::Acceleration, Phase::Deceleration),
+            (Phase::Deceleration, Phase::Acceleration),
+            (Phase::Acceleration, Phase::Deceleration)
+        ]
+    );
+    let c = changes[1].0;
+    let l_c = tr.length[c];
+    // C stands short of l_s (the cut is 1 mm short of the box, 0.049 m) and
+    // after the box has closed (0.74 s); the box is closed, so k T <= 0.74 with
+    // a length in [l_s, l_e] would touch it.
+    assert!(l_c < 0.049 && l_c > 0.045, "C at {l_c} m");
+    for k in 0..tr.len() {
+        let t = k as f64 * tr.period;
+        assert!(
+            !(t <= 0.74 + 1e-9 && t >= 0.42 - 1e-9 && tr.length[k] >= 0.049 && tr.length[k] <= 0.108),
+            "inside the box at {t} s"
+        );
+    }
+    // The hand-over is moving: 26 mm/s at C when measured (1 mm/s would
+    // already be a third of one servo step per period at 10 ms).
+    let speed_c = tr.velocity[c].norm();
+    assert!(speed_c > 1e-2, "speed {speed_c} m/s at C");
+    // And it pays: TS arrives 0.24 s after the pure delay when measured,
+    // where the segments from rest to rest arrived 0.61 s after it (2.34 s
+    // against 1.73 s without relaxation); 0.35 s separates the two readings.
+    assert!(ts.arrival - delay.arrival < 0.35, "TS {} s, delay {} s", ts.arrival, delay.arrival);
     // Conclusion (1) of Section 6.4 / eq. (4.34): speed reduction on l_s arrives later than the pure delay.
     assert!(ts.arrival > delay.arrival, "TS {} s, delay {} s", ts.arrival, delay.arrival);
     assert_eq!(r.candidates[r.chosen.unwrap()].strategy, Strategy::DelayAtStart);
     eprintln!(
-        "Section 6.4: original {:.2} s, k_e - k_1 = {:.2} s, delay {:.2} s, TS {:.2} s",
-        original.summary.duration, formula, delay.arrival, ts.arrival
+        "Section 6.4: original {:.2} s, k_e - k_1 = {:.2} s, delay {:.2} s, TS {:.2} s (C at {:.2} s, {:.2} cm, {:.3} m/s)",
+        original.summary.duration,
+        formula,
+        delay.arrival,
+        ts.arrival,
+        c as f64 * tr.period,
+        l_c * 100.0,
+        speed_c
     );
 }
 

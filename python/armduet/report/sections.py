@@ -189,7 +189,9 @@ def location_rows(traj: Any, start_time: float = 0.0) -> list[list[Any]]:
             row("Break point (ACC-DEC)", k)
         elif phase[k] == "deceleration" and nxt == "acceleration" and same_seg:
             row("Break point (DEC-ACC)", k)
-        if phase[k] == "deceleration" and (nxt != "deceleration" or not same_seg):
+        # A deceleration followed by acceleration on the same segment is a
+        # hand-over (DEC-ACC), not the end of the planned points.
+        if phase[k] == "deceleration" and (nxt not in ("deceleration", "acceleration") or not same_seg):
             row("Final search point", k)
         if phase[k] == "relaxation" and (nxt != "relaxation" or not same_seg):
             row("Relaxed point", k)
@@ -310,8 +312,9 @@ def add_resolution(rep: Report, res: Any) -> None:
             thesis=TV.TABLE_6_7,
             start_time=ts.start_time,
             corner_as="Break point (DEC-ACC)",
-            note="Ours stops at rest 1 mm short of l_s and ends exactly at rest on the final pose; the thesis joins "
-            "the two segments without a full stop and ends with the printed relaxation.",
+            note="With the thesis method both join without a stop at l_s as the thesis's do (C is the DEC-ACC "
+            "hand-over 1 mm short of l_s; with the optimal method ours stops at rest there); ours ends exactly at "
+            "rest on the final pose, the thesis's with the printed relaxation.",
         )
 
 

@@ -401,23 +401,72 @@ pub fn path_through(poses: &[(Vector3<f64>, Vector3<f64>)], orientation: Orienta
 /// # Errors
 /// As [`plan_line`], naming the segment.
 pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
-    match plan_path_once(arm, lines, options) {
+    plan_path_joined(arm, lines, options, &[])
+}
+
+/// As [`plan_path`], with the thesis method, and each line also cut at the
+/// traveled lengths `cuts` (m from the start of the path), where the pieces
+/// join without a stop: the hand-over of Section 6.4 (Procedure TS, Table
+/// 6.7). Each piece is planned by FW, BW, BR and MFW towards rest at its end;
+/// MFW's final search point, just short of the cut (a DEC-ACC break point),
+/// is not relaxed but starts the next piece, whose FW takes its first
+/// estimate from that state (eqs. 3.68-3.74). Only the last piece of a line
+/// is relaxed to rest. The trajectory keeps the path's lines as its segments
+/// (the cuts are on them, so every set point stays on its line).
+///
+/// # Errors
+/// As [`plan_path`]; [`Error::InvalidParameter`] for cuts that are not
+/// finite, increasing, strictly inside the path and off its corners, or with
+/// the optimal method (which plans rest to rest).
+pub fn plan_path_joined<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+    cuts: &[f64],
+) -> Result<Trajectory> {
+    match plan_path_once(arm, lines, options, cuts) {
         Err(Error::Infeasible { detail, .. }) => {
-            Err(Error::Infeasible { speed_scale: largest_speed_scale(arm, lines, options), detail })
+            Err(Error::Infeasible { speed_scale: largest_speed_scale(arm, lines, options, cuts), detail })
         }
         other => other,
     }
+}
+
+/// The part of `line` between path ratios `a` and `b` (the same line, so
+/// that set points on the part are on the line).
+fn sub_line(line: &StraightLine, a: f64, b: f64) -> StraightLine {
+    if a == 0.0 && b == 1.0 {
+        return *line;
+    }
+    let d = line.p1 - line.p0;
+    StraightLine::new(line.p0 + d * a, line.euler_at(a), line.p0 + d * b, line.euler_at(b), line.orientation)
+        .expect("finite")
+}
+
+/// The path ratios [0, ..., 1] of line `s` (starting `offset` m along the
+/// path) at which the cuts fall inside it.
+fn piece_bounds(line: &StraightLine, offset: f64, cuts: &[f64]) -> Vec<f64> {
+    let len = line.length();
+    let mut bounds = vec![0.0];
+    bounds.extend(cuts.iter().filter(|&&c| c > offset && c < offset + len).map(|&c| (c - offset) / len));
+    bounds.push(1.0);
+    bounds
 }
 
 /// For a request with no plan: the largest s in (0, 1) for which the same
 /// request with bounds VB s, AB s^2, JB s^3 (the same motion played s times
 /// as fast) has one, to 1 %, or None if even s = 1/64 has none. Torque
 /// bounds then have the dynamic torques' headroom to work with.
-fn largest_speed_scale<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Option<f64> {
+fn largest_speed_scale<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+    cuts: &[f64],
+) -> Option<f64> {
     let feasible = |s: f64| {
         let mut o = options.clone();
         o.limits.smoothness = options.limits.smoothness.time_scaled(s);
-        plan_path_once(arm, lines, &o).is_ok()
+        plan_path_once(arm, lines, &o, cuts).is_ok()
     };
     let mut lo = 1.0 / 64.0;
     if !feasible(lo) {
@@ -435,11 +484,57 @@ fn largest_speed_scale<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options
     Some(lo)
 }
 
-fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
+/// Checks the cuts of [`plan_path_joined`].
+fn validate_cuts(lines: &[StraightLine], offsets: &[f64], options: &PlanOptions, cuts: &[f64]) -> Result<()> {
+    if cuts.is_empty() {
+        return Ok(());
+    }
+    if options.method != Method::Thesis {
+        return Err(Error::InvalidParameter {
+            name: "cuts".into(),
+            detail: "pieces joined without a stop need the thesis method (FW/MFW hand-over); the optimal method plans rest to rest".into(),
+        });
+    }
+    let total: f64 = lines.iter().map(StraightLine::length).sum();
+    // 0.1 mm: a cut closer than that to a corner or another cut would leave
+    // a piece no servo step fits (the thesis line moves ~1 mm per period at speed).
+    const MIN_PIECE: f64 = 1e-4;
+    let mut previous = 0.0;
+    for (i, &c) in cuts.iter().enumerate() {
+        let near_corner = offsets.iter().chain(std::iter::once(&total)).any(|&o| (c - o).abs() < MIN_PIECE);
+        if !c.is_finite() || c < previous + MIN_PIECE || near_corner {
+            return Err(Error::InvalidParameter {
+                name: format!("cuts[{i}]"),
+                detail: format!(
+                    "{c} m must be finite, increasing by at least {MIN_PIECE} m, and at least {MIN_PIECE} m from the path's corners and ends (0 to {total} m)"
+                ),
+            });
+        }
+        previous = c;
+    }
+    Ok(())
+}
+
+fn plan_path_once<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+    cuts: &[f64],
+) -> Result<Trajectory> {
     options.validate()?;
     if lines.is_empty() {
         return Err(Error::InvalidParameter { name: "path".into(), detail: "has no segment".into() });
     }
+    // Where each line starts along the path (m).
+    let offsets: Vec<f64> = lines
+        .iter()
+        .scan(0.0, |acc, l| {
+            let start = *acc;
+            *acc += l.length();
+            Some(start)
+        })
+        .collect();
+    validate_cuts(lines, &offsets, options, cuts)?;
     if options.method == Method::Thesis && options.relaxation == Relaxation::Printed && lines.len() > 1 {
         return Err(Error::InvalidParameter {
             name: "relaxation".into(),
@@ -460,7 +555,6 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
     for (s, line) in lines.iter().enumerate() {
         let sc = &scans[s];
         let oracle = Oracle::new(arm, line, config, options.period, &options.limits);
-        let base = if s > 0 { traj.len() + differences::REST_TAIL - 1 } else { 0 };
         if s > 0 {
             for _ in 0..differences::REST_TAIL {
                 traj.push(q_start, s, 0.0, Phase::Dwell);
@@ -471,77 +565,124 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
         // The planners see the arm at rest at q_start.
         match options.method {
             Method::Thesis => {
-                let reversed = line.reversed();
-                let back = Oracle::new(arm, &reversed, config, options.period, &options.limits);
-                let tp = thesis::plan(&oracle, &back, &options.tuning, q_start, sc.q_end);
+                // The pieces of this line between the cuts (one piece without cuts),
+                // and the joint vector at each piece's end, continuous on the branch.
+                let bounds = piece_bounds(line, offsets[s], cuts);
+                let pieces: Vec<StraightLine> = bounds.windows(2).map(|w| sub_line(line, w[0], w[1])).collect();
+                let mut q_ends = Vec::with_capacity(pieces.len());
+                let mut q_cut = q_start;
+                for (p, piece) in pieces.iter().enumerate() {
+                    if p + 1 == pieces.len() {
+                        q_ends.push(sc.q_end);
+                    } else {
+                        q_cut = scan(arm, piece, config, q_cut, Some(s), SCAN_SAMPLES, false)?.q_end;
+                        q_ends.push(q_cut);
+                    }
+                }
                 let mut history: History = at_rest(q_start);
-                for (p, accel) in &tp.points {
-                    traj.push(p.q, s, p.lambda, if *accel { Phase::Acceleration } else { Phase::Deceleration });
-                    history = push(&history, p.q);
-                }
-                let last_lambda = tp.points.last().map_or(0.0, |p| p.0.lambda);
-                let k_last = base + tp.points.len();
-                if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
-                    return Err(Error::Infeasible {
-                        detail: format!(
-                            "segment {}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",
-                            s + 1,
-                            thesis::blocking(&oracle, last_lambda, &history),
-                            tp.passes.join("; ")
+                // The path ratio reached on the whole line.
+                let mut lambda = 0.0;
+                for (p, piece) in pieces.iter().enumerate() {
+                    let (a, b) = (bounds[p], bounds[p + 1]);
+                    let last_piece = p + 1 == pieces.len();
+                    let what = if pieces.len() > 1 {
+                        format!("segment {}, piece {} of {}", s + 1, p + 1, pieces.len())
+                    } else {
+                        format!("segment {}", s + 1)
+                    };
+                    let oracle = Oracle::new(arm, piece, config, options.period, &options.limits);
+                    let reversed = piece.reversed();
+                    let back = Oracle::new(arm, &reversed, config, options.period, &options.limits);
+                    // The piece starts at the set point the previous one ended on (at
+                    // rest for the first): its ratio on this piece is <= 0.
+                    let piece_base = traj.len() - 1;
+                    let start_lambda = (lambda - a) / (b - a);
+                    let tp =
+                        thesis::plan_from(&oracle, &back, &options.tuning, start_lambda, history, p == 0, q_ends[p]);
+                    for (pt, accel) in &tp.points {
+                        let phase = if *accel { Phase::Acceleration } else { Phase::Deceleration };
+                        traj.push(pt.q, s, a + pt.lambda * (b - a), phase);
+                        history = push(&history, pt.q);
+                    }
+                    let last_lambda = tp.points.last().map_or(start_lambda, |p| p.0.lambda);
+                    lambda = a + last_lambda * (b - a);
+                    let k_last = piece_base + tp.points.len();
+                    if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
+                        return Err(Error::Infeasible {
+                            detail: format!(
+                                "{what}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",
+                                thesis::blocking(&oracle, last_lambda, &history),
+                                tp.passes.join("; ")
+                            ),
+                            speed_scale: None,
+                        });
+                    }
+                    // Relaxation joins the vicinity of the end (Section 3.4.3), not a
+                    // pass that stopped far from it; nor does a hand-over.
+                    let gap = (arm.fk(&history[0]).position - piece.p1).norm();
+                    if gap > 0.05 * piece.length().max(1e-3) {
+                        return Err(Error::Infeasible {
+                            detail: format!(
+                                "{what}: the deceleration pass stopped at lambda = {last_lambda:.6} (k = {k_last}), {gap:.4} m from the end: {}",
+                                thesis::blocking(&oracle, last_lambda, &history)
+                            ),
+                            speed_scale: None,
+                        });
+                    }
+                    if !last_piece {
+                        // The hand-over: no relaxation; the next piece starts here.
+                        thesis_reports.push(trajectory::thesis_report(
+                            arm,
+                            piece,
+                            &tp,
+                            &history,
+                            &[],
+                            options,
+                            piece_base,
+                        ));
+                        continue;
+                    }
+                    let feasible = |q: &Joints, h: &History| {
+                        oracle.differences_feasible(
+                            q,
+                            &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period),
+                        )
+                    };
+                    let relaxation_points = match options.relaxation {
+                        Relaxation::Printed => {
+                            Some(relax::printed(&history, options.period, &options.limits.smoothness))
+                        }
+                        Relaxation::Stop => relax::stop(
+                            &history,
+                            &sc.q_end,
+                            options.period,
+                            &options.limits.smoothness,
+                            &feasible,
+                            options.max_periods,
                         ),
-                        speed_scale: None,
-                    });
-                }
-                // Relaxation joins the vicinity of the end (Section 3.4.3), not a
-                // pass that stopped far from it.
-                let gap = (arm.fk(&history[0]).position - line.p1).norm();
-                if gap > 0.05 * line.length().max(1e-3) {
-                    return Err(Error::Infeasible {
-                        detail: format!(
-                            "segment {}: the deceleration pass stopped at lambda = {last_lambda:.6} (k = {k_last}), {gap:.4} m from the end: {}",
-                            s + 1,
-                            thesis::blocking(&oracle, last_lambda, &history)
+                        Relaxation::Spline => relax::spline(
+                            &history,
+                            &sc.q_end,
+                            options.period,
+                            &options.limits.smoothness,
+                            &feasible,
+                            options.max_periods,
                         ),
-                        speed_scale: None,
-                    });
+                    };
+                    let Some(relaxation_points) = relaxation_points else {
+                        return Err(Error::Infeasible {
+                            detail: format!("{what}: no {:?} relaxation from the final search point (lambda = {last_lambda:.6}) within {} periods", options.relaxation, options.max_periods),
+                            speed_scale: None,
+                        });
+                    };
+                    let report =
+                        trajectory::thesis_report(arm, piece, &tp, &history, &relaxation_points, options, piece_base);
+                    for q in &relaxation_points {
+                        let (_, lambda) = line.distance(&arm.fk(q).position);
+                        traj.push(*q, s, lambda, Phase::Relaxation);
+                    }
+                    thesis_reports.push(report);
                 }
-                let feasible = |q: &Joints, h: &History| {
-                    oracle.differences_feasible(
-                        q,
-                        &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period),
-                    )
-                };
-                let relaxation_points = match options.relaxation {
-                    Relaxation::Printed => Some(relax::printed(&history, options.period, &options.limits.smoothness)),
-                    Relaxation::Stop => relax::stop(
-                        &history,
-                        &sc.q_end,
-                        options.period,
-                        &options.limits.smoothness,
-                        &feasible,
-                        options.max_periods,
-                    ),
-                    Relaxation::Spline => relax::spline(
-                        &history,
-                        &sc.q_end,
-                        options.period,
-                        &options.limits.smoothness,
-                        &feasible,
-                        options.max_periods,
-                    ),
-                };
-                let Some(relaxation_points) = relaxation_points else {
-                    return Err(Error::Infeasible {
-                        detail: format!("segment {}: no {:?} relaxation from the final search point (lambda = {last_lambda:.6}) within {} periods", s + 1, options.relaxation, options.max_periods),
-                        speed_scale: None,
-                    });
-                };
-                let report = trajectory::thesis_report(arm, line, &tp, &history, &relaxation_points, options, base);
-                for q in &relaxation_points {
-                    let (_, lambda) = line.distance(&arm.fk(q).position);
-                    traj.push(*q, s, lambda, Phase::Relaxation);
-                }
-                thesis_reports.push(report);
             }
             Method::Optimal => {
                 let lower = (duration_estimate(&sc, &options.limits) / options.period).ceil() as usize;

@@ -382,17 +382,25 @@ pub struct Candidate {
     pub history: History,
 }
 
-/// The full Chapter 3 procedure on one line, from rest at q0 to rest at q1:
-/// FW and BW, then BR and MFW, or ESLT when a pass fails.
-pub(crate) fn plan<A: Arm + ?Sized>(
+/// The full Chapter 3 procedure on one line, from the state `start` (joint
+/// history, newest first; at rest when `from_rest`) at `lambda0` to rest at
+/// q1 (lambda = 1): FW and BW, then BR and MFW, or ESLT when a pass fails.
+/// From a moving state it is the second segment of Section 6.4,
+/// "planned by applying the algorithms FW and MFW with the initial estimate
+/// of Delta lambda(k) obtained from the last trajectory set point of the first
+/// segment": FW's first estimate comes from eqs. (3.68)-(3.74) on `start`,
+/// and BR and ESLT see `start` as the set points before the pass.
+pub(crate) fn plan_from<A: Arm + ?Sized>(
     o: &Oracle<'_, A>,
     backward: &Oracle<'_, A>,
     tuning: &Tuning,
-    q0: Joints,
+    lambda0: f64,
+    start: History,
+    from_rest: bool,
     q1: Joints,
 ) -> ThesisPlan {
-    let fw = forward(o, tuning, 0.0, q0);
-    let mut passes = vec![format!("FW from lambda 0: {} points, {:?}", fw.points.len(), fw.end)];
+    let fw = run_pass(o, tuning, lambda0, start, from_rest, Goal::Largest);
+    let mut passes = vec![format!("FW from lambda {lambda0}: {} points, {:?}", fw.points.len(), fw.end)];
     let forward_points = fw.points.len() + 1;
     let mut out = ThesisPlan {
         points: Vec::new(),
@@ -408,14 +416,14 @@ pub(crate) fn plan<A: Arm + ?Sized>(
         passes.push(format!("BW from lambda 1: {} points, {:?}", bw.points.len(), bw.end));
         out.backward_points = Some(bw.points.len() + 1);
         if bw.end == PassEnd::Completed {
-            let all: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: 0.0, q: q0, bisections: 0 })
+            let all: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: lambda0, q: start[0], bisections: 0 })
                 .chain(fw.points.iter().copied())
                 .collect();
             let back: Vec<SearchPoint> = std::iter::once(SearchPoint { lambda: 0.0, q: q1, bisections: 0 })
                 .chain(bw.points.iter().copied())
                 .collect();
             let s0 = br1(o, tuning, &all, &back);
-            let (best, candidates) = br(o, tuning, &all, s0, 0);
+            let (best, candidates) = br_from(o, tuning, &all, s0, 0, &start);
             out.candidates = candidates;
             if let Some((s, pass)) = best {
                 passes.push(format!("BR: best break point at set point {s}; MFW {} points", pass.points.len()));
@@ -431,8 +439,8 @@ pub(crate) fn plan<A: Arm + ?Sized>(
     // Procedure ESLT (Section 3.4.2), starting from the first FW pass.
     out.eslt = true;
     let mut pass = fw;
-    let mut lambda = 0.0;
-    let mut history = at_rest(q0);
+    let mut lambda = lambda0;
+    let mut history = start;
     for _round in 0..1000 {
         // ESLT1 / ESLT2: a completed FW gets a break point from BR.
         let base_len = out.points.len();
@@ -527,18 +535,9 @@ fn br1<A: Arm + ?Sized>(o: &Oracle<'_, A>, tuning: &Tuning, fw: &[SearchPoint], 
     best.1
 }
 
-/// BR2-BR4 from s0 on a pass that started at rest; returns the best break point
-/// and its MFW pass, and every candidate tried.
-fn br<A: Arm + ?Sized>(
-    o: &Oracle<'_, A>,
-    tuning: &Tuning,
-    all: &[SearchPoint],
-    s0: usize,
-    base: usize,
-) -> (Option<(usize, Pass)>, Vec<Candidate>) {
-    br_from(o, tuning, all, s0, base, &at_rest(all[0].q))
-}
-
+/// BR2-BR4 from s0 on a pass whose set points before `all[1]` are `prior`
+/// (newest first); returns the best break point and its MFW pass, and every
+/// candidate tried.
 fn br_from<A: Arm + ?Sized>(
     o: &Oracle<'_, A>,
     tuning: &Tuning,

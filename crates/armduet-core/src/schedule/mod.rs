@@ -10,10 +10,13 @@
 //! - time scheduling on the same path (case 1; case 2 category (1)), the
 //!   curve families of Fig. 4.12: a pure delay at the start (OM1), a stop at
 //!   the collision start length l_s with a wait there (OM3), and speed
-//!   reduction by Procedure TS: the length l_s split into i segments, each
-//!   planned from rest to rest (an odd number 2 i + 1 of break points on the
-//!   line), i = 1 .. δ4 (OM4/OM5), alone or with a delay at the start (OM2) or
-//!   at l_s (OM3);
+//!   reduction by Procedure TS: the length l_s split into i segments
+//!   (i = 1 .. δ4, OM4/OM5), alone or with a delay at the start (OM2); with
+//!   the thesis method the segments join without a stop, as in Section 6.4
+//!   (MFW's final search point short of each cut is a DEC-ACC break point
+//!   from which FW goes on: 2 i + 1 break points on the line), with the
+//!   optimal method each is planned from rest to rest; a wait at l_s (OM3)
+//!   uses segments from rest to rest with either method;
 //! - path modification (cases 2 and 3): the geometric detour via C2 of
 //!   eqs. (4.36)-(4.46) (category (2)), and Procedure PM's bisection on the
 //!   deviation Δd subject to an allowed start delay Δk_allow (category (3));
@@ -161,8 +164,9 @@ pub enum Strategy {
     Original,
     /// OM1: wait at the start.
     DelayAtStart,
-    /// Procedure TS: l_s split into `segments`, each from rest to rest, and
-    /// optionally a wait at the start (OM2) or at l_s (OM3).
+    /// Procedure TS: l_s split into `segments` (joined without a stop with
+    /// the thesis method, else each from rest to rest), and optionally a wait
+    /// at the start (OM2) or at l_s (OM3, segments from rest to rest).
     SpeedReduction {
         /// i of step TS4.
         segments: usize,
@@ -446,6 +450,13 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
         let orientation = self.mover.original.segments[0].orientation;
         let lines = path_through(waypoints, orientation).map_err(|e| e.to_string())?;
         plan::plan_path(self.mover.arm, &lines, &self.options).map_err(|e| e.to_string())
+    }
+
+    /// Procedure TS as printed: the original path cut at the traveled
+    /// lengths `cuts`, its pieces joined without a stop (thesis method).
+    fn replan_joined(&self, cuts: &[f64]) -> std::result::Result<Trajectory, String> {
+        plan::plan_path_joined(self.mover.arm, &self.mover.original.segments, &self.options, cuts)
+            .map_err(|e| e.to_string())
     }
 
     fn assess(&self, s: &Sampled, start: f64) -> Result<Assessment> {
@@ -744,24 +755,36 @@ pub fn resolve<A: Arm + Sync + ?Sized>(
                     for i in 1..=rules.max_segments {
                         let cuts: Vec<f64> = (1..=i).map(|j| stop * j as f64 / i as f64).collect();
                         let (waypoints, cut_index) = split_at(&original.segments, &cuts);
-                        let plan = ctx.replan(&waypoints);
                         // The corner at l_s starts the segment of the last cut
                         // (corners of the original path before l_s count too).
                         let ls_segment = *cut_index.last().expect("one cut at least");
+                        // With the thesis method the segments join without a stop
+                        // (Section 6.4: Table 6.7's point C is a DEC-ACC break), so
+                        // the curve can gain time back; a wait at l_s (OM3) needs
+                        // the segments from rest to rest, planned only then. The
+                        // optimal method plans rest to rest throughout.
+                        let joined = (ctx.options.method == plan::Method::Thesis).then(|| ctx.replan_joined(&cuts));
+                        let at_rest = std::cell::OnceCell::new();
                         let mut cleared = false;
+                        let mut failed = false;
                         for wait in [Wait::None, Wait::Start, Wait::CollisionStart] {
                             if cleared {
                                 break;
                             }
                             let strategy = Strategy::SpeedReduction { segments: i, wait };
-                            let outcome = match &plan {
+                            let plan = match (&joined, wait) {
+                                (Some(p), Wait::None | Wait::Start) => p,
+                                _ => at_rest.get_or_init(|| ctx.replan(&waypoints)),
+                            };
+                            let outcome = match plan {
                                 Err(e) => Err(format!("no plan: {e}")),
                                 Ok(traj) => ctx.timed(traj, wait, corner_rest(traj, ls_segment), None)?,
                             };
+                            failed |= wait == Wait::None && plan.is_err();
                             cleared = wait == Wait::None && outcome.is_ok();
                             out.push(Candidate { strategy, outcome });
                         }
-                        if cleared || plan.is_err() {
+                        if cleared || failed {
                             break;
                         }
                     }
