@@ -723,8 +723,9 @@ def _section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
         start_time=ts.start_time,
         difference=True,
         corner_as="Break point (DEC-ACC)",
-        note="The thesis prints A's z as 0.380000 (Table 6.1: 0.39). Rows are aligned by interpretation; where "
-        "our segments stop at l_s, our corner there stands for the thesis's DEC-ACC break point C.",
+        note="The thesis prints A's z as 0.380000 (Table 6.1: 0.39). Rows are aligned by interpretation; our "
+        "segments join at l_s without a stop as the thesis's do, so C is our DEC-ACC break point, MFW's final "
+        "search point of the first segment just short of the cut at l_s - 1 mm.",
     )
     stops = r["ts_stops"]
     bare_ts = ts.arrival - relax(ts.trajectory) * T
@@ -746,6 +747,17 @@ def _section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
         else ("shows only its first half" if r["regions"]["C"]["delay_earlier"] else "does not show")
     )
     text += f" On our curves conclusion (2) {verdict}: region C by delay {'before' if r['regions']['C']['delay_earlier'] else 'after'} TS, region D by delay {'before' if r['regions']['D']['delay_earlier'] else 'after'} TS (Figure 6.38)."
+    orig_bare = orig.duration - relax(orig) * T
+    lags = [r["regions"]["C"]["delay"], r["regions"]["D"]["delay"], bare_ts - orig_bare]
+    if r["regions"]["D"]["delay_earlier"]:
+        dec = r["deceleration"]
+        text += (
+            " Region D's half fails because our TS curve's lag behind the original grows from "
+            f"{lags[0]:.2f} s (region C) to {lags[1]:.2f} s (region D) and {lags[2]:.2f} s at the end, where the "
+            "thesis's shrinks from 0.37 s at region D to 0.31 s at the end: the thesis's original takes 0.82 s for "
+            f"its final deceleration and its TS 0.63 s (Table 6.7, D to E), ours {dec['orig']:.2f} s and "
+            f"{dec['ts']:.2f} s, so our original, {orig_bare:.2f} s against 1.66 s, leaves TS no time to gain back."
+        )
     _why(rep, text)
     plt = _plt()
     from matplotlib.patches import Rectangle
@@ -1020,10 +1032,20 @@ def _schedule() -> dict[str, Any]:
             "arrival_bare": bare,
             "delay_earlier": bool(bare < ts.arrival - relax(ts.trajectory) * T),
         }
+
+    def deceleration(traj: Any) -> float:
+        """Duration (s) of the last deceleration portion: from the last
+        ACC-DEC break point to the final search point."""
+        ph = list(traj.phase)
+        breaks = [k for k in range(len(ph) - 1) if ph[k] == "acceleration" and ph[k + 1] == "deceleration"]
+        final = max(k for k in range(len(ph)) if ph[k] == "deceleration")
+        return (final - breaks[-1]) * T if breaks else float("nan")
+
     return {
         "orig": orig,
         "delay": delay,
         "ts": ts,
+        "deceleration": {"orig": deceleration(orig), "ts": deceleration(ts.trajectory)},
         "period": T,
         "window": w,
         "window_delay": d.window_delay,
