@@ -161,6 +161,19 @@ def test_section_6_4_reproduced(resolved: dict) -> None:
     t = ts.trajectory.t
     inside = (t >= 0.42) & (t <= 0.74) & (ts.trajectory.length >= 0.049) & (ts.trajectory.length <= 0.108)
     assert not inside.any()
+    # Procedure TS as printed (thesis method): the segments join at l_s
+    # without a stop, so the arm never stands still between its start and the
+    # final relaxation, and the phases are Table 6.7's: ACC-DEC (B), DEC-ACC
+    # (C, the hand-over short of l_s), ACC-DEC (D).
+    phase = list(ts.trajectory.phase)
+    moving = phase[1 : phase.index("relaxation")]
+    assert "dwell" not in moving
+    changes = [(a, b) for a, b in zip(moving, moving[1:]) if a != b]
+    assert changes == [
+        ("acceleration", "deceleration"),
+        ("deceleration", "acceleration"),
+        ("acceleration", "deceleration"),
+    ]
     assert d.alternatives[d.chosen].strategy == "delay_at_start"
 
 

@@ -152,3 +152,26 @@ def test_the_page_in_a_browser_offline(written: Path, tmp_path: Path) -> None:
     assert float(img.std()) > 0.05, img.std()
     assert float((img.mean(axis=2) < 0.5).mean()) > 0.01
     assert io.BytesIO(shot).getbuffer().nbytes > 10000
+
+
+def test_section_6_4_procedure_ts_as_printed(written: Path) -> None:
+    tables = {t["title"]: t for t in json.loads(written.with_suffix(".tables.json").read_text())}
+    t = tables["Section 6.4: arrivals by pure delay and by speed reduction, and conclusion (2)"]
+    rows = {r[0]: (r[1], th[0] if th else None) for r, th in zip(t["rows"], t["thesis"])}
+    assert rows["TS curve's servo instants inside the box"][0] == "0"
+    ts = rows["arrival by speed reduction (Procedure TS), without relaxation (s)"][0]
+    delay = rows["arrival by pure delay, without relaxation (s)"][0]
+    # Conclusion (1): TS on l_s later than the pure delay; and TS gains time
+    # back since its segments join: 2.10 s when measured, where stopping at
+    # rest at l_s took 2.34 s (the thesis's 1.97 s); 2.2 s separates the two.
+    assert delay < ts < 2.2
+    # Region C's half of conclusion (2): the pure delay beats TS, as printed.
+    assert rows["region C: delay earlier than TS"][0] is True
+    t67 = tables["Table 6.7: time scheduled trajectory location information"]
+    points = [r[0] for r in t67["rows"]]
+    # C is the DEC-ACC hand-over, one final search point (the second segment's).
+    assert points.count("Break point (DEC-ACC)") == 1 and points.count("Final search point") == 1
+    c = t67["rows"][points.index("Break point (DEC-ACC)")]
+    # C stands short of l_s, so its time is free of the box: 0.75 s when
+    # measured against the thesis's 0.71 s; 0.6-0.8 s brackets both.
+    assert 0.6 <= c[7] <= 0.8

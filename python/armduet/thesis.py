@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import re
 import time
+from dataclasses import dataclass
+from concurrent.futures import Future, ThreadPoolExecutor
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -33,7 +35,7 @@ import armduet
 from armduet.progress import Progress
 from armduet.report import sections
 from armduet.report import thesis_values as TV
-from armduet.report.builder import Report
+from armduet.report.builder import FigurePool, Report
 
 START = sections.THESIS_START
 END = sections.THESIS_END
@@ -211,13 +213,45 @@ def _path_figure(
     return fig
 
 
+#: The worker processes rendering this report's figures (set while :func:`thesis_report` runs).
+_POOL: FigurePool | None = None
+
+
 def _add(rep: Report, fig: Any, number: str, caption: str) -> None:
     if not fig.get_constrained_layout() and fig.subplotpars.left == _plt().rcParams["figure.subplot.left"]:
         fig.subplots_adjust(left=0.12, right=0.97, top=0.92, bottom=0.12)
     rep.add_figure(
-        fig, f"Figure {number}: {caption}", name=f"fig_{number.replace('.', '_')}", tight=False, dpi=90
+        fig,
+        f"Figure {number}: {caption}",
+        name=f"fig_{number.replace('.', '_')}",
+        tight=False,
+        dpi=90,
+        pool=_POOL,
     )
     _plt().close(fig)
+
+
+@dataclass
+class _Samples:
+    """What :func:`_joint_figure` reads of a trajectory, picklable (for the figure workers)."""
+
+    t: np.ndarray
+    phase: list[str]
+    period: float
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+    @classmethod
+    def of(cls, traj: Any) -> _Samples:
+        return cls(
+            np.asarray(traj.t),
+            list(traj.phase),
+            float(traj.period),
+            np.asarray(traj.q),
+            np.asarray(traj.qd),
+            np.asarray(traj.qdd),
+        )
 
 
 def _joint_set(
@@ -228,11 +262,20 @@ def _joint_set(
     marks: Sequence[tuple[float, str]] = (),
     note: str = "",
 ) -> None:
-    """Six figures, one per joint, numbered 6.first .. 6.(first+5)."""
+    """Six figures, one per joint, numbered 6.first .. 6.(first+5), built and
+    drawn by the figure workers."""
+    samples = [(_Samples.of(traj), label, color) for traj, label, color in runs]
     for i in range(6):
         number = f"6.{first + i}"
-        fig = _joint_figure(runs, i, f"Figure {number}: joint {i + 1} {what}", marks)
-        _add(rep, fig, number, f"joint {i + 1} {what}{note}")
+        rep.add_figure_job(
+            _joint_figure,
+            (samples, i, f"Figure {number}: joint {i + 1} {what}", list(marks)),
+            f"Figure {number}: joint {i + 1} {what}{note}",
+            name=f"fig_{number.replace('.', '_')}",
+            tight=False,
+            dpi=90,
+            pool=_POOL,
+        )
 
 
 # ------------------------------------------------------------------ sections
@@ -1161,34 +1204,81 @@ def _eslt(ctx: dict[str, Any]) -> None:
     ctx["branch_check"] = _branch_check()
 
 
-def compute(quiet: bool | None = None) -> dict[str, Any]:
-    """Every plan and run the report needs, by the core as it stands."""
-    bar = Progress(8, "thesis", quiet=quiet)
-    ctx: dict[str, Any] = {}
+class _Lazy(dict):  # type: ignore[type-arg]
+    """A dict whose values may be futures, resolved when first read."""
+
+    def __getitem__(self, key: str) -> Any:
+        v = super().__getitem__(key)
+        if isinstance(v, Future):
+            v = v.result()
+            super().__setitem__(key, v)
+        return v
+
+
+def compute(quiet: bool | None = None, executor: ThreadPoolExecutor | None = None) -> dict[str, Any]:
+    """Every plan and run the report needs, by the core as it stands. With
+    ``executor`` the Table 6.5 attempts, the schedule of Section 6.4 and the
+    control cases are only started (threads: the core releases the GIL while
+    it plans) and the returned dict waits for each when it is read, so that
+    the figures of Sections 6.1-6.3 are built meanwhile. Each computation is
+    independent: the results are the same in any order."""
+    from armduet import control
+
+    bar = Progress(5, "thesis", quiet=quiet)
+    ctx: dict[str, Any] = _Lazy()
+    own = executor is None
+    ex = executor or ThreadPoolExecutor(3)
+    try:
+        ctx["schedule"] = ex.submit(_schedule)
+        ctx["control"] = ex.submit(control.case_table)
+        eslt: dict[str, Any] = {}
+        started = ex.submit(_eslt, eslt)
+        for key in ("eslt_attempts", "eslt_used", "eslt_points", "branch_check"):
+            ctx[key] = ex.submit(lambda k=key: (started.result(), eslt[k])[1])
+        _compute_plans(ctx, bar)
+    finally:
+        if own:
+            ex.shutdown(wait=True)
+            ctx = _Lazy({k: ctx[k] for k in ctx})
+    ctx["bar"] = bar
+    return ctx
+
+
+def _compute_plans(ctx: dict[str, Any], bar: Progress) -> None:
+    """The plans of Sections 6.1-6.3 into ``ctx``."""
     ctx["line"] = _plan([START, END], 0.01, relaxation="printed")
     ctx["line_stop"] = _plan([START, END], 0.01)
     bar.update(1, "Section 6.1.1")
     ctx["periods"] = {p: _try(_plan, [START, END], p, relaxation="printed") for p in (0.01, 0.02, 0.03)}
     ctx["strict30"] = _try(_plan, [START, END], 0.03, relaxation="printed", tuning={"strict_estimate": True})
     bar.update(1, "Section 6.1.2")
-    _eslt(ctx)
-    bar.update(1, "Section 6.2")
     ctx["path"] = _plan([START, END, CORNER_END], 0.01)
     ctx["path_spline"] = _try(_plan, [START, END, CORNER_END], 0.01, relaxation="spline")
     bar.update(1, "Section 6.3")
-    ctx["schedule"] = _schedule()
-    bar.update(1, "Section 6.4")
-    from armduet import control
-
-    ctx["control"] = control.case_table()
-    bar.update(1, "control cases")
-    ctx["bar"] = bar
-    return ctx
 
 
 def thesis_report(quiet: bool | None = None) -> Report:
-    """The Chapter 6 report (see the module docstring); add to it, then write it."""
-    ctx = compute(quiet)
+    """The Chapter 6 report (see the module docstring); add to it, then write it.
+    Its figures are rendered by a :class:`FigurePool` (worker processes) while
+    the core computes and the next figures are built; :meth:`Report.write`
+    waits for them."""
+    global _POOL
+    pool = FigurePool()
+    _POOL = pool
+    try:
+        return _thesis_report(quiet)
+    finally:
+        _POOL = None
+        # Waits for the figures submitted (their results stay with the report).
+        pool.close()
+
+
+def _thesis_report(quiet: bool | None) -> Report:
+    with ThreadPoolExecutor(3) as ex:
+        return _build(compute(quiet, ex))
+
+
+def _build(ctx: dict[str, Any]) -> Report:
     bar = ctx.pop("bar")
     rep = Report(
         "armduet: the thesis's Chapter 6 reproduced",

@@ -18,7 +18,10 @@ import html
 import io
 import json
 import math
+import os
+import pickle
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -93,6 +96,116 @@ class _Figure:
     caption: str
     svg: bytes | None
     png: bytes | None
+    #: For a figure rendered by a :class:`FigurePool`: returns (svg, png) when done.
+    pending: Callable[[], tuple[bytes, bytes]] | None = None
+
+
+def render_figure(fig: Any, tight: bool = True, dpi: int = 110) -> tuple[bytes, bytes]:
+    """A matplotlib figure as SVG (text as text) and PNG bytes."""
+    import matplotlib
+
+    # Text as <text> elements, not glyph outlines: several times smaller.
+    crop = {"bbox_inches": "tight"} if tight else {}
+    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "armduet"}):
+        buf = io.BytesIO()
+        fig.savefig(buf, format="svg", **crop)
+        svg = buf.getvalue()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, **crop)
+    return svg, buf.getvalue()
+
+
+def _render_pickled(data: bytes, tight: bool, dpi: int) -> tuple[bytes, bytes]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    return render_figure(pickle.loads(data), tight, dpi)
+
+
+def _build_and_render(
+    factory: Callable[..., Any], args: tuple[Any, ...], tight: bool, dpi: int
+) -> tuple[bytes, bytes]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = factory(*args)
+    try:
+        return render_figure(fig, tight, dpi)
+    finally:
+        plt.close(fig)
+
+
+def _warm_up() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
+
+
+class FigurePool:
+    """Renders matplotlib figures (two draws each: SVG and PNG, most of a
+    figure-heavy report's time) in worker processes while the caller goes
+    on building the next ones. ``workers``: default the environment's
+    ``ARMDUET_FIGURE_WORKERS``, else 2 (at most the CPU count); 0 renders in
+    this process. A figure that cannot be pickled is rendered here. The
+    output is byte-identical to :meth:`Report.add_figure`'s."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        if workers is None:
+            env = os.environ.get("ARMDUET_FIGURE_WORKERS")
+            workers = int(env) if env else min(2, os.cpu_count() or 1)
+        self._pool = None
+        if workers > 0:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            # spawn, not fork: the parent may hold threads (the core's, the caller's).
+            self._pool = ProcessPoolExecutor(
+                workers, mp_context=multiprocessing.get_context("spawn"), initializer=_warm_up
+            )
+            # Start the workers (their matplotlib import) now, while the caller computes.
+            for _ in range(workers):
+                self._pool.submit(_warm_up)
+
+    def submit(self, fig: Any, tight: bool = True, dpi: int = 110) -> Callable[[], tuple[bytes, bytes]]:
+        """Starts rendering ``fig``; returns a function giving (svg, png). The
+        figure may be closed as soon as this returns."""
+        data = None
+        if self._pool is not None:
+            try:
+                data = pickle.dumps(fig)
+            except Exception:  # a figure holding a lambda, say: render it here
+                data = None
+        if data is None:
+            done = render_figure(fig, tight, dpi)
+            return lambda: done
+        return self._pool.submit(_render_pickled, data, tight, dpi).result
+
+    def submit_built(
+        self, factory: Callable[..., Any], args: tuple[Any, ...], tight: bool = True, dpi: int = 110
+    ) -> Callable[[], tuple[bytes, bytes]]:
+        """Builds ``factory(*args)`` (a module-level function returning a
+        matplotlib figure; picklable arguments) and renders it in a worker, so
+        that building it costs this process nothing; returns a function
+        giving (svg, png)."""
+        if self._pool is None:
+            done = _build_and_render(factory, args, tight, dpi)
+            return lambda: done
+        return self._pool.submit(_build_and_render, factory, args, tight, dpi).result
+
+    def close(self) -> None:
+        """Stops the workers (after the figures submitted)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+    def __enter__(self) -> FigurePool:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
 
 
 @dataclass
@@ -155,7 +268,14 @@ class Report:
         return self
 
     def add_figure(
-        self, fig_or_path: Any, caption: str, name: str | None = None, *, tight: bool = True, dpi: int = 110
+        self,
+        fig_or_path: Any,
+        caption: str,
+        name: str | None = None,
+        *,
+        tight: bool = True,
+        dpi: int = 110,
+        pool: FigurePool | None = None,
     ) -> Report:
         """A figure: a matplotlib Figure (stored as SVG and PNG now), or the
         path of an .svg or .png file (the other format is taken from a file of
@@ -163,7 +283,8 @@ class Report:
         written as ``figures/NAME.svg`` and ``.png`` beside the HTML.
         ``tight``: crop a matplotlib figure to its drawn area (one more draw
         per format; give False for a figure laid out already); ``dpi``: the
-        PNG's resolution."""
+        PNG's resolution; ``pool``: render a matplotlib figure there (the
+        caller may close it at once; :meth:`write` waits for it)."""
         svg: bytes | None = None
         png: bytes | None = None
         if isinstance(fig_or_path, (str, Path)):
@@ -181,23 +302,41 @@ class Report:
                         png = q.read_bytes()
             stem = p.stem
         else:
-            import matplotlib
-
             if not hasattr(fig_or_path, "savefig"):
                 raise armduet.InvalidInputError(
                     f"add_figure: expected a matplotlib Figure or a path, got {type(fig_or_path).__name__}"
                 )
-            # Text as <text> elements, not glyph outlines: several times smaller.
-            crop = {"bbox_inches": "tight"} if tight else {}
-            with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "armduet"}):
-                buf = io.BytesIO()
-                fig_or_path.savefig(buf, format="svg", **crop)
-                svg = buf.getvalue()
-            buf = io.BytesIO()
-            fig_or_path.savefig(buf, format="png", dpi=dpi, **crop)
-            png = buf.getvalue()
+            if pool is not None:
+                self._current().items.append(
+                    _Figure(
+                        self._unique(name or caption),
+                        caption,
+                        None,
+                        None,
+                        pool.submit(fig_or_path, tight, dpi),
+                    )
+                )
+                return self
+            svg, png = render_figure(fig_or_path, tight, dpi)
             stem = caption
         self._current().items.append(_Figure(self._unique(name or stem), caption, svg, png))
+        return self
+
+    def add_figure_job(
+        self,
+        factory: Callable[..., Any],
+        args: tuple[Any, ...],
+        caption: str,
+        name: str | None = None,
+        *,
+        tight: bool = True,
+        dpi: int = 110,
+        pool: FigurePool | None = None,
+    ) -> Report:
+        """As :meth:`add_figure` for the figure ``factory(*args)``, built
+        (and rendered) in ``pool``'s workers when given, else here."""
+        done = (pool or FigurePool(0)).submit_built(factory, args, tight, dpi)
+        self._current().items.append(_Figure(self._unique(name or caption), caption, None, None, done))
         return self
 
     def add_table(
@@ -342,8 +481,17 @@ class Report:
             "down to a floor drawn just below the lowest point.</p></div>"
         )
 
+    def _resolve(self) -> None:
+        """Waits for the figures a :class:`FigurePool` is rendering."""
+        for s in self._sections:
+            for f in s.items:
+                if isinstance(f, _Figure) and f.pending is not None:
+                    f.svg, f.png = f.pending()
+                    f.pending = None
+
     def html(self) -> str:
         """The whole page as a string."""
+        self._resolve()
         now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
         toc = "".join(f'<a href="#{s.anchor}">{html.escape(s.title)}</a>' for s in self._sections)
         parts = []
@@ -418,6 +566,7 @@ class Report:
         ``<stem>.tables.json`` beside it; returns the HTML path."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
+        self._resolve()
         figdir = path.parent / "figures"
         for s in self._sections:
             for f in s.items:
