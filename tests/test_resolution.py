@@ -5,6 +5,7 @@ forward kinematics of those joint vectors at every common servo instant."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
@@ -168,7 +169,7 @@ def test_section_6_4_reproduced(resolved: dict) -> None:
     phase = list(ts.trajectory.phase)
     moving = phase[1 : phase.index("relaxation")]
     assert "dwell" not in moving
-    changes = [(a, b) for a, b in zip(moving, moving[1:]) if a != b]
+    changes = [(a, b) for a, b in itertools.pairwise(moving) if a != b]
     assert changes == [
         ("acceleration", "deceleration"),
         ("deceleration", "acceleration"),

@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import re
 import time
-from dataclasses import dataclass
-from concurrent.futures import Future, ThreadPoolExecutor
 from collections.abc import Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import base64
 import datetime as _dt
 import html
+import importlib
 import io
 import json
 import math
@@ -25,7 +26,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Self
 
 import armduet
 from armduet.report.scene import Scene
@@ -141,7 +142,7 @@ def _warm_up() -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot  # noqa: F401
+    importlib.import_module("matplotlib.pyplot")
 
 
 class FigurePool:
@@ -176,7 +177,7 @@ class FigurePool:
         if self._pool is not None:
             try:
                 data = pickle.dumps(fig)
-            except Exception:  # a figure holding a lambda, say: render it here
+            except (pickle.PicklingError, TypeError, AttributeError):  # a lambda, say: render it here
                 data = None
         if data is None:
             done = render_figure(fig, tight, dpi)
@@ -201,10 +202,10 @@ class FigurePool:
             self._pool.shutdown(wait=True)
             self._pool = None
 
-    def __enter__(self) -> FigurePool:
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
 
