@@ -431,3 +431,34 @@ fn a_wait_inside_an_assumed_window_is_not_clear() {
     assert!(delay.outcome.is_err(), "{:?}", delay.outcome.as_ref().map(|p| p.start_delay));
     assert!(res.chosen.is_none());
 }
+
+/// Pieces joined without a stop: bad cuts and the optimal method are typed
+/// errors naming the cut, and a path without cuts is planned as by plan_path.
+#[test]
+fn joined_pieces_reject_bad_cuts() {
+    use armduet_core::plan::{plan_path, plan_path_joined};
+    let puma = Puma560::new();
+    let line = [thesis_line()];
+    let options = thesis_options();
+    let total = line[0].length();
+    for (cuts, name) in [
+        (vec![-0.01], "cuts[0]"),
+        (vec![total + 0.01], "cuts[0]"),
+        (vec![0.05, 0.04], "cuts[1]"),
+        (vec![f64::NAN], "cuts[0]"),
+    ] {
+        match plan_path_joined(&puma, &line, &options, &cuts) {
+            Err(Error::InvalidParameter { name: n, .. }) => assert_eq!(n, name, "{cuts:?}"),
+            other => panic!("{cuts:?}: {:?}", other.map(|t| t.len())),
+        }
+    }
+    let optimal = PlanOptions { method: Method::Optimal, ..options.clone() };
+    assert!(matches!(
+        plan_path_joined(&puma, &line, &optimal, &[0.05]),
+        Err(Error::InvalidParameter { name, .. }) if name == "cuts"
+    ));
+    // No cuts: the same set points as plan_path, bit for bit.
+    let a = plan_path_joined(&puma, &line, &options, &[]).unwrap();
+    let b = plan_path(&puma, &line, &options).unwrap();
+    assert_eq!(a.q, b.q);
+}

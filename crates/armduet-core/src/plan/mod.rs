@@ -502,7 +502,7 @@ fn validate_cuts(lines: &[StraightLine], offsets: &[f64], options: &PlanOptions,
     let mut previous = 0.0;
     for (i, &c) in cuts.iter().enumerate() {
         let near_corner = offsets.iter().chain(std::iter::once(&total)).any(|&o| (c - o).abs() < MIN_PIECE);
-        if !c.is_finite() || c < previous + MIN_PIECE || near_corner {
+        if !c.is_finite() || c < previous + MIN_PIECE || c > total - MIN_PIECE || near_corner {
             return Err(Error::InvalidParameter {
                 name: format!("cuts[{i}]"),
                 detail: format!(
