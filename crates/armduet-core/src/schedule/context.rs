@@ -224,6 +224,12 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
         made
     }
 
+    /// Procedure TS as printed: the original path cut at the traveled
+    /// lengths `cuts`, its pieces joined without a stop (thesis method).
+    pub(crate) fn replan_joined(&self, cuts: &[f64]) -> std::result::Result<Trajectory, Error> {
+        plan::plan_path_joined(self.mover.arm, &self.mover.original.segments, &self.options, cuts)
+    }
+
     pub(crate) fn motion<'s>(&self, s: &'s Sampled, start: f64) -> Motion<'s> {
         Motion {
             centres: &s.centres,

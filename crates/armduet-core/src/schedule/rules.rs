@@ -123,8 +123,9 @@ pub enum Strategy {
     Original,
     /// OM1: wait at the start.
     DelayAtStart,
-    /// Procedure TS: l_s split into `segments`, each from rest to rest, and
-    /// optionally a wait at the start (OM2) or at l_s (OM3).
+    /// Procedure TS: l_s split into `segments` (joined without a stop with
+    /// the thesis method, else each from rest to rest), and optionally a wait
+    /// at the start (OM2) or at l_s (OM3, segments from rest to rest).
     SpeedReduction {
         /// i of step TS4.
         segments: usize,

@@ -1,8 +1,12 @@
 //! Time scheduling on the same path (Section 4.4.1, the curve families of
 //! Fig. 4.12): a pure delay at the start (OM1), and speed reduction by
-//! Procedure TS — the length l_s split into i segments, each planned from
-//! rest to rest, i = 1 .. δ4 (OM4/OM5) — alone, with a delay at the start
-//! (OM2) or with a wait at l_s (OM3).
+//! Procedure TS — the length l_s split into i segments, i = 1 .. δ4
+//! (OM4/OM5) — alone, with a delay at the start (OM2) or with a wait at l_s
+//! (OM3). With the thesis method the segments join without a stop, as in
+//! Section 6.4 (MFW's final search point short of each cut is a DEC-ACC
+//! break point from which FW goes on: 2 i + 1 break points on the line);
+//! with the optimal method each is planned from rest to rest; a wait at l_s
+//! (OM3) uses segments from rest to rest with either method.
 
 use nalgebra::Vector3;
 
@@ -12,7 +16,7 @@ use super::outcome::{Alternative, Outcome, Rejection};
 use super::rules::{Strategy, Wait};
 use crate::collide::Polyline;
 use crate::error::Result;
-use crate::plan::{Phase, StraightLine, Trajectory};
+use crate::plan::{Method, Phase, StraightLine, Trajectory};
 use crate::prelude::Arm;
 
 /// A collision start length l_s (m) below which speed reduction on l_s and
@@ -111,24 +115,36 @@ pub(crate) fn family<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, conflict: &Confl
     for i in 1..=rules.max_segments {
         let cuts: Vec<f64> = (1..=i).map(|j| stop * j as f64 / i as f64).collect();
         let (waypoints, cut_index) = split_at(&original.segments, &cuts);
-        let plan = ctx.replan(&waypoints);
         // The corner at l_s starts the segment of the last cut (corners of
         // the original path before l_s count too).
         let ls_segment = *cut_index.last().expect("one cut at least");
+        // With the thesis method the segments join without a stop (Section
+        // 6.4: Table 6.7's point C is a DEC-ACC break), so the curve can gain
+        // time back; a wait at l_s (OM3) needs the segments from rest to
+        // rest, planned only then. The optimal method plans rest to rest
+        // throughout.
+        let joined = (ctx.options.method == Method::Thesis).then(|| ctx.replan_joined(&cuts));
+        let at_rest = std::cell::OnceCell::new();
         let mut cleared = false;
+        let mut failed = false;
         for wait in [Wait::None, Wait::Start, Wait::CollisionStart] {
             if cleared {
                 break;
             }
             let strategy = Strategy::SpeedReduction { segments: i, wait };
-            let outcome = match &plan {
+            let plan = match (&joined, wait) {
+                (Some(p), Wait::None | Wait::Start) => p,
+                _ => at_rest.get_or_init(|| ctx.replan(&waypoints)),
+            };
+            let outcome = match plan {
                 Err(e) => Outcome::Rejected(Rejection::NoPlan(e.clone())),
                 Ok(traj) => ctx.timed(traj, wait, corner_rest(traj, ls_segment), None)?,
             };
+            failed |= wait == Wait::None && plan.is_err();
             cleared = wait == Wait::None && matches!(outcome, Outcome::Planned(_));
             out.push(Alternative { strategy, outcome });
         }
-        if cleared || plan.is_err() {
+        if cleared || failed {
             break;
         }
     }
