@@ -703,6 +703,7 @@ class Controller:
         trace_bound: float | None = None,
         gain_model: str | None = None,
         bias_drift: float | None = None,
+        schedule_input: bool | None = None,
     ) -> Controller: ...
     @property
     def name(self) -> str:

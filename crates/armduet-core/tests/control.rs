@@ -348,3 +348,55 @@ fn a_control_cycle_does_not_allocate() {
         assert_eq!(ALLOCATIONS.load(std::sync::atomic::Ordering::Relaxed), 0, "{} allocated", c.name());
     }
 }
+
+/// The KR6 R900's move of the `ur5e_kr6_table` scenario as a joint-space
+/// blend (quintic in time, at rest at both ends): joint 1 turns from 32.5 to
+/// -24.4 deg, the others as in the planned line; then 0.2 s at rest.
+fn kr6_turn_reference(period: f64) -> Vec<SetPoint> {
+    let deg = |v: [f64; 6]| Joints::from_iterator(v.iter().map(|a| a.to_radians()));
+    let (start, end) = (deg([32.5, -40.4, 93.5, 0.0, 36.9, -147.5]), deg([-24.4, -44.2, 102.1, 0.0, 32.1, -204.4]));
+    let n = 120;
+    let q: Vec<Joints> = (0..=n + 20)
+        .map(|k| {
+            let s = (k.min(n) as f64) / n as f64;
+            let blend = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+            start + (end - start) * blend
+        })
+        .collect();
+    reference_from_positions(&q, period)
+}
+
+#[test]
+fn scheduled_input_keeps_the_one_step_law_stable_when_joint_1_turns_57_degrees() {
+    // Issue: the frozen G(0) of eq. (5.34) turns away from the plant's as
+    // joint 1 turns (gain-ratio eigenvalues exp(+-i 57 deg) at the end), and
+    // the deadbeat law loses stability; with G(k) = G_w M(k) it keeps it.
+    let kr6 = arm("kuka_kr6_r900").unwrap();
+    let payload = sphere_payload(2.0, Vector3::new(0.0, 0.0, 0.05), 0.03);
+    let reference = kr6_turn_reference(0.01);
+    let run = |options: AdaptiveOptions| {
+        let mut c = AdaptiveController::new(kr6.clone(), options).unwrap();
+        let mut plant = Rk4Plant::new(kr6.clone(), payload, reference[0].q);
+        run_closed_loop(&mut plant, &mut c, &reference, 0.01, 10, &[]).unwrap()
+    };
+    let defaults = AdaptiveOptions::for_period(0.01);
+    let scheduled = run(defaults);
+    let frozen_fixed = run(AdaptiveOptions { schedule_input: false, adapt: false, ..defaults });
+    let scheduled_fixed = run(AdaptiveOptions { adapt: false, ..defaults });
+    // The issue's targets, 1 mm and 0.1 deg, with the defaults.
+    assert!(scheduled.max_position_error() < 1e-3, "{} mm", scheduled.max_position_error() * 1e3);
+    assert!(
+        scheduled.max_orientation_error().to_degrees() < 0.1,
+        "{} deg",
+        scheduled.max_orientation_error().to_degrees()
+    );
+    // Without identification the scheduled law is stable (it cannot cancel
+    // the payload's weight, so it errs by millimetres), the frozen one is not:
+    // at least 10x the error (observed: see the report of this change).
+    assert!(
+        frozen_fixed.max_position_error() > 10.0 * scheduled_fixed.max_position_error(),
+        "frozen {} mm, scheduled {} mm",
+        frozen_fixed.max_position_error() * 1e3,
+        scheduled_fixed.max_position_error() * 1e3
+    );
+}

@@ -56,7 +56,9 @@ enum Inner {
 /// (P(0) = sigma I), ``sigma_blocks`` ((s_F, s_G, s_E), overrides sigma),
 /// ``rho``, ``q`` (12 weights), ``r`` (6 weights), ``bias_in_control``,
 /// ``adapt``, ``trace_bound`` (<= 0: none), ``gain_model`` ("unloaded" or
-/// "believed"), ``bias_drift`` (0: none).
+/// "believed"), ``bias_drift`` (0: none), ``schedule_input`` (the input
+/// matrix follows the set point through the model's J D^-1; default on,
+/// off with ``printed``).
 #[pyclass(module = "armduet._core", name = "Controller")]
 #[derive(Debug)]
 pub(crate) struct PyController {
@@ -75,7 +77,14 @@ fn baseline_of(kind: &str) -> PyResult<Baseline> {
     }
 }
 
-fn tuned_omega(arm: &Arc<dyn Arm>, kind: &str, period: f64, q0: &Joints, payload: &Payload, zeta: f64) -> PyResult<f64> {
+fn tuned_omega(
+    arm: &Arc<dyn Arm>,
+    kind: &str,
+    period: f64,
+    q0: &Joints,
+    payload: &Payload,
+    zeta: f64,
+) -> PyResult<f64> {
     Ok(tune_baseline(arm, baseline_of(kind)?, period, q0, payload, zeta).py()?.omega)
 }
 
@@ -84,7 +93,7 @@ impl PyController {
     #[new]
     #[pyo3(signature = (kind, period, robot = None, payload = None, *, q0 = None, omega = None, zeta = 1.0,
         printed = false, sigma = None, sigma_blocks = None, rho = None, q = None, r = None, bias_in_control = None,
-        adapt = true, trace_bound = None, gain_model = None, bias_drift = None))]
+        adapt = true, trace_bound = None, gain_model = None, bias_drift = None, schedule_input = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         kind: &str,
@@ -105,6 +114,7 @@ impl PyController {
         trace_bound: Option<f64>,
         gain_model: Option<&str>,
         bias_drift: Option<f64>,
+        schedule_input: Option<bool>,
     ) -> PyResult<Self> {
         guard(|| {
             let arm: Arc<dyn Arm> = match &robot {
@@ -156,6 +166,9 @@ impl PyController {
                     }
                     if let Some(v) = bias_drift {
                         o.bias_drift = v;
+                    }
+                    if let Some(v) = schedule_input {
+                        o.schedule_input = v;
                     }
                     Inner::Adaptive(Box::new(AdaptiveController::new(arm, o).py()?))
                 }

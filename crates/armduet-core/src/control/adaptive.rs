@@ -5,14 +5,14 @@
 //! started from the model's Jacobians (eq. 5.34), and the one-step optimal
 //! perturbation control (eqs. 5.35-5.36), saturated by the torque envelope.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix6, SMatrix, SVector};
 
 use crate::dynamics::Payload;
 use crate::error::{Error, Result};
 use crate::limits::Joints;
 use crate::robot::Arm;
 
-use super::linearize::{discretise, perturbation_jacobians};
+use super::linearize::{discretise, perturbation_jacobians, InputMatrix};
 use super::rls::Rls;
 use super::state::{CartesianState, STATE_DIM};
 use super::{check_inputs, positive, saturate, Controller, SetPoint, StepOutput};
@@ -93,10 +93,38 @@ pub struct AdaptiveOptions {
     /// line with sensor noise: 0.126 -> 0.083 deg on MuJoCo), while F and G
     /// keep the long memory that sensor noise needs.
     pub bias_drift: f64,
+    /// Let the input matrix follow the set point through the model: the
+    /// identified model takes the Cartesian acceleration w(k) = M(k) delta u(k)
+    /// as its input, M(k) = J(q_n(k)) D(q_n(k))^-1 of the same model as F(0),
+    /// G(0) ([`GainModel`]), so that G(k) = G_w M(k) with G_w identified from
+    /// G_w(0) of eq. (5.34) (false: G is identified directly in torques, G(0)
+    /// held until the identification moves it, as the thesis prints).
+    ///
+    /// Why: M(k) carries most of G's dependence on the configuration. Two
+    /// of its terms leave the one-step law no margin when G stays at G(0).
+    /// When joint 1 turns by phi, the horizontal rows of J turn with it; the
+    /// gain ratio G(0)^+ G(k) then has the eigenvalues exp(+-i phi), and the
+    /// deadbeat law of [`AdaptiveOptions::for_period`], which needs
+    /// |1 - g| < 1 (roughly), loses stability past about 60 deg. The reach
+    /// changes too: magnitudes up to 1.41 on the UR5e's move. On the
+    /// `ur5e_kr6_table` scenario the KR6's joint 1 turns by 57 deg (32.5 to
+    /// -24.4 deg); the fixed-model law's closed loop about the 2 kg plant's
+    /// linearisation has spectral radius 0.76 at the start, 1.05 at 0.6 s and
+    /// 1.83 at the end (231 mm on MuJoCo without adaptation, 20.1 mm with
+    /// the defaults, the identification only partly rescuing it). With
+    /// G(k) = G_w(0) M(k) and F(0) still frozen the radius stays 0.755-0.759
+    /// along the whole move, as with the full linearisation redone at every
+    /// set point. Unlike relinearising, M(k) costs one Jacobian, one mass
+    /// matrix and a 6 x 6 Cholesky factorisation per period. The unloaded
+    /// model keeps its guarantee: the gain ratio is D(q, 0) D(q, m)^-1,
+    /// eigenvalues in (0, 1], at every set point.
+    pub schedule_input: bool,
 }
 
 impl AdaptiveOptions {
-    /// Defaults for period T: P(0) = diag(1e3 I_12, 1e-3 I_6, 1e3) (the F
+    /// Defaults for period T: the input matrix scheduled by the model's
+    /// J D^-1 at every set point ([`AdaptiveOptions::schedule_input`]),
+    /// P(0) = diag(1e3 I_12, 1e-3 I_6, 1e3) (the F
     /// rows and the bias free to move, the input matrix G(0) of the model
     /// trusted; on the thesis line with an unknown 2.5 kg payload this halves
     /// the start-up transient of P(0) = 1e3 I, see the sensitivity study),
@@ -131,6 +159,7 @@ impl AdaptiveOptions {
             trace_bound: Some(1e4),
             gain_model: GainModel::Unloaded,
             bias_drift: 1.0,
+            schedule_input: true,
         }
     }
 
@@ -139,7 +168,8 @@ impl AdaptiveOptions {
     /// eq. (5.32) with no trace bound and no drift, F(0), G(0) of the
     /// believed model (eq. 5.34) and the bias left out of the law
     /// (eq. 5.36). The two corrections of transcription slips, the 1/rho
-    /// of (5.32) and the Taylor terms of (5.34), stay.
+    /// of (5.32) and the Taylor terms of (5.34), stay. The input matrix is
+    /// identified in torques from G(0), not scheduled.
     pub fn printed(period: f64) -> Self {
         Self {
             sigma_blocks: None,
@@ -147,6 +177,7 @@ impl AdaptiveOptions {
             trace_bound: None,
             gain_model: GainModel::Believed,
             bias_drift: 0.0,
+            schedule_input: false,
             ..Self::for_period(period)
         }
     }
@@ -207,6 +238,9 @@ pub struct AdaptiveController<A: Arm + Clone> {
     prediction_error: SVector<f64, STATE_DIM>,
     /// delta u(k) of the latest step, after saturation.
     correction: Joints,
+    /// M(k) = J D^-1 of the latest set point (identity when the input is not
+    /// scheduled): the identified model's input is M(k) delta u(k).
+    input_map: Matrix6<f64>,
     /// Steps where R + G^T Q G was not positive definite (delta u = 0 then).
     pub ill_conditioned_steps: usize,
     /// Steps taken since the last reset.
@@ -230,6 +264,7 @@ impl<A: Arm + Clone> AdaptiveController<A> {
             error: SVector::zeros(),
             prediction_error: SVector::zeros(),
             correction: Joints::zeros(),
+            input_map: Matrix6::identity(),
             ill_conditioned_steps: 0,
             steps: 0,
         })
@@ -245,11 +280,12 @@ impl<A: Arm + Clone> AdaptiveController<A> {
         &self.arm
     }
 
-    /// Current estimates (F, G, E) of eq. (5.27).
+    /// Current estimates (F, G, E) of eq. (5.27), G in torques at the latest
+    /// set point (G_w M(k) when the input is scheduled).
     pub fn estimates(&self) -> (SMatrix<f64, 12, 12>, SMatrix<f64, 12, 6>, SVector<f64, 12>) {
         let th = &self.rls.theta;
         let f = th.fixed_view::<12, 12>(0, 0).transpose();
-        let g = th.fixed_view::<6, 12>(12, 0).transpose();
+        let g = th.fixed_view::<6, 12>(12, 0).transpose() * self.input_map;
         let e = th.fixed_view::<1, 12>(18, 0).transpose();
         (f, g, e)
     }
@@ -287,6 +323,15 @@ impl<A: Arm + Clone> AdaptiveController<A> {
                 perturbation_jacobians(&self.arm, sp, &u0, &none)?
             }
         };
+        // Scheduled: the input is w = M delta u and B M^-1 = [0; I], so G_w(0)
+        // is eq. (5.34)'s G of that B (no inverse of J or D needed).
+        let b = if self.options.schedule_input {
+            let mut bw = InputMatrix::zeros();
+            bw.fixed_view_mut::<6, 6>(6, 0).copy_from(&Matrix6::identity());
+            bw
+        } else {
+            b
+        };
         let (f, g) = discretise(&a, &b, self.options.period);
         let mut theta = SMatrix::<f64, REGRESSOR_DIM, STATE_DIM>::zeros();
         theta.fixed_view_mut::<12, 12>(0, 0).copy_from(&f.transpose());
@@ -309,6 +354,21 @@ impl<A: Arm + Clone> AdaptiveController<A> {
         Ok(())
     }
 
+    /// M = J(q_n) D(q_n)^-1 of the model [`AdaptiveOptions::gain_model`] names:
+    /// the hand's acceleration per unit joint torque at the set point.
+    fn input_map_at(&self, q_n: &Joints) -> Result<Matrix6<f64>> {
+        let payload = match self.options.gain_model {
+            GainModel::Believed => self.options.payload,
+            GainModel::Unloaded => Payload::none(),
+        };
+        let d = self.arm.mass_matrix(q_n, &payload).cholesky().ok_or_else(|| Error::Singular {
+            what: "the mass matrix D(q)",
+            detail: format!("not positive definite at the set point q = {:?} rad", q_n.as_slice()),
+        })?;
+        // D is symmetric: J D^-1 = (D^-1 J^T)^T.
+        Ok(d.solve(&self.arm.jacobian(q_n).transpose()).transpose())
+    }
+
     /// delta u* minimising eq. (5.35) under eq. (5.27) with the current estimates.
     fn optimal_correction(&mut self, dx: &SVector<f64, STATE_DIM>) -> Joints {
         let th = &self.rls.theta;
@@ -317,7 +377,12 @@ impl<A: Arm + Clone> AdaptiveController<A> {
         if self.options.bias_in_control {
             fx += th.fixed_view::<1, 12>(18, 0).transpose();
         }
-        let g_t = th.fixed_view::<6, 12>(12, 0); // G^T, 6 x 12
+        // G^T, 6 x 12: (G_w M)^T = M^T G_w^T when scheduled.
+        let g_t: SMatrix<f64, 6, 12> = if self.options.schedule_input {
+            self.input_map.tr_mul(&th.fixed_view::<6, 12>(12, 0))
+        } else {
+            th.fixed_view::<6, 12>(12, 0).into_owned()
+        };
         let mut w = SMatrix::<f64, 6, 12>::zeros(); // G^T Q, Q diagonal
         for c in 0..12 {
             let qc = self.options.q[c];
@@ -367,12 +432,15 @@ impl<A: Arm + Clone> Controller for AdaptiveController<A> {
             }
         }
         // Stage 3: one-step optimal perturbation control, then saturation.
+        if self.options.schedule_input {
+            self.input_map = self.input_map_at(&sp.q)?;
+        }
         let du = self.optimal_correction(&dx);
         let (torque, saturated) = saturate(&self.arm, q, qd, &(un + du));
         let applied = torque - un;
         let mut phi = SVector::<f64, REGRESSOR_DIM>::zeros();
         phi.fixed_rows_mut::<12>(0).copy_from(&dx);
-        phi.fixed_rows_mut::<6>(12).copy_from(&applied);
+        phi.fixed_rows_mut::<6>(12).copy_from(&(self.input_map * applied));
         phi[18] = 1.0;
         self.previous = Some(phi);
         self.error = dx;
@@ -392,6 +460,7 @@ impl<A: Arm + Clone> Controller for AdaptiveController<A> {
         self.error = SVector::zeros();
         self.prediction_error = SVector::zeros();
         self.correction = Joints::zeros();
+        self.input_map = Matrix6::identity();
         self.ill_conditioned_steps = 0;
         self.steps = 0;
     }

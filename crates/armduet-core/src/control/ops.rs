@@ -23,7 +23,7 @@ pub struct Count {
 /// identification (eq. 5.32 with one shared P) and the control law
 /// (eq. 5.36 with E, Q and R diagonal), as coded in [`super::rls`] and
 /// [`super::adaptive`].
-pub fn feedback_counts() -> [Count; 3] {
+pub fn feedback_counts() -> [Count; 4] {
     let (n, s, r) = (6usize, 12usize, 19usize);
     // Hand errors: 12 subtractions; the rotation vector: R_n^T R (27 mul, 18 add)
     // plus axis/trace (2 mul, 6 add) and a scale (3 mul + atan2, sqrt).
@@ -47,7 +47,18 @@ pub fn feedback_counts() -> [Count; 3] {
         mul: s * s + n * s + n * n * s + n * s + chol_mul + n * n,
         add: s * (s - 1) + s + n * n * (s - 1) + n + n * (s - 1) + chol_add + n * n + n,
     };
-    [error, ident, control]
+    // Scheduled input (AdaptiveOptions::schedule_input): M = J D^-1 by a
+    // Cholesky factorisation of D (n^3/6 + n^2/2 + n mul, n^3/6 + n^2/2 add)
+    // and n forward and back substitutions (2 n^2 mul and add each); the law's
+    // G^T = M^T G_w^T (n^2 s mul, n (n-1) s add); the regressor's M delta u
+    // (n^2 mul, n (n-1) add). D itself is a model routine like Newton-Euler
+    // and the Jacobian at q_n is stage 1's, so neither is counted.
+    let input = Count {
+        stage: "input map M = J D^-1 (scheduled input)",
+        mul: chol_mul + n * 2 * n * n + n * n * s + n * n,
+        add: chol_add + n * 2 * n * n + n * (n - 1) * s + n * (n - 1),
+    };
+    [error, ident, control, input]
 }
 
 /// The thesis's Table 5.1 for n = 6: (stage, multiplications, additions).
