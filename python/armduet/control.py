@@ -373,6 +373,59 @@ def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> 
     return ArmPlan("robot1", np.asarray(traj.q), period)
 
 
+def turn_plan(robot: armduet.Arm, turn_deg: float = 90.0, period: float = 0.01, seed: int = 0) -> ArmPlan:
+    """A move of any arm that turns joint 1 by about ``turn_deg`` (deg), from
+    the arm's own data: the hand, pointing down, goes between the ends of a
+    horizontal chord in front of the arm, at 0.6 of the arm's horizontal reach
+    and the height of joint 2's frame, seen from the base under +-turn_deg/2.
+    The reach is the largest horizontal distance of the hand over 2000
+    configurations drawn uniformly in the joint ranges (``seed``). The joints
+    move between inverse-kinematics solutions of the two ends on one branch,
+    the branch of the shortest move (least largest joint change), by a quintic blend, at rest at
+    both ends, whose duration keeps every joint within half its velocity and
+    acceleration bounds (:meth:`armduet.Limits.of_arm`; quintic peaks
+    1.875 dq / t and 5.77 dq / t^2). This is the move that made the adaptive
+    controller's input matrix G(0) of eq. (5.34) go stale (see
+    ``AdaptiveOptions::schedule_input`` in the core)."""
+    rng = np.random.default_rng(seed)
+    lim = np.asarray(robot.joint_limits)
+    hands = robot.fk(rng.uniform(lim[:, 0], lim[:, 1], size=(2000, 6)), check_range=False)[:, :3, 3]
+    reach = float(np.max(np.hypot(hands[:, 0], hands[:, 1])))
+    height = float(np.asarray(robot.link_frames(np.zeros(6)))[2][2, 3])
+    radius, half = 0.6 * reach, math.radians(turn_deg) / 2
+    ends = []
+    for side in (-1.0, 1.0):
+        pose = np.eye(4)
+        pose[:3, :3] = np.diag([1.0, -1.0, -1.0])  # the hand's approach axis down
+        pose[:3, 3] = [radius * math.cos(half), side * radius * math.sin(half), height]
+        ends.append(pose)
+    moves = []
+    for start in robot.ik(ends[0]):
+        q0 = np.asarray(start.q)
+        try:
+            q1 = np.asarray(
+                robot.ik(ends[1], arm=start.arm, elbow=start.elbow, wrist=start.wrist, nearest=q0)[0].q
+            )
+        except armduet.Error:
+            continue
+        moves.append((float(np.max(np.abs(q1 - q0))), q0, q1))
+    if not moves:
+        raise armduet.UnreachableError(
+            f"{robot.key}: no branch reaches both ends of the {turn_deg} deg chord"
+        )
+    _, q0, q1 = min(moves, key=lambda m: m[0])
+    dq = np.abs(q1 - q0)
+    bounds = armduet.Limits.of_arm(robot)
+    duration = max(
+        float(np.max(1.875 * dq / (0.5 * np.asarray(bounds.velocity)))),
+        float(np.sqrt(np.max(5.7735 * dq / (0.5 * np.asarray(bounds.acceleration))))),
+    )
+    n = max(2, int(math.ceil(duration / period)))
+    s = np.arange(n + 1) / n
+    blend = s**3 * (10 - 15 * s + 6 * s**2)
+    return ArmPlan(robot.key, q0 + np.outer(blend, q1 - q0), period, robot=robot)
+
+
 def clearance(plans: list[ArmPlan], robot: armduet.Arm | None = None) -> float:
     """Smallest planned wrist-sphere clearance (m), min over k and pairs of
     |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
