@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import armduet
-from armduet.control import turn_plan, simulate
+from armduet.control import simulate, turn_plan
 
 
 def _run(name: str, **options: object) -> dict:

@@ -420,7 +420,7 @@ def turn_plan(robot: armduet.Arm, turn_deg: float = 90.0, period: float = 0.01, 
         float(np.max(1.875 * dq / (0.5 * np.asarray(bounds.velocity)))),
         float(np.sqrt(np.max(5.7735 * dq / (0.5 * np.asarray(bounds.acceleration))))),
     )
-    n = max(2, int(math.ceil(duration / period)))
+    n = max(2, math.ceil(duration / period))
     s = np.arange(n + 1) / n
     blend = s**3 * (10 - 15 * s + 6 * s**2)
     return ArmPlan(robot.key, q0 + np.outer(blend, q1 - q0), period, robot=robot)
