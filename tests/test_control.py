@@ -47,10 +47,13 @@ def test_the_two_cases_that_missed_meet_the_targets_and_the_printed_forms_do_not
         m = simulate([plan], **kw).robots[0].metrics(PEAK)
         assert m["max_position_error_mm"] <= 1.0 and m["max_orientation_error_deg"] <= 0.1, (kw, m)
     # The thesis's forms stay available: G(0) of the believed model (eq. 5.34)
-    # misses the first (observed 3.87 mm), no bias drift (eq. 5.32) the second (0.126 deg).
+    # misses the first (observed 3.87 mm), no bias drift (eq. 5.32) with G
+    # identified in torques from G(0) the second (0.126 deg; with the input
+    # scheduled by J D^-1 but no drift 0.098 deg, a hair inside).
     m = simulate([plan], options={"gain_model": "believed"}, **wrong).robots[0].metrics(PEAK)
     assert m["max_position_error_mm"] > 1.0, m
-    m = simulate([plan], options={"bias_drift": 0.0}, **noisy_pick).robots[0].metrics(PEAK)
+    held = {"bias_drift": 0.0, "schedule_input": False}
+    m = simulate([plan], options=held, **noisy_pick).robots[0].metrics(PEAK)
     assert m["max_orientation_error_deg"] > 0.1, m
     c = _core.Controller("adaptive", 0.01, printed=True)
     assert c.name == "adaptive" and c.covariance_trace() >= 0
