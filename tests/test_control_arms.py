@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 import armduet
+from armduet import _core
 from armduet.control import simulate, turn_plan
+from armduet.mujoco_plant import ArmSpec, core_payload
 
 
 def _run(name: str, **options: object) -> dict:
@@ -42,3 +44,68 @@ def test_a_held_input_matrix_loses_the_arm_through_the_same_turn(name: str) -> N
     # on the same move: KR6 1291 mm, UR5e 22 mm; what the test above guards.
     m = _run(name, schedule_input=False)
     assert m["max_position_error_mm"] > 10.0, (name, m)
+
+
+def _linearisation(robot, ref, k, payload=None, schedule=False):
+    """F, G of eq. (5.34) at set point k (the core's own, read from a fresh
+    controller's estimates after one step), of the arm holding ``payload``."""
+    c = _core.Controller(
+        "adaptive",
+        0.01,
+        robot,
+        payload,
+        adapt=False,
+        gain_model="believed" if payload is not None else "unloaded",
+        schedule_input=schedule,
+    )
+    q, qd, qdd = ref[0][k], ref[1][k], ref[2][k]
+    c.step(q, qd, qdd, q, qd)
+    f, g, _ = c.estimates()
+    return np.asarray(f), np.asarray(g)
+
+
+def test_the_cause_a_held_input_matrix_turns_away_from_the_plants():
+    # Linear analysis of the one-step law along the KR6's 90 deg turn, no
+    # simulation: the plant's F_k, G_k (2 kg held) closed by the law's gain
+    # K = (G^T Q G + R)^-1 G^T Q F. With G(0) held, pinv(G(0)) G_k gains
+    # eigenvalues of argument about the joint-1 turn and the loop's spectral
+    # radius passes 1 (observed 0.753 at the start, 2.54 at the end); with
+    # G(k) = G_w(0) M(k) and F(0) held it stays at the start's value
+    # (observed 0.7527 at the end).
+    robot = armduet.arm("kuka_kr6_r900")
+    plan = turn_plan(robot, 90.0)
+    ref = _core.control_reference(plan.q, 0.01)
+    payload = core_payload(2.0, ArmSpec("a", robot=robot))
+    weights = np.diag([4 / 0.01**2] * 6 + [1.0] * 6)
+
+    def gain(f, g):
+        return np.linalg.solve(g.T @ weights @ g + 1e-9 * np.eye(6), g.T @ weights @ f)
+
+    f0, g0 = _linearisation(robot, ref, 0)
+    held = gain(f0, g0)
+    # G_w(0) M(0) is G(0) itself: eq. (5.34)'s G is linear in B = [0; M]
+    # (1e-12 relative: rounding of the two products).
+    _, g_sched = _linearisation(robot, ref, 0, schedule=True)
+    assert np.abs(g_sched - g0).max() < 1e-12 * np.abs(g0).max()
+    radius = {}
+    for k in (0, len(plan.q) - 1):
+        fk, gk = _linearisation(robot, ref, k, payload)
+        # The scheduled model at k: F(0) held, G = G_w(0) M(k) = G(0) M(0)^-1 M(k).
+        m = lambda j: (
+            np.asarray(robot.jacobian(ref[0][j], check_range=False))
+            @ np.linalg.inv(  # noqa: E731
+                np.asarray(robot.mass_matrix(ref[0][j], check_range=False))
+            )
+        )
+        scheduled = gain(f0, g_sched @ np.linalg.inv(m(0)) @ m(k))
+        radius[k] = (
+            max(abs(np.linalg.eigvals(fk - gk @ held))),
+            max(abs(np.linalg.eigvals(fk - gk @ scheduled))),
+        )
+        turn = np.degrees(np.max(np.abs(np.angle(np.linalg.eigvals(np.linalg.pinv(g0) @ gk)))))
+        assert abs(turn - np.degrees(abs(ref[0][k][0] - ref[0][0][0]))) < 5.0, (k, turn)
+    end = len(plan.q) - 1
+    assert radius[0][0] < 0.8 and radius[0][1] < 0.8, radius
+    # Held G(0): unstable at the end of the turn; scheduled: as at the start (1e-2).
+    assert radius[end][0] > 1.2, radius
+    assert abs(radius[end][1] - radius[0][1]) < 1e-2, radius
