@@ -78,6 +78,11 @@ def test_the_cause_a_held_input_matrix_turns_away_from_the_plants():
     payload = core_payload(2.0, ArmSpec("a", robot=robot))
     weights = np.diag([4 / 0.01**2] * 6 + [1.0] * 6)
 
+    def input_map(k):
+        # M = J D^-1 of the unloaded model at set point k.
+        j = np.asarray(robot.jacobian(ref[0][k], check_range=False))
+        return j @ np.linalg.inv(np.asarray(robot.mass_matrix(ref[0][k], check_range=False)))
+
     def gain(f, g):
         return np.linalg.solve(g.T @ weights @ g + 1e-9 * np.eye(6), g.T @ weights @ f)
 
@@ -91,13 +96,7 @@ def test_the_cause_a_held_input_matrix_turns_away_from_the_plants():
     for k in (0, len(plan.q) - 1):
         fk, gk = _linearisation(robot, ref, k, payload)
         # The scheduled model at k: F(0) held, G = G_w(0) M(k) = G(0) M(0)^-1 M(k).
-        m = lambda j: (
-            np.asarray(robot.jacobian(ref[0][j], check_range=False))
-            @ np.linalg.inv(  # noqa: E731
-                np.asarray(robot.mass_matrix(ref[0][j], check_range=False))
-            )
-        )
-        scheduled = gain(f0, g_sched @ np.linalg.inv(m(0)) @ m(k))
+        scheduled = gain(f0, g_sched @ np.linalg.inv(input_map(0)) @ input_map(k))
         radius[k] = (
             max(abs(np.linalg.eigvals(fk - gk @ held))),
             max(abs(np.linalg.eigvals(fk - gk @ scheduled))),
