@@ -383,7 +383,7 @@ fn scheduled_input_keeps_the_one_step_law_stable_when_joint_1_turns_57_degrees()
     let scheduled = run(defaults);
     let frozen_fixed = run(AdaptiveOptions { schedule_input: false, adapt: false, ..defaults });
     let scheduled_fixed = run(AdaptiveOptions { adapt: false, ..defaults });
-    // The targets, 1 mm and 0.1 deg, with the defaults.
+    // The targets, 1 mm and 0.1 deg, with the defaults (observed 0.23 mm, 0.049 deg).
     assert!(scheduled.max_position_error() < 1e-3, "{} mm", scheduled.max_position_error() * 1e3);
     assert!(
         scheduled.max_orientation_error().to_degrees() < 0.1,
@@ -391,8 +391,8 @@ fn scheduled_input_keeps_the_one_step_law_stable_when_joint_1_turns_57_degrees()
         scheduled.max_orientation_error().to_degrees()
     );
     // Without identification the scheduled law is stable (it cannot cancel
-    // the payload's weight, so it errs by millimetres), the frozen one is not:
-    // at least 10x the error (observed: see the report of this change).
+    // the payload's weight: observed 0.42 mm), the frozen one is not
+    // (observed 22 mm): at least 10x the error.
     assert!(
         frozen_fixed.max_position_error() > 10.0 * scheduled_fixed.max_position_error(),
         "frozen {} mm, scheduled {} mm",
