@@ -71,6 +71,13 @@ fn main() {
         black_box(adaptive.step(black_box(&reference[k]), black_box(&rec.q[k]), black_box(&rec.qd[k])).unwrap());
     });
     show("adaptive: full step (all stages)", full);
+    let held = AdaptiveOptions { schedule_input: false, ..AdaptiveOptions::for_period(0.01) };
+    let mut thesis_input = AdaptiveController::new(puma.clone(), held).unwrap();
+    let unscheduled = time(n, passes, |k| {
+        black_box(thesis_input.step(black_box(&reference[k]), black_box(&rec.q[k]), black_box(&rec.qd[k])).unwrap());
+    });
+    show("  same, input not scheduled (G in torques)", unscheduled);
+    println!("  the scheduled input M = J D^-1 costs {:.2}x the unscheduled step (one run)", full.0 / unscheduled.0);
     show(
         "  feedforward u_n (Newton-Euler)",
         time(n, passes, |k| {
