@@ -63,6 +63,10 @@ def test_ur5e_kr6_conflict_is_resolved_and_executed_within_a_millimetre(executed
         # The bound: hand error <= 1 mm under the adaptive controller with an
         # unknown 2 kg payload picked up at t = 0.
         assert r.position_error.max() <= 1e-3, (r.name, r.position_error.max())
+        # Orientation (observed UR5e 0.134 deg, KR6 0.049 deg, both in the first
+        # periods after the unknown 2 kg is felt): 0.2 deg; the input matrix held
+        # at G(0) gave the KR6 10.5 deg at the end of its 57 deg turn of joint 1.
+        assert np.degrees(r.orientation_error.max()) <= 0.2, (r.name, np.degrees(r.orientation_error.max()))
 
 
 def test_ur5e_kr6_report_draws_both_arms(tmp_path) -> None:
