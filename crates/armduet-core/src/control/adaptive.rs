@@ -2,7 +2,8 @@
 //! nominal torques by Newton-Euler (eq. 5.6), the Cartesian perturbation
 //! state (eq. 5.12, orientation as in [`super::state`]), recursive least
 //! squares on each row of the discrete perturbation model (eqs. 5.27-5.33)
-//! started from the model's Jacobians (eq. 5.34), and the one-step optimal
+//! started from the model's Jacobians (eq. 5.34), its input matrix following
+//! the set point through the model's J D^-1, and the one-step optimal
 //! perturbation control (eqs. 5.35-5.36), saturated by the torque envelope.
 
 use nalgebra::{Matrix6, SMatrix, SVector};
@@ -103,19 +104,23 @@ pub struct AdaptiveOptions {
     /// Why: M(k) carries most of G's dependence on the configuration. Two
     /// of its terms leave the one-step law no margin when G stays at G(0).
     /// When joint 1 turns by phi, the horizontal rows of J turn with it; the
-    /// gain ratio G(0)^+ G(k) then has the eigenvalues exp(+-i phi), and the
-    /// deadbeat law of [`AdaptiveOptions::for_period`], which needs
-    /// |1 - g| < 1 (roughly), loses stability past about 60 deg. The reach
-    /// changes too: magnitudes up to 1.41 on the UR5e's move. On the
+    /// gain ratio G(0)^+ G(k) then has the eigenvalues exp(+-i phi). For one
+    /// coordinate under the deadbeat law of [`AdaptiveOptions::for_period`]
+    /// with a complex gain ratio g the closed loop has the characteristic
+    /// polynomial l^2 - (2 - 2g) l + (1 - g) (as for real g, see there); its
+    /// spectral radius reaches 1 at phi = 23 deg for |g| = 1 (30 deg for
+    /// |g| = 0.5) and is 2.55 at 90 deg. The reach changes too: magnitudes
+    /// up to 1.41 on the UR5e's move. On the
     /// `ur5e_kr6_table` scenario the KR6's joint 1 turns by 57 deg (32.5 to
     /// -24.4 deg); the fixed-model law's closed loop about the 2 kg plant's
-    /// linearisation has spectral radius 0.76 at the start, 1.05 at 0.6 s and
-    /// 1.83 at the end (231 mm on MuJoCo without adaptation, 20.1 mm with
+    /// linearisation has spectral radius 0.76 at the start, 1.05 0.6 s into
+    /// the move (joint 1 turned by 25 deg) and 1.83 at the end (231 mm on MuJoCo without adaptation, 20.1 mm with
     /// the defaults, the identification only partly rescuing it). With
     /// G(k) = G_w(0) M(k) and F(0) still frozen the radius stays 0.755-0.759
     /// along the whole move, as with the full linearisation redone at every
     /// set point. Unlike relinearising, M(k) costs one Jacobian, one mass
-    /// matrix and a 6 x 6 Cholesky factorisation per period. The unloaded
+    /// matrix and a 6 x 6 Cholesky factorisation per period (the PUMA's step
+    /// 1.34x the unscheduled one in one run of `benches/control.rs`). The unloaded
     /// model keeps its guarantee: the gain ratio is D(q, 0) D(q, m)^-1,
     /// eigenvalues in (0, 1], at every set point.
     pub schedule_input: bool,
