@@ -582,7 +582,11 @@ impl ChainModel {
             what: "the mass matrix D(q)",
             detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
         })?;
-        Ok(chol.solve(&(tau - bias)))
+        let qdd = chol.solve(&(tau - bias));
+        // Velocities of ~1e154 rad/s square past f64's range: refuse rather
+        // than return NaN (issue 11: no NaN leaves the core).
+        crate::error::ensure_finite("forward dynamics qdd (from qd and tau)", qdd.as_slice())?;
+        Ok(qdd)
     }
 
     /// R_i = X_i.rotation Rz(theta_i): body frame i in body frame i-1.

@@ -198,7 +198,9 @@ pub trait Arm: fmt::Debug + Send + Sync {
     /// Forward dynamics (rad/s^2).
     ///
     /// # Errors
-    /// [`Error::Singular`] if the inertia matrix is not positive definite.
+    /// [`Error::Singular`] if the inertia matrix is not positive definite;
+    /// [`Error::NonFinite`] when velocities or torques so large that the
+    /// arithmetic overflows would give NaN or infinite accelerations.
     fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
         self.chain_model().forward_dynamics(q, qd, tau, payload)
     }
