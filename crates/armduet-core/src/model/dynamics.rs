@@ -267,15 +267,7 @@ impl RigidBodyModel {
     /// Coriolis terms overflow (|qd| near 1e154 rad/s and beyond) give a
     /// non-finite acceleration: no NaN leaves the core.
     pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
-        let bias = self.inverse_dynamics(q, qd, &Joints::zeros(), payload);
-        let d = self.mass_matrix(q, payload);
-        let chol = d.cholesky().ok_or_else(|| Error::Singular {
-            what: "the mass matrix D(q)",
-            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
-        })?;
-        let qdd = chol.solve(&(tau - bias));
-        crate::error::ensure_finite("forward dynamics qdd (from qd and tau)", qdd.as_slice())?;
-        Ok(qdd)
+        solve_forward(q, &self.mass_matrix(q, payload), &self.inverse_dynamics(q, qd, &Joints::zeros(), payload), tau)
     }
 
     /// Rotation of frame i in frame i-1 for each link.
@@ -574,19 +566,9 @@ impl ChainModel {
     /// Forward dynamics qddot = D^-1 (tau - h - c - f) (rad/s^2).
     ///
     /// # Errors
-    /// [`Error::Singular`] if D(q) is not positive definite.
+    /// As [`solve_forward`].
     pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
-        let bias = self.inverse_dynamics(q, qd, &Joints::zeros(), payload);
-        let d = self.mass_matrix(q, payload);
-        let chol = d.cholesky().ok_or_else(|| Error::Singular {
-            what: "the mass matrix D(q)",
-            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
-        })?;
-        let qdd = chol.solve(&(tau - bias));
-        // Velocities of ~1e154 rad/s square past f64's range: refuse rather
-        // than return NaN (issue 11: no NaN leaves the core).
-        crate::error::ensure_finite("forward dynamics qdd (from qd and tau)", qdd.as_slice())?;
-        Ok(qdd)
+        solve_forward(q, &self.mass_matrix(q, payload), &self.inverse_dynamics(q, qd, &Joints::zeros(), payload), tau)
     }
 
     /// R_i = X_i.rotation Rz(theta_i): body frame i in body frame i-1.
@@ -652,4 +634,23 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 /// [v]x [v]x = v v^T - |v|^2 E.
 fn skew2(v: &Vector3<f64>) -> Matrix3<f64> {
     v * v.transpose() - Matrix3::identity() * v.norm_squared()
+}
+
+/// qddot = D^-1 (tau - bias) for the inertia matrix `d` and the bias torques
+/// (Coriolis, gravity, friction) at (q, qd): the one forward-dynamics solve
+/// every model shares.
+///
+/// # Errors
+/// [`Error::Singular`] if D is not positive definite; [`Error::NonFinite`]
+/// when velocities or torques so large that the arithmetic overflows
+/// (|qd| near 1e154 rad/s and beyond square past f64's range) would give a
+/// NaN or infinite acceleration: no NaN leaves the core.
+pub fn solve_forward(q: &Joints, d: &Matrix6<f64>, bias: &Joints, tau: &Joints) -> Result<Joints> {
+    let chol = d.cholesky().ok_or_else(|| Error::Singular {
+        what: "the mass matrix D(q)",
+        detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
+    })?;
+    let qdd = chol.solve(&(tau - bias));
+    crate::error::ensure_finite("forward dynamics qdd (from qd and tau)", qdd.as_slice())?;
+    Ok(qdd)
 }

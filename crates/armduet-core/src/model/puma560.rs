@@ -435,15 +435,6 @@ impl Arm for Puma560 {
 
     fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
         let bias = self.model.inverse_dynamics(q, qd, &Joints::zeros(), payload);
-        let d = self.mass_matrix(q, payload);
-        let chol = d.cholesky().ok_or_else(|| Error::Singular {
-            what: "the mass matrix D(q)",
-            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
-        })?;
-        let qdd = chol.solve(&(tau - bias));
-        // Velocities of ~1e154 rad/s square past f64's range: refuse rather
-        // than return NaN (issue 11: no NaN leaves the core).
-        crate::error::ensure_finite("forward dynamics qdd (from qd and tau)", qdd.as_slice())?;
-        Ok(qdd)
+        super::dynamics::solve_forward(q, &self.mass_matrix(q, payload), &bias, tau)
     }
 }
