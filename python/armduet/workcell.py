@@ -351,6 +351,10 @@ class Workcell:
                 continue
             key = i % len(r.moves)
             if key not in planned:
+                # A move after another starts where the previous one ended, in joint space too: from the
+                # previous move's last joint vector (the same pose), so that the arm never switches IK
+                # branch between moves.
+                prev = trajs[-1] if trajs and not isinstance(trajs[-1], StandStill) else None
                 planned[key] = plan_path(
                     r.model,
                     m.poses(),
@@ -358,9 +362,21 @@ class Workcell:
                     limits=r.limits,
                     method=r.method,
                     payload=r.payload(),
-                    flags=r.flags,
+                    flags=r.flags if prev is None else None,
+                    q_start=None if prev is None else np.asarray(prev.q)[-1],
                 )
             tr = planned[key]
+            if i == len(r.moves) and trajs and not isinstance(trajs[-1], StandStill):
+                # The next cycle reuses the first cycle's plans: the task must come back to its first
+                # joint vector, not only to its first pose (1e-6 rad: far above the rounding of a tracked
+                # IK solution, far below any change of branch or a 2 pi turn).
+                gap = np.abs(np.asarray(trajs[-1].q)[-1] - np.asarray(tr.q)[0])
+                if gap.max() > 1e-6:
+                    j = int(gap.argmax())
+                    raise ScenarioError(
+                        f"robot {r.name!r} cycles: the task ends in another arm configuration than it starts "
+                        f"(joint {j + 1} differs by {gap[j]:.4f} rad), so the cycle cannot repeat"
+                    )
             trajs.append(tr)
             starts.append(start)
             # Dwells are whole servo periods, as every time on the grid.
