@@ -12,6 +12,7 @@ The scenario file format is :mod:`armduet.scenario`'s.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -327,8 +328,28 @@ class Workcell:
                         )
 
     def plan(self, robot: Robot | str) -> TimedPlan:
-        """Plans every move of one robot (the planner's verifier runs on each)."""
+        """Plans every move of one robot (the planner's verifier runs on each).
+        Each move after the first starts at the previous move's last joint
+        vector, so the arm keeps one configuration through its task. When the
+        configuration the planner picks for the first move cannot be kept to
+        the end (a later move leaves a joint range) and the robot has no
+        ``flags``, the first move's other branches are tried in turn (ARM,
+        ELBOW, WRIST = +1/-1, in the order of ``itertools.product``); the
+        first error is raised when none works."""
         r = self.robot(robot) if isinstance(robot, str) else robot
+        try:
+            return self._plan_task(r, r.flags)
+        except armduet.Error as first:
+            if r.flags is not None or len(r.moves) < 2:
+                raise
+            for flags in itertools.product((1, -1), repeat=3):
+                try:
+                    return self._plan_task(r, flags)
+                except armduet.Error:
+                    continue
+            raise first from None
+
+    def _plan_task(self, r: Robot, first_flags: tuple[int, int, int] | None) -> TimedPlan:
         trajs: list[Any] = []
         starts: list[float] = []
         t = 0.0
@@ -362,7 +383,7 @@ class Workcell:
                     limits=r.limits,
                     method=r.method,
                     payload=r.payload(),
-                    flags=r.flags if prev is None else None,
+                    flags=first_flags if prev is None else None,
                     q_start=None if prev is None else np.asarray(prev.q)[-1],
                 )
             tr = planned[key]
