@@ -12,6 +12,7 @@ The scenario file format is :mod:`armduet.scenario`'s.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -327,8 +328,28 @@ class Workcell:
                         )
 
     def plan(self, robot: Robot | str) -> TimedPlan:
-        """Plans every move of one robot (the planner's verifier runs on each)."""
+        """Plans every move of one robot (the planner's verifier runs on each).
+        Each move after the first starts at the previous move's last joint
+        vector, so the arm keeps one configuration through its task. When the
+        configuration the planner picks for the first move cannot be kept to
+        the end (a later move leaves a joint range) and the robot has no
+        ``flags``, the first move's other branches are tried in turn (ARM,
+        ELBOW, WRIST = +1/-1, in the order of ``itertools.product``); the
+        first error is raised when none works."""
         r = self.robot(robot) if isinstance(robot, str) else robot
+        try:
+            return self._plan_task(r, r.flags)
+        except armduet.Error as first:
+            if r.flags is not None or len(r.moves) < 2:
+                raise
+            for flags in itertools.product((1, -1), repeat=3):
+                try:
+                    return self._plan_task(r, flags)
+                except armduet.Error:
+                    continue
+            raise first from None
+
+    def _plan_task(self, r: Robot, first_flags: tuple[int, int, int] | None) -> TimedPlan:
         trajs: list[Any] = []
         starts: list[float] = []
         t = 0.0
@@ -351,6 +372,10 @@ class Workcell:
                 continue
             key = i % len(r.moves)
             if key not in planned:
+                # A move after another starts where the previous one ended, in joint space too: from the
+                # previous move's last joint vector (the same pose), so that the arm never switches IK
+                # branch between moves.
+                prev = trajs[-1] if trajs and not isinstance(trajs[-1], StandStill) else None
                 planned[key] = plan_path(
                     r.model,
                     m.poses(),
@@ -358,9 +383,21 @@ class Workcell:
                     limits=r.limits,
                     method=r.method,
                     payload=r.payload(),
-                    flags=r.flags,
+                    flags=first_flags if prev is None else None,
+                    q_start=None if prev is None else np.asarray(prev.q)[-1],
                 )
             tr = planned[key]
+            if i == len(r.moves) and trajs and not isinstance(trajs[-1], StandStill):
+                # The next cycle reuses the first cycle's plans: the task must come back to its first
+                # joint vector, not only to its first pose (1e-6 rad: far above the rounding of a tracked
+                # IK solution, far below any change of branch or a 2 pi turn).
+                gap = np.abs(np.asarray(trajs[-1].q)[-1] - np.asarray(tr.q)[0])
+                if gap.max() > 1e-6:
+                    j = int(gap.argmax())
+                    raise ScenarioError(
+                        f"robot {r.name!r} cycles: the task ends in another arm configuration than it starts "
+                        f"(joint {j + 1} differs by {gap[j]:.4f} rad), so the cycle cannot repeat"
+                    )
             trajs.append(tr)
             starts.append(start)
             # Dwells are whole servo periods, as every time on the grid.
