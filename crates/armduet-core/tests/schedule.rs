@@ -113,7 +113,7 @@ fn section_6_4_with_its_assumed_box() {
     for k in 0..tr.len() {
         let t = k as f64 * tr.period;
         assert!(
-            !(t <= 0.74 + 1e-9 && t >= 0.42 - 1e-9 && tr.length[k] >= 0.049 && tr.length[k] <= 0.108),
+            !((0.42 - 1e-9..=0.74 + 1e-9).contains(&t) && (0.049..=0.108).contains(&tr.length[k])),
             "inside the box at {t} s"
         );
     }
