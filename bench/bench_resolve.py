@@ -2,9 +2,9 @@
 
     python bench/bench_resolve.py [--repeats N]
 
-For the built-in case 1 (``case1_delay``) and case 2
-(``case2_path_modification``) scenarios, the whole job a user runs with
-``armduet plan``, split into its stages:
+For the built-in case 1 (``case1_delay``), case 2
+(``case2_path_modification``) and demo (``two_pumas_table``) scenarios, the
+whole job a user runs with ``armduet plan``, split into its stages:
 
 - plan: both robots' straight lines (the optimal planner, verified);
 - map: detection at every instant, the swept check and the collision map;
@@ -25,6 +25,7 @@ the median and the best run.
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import statistics
 import sys
@@ -52,15 +53,24 @@ def timed(fn: Callable[[], Any], repeats: int) -> tuple[float, float, Any]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument(
+        "--scenarios",
+        nargs="+",
+        default=["case1_delay", "case2_path_modification", "two_pumas_table"],
+        help="built-in scenario names (default: case 1, case 2 and the demo's cell)",
+    )
     args = ap.parse_args()
     print(
         f"armduet {armduet.__version__}, Python {sys.version.split()[0]}, {platform.machine()}; "
         f"{args.repeats} repeats, median (best)"
     )
+    load = os.getloadavg() if hasattr(os, "getloadavg") else None
+    if load:
+        print("load average before the run: " + " ".join(f"{x:.2f}" for x in load))
     print(
         f"{'scenario':28s} {'plan':>14s} {'map':>14s} {'resolve':>16s} {'check':>14s} {'total':>14s}  decision"
     )
-    for name in ("case1_delay", "case2_path_modification"):
+    for name in args.scenarios:
         cell = workcell.load_scenario(SCENARIOS / f"{name}.toml")
         a, b = (r.name for r in cell.robots)
         plan_t = timed(lambda: cell.plan_all(), args.repeats)

@@ -1,9 +1,8 @@
 //! A small linear-programming front end: rows are added as sparse (index,
-//! coefficient) lists and variables may carry bounds. `solve` uses the
-//! Clarabel interior-point method (fastest on the optimal planner's banded
-//! LPs of thousands of rows; measured 5-10x faster than the simplex there)
-//! and falls back to the microlp simplex; `solve_small` does the reverse for
-//! the relaxation's LPs of a few dozen variables.
+//! coefficient) lists and variables may carry bounds. `solve_small` uses the
+//! microlp simplex for the relaxation's LPs of a few dozen variables and
+//! falls back to the Clarabel interior-point method. (The optimal planner's
+//! large banded LPs have their own solver, [`band_lp`](super::band_lp).)
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -42,11 +41,13 @@ impl LinearProgram {
         self.bounds[j] = (lo, hi);
     }
 
+    #[cfg(test)]
     pub(crate) fn set_objective(&mut self, j: usize, c: f64) {
         self.objective[j] = c;
     }
 
     /// row . x <= rhs
+    #[cfg(test)]
     pub(crate) fn le(&mut self, row: Row, rhs: f64) {
         self.inequalities.push((row, rhs));
     }
@@ -63,50 +64,14 @@ impl LinearProgram {
         self.equalities.push((row, rhs));
     }
 
-    /// Solves by the interior-point method (robust and fast on the planner's
-    /// large banded problems), falling back to the simplex if it fails.
+    /// Solves by the interior-point method, falling back to the simplex if it
+    /// fails (the reference in the tests of the banded solver).
+    #[cfg(test)]
     pub(crate) fn solve(&self) -> Outcome {
         match self.solve_interior_point() {
             Outcome::Failed(_) => self.solve_simplex(),
             done => done,
         }
-    }
-
-    /// Solves with a working set of inequality rows: those within `threshold`
-    /// of binding at `x0` first, then any row the solution violates, until the
-    /// solution satisfies every row (to 1e-9). On the planner's problems most
-    /// of the ~36 K rows never bind, so the LPs solved are several times smaller.
-    pub(crate) fn solve_lazy(&self, x0: &[f64], threshold: f64) -> Outcome {
-        let slack = |row: &Row, rhs: f64, x: &[f64]| rhs - row.iter().map(|&(j, c)| c * x[j]).sum::<f64>();
-        let mut active: Vec<bool> = self.inequalities.iter().map(|(r, b)| slack(r, *b, x0) <= threshold).collect();
-        for _round in 0..20 {
-            let mut sub = LinearProgram {
-                n: self.n,
-                objective: self.objective.clone(),
-                bounds: self.bounds.clone(),
-                equalities: self.equalities.clone(),
-                inequalities: Vec::new(),
-            };
-            sub.inequalities =
-                self.inequalities.iter().zip(&active).filter(|(_, a)| **a).map(|(r, _)| r.clone()).collect();
-            let out = sub.solve();
-            let Outcome::Optimal { x, .. } = &out else { return out };
-            let mut added = false;
-            for (i, (r, b)) in self.inequalities.iter().enumerate() {
-                let sl = slack(r, *b, x);
-                if sl < -1e-9 {
-                    added = true;
-                }
-                // Take in the rows the solution violates and those it nearly binds.
-                if !active[i] && sl < 0.05 {
-                    active[i] = true;
-                }
-            }
-            if !added {
-                return out;
-            }
-        }
-        self.solve()
     }
 
     /// Solves by the simplex (fast on small problems), falling back to the

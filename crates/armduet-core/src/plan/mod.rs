@@ -19,12 +19,14 @@ use crate::limits::Joints;
 use crate::robot::{Arm, Configuration};
 use crate::verify::{self, Checks};
 
+pub(crate) mod band_lp;
 pub mod differences;
 pub mod line;
 pub(crate) mod lp;
 pub mod optimal;
 pub mod relax;
 pub mod search;
+pub(crate) mod table;
 pub mod thesis;
 pub mod trajectory;
 
@@ -36,6 +38,7 @@ pub use trajectory::{Phase, Summary, ThesisReport, Trajectory};
 
 use line::BranchIk;
 use search::{at_rest, push, History, Oracle};
+use table::BranchTable;
 
 /// The shortest servo period accepted (s).
 pub const MIN_PERIOD: f64 = 1e-4;
@@ -174,11 +177,42 @@ pub(crate) struct Scan {
     pub(crate) q_end: Joints,
     /// Total variation of each joint along the line (rad).
     pub(crate) variation: Joints,
+    /// q and dq/dlambda at every sample (full scans only).
+    pub(crate) table: Option<BranchTable>,
 }
 
-/// Follows the line on `config` from `q_start` at 1/2048 steps of lambda:
-/// the line must stay in the workspace, in the joint ranges, away from
-/// singularities, and continuous (no branch change).
+/// Whether the smallest singular value of J is at least `threshold`,
+/// deciding cheaply where possible: with the LU factors at hand,
+/// sigma_min >= |det J| / ||J||_F^5 (every other singular value is at most
+/// ||J||_2 <= ||J||_F), and sigma_min = 1 / ||J^-1||_2 >= 1 / ||J^-1||_F.
+/// Only when both bounds fall short is the SVD computed. Returns the
+/// smallest singular value when it was computed and is below the threshold.
+fn singular_below(
+    j: &nalgebra::Matrix6<f64>,
+    lu: &nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>,
+    threshold: f64,
+) -> Option<f64> {
+    let det = lu.determinant().abs();
+    let frob = j.norm();
+    if det >= threshold * frob.powi(5) {
+        return None;
+    }
+    if let Some(inv) = lu.try_inverse() {
+        let inv_frob = inv.norm();
+        if inv_frob.is_finite() && inv_frob * threshold <= 1.0 {
+            return None;
+        }
+    }
+    let sigma = j.singular_values().min();
+    (sigma < threshold).then_some(sigma)
+}
+
+/// Follows the line on `config` from `q_start` at 1/`samples` steps of
+/// lambda: the line must stay in the workspace, in the joint ranges, away
+/// from singularities (checked at every fourth sample when
+/// `singular_values`), and continuous (no branch change). With `record` the
+/// samples are kept as the branch's [`BranchTable`].
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn scan<A: Arm + ?Sized>(
     arm: &A,
     line: &StraightLine,
@@ -187,16 +221,34 @@ pub(crate) fn scan<A: Arm + ?Sized>(
     segment: Option<usize>,
     samples: usize,
     singular_values: bool,
+    record: bool,
 ) -> Result<Scan> {
     let ik = BranchIk { arm, line, config };
     let ranges = arm.joint_ranges();
     let mut q = q_start;
     let mut variation = Joints::zeros();
-    let mut dq_prev =
-        ik.dq_dlambda(0.0, &q).map_err(|e| Error::Path { lambda: 0.0, segment, detail: e.to_string() })?;
+    let singular = |lambda: f64, q: &Joints| Error::Singular {
+        what: "the Jacobian",
+        detail: format!("at lambda = {lambda:.9}, q = {:?} rad", q.as_slice()),
+    };
+    let path_error = |lambda: f64, e: Error| Error::Path { lambda, segment, detail: e.to_string() };
+    // dq/dlambda = J^-1 tangent, with the LU factors kept for the singularity test.
+    let slope = |lambda: f64, q: &Joints| {
+        let j = arm.jacobian(q);
+        let lu = j.lu();
+        let dq = lu.solve(&line.tangent(lambda)).filter(|v| v.iter().all(|x| x.is_finite()));
+        (j, lu, dq)
+    };
+    let (_, _, dq0) = slope(0.0, &q);
+    let mut dq_prev = dq0.ok_or_else(|| path_error(0.0, singular(0.0, &q)))?;
+    let mut table = record.then(|| BranchTable::with_capacity(samples));
+    if let Some(t) = table.as_mut() {
+        t.push(q, dq_prev);
+    }
+    let h = 1.0 / samples as f64;
     for j in 1..=samples {
         let lambda = j as f64 / samples as f64;
-        let next = ik.q_at(lambda, &q).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
+        let next = ik.q_at(lambda, &q).map_err(|e| path_error(lambda, e))?;
         if let Err(e) = ranges.check(&next) {
             return Err(Error::Path {
                 lambda,
@@ -204,17 +256,14 @@ pub(crate) fn scan<A: Arm + ?Sized>(
                 detail: format!("the {config} branch leaves its joint range: {e}"),
             });
         }
-        let sigma = if singular_values && (j % 4 == 0 || j == samples) {
-            arm.jacobian(&next).singular_values().min()
-        } else {
-            f64::INFINITY
-        };
-        if sigma < SINGULAR_SIGMA {
-            return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
+        let (jac, lu, dq) = slope(lambda, &next);
+        if singular_values && (j % 4 == 0 || j == samples) {
+            if let Some(sigma) = singular_below(&jac, &lu, SINGULAR_SIGMA) {
+                return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
+            }
         }
-        let dq = ik.dq_dlambda(lambda, &next).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
+        let dq = dq.ok_or_else(|| path_error(lambda, singular(lambda, &next)))?;
         let step = next - q;
-        let h = 1.0 / samples as f64;
         for i in 0..6 {
             // A smooth branch moves by about the mean slope times the step; a
             // jump several times larger (plus a floor) is a branch change.
@@ -236,8 +285,14 @@ pub(crate) fn scan<A: Arm + ?Sized>(
         variation += step.abs();
         q = next;
         dq_prev = dq;
+        if let Some(t) = table.as_mut() {
+            t.push(q, dq);
+        }
     }
-    Ok(Scan { q_end: q, variation })
+    if let Some(t) = table.as_mut() {
+        t.finish();
+    }
+    Ok(Scan { q_end: q, variation, table })
 }
 
 /// A lower estimate of the duration (s) of a line on a branch: the slowest
@@ -258,12 +313,13 @@ fn scan_path<A: Arm + ?Sized>(
     q0: Joints,
     samples: usize,
     singular_values: bool,
+    record: bool,
 ) -> Result<Vec<Scan>> {
     let mut out = Vec::with_capacity(lines.len());
     let mut q = q0;
     for (s, line) in lines.iter().enumerate() {
         let segment = (lines.len() > 1).then_some(s);
-        let sc = scan(arm, line, config, q, segment, samples, singular_values)?;
+        let sc = scan(arm, line, config, q, segment, samples, singular_values, record)?;
         q = sc.q_end;
         out.push(sc);
     }
@@ -313,7 +369,7 @@ fn choose_start<A: Arm + ?Sized>(
     let mut ranked: Vec<(f64, f64, Joints, Configuration)> = Vec::new();
     let mut failures: Vec<(Configuration, Error)> = Vec::new();
     for (q, config) in candidates {
-        match scan_path(arm, lines, config, q, RANK_SAMPLES, false) {
+        match scan_path(arm, lines, config, q, RANK_SAMPLES, false, false) {
             Ok(scans) => {
                 let estimate: f64 = scans.iter().map(|sc| duration_estimate(sc, &options.limits)).sum();
                 ranked.push((estimate, q.norm(), q, config));
@@ -324,7 +380,7 @@ fn choose_start<A: Arm + ?Sized>(
     // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     for (_, _, q, config) in ranked {
-        match scan_path(arm, lines, config, q, SCAN_SAMPLES, true) {
+        match scan_path(arm, lines, config, q, SCAN_SAMPLES, true, options.method == Method::Optimal) {
             Ok(scans) => return Ok((q, config, scans)),
             Err(e) => failures.push((config, e)),
         }
@@ -352,6 +408,81 @@ fn choose_start<A: Arm + ?Sized>(
             if others.is_empty() { String::new() } else { format!(" (other branches: {})", others.join("; ")) }
         ),
     })
+}
+
+/// The most working memory one plan may use (bytes): 8 GiB, a third of a
+/// 24 GiB machine. With [`BYTES_PER_PERIOD`] it caps the periods of a segment
+/// beside [`PlanOptions::max_periods`].
+pub const MAX_WORKING_BYTES: usize = 8 << 30;
+
+/// An upper estimate of the planners' working memory per period (bytes),
+/// measured by `benches/plan.rs` (about 2-3 kB for "optimal", torque bounds off).
+pub const BYTES_PER_PERIOD: usize = 4096;
+
+/// The most periods a segment may take: `max_periods`, and no more than
+/// [`MAX_WORKING_BYTES`] of working memory.
+fn period_cap(options: &PlanOptions) -> usize {
+    options.max_periods.clamp(1, MAX_WORKING_BYTES / BYTES_PER_PERIOD)
+}
+
+/// A lower bound on a segment's number of periods, and what sets it.
+#[derive(Debug, Clone)]
+struct LeastPeriods {
+    periods: f64,
+    reason: String,
+}
+
+/// A lower bound on the periods of one segment from rest to rest. For a
+/// joint that moves by D (net, along the branch), K periods with
+/// |first difference| <= VB T cover at most K VB T; with |second difference|
+/// <= AB T^2 the velocity grows and shrinks by AB T^2 a step, so at most
+/// AB T^2 (K + 1)^2 / 4; with |third difference| <= JB T^3 the continuous
+/// bound J tau^3 / 32 (four jerk phases of tau / 4) taken with a factor 2 to
+/// spare for the discrete sequence. The hand's path length and turning angle
+/// give the same for the hand speed limits. Used to refuse impossible work
+/// before it starts; a refusal never depends on the planner itself.
+fn periods_lower_bound<A: Arm + ?Sized>(
+    arm: &A,
+    line: &StraightLine,
+    q_start: &Joints,
+    scan: &Scan,
+    options: &PlanOptions,
+) -> LeastPeriods {
+    let t = options.period;
+    let b = &options.limits.smoothness;
+    let mut best = LeastPeriods { periods: 0.0, reason: "no motion".into() };
+    let mut consider = |periods: f64, reason: &dyn Fn() -> String| {
+        // NaN or infinity counts as unbounded.
+        let periods = if periods.is_nan() { f64::INFINITY } else { periods };
+        if periods > best.periods {
+            best = LeastPeriods { periods, reason: reason() };
+        }
+    };
+    for i in 0..6 {
+        let d = (scan.q_end[i] - q_start[i]).abs();
+        if d == 0.0 {
+            continue;
+        }
+        consider(d / (b.velocity[i] * t), &|| {
+            format!("joint {} moves {d:.4} rad within VB = {:.4e} rad/s", i + 1, b.velocity[i])
+        });
+        consider(2.0 * (d / (b.acceleration[i] * t * t)).sqrt() - 1.0, &|| {
+            format!("joint {} moves {d:.4} rad within AB = {:.4e} rad/s^2", i + 1, b.acceleration[i])
+        });
+        consider((16.0 * d / (b.jerk[i] * t * t * t)).cbrt() - 2.0, &|| {
+            format!("joint {} moves {d:.4} rad within JB = {:.4e} rad/s^3", i + 1, b.jerk[i])
+        });
+    }
+    if let Some(v) = options.limits.hand_speed {
+        let len = line.length();
+        consider(len / (v * t), &|| format!("the hand travels {len:.4} m within {v:.4e} m/s"));
+    }
+    if let Some(w) = options.limits.hand_angular_speed {
+        let a = arm.fk(q_start).rotation;
+        let angle = crate::pose::rotation_angle_between(&a, &line.rotation_at(1.0));
+        consider(angle / (w * t), &|| format!("the hand turns {angle:.4} rad within {w:.4e} rad/s"));
+    }
+    best
 }
 
 /// The verifier's checks for a plan of `lines` made with `options`; set
@@ -452,6 +583,29 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
         arm.ik_branches(&line.pose_at(1.0), None)?;
     }
     let (q0, config, scans) = choose_start(arm, lines, options)?;
+    // Bounded work before work starts: every segment's least number of
+    // periods, from its joints' net motion and the bounds, against the caps.
+    let cap = period_cap(options);
+    let mut q_from = q0;
+    for (s, (line, sc)) in lines.iter().zip(&scans).enumerate() {
+        let least = periods_lower_bound(arm, line, &q_from, sc, options);
+        if least.periods > cap as f64 {
+            return Err(Error::Infeasible {
+                detail: format!(
+                    "segment {}: needs at least {:.4e} periods of {} s ({}), more than the {cap} allowed (max_periods = {}, and at most {} MiB of working memory at ~{} bytes per period)",
+                    s + 1,
+                    least.periods,
+                    options.period,
+                    least.reason,
+                    options.max_periods,
+                    MAX_WORKING_BYTES >> 20,
+                    BYTES_PER_PERIOD
+                ),
+                speed_scale: None,
+            });
+        }
+        q_from = sc.q_end;
+    }
     let mut traj = trajectory::Builder::new(options.period, config, lines.to_vec());
     let mut q_start = q0;
     let mut thesis_reports = Vec::new();
@@ -544,26 +698,15 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
                 thesis_reports.push(report);
             }
             Method::Optimal => {
-                let lower = (duration_estimate(&sc, &options.limits) / options.period).ceil() as usize;
-                // A quintic rest-to-rest shape seeds the first trial: smooth at both
-                // ends, so that the first linearisation starts near feasibility.
-                let shape = |k_total: usize| -> Vec<f64> {
-                    (0..=k_total)
-                        .map(|k| {
-                            let x = k as f64 / k_total as f64;
-                            x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
-                        })
-                        .collect()
-                };
-                let Some((lambdas, qs, stats)) =
-                    optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods, &shape)
-                else {
+                let table = sc.table.as_ref().expect("the optimal method's full scans keep their samples");
+                let estimate = duration_estimate(sc, &options.limits) / options.period;
+                let estimate = if estimate.is_finite() { estimate.clamp(1.0, cap as f64) } else { cap as f64 };
+                let mut planner = optimal::Planner::new(&oracle, table, q_start);
+                let planned = planner.plan(estimate, cap);
+                let stats = planner.into_stats();
+                let Some((lambdas, qs)) = planned else {
                     return Err(Error::Infeasible {
-                        detail: format!(
-                            "segment {}: no on-line trajectory within {} periods",
-                            s + 1,
-                            options.max_periods
-                        ),
+                        detail: format!("segment {}: no on-line trajectory within {cap} periods", s + 1),
                         speed_scale: None,
                     });
                 };
