@@ -259,7 +259,7 @@ impl BandLp {
             let mu = gap / total;
             if primal_inf <= TOLERANCE * scale_b
                 && dual_inf <= TOLERANCE * dual_scale
-                && gap <= TOLERANCE * (1.0 + t.abs())
+                && (gap <= TOLERANCE * (1.0 + t.abs()) || mu <= 1e-15 * (1.0 + t.abs()))
             {
                 self.t = t;
                 return BandOutcome::Optimal { iterations: iteration };

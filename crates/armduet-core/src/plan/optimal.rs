@@ -49,6 +49,14 @@ const MARGIN: f64 = 1e-7;
 /// where exact IK's own rounding reaches a visible fraction of JB T^3.
 const NOISE_SHARE: f64 = 0.5;
 
+/// Share of that allowance within which a sequence is accepted: the LP aims
+/// at NOISE_SHARE, and the difference absorbs the rounding of the finite
+/// differences (and the table's error) at the shortest periods, where it
+/// would otherwise stall the iteration a hair above the bound. At T = 10 ms
+/// it is 1e-8 of JB T^3; at T = 0.1 ms 2 %, still a quarter of the
+/// allowance short of the verifier.
+const ACCEPT_SHARE: f64 = 0.75;
+
 /// Finite-difference stencils of eqs. (3.5)-(3.7) on q(k), q(k-1), ...
 const STENCILS: [&[f64]; 3] = [&[1.0, -1.0], &[1.0, -2.0, 1.0], &[1.0, -3.0, 3.0, -1.0]];
 
@@ -68,9 +76,16 @@ pub(crate) struct Planner<'p, 'a, A: Arm + ?Sized> {
     q0: Joints,
     /// The period planned for (the segment's, or a multiple of it on a coarse level).
     period: f64,
+    /// Table intervals whose interpolation error estimate (rad) exceeds this
+    /// are evaluated by exact IK (see [`Planner::new`]).
+    exact_above: f64,
     /// Raw bounds |stencil . q| <= bound[order][joint] (rad), margins applied, per source.
     bound_table: [[f64; 6]; 3],
     bound_exact: [[f64; 6]; 3],
+    /// The same with [`ACCEPT_SHARE`] of the noise allowance: a sequence is
+    /// accepted within these (the LP aims at the bounds above).
+    accept_table: [[f64; 6]; 3],
+    accept_exact: [[f64; 6]; 3],
     lp: BandLp,
     active: Vec<bool>,
     stats: OptimalStats,
@@ -88,6 +103,8 @@ pub(crate) struct Iterate {
     pub(crate) lambdas: Vec<f64>,
     pub(crate) qs: Vec<Joints>,
     pub(crate) violation: f64,
+    /// Every bound holds (within the acceptance bounds).
+    pub(crate) feasible: bool,
 }
 
 impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
@@ -97,31 +114,40 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
             table,
             q0,
             period: o.period,
+            exact_above: 0.0,
             bound_table: [[0.0; 6]; 3],
             bound_exact: [[0.0; 6]; 3],
+            accept_table: [[0.0; 6]; 3],
+            accept_exact: [[0.0; 6]; 3],
             lp: BandLp::default(),
             active: Vec::new(),
             stats: OptimalStats { tried: Vec::new(), lp_solves: 0 },
         };
         p.set_period(o.period);
+        // The table may be off by at most 1/16 of what the segment's finest
+        // bounds leave: the margin and the noise allowance of the third
+        // difference, whose stencil weights add to 8 (a factor 2 to spare).
+        let allowance = NOISE_SHARE * 8.0 * POSITION_NOISE;
+        let jerk = o.limits.smoothness.jerk.min() * o.period.powi(3);
+        p.exact_above = (MARGIN * jerk + allowance) / 16.0;
         p
     }
 
     /// Plans for period `t` from now on (coarse levels use multiples of the segment's).
     fn set_period(&mut self, t: f64) {
         let b = &self.o.limits.smoothness;
-        let raw = |margin: f64| -> [[f64; 6]; 3] {
+        let raw = |margin: f64, share: f64| -> [[f64; 6]; 3] {
             std::array::from_fn(|order| {
                 let limits = [b.velocity, b.acceleration, b.jerk][order];
                 let p = order as i32 + 1;
-                std::array::from_fn(|i| {
-                    limits[i] * t.powi(p) * (1.0 - margin) + NOISE_SHARE * 2f64.powi(p) * POSITION_NOISE
-                })
+                std::array::from_fn(|i| limits[i] * t.powi(p) * (1.0 - margin) + share * 2f64.powi(p) * POSITION_NOISE)
             })
         };
         self.period = t;
-        self.bound_table = raw(MARGIN);
-        self.bound_exact = raw(0.0);
+        self.bound_table = raw(MARGIN, NOISE_SHARE);
+        self.bound_exact = raw(0.0, NOISE_SHARE);
+        self.accept_table = raw(MARGIN, ACCEPT_SHARE);
+        self.accept_exact = raw(0.0, ACCEPT_SHARE);
     }
 
     pub(crate) fn into_stats(self) -> OptimalStats {
@@ -132,7 +158,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
     /// where the table marks its interpolation as not accurate enough.
     fn q_table(&self, lambda: f64) -> Option<Joints> {
         let q = self.table.q(lambda);
-        if self.table.needs_exact(lambda) {
+        if self.table.error_at(lambda) > self.exact_above {
             self.o.ik.q_at(lambda.clamp(0.0, 1.0), &q).ok()
         } else {
             Some(q)
@@ -142,7 +168,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
     /// dq/dlambda from the table (or from J^-1 tangent where it marks exact IK).
     fn slope(&self, lambda: f64) -> Joints {
         let (q, dq) = self.table.q_dq(lambda);
-        if self.table.needs_exact(lambda) {
+        if self.table.error_at(lambda) > self.exact_above {
             if let Ok(q) = self.o.ik.q_at(lambda.clamp(0.0, 1.0), &q) {
                 if let Ok(d) = self.o.ik.dq_dlambda(lambda, &q) {
                     return d;
@@ -170,10 +196,13 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
     }
 
     /// Largest normalised violation max(|x| / bound) - 1 over every bound of
-    /// the sequence (with rest before and after); <= 0 means feasible.
-    fn violation(&self, qs: &[Joints], lambdas: &[f64], source: Source) -> f64 {
+    /// the sequence (with rest before and after), and whether every bound
+    /// holds within the acceptance bounds.
+    fn violation(&self, qs: &[Joints], lambdas: &[f64], source: Source) -> (f64, bool) {
         let o = self.o;
         let bound = if source == Source::Table { &self.bound_table } else { &self.bound_exact };
+        let accept = if source == Source::Table { &self.accept_table } else { &self.accept_exact };
+        let mut accepted = true;
         let margin = if source == Source::Table { MARGIN } else { 0.0 };
         let k_total = qs.len() - 1;
         let at = |j: isize| -> &Joints { &qs[j.clamp(0, k_total as isize) as usize] };
@@ -189,8 +218,11 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                     .max(v0[i].abs() / bound[0][i])
                     .max(a0[i].abs() / bound[1][i])
                     .max(jerk[i].abs() / bound[2][i]);
+                accepted &= v0[i].abs() <= accept[0][i] && a0[i].abs() <= accept[1][i] && jerk[i].abs() <= accept[2][i];
             }
         }
+        // The remaining bounds have no rounding allowance: accepted up to the bound itself.
+        let mut rest = f64::NEG_INFINITY;
         if o.limits.torque {
             let env = o.arm.torque_envelope();
             let diffs = Differences::of_sequence(qs, self.period, REST_TAIL);
@@ -200,7 +232,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 let (lo, hi) = o.arm.torque_limits(q, &d.velocity);
                 for i in 0..6 {
                     let p = env.peak[i];
-                    worst = worst
+                    rest = rest
                         .max(1.0 + (tau[i] - hi[i] * (1.0 - margin)) / p)
                         .max(1.0 + (lo[i] * (1.0 - margin) - tau[i]) / p);
                 }
@@ -212,10 +244,10 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
             let dl = lambdas[k] - lambdas[k - 1];
             // Monotone progress: a backward step is a violation.
             if dl < -1e-15 {
-                worst = worst.max(2.0);
+                rest = rest.max(2.0);
             }
             if let Some(v) = o.limits.hand_speed {
-                worst = worst.max(len * dl.abs() / (t * v * (1.0 - margin)));
+                rest = rest.max(len * dl.abs() / (t * v * (1.0 - margin)));
             }
             if let Some(w) = o.limits.hand_angular_speed {
                 let angle = if source == Source::Exact {
@@ -223,16 +255,16 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 } else {
                     rotation_angle_between(&o.line.rotation_at(lambdas[k]), &o.line.rotation_at(lambdas[k - 1]))
                 };
-                worst = worst.max(angle / (t * w * (1.0 - margin)));
+                rest = rest.max(angle / (t * w * (1.0 - margin)));
             }
         }
-        worst - 1.0
+        (worst.max(rest) - 1.0, accepted && rest <= 1.0)
     }
 
     fn evaluate(&self, lambdas: Vec<f64>, source: Source) -> Option<Iterate> {
         let qs = self.joint_path(&lambdas, source)?;
-        let violation = self.violation(&qs, &lambdas, source);
-        Some(Iterate { lambdas, qs, violation })
+        let (violation, feasible) = self.violation(&qs, &lambdas, source);
+        Some(Iterate { lambdas, qs, violation, feasible })
     }
 
     /// Every row of the LP at `it`, in a fixed order (its index is the row's
@@ -409,7 +441,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         let mut torque_rows = Vec::new();
         let mut x0 = vec![0.0; n];
         for _iter in 0..60 {
-            if it.violation <= 0.0 {
+            if it.feasible {
                 break;
             }
             for k in 1..k_total {
@@ -464,16 +496,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 }
                 self.stats.lp_solves += 1;
                 x0.iter_mut().for_each(|v| *v = 0.0);
-                let clock = std::time::Instant::now();
                 let out = lp.solve(&x0);
-                if std::env::var("ARMDUET_DEBUG_LP").is_ok() {
-                    eprintln!(
-                        "K {k_total} trust {trust:.3e} current {current:.4e} rows {} -> {out:?} t {:.4e} in {:.3} ms",
-                        lp.rows.len(),
-                        lp.t,
-                        clock.elapsed().as_secs_f64() * 1e3
-                    );
-                }
                 if let BandOutcome::Failed(_) = out {
                     break;
                 }
@@ -544,15 +567,15 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 // about the same point.
                 if objective > 0.02 && actual_gain > 0.8 * predicted_gain && step < 0.5
                     || current < 0.1
-                        && objective > 2e-3
+                        && objective > 1e-5
                         && (it.violation - objective).abs() <= 0.1 * objective
                         && step < 0.5
                 {
                     break;
                 }
             } else {
-                // The model sees no gain left: a local minimum of the violation above zero.
-                if objective > 0.0 && current - objective < 1e-6 * (1.0 + current) {
+                // The model sees (almost) no gain left: a local minimum of the violation above zero.
+                if objective > 0.0 && current - objective < 0.05 * current {
                     break;
                 }
                 trust *= 0.25;
@@ -672,7 +695,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         let k_total = start.len() - 1;
         let start = self.evaluate(start, Source::Table)?;
         let it = self.solve_k(start, Source::Table);
-        self.stats.tried.push((k_total, it.violation <= 0.0));
+        self.stats.tried.push((k_total, it.feasible));
         Some(it)
     }
 
@@ -688,11 +711,11 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
     fn search_k(&mut self, first: Vec<f64>, max_k: usize) -> Option<Iterate> {
         let mut k = first.len() - 1;
         let first = self.try_start(first)?;
-        if first.violation <= 0.0 {
+        if first.feasible {
             let mut best = first;
             while k > 2 {
                 let it = self.try_k(&best.lambdas, k - 1)?;
-                if it.violation > 0.0 {
+                if !it.feasible {
                     break;
                 }
                 k -= 1;
@@ -710,7 +733,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 return None;
             }
             let it = self.try_k(&last.lambdas, hi)?;
-            if it.violation <= 0.0 {
+            if it.feasible {
                 best = it;
                 break;
             }
@@ -721,7 +744,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         while hi - lo > 1 {
             let mid = (lo + hi) / 2;
             let it = self.try_k(&best.lambdas, mid)?;
-            if it.violation <= 0.0 {
+            if it.feasible {
                 hi = mid;
                 best = it;
             } else {
@@ -745,13 +768,6 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         // shape and a duration; the quintic and the S-curve estimate stand in
         // where it has none.
         let (grid, times) = self.phase_plane_seed();
-        if std::env::var("ARMDUET_DEBUG_LP").is_ok() {
-            eprintln!(
-                "table: {} intervals on exact IK; seed duration {:.4} s",
-                self.table.exact_intervals(),
-                times.last().unwrap()
-            );
-        }
         let seed_duration = *times.last().expect("grid");
         let seeded = seed_duration.is_finite() && seed_duration > 0.0;
         // The seed's lambda at time t (piecewise linear between its grid points).
@@ -796,8 +812,10 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                     quintic
                 }
             } else {
-                // A motion of K periods spans (K + 2) T (see `resample`).
-                let k = (((duration / self.period).round() as usize).saturating_sub(2)).clamp(2, max_k);
+                // A motion of K periods spans (K + 2) T (see `resample`). The first
+                // trial is one period shorter than the coarser level's duration: the
+                // search then needs that trial and one more whether or not it holds.
+                let k = (((duration / self.period).round() as usize).saturating_sub(3)).clamp(2, max_k);
                 resample(&profile, k)
             };
             let it = self.search_k(first, max_k)?;
@@ -811,11 +829,11 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         let mut lambdas = best.lambdas;
         for _ in 0..4 {
             let exact = self.evaluate(lambdas.clone(), Source::Exact)?;
-            if exact.violation <= 0.0 {
+            if exact.feasible {
                 return Some((exact.lambdas, exact.qs));
             }
             let polished = self.solve_k(exact, Source::Exact);
-            if polished.violation <= 0.0 {
+            if polished.feasible {
                 return Some((polished.lambdas, polished.qs));
             }
             let k_total = polished.lambdas.len() - 1;

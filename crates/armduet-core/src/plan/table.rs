@@ -5,9 +5,11 @@
 //! dq/dlambda = J^-1 tangent there. Cubic Hermite interpolation between these
 //! samples gives q(lambda) anywhere on the line at the cost of a few
 //! multiplications instead of an IK solution. Its error is at most
-//! h^4 / 384 max |q''''| with h = 1/S (de Boor, *A Practical Guide to
-//! Splines*, Ch. IV): about 1e-14 rad for S = 1024 and |q''''| = 1000. The
-//! optimal planner searches on the table and takes its final set points
+//! h^4 max |q''''| / 384 with h = 1/S (de Boor, *A Practical Guide to
+//! Splines*, Ch. IV): 2.4e-15 |q''''| rad for S = 1024. Each
+//! interval carries an estimate of that error, so that the planner can fall
+//! back on exact IK where the table is not accurate enough for its bounds.
+//! The optimal planner searches on the table and takes its final set points
 //! from exact IK, which the verifier then checks.
 
 use crate::limits::Joints;
@@ -17,28 +19,30 @@ use crate::limits::Joints;
 pub(crate) struct BranchTable {
     q: Vec<Joints>,
     dq: Vec<Joints>,
-    /// Per interval: whether the interpolation error estimate exceeds
-    /// [`EXACT_ABOVE`] (there q comes from exact IK instead).
-    exact: Vec<bool>,
+    /// Per interval: an estimate of the interpolation error (rad); where it
+    /// is too large for the planner, q comes from exact IK instead.
+    error: Vec<f64>,
 }
-
-/// Interpolation error (rad) above which an interval is evaluated by exact
-/// IK: far above the 1e-15..1e-14 of ordinary lines, it catches the
-/// stretches where q changes on a scale shorter than the samples (a line
-/// starting next to the elbow singularity: q' of a few hundred rad per unit
-/// lambda falling tenfold within 1e-3).
-pub(crate) const EXACT_ABOVE: f64 = 1e-12;
 
 impl BranchTable {
     /// An empty table for `samples` intervals.
     pub(crate) fn with_capacity(samples: usize) -> Self {
-        Self { q: Vec::with_capacity(samples + 1), dq: Vec::with_capacity(samples + 1), exact: Vec::new() }
+        Self { q: Vec::with_capacity(samples + 1), dq: Vec::with_capacity(samples + 1), error: Vec::new() }
     }
 
-    /// Marks the intervals whose interpolation error estimate exceeds
-    /// [`EXACT_ABOVE`]: the error of cubic Hermite interpolation is at most
-    /// h^4 max|q| / 384, and q is estimated by the change of the
-    /// interval cubics' (constant) third derivatives across each knot over h.
+    /// Appends the sample at the next lambda.
+    pub(crate) fn push(&mut self, q: Joints, dq: Joints) {
+        self.q.push(q);
+        self.dq.push(dq);
+    }
+
+    /// Estimates each interval's interpolation error once every sample is in:
+    /// cubic Hermite interpolation is off by at most h^4 max|q''''| / 384,
+    /// and q'''' is estimated by the change of the interval cubics'
+    /// (constant) third derivatives across the interval's knots, over h.
+    /// Ordinary lines give 1e-15..1e-12 rad; a line starting next to the
+    /// elbow singularity (q' of a few hundred rad per unit lambda falling
+    /// tenfold within 1e-3) 1e-6.
     pub(crate) fn finish(&mut self) {
         let s = self.intervals();
         let h = 1.0 / s as f64;
@@ -49,7 +53,7 @@ impl BranchTable {
             })
             .collect();
         let jump = |a: usize, b: usize| -> f64 { (c3[a] - c3[b]).amax() };
-        self.exact = (0..s)
+        self.error = (0..s)
             .map(|j| {
                 let change = if s == 1 {
                     0.0
@@ -60,30 +64,28 @@ impl BranchTable {
                 } else {
                     jump(j - 1, j).max(jump(j, j + 1))
                 };
-                // q ~ change / h; error ~ q h^4 / 384 (a NaN marks the interval too).
-                #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                let marked = !(change * h * h * h / 384.0 <= EXACT_ABOVE);
-                marked
+                // q'''' ~ change / h; error ~ q'''' h^4 / 384 (NaN counts as unbounded).
+                let e = change * h * h * h / 384.0;
+                if e.is_nan() {
+                    f64::INFINITY
+                } else {
+                    e
+                }
             })
             .collect();
     }
 
-    /// Whether lambda falls in an interval marked for exact IK.
+    /// The interpolation error estimate (rad) of the interval of lambda.
     #[inline]
-    pub(crate) fn needs_exact(&self, lambda: f64) -> bool {
+    pub(crate) fn error_at(&self, lambda: f64) -> f64 {
         let (j, _) = self.locate(lambda);
-        self.exact.get(j).copied().unwrap_or(false)
+        self.error.get(j).copied().unwrap_or(f64::INFINITY)
     }
 
-    /// Number of intervals marked for exact IK.
-    pub(crate) fn exact_intervals(&self) -> usize {
-        self.exact.iter().filter(|e| **e).count()
-    }
-
-    /// Appends the sample at the next lambda.
-    pub(crate) fn push(&mut self, q: Joints, dq: Joints) {
-        self.q.push(q);
-        self.dq.push(dq);
+    /// Number of intervals whose error estimate exceeds `above` (rad).
+    #[cfg(test)]
+    pub(crate) fn intervals_above(&self, above: f64) -> usize {
+        self.error.iter().filter(|e| **e > above).count()
     }
 
     fn intervals(&self) -> usize {
@@ -138,7 +140,7 @@ mod tests {
 
     #[test]
     fn hermite_reproduces_a_smooth_function_and_its_slope() {
-        // q_i(l) = sin(a_i l + b_i): |q''''| <= a^4.
+        // q_i(l) = sin(a_i l + b_i): |q''''| <= a^4 with a up to 6.
         let f = |l: f64| Joints::from_fn(|i, _| ((i as f64 + 1.0) * l + 0.3 * i as f64).sin());
         let df = |l: f64| Joints::from_fn(|i, _| (i as f64 + 1.0) * ((i as f64 + 1.0) * l + 0.3 * i as f64).cos());
         let s = 1024;
@@ -148,7 +150,6 @@ mod tests {
             t.push(f(l), df(l));
         }
         t.finish();
-        assert_eq!(t.exact_intervals(), 0);
         let mut worst = (0.0f64, 0.0f64);
         for k in 0..=10_000 {
             let l = k as f64 / 10_000.0;
@@ -156,8 +157,28 @@ mod tests {
             worst.0 = worst.0.max((q - f(l)).amax()).max((t.q(l) - f(l)).amax());
             worst.1 = worst.1.max((dq - df(l)).amax());
         }
-        // h^4/384 * 6^4 = 3.1e-15 plus rounding; the slope's error is O(h^3 a^4) = 1.2e-6.
-        assert!(worst.0 < 2e-14, "value error {}", worst.0);
+        // h^4/384 * 6^4 = 3.1e-12 (h = 1/1024); the slope's error is O(h^3 a^4) = 1.2e-6.
+        assert!(worst.0 < 3.2e-12, "value error {}", worst.0);
         assert!(worst.1 < 2e-6, "slope error {}", worst.1);
+        // The per-interval estimates give the error's order: none is above 1e-11.
+        assert_eq!(t.intervals_above(1e-11), 0);
+        assert!(t.intervals_above(0.0) > 0);
+    }
+
+    #[test]
+    fn a_sharp_feature_is_flagged() {
+        // sqrt(l + 1e-4): q'''' = -15/16 (l + 1e-4)^-3.5, 1e13 at l = 0.
+        let f = |l: f64| Joints::repeat((l + 1e-4).sqrt());
+        let df = |l: f64| Joints::repeat(0.5 / (l + 1e-4).sqrt());
+        let s = 1024;
+        let mut t = BranchTable::with_capacity(s);
+        for j in 0..=s {
+            let l = j as f64 / s as f64;
+            t.push(f(l), df(l));
+        }
+        t.finish();
+        assert!(t.error_at(0.0) > 1e-9, "{}", t.error_at(0.0));
+        // q'''' = 10.6 at l = 0.5: 2.4e-15 * 10.6 = 2.5e-14.
+        assert!(t.error_at(0.5) < 5e-14, "{}", t.error_at(0.5));
     }
 }
