@@ -27,13 +27,27 @@ from armduet.mujoco_plant import ArmSpec, MujocoPlant, core_payload
 
 CONTROLLERS = ("adaptive", "feedforward", "pd", "computed_torque")
 
+#: The payload cases of ``examples/03_adaptive_control.py`` on the thesis line:
+#: (label, keyword arguments of :func:`simulate`). Each runs without and with
+#: :data:`SENSOR_NOISE`; the targets are :data:`TARGET_MM` and :data:`TARGET_DEG`.
+CASES: tuple[tuple[str, dict[str, float]], ...] = (
+    ("unknown 2.5 kg from the start", {"payload_kg": 2.5}),
+    ("0 -> 2.5 kg picked up mid-move at 0.8 s", {"payload_kg": 2.5, "pick_time": 0.8}),
+    ("wrong nominal payload: believes 2.5 kg, holds none", {"payload_kg": 0.0, "nominal_payload_kg": 2.5}),
+    ("no payload, nominal model", {"payload_kg": 0.0}),
+)
+#: Joint sensor noise of the noisy runs: standard deviations in rad and rad/s.
+SENSOR_NOISE = {"noise_q": 1e-5, "noise_qd": 1e-3}
+#: The issue's tracking targets: maximum hand position (mm) and orientation (deg) error.
+TARGET_MM, TARGET_DEG = 1.0, 0.1
+
 
 @dataclass
 class ArmPlan:
     """One robot's timed plan: joint positions q (N, 6) (rad) at period T (s)
     from ``start_time`` (s), optional planner velocities/accelerations (kept
     for reference; the feedforward uses central differences of q), base position (m) and yaw (rad) in the world
-    frame, wrist-sphere radius (m)."""
+    frame, wrist-sphere radius (m), and the arm (None: the simulation's default arm)."""
 
     name: str
     q: NDArray[np.float64]
@@ -44,6 +58,7 @@ class ArmPlan:
     base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     base_yaw: float = 0.0
     sphere_radius: float = 0.1
+    robot: armduet.Arm | None = None
 
     def __post_init__(self) -> None:
         self.q = np.asarray(self.q, dtype=float)
@@ -81,6 +96,7 @@ def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | N
                 base_position=r.base_position,
                 base_yaw=float(r.base_euler[2]),
                 sphere_radius=r.sphere_radius,
+                robot=r.model,
             )
         )
     return out
@@ -106,10 +122,14 @@ class RobotRun:
     prediction_error: NDArray[np.float64] | None = None  # (N, 12)
     bias: NDArray[np.float64] | None = None  # E estimates (N, 12)
     g_change: NDArray[np.float64] | None = None  # |G(k) - G(0)|_F / |G(0)|_F
+    omega: float | None = None  # rad/s: a baseline's bandwidth, tuned at the period unless given
+    peak: NDArray[np.float64] | None = None  # N m: this robot's peak torques
 
-    def metrics(self, peak: NDArray[np.float64]) -> dict[str, Any]:
+    def metrics(self, peak: NDArray[np.float64] | None = None) -> dict[str, Any]:
+        peak = self.peak if self.peak is not None else peak
         return {
             "controller": self.controller,
+            "omega_rad_s": self.omega,
             "max_position_error_mm": float(self.position_error.max() * 1e3),
             "rms_position_error_mm": float(np.sqrt(np.mean(self.position_error**2)) * 1e3),
             "max_orientation_error_deg": float(np.degrees(self.orientation_error.max())),
@@ -136,7 +156,7 @@ class Simulation:
     plan_clearance: float | None  # m: min over k of |c1 - c2| - r1 - r2, planned
     executed_clearance: float | None  # m: the same, executed
 
-    def summary(self, peak: NDArray[np.float64]) -> dict[str, Any]:
+    def summary(self, peak: NDArray[np.float64] | None = None) -> dict[str, Any]:
         out: dict[str, Any] = {
             "controller": self.controller,
             "period_s": self.period,
@@ -192,7 +212,7 @@ def make_controller(
     kind: str,
     period: float,
     q0: NDArray[np.float64],
-    robot: armduet.Puma560,
+    robot: armduet.Arm,
     payload: armduet.Payload | None,
     options: dict[str, Any] | None = None,
 ) -> Any:
@@ -224,7 +244,7 @@ def simulate(
     timestep: float = 1e-3,
     hold: float = 0.2,
     options: dict[str, Any] | None = None,
-    robot: armduet.Puma560 | None = None,
+    robot: armduet.Arm | None = None,
     seed: int = 0,
 ) -> Simulation:
     """Runs every plan at once, each robot with its own ``controller``, on one
@@ -241,14 +261,15 @@ def simulate(
     """
     if not plans:
         raise armduet.InvalidInputError("simulate needs at least one plan")
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
+    robots = [p.robot or robot for p in plans]
     period = plans[0].period
     t0, n, qs = _grid(plans, hold)
-    specs = [ArmSpec(p.name, p.base_position, p.base_yaw) for p in plans]
+    specs = [ArmSpec(p.name, p.base_position, p.base_yaw, robot=r) for p, r in zip(plans, robots)]
     plant = MujocoPlant(robot, specs, timestep=timestep, noise_q=noise_q, noise_qd=noise_qd, seed=seed)
     refs = [_core.control_reference(q, period) for q in qs]
     nominal = core_payload(nominal_payload_kg, specs[0]) if nominal_payload_kg > 0 else None
-    ctrls = [make_controller(controller, period, q[0], robot, nominal, options) for q in qs]
+    ctrls = [make_controller(controller, period, q[0], r, nominal, options) for q, r in zip(qs, robots)]
     for i, q in enumerate(qs):
         plant.set_state(i, q[0])
     m = len(plans)
@@ -290,8 +311,8 @@ def simulate(
     runs = []
     tgrid = t0 + period * np.arange(n)
     for i, p in enumerate(plans):
-        pose = robot.fk(rec_q[i], check_range=False)
-        pose_n = robot.fk(qs[i], check_range=False)
+        pose = robots[i].fk(rec_q[i], check_range=False)
+        pose_n = robots[i].fk(qs[i], check_range=False)
         perr = np.linalg.norm(pose[:, :3, 3] - pose_n[:, :3, 3], axis=1)
         rel = np.einsum("nij,nkj->nik", pose[:, :3, :3], pose_n[:, :3, :3])
         oerr = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
@@ -314,6 +335,8 @@ def simulate(
                 None if rec_pe is None else rec_pe[i],
                 None if rec_e is None else rec_e[i],
                 None if rec_g is None else rec_g[i],
+                ctrls[i].omega,
+                np.asarray(robots[i].torque_envelope["peak"]),
             )
         )
     plan_c = exec_c = None
@@ -341,22 +364,22 @@ def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], perio
     )
 
 
-def thesis_line_plan(period: float = 0.01, robot: armduet.Puma560 | None = None) -> ArmPlan:
+def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> ArmPlan:
     """The thesis's line (Table 6.1) planned by the optimal method, as an ArmPlan."""
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
     start = [-0.14, 0.56, 0.39, 0.0, math.radians(90), math.radians(90)]
     end = [0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)]
     traj = armduet.plan_line(robot, start, end, period=period)
     return ArmPlan("robot1", np.asarray(traj.q), period)
 
 
-def clearance(plans: list[ArmPlan], robot: armduet.Puma560 | None = None) -> float:
+def clearance(plans: list[ArmPlan], robot: armduet.Arm | None = None) -> float:
     """Smallest planned wrist-sphere clearance (m), min over k and pairs of
     |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
-    robot = robot or armduet.Puma560()
+    robot = robot or armduet.arm("puma560")
     _, _, qs = _grid(plans, 0.0)
     centres = [
-        robot.fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position
+        (p.robot or robot).fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position
         for p, q in zip(plans, qs)
     ]
     return _min_clearance(centres, [p.sphere_radius for p in plans], plans[0].period)
@@ -381,9 +404,9 @@ def run_scenario(
 
     Raises :class:`armduet.ConflictError` when the plans collide and no
     resolution exists under the scenario's rules."""
-    from armduet import resolution, workcell
+    from armduet import resolution, scenario
 
-    cell = workcell.load_scenario(workcell.scenario_path(path))
+    cell = scenario.load_scenario(scenario.scenario_path(path))
     timed = cell.plan_all()
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
     moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]
@@ -442,64 +465,166 @@ def describe_runs(sims: list[Simulation]) -> list[str]:
     return lines
 
 
+def baseline_ratios(sims: list[Simulation]) -> list[dict[str, Any]]:
+    """For each robot and each baseline run beside an adaptive run: the
+    baseline's gain omega (rad/s; tuned at the period unless it was given)
+    and the ratio of its RMS hand position error to the adaptive one's."""
+    adaptive = next((s for s in sims if s.controller == "adaptive"), None)
+    out: list[dict[str, Any]] = []
+    if adaptive is None:
+        return out
+    for s in sims:
+        if s.controller not in ("pd", "computed_torque"):
+            continue
+        for ra, rb in zip(adaptive.robots, s.robots):
+            a = float(np.sqrt(np.mean(ra.position_error**2)))
+            b = float(np.sqrt(np.mean(rb.position_error**2)))
+            out.append(
+                {
+                    "robot": ra.name,
+                    "baseline": s.controller,
+                    "omega": rb.omega,
+                    "adaptive_rms_mm": a * 1e3,
+                    "baseline_rms_mm": b * 1e3,
+                    "ratio": b / a if a > 0 else float("inf"),
+                }
+            )
+    return out
+
+
+def ratio_lines(sims: list[Simulation]) -> list[str]:
+    """One line per robot and baseline: the RMS ratio against the adaptive run."""
+    return [
+        f"{r['baseline']:16s} {r['robot']}: at its tuned omega = {r['omega']:.1f} rad/s, RMS "
+        f"{r['baseline_rms_mm']:.3f} mm against the adaptive {r['adaptive_rms_mm']:.3f} mm: "
+        f"{r['ratio']:.1f}x the adaptive controller's"
+        for r in baseline_ratios(sims)
+    ]
+
+
 def write_outputs(
     sims: list[Simulation], out_dir: str, info: dict[str, Any] | None = None, plots: bool = True
 ) -> list[str]:
     """tracking_<controller>.csv per run (one row per servo instant and robot),
     summary.json (metrics, clearances, inputs) and, with ``plots``, figures
-    (errors over time, torques, estimates) as PNG and SVG."""
-    import csv
-    import json
+    (errors over time, torques, estimates) as PNG and SVG. Each file is
+    written atomically by :mod:`armduet.outputs`; a NaN or infinite value
+    raises :class:`armduet.OutputError` naming it (``armduet simulate``
+    stages the whole folder, so then nothing is written)."""
     from pathlib import Path
 
+    from armduet import outputs
+
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise armduet.OutputError(f"{out}: cannot create the folder ({err.strerror or err})") from None
+    peak = np.asarray(armduet.arm("puma560").torque_envelope["peak"])
     written = []
     summary = {
         "inputs": info or {},
         "runs": [s.summary(peak) for s in sims],
+        "baseline_ratios": baseline_ratios(sims),
         "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
         "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12",
     }
+    header = (
+        ["robot", "k", "t", "position_error", "orientation_error"]
+        + [f"q{i}" for i in range(1, 7)]
+        + [f"q_n{i}" for i in range(1, 7)]
+        + [f"tau{i}" for i in range(1, 7)]
+        + [f"tau_n{i}" for i in range(1, 7)]
+        + ["saturated", "prediction_error_norm"]
+        + [f"E{i}" for i in range(1, 13)]
+    )
     for s in sims:
         path = out / f"tracking_{s.controller}.csv"
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(
-                ["robot", "k", "t", "position_error", "orientation_error"]
-                + [f"q{i}" for i in range(1, 7)]
-                + [f"q_n{i}" for i in range(1, 7)]
-                + [f"tau{i}" for i in range(1, 7)]
-                + [f"tau_n{i}" for i in range(1, 7)]
-                + ["saturated", "prediction_error_norm"]
-                + [f"E{i}" for i in range(1, 13)]
+        for r in s.robots:
+            # The cells below are formatted text; the one CSV writer sees no
+            # floats, so the finiteness of every number is checked here.
+            numeric = np.column_stack(
+                [r.t, r.position_error, r.orientation_error, r.q, r.q_n, r.torque, r.nominal]
+                + ([] if r.prediction_error is None else [r.prediction_error])
+                + ([] if r.bias is None else [r.bias])
             )
-            for r in s.robots:
-                for k in range(len(r.t)):
-                    pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
-                    e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
-                    w.writerow(
-                        [
-                            r.name,
-                            k,
-                            f"{r.t[k]:.6f}",
-                            f"{r.position_error[k]:.9g}",
-                            f"{r.orientation_error[k]:.9g}",
-                        ]
-                        + [f"{v:.12g}" for v in r.q[k]]
-                        + [f"{v:.12g}" for v in r.q_n[k]]
-                        + [f"{v:.9g}" for v in r.torque[k]]
-                        + [f"{v:.9g}" for v in r.nominal[k]]
-                        + [int(r.saturated[k]), pe]
-                        + e
-                    )
+            cols = (
+                header[2:29]
+                + ([] if r.prediction_error is None else [f"prediction_error[{i}]" for i in range(12)])
+                + ([] if r.bias is None else header[31:])
+            )
+            outputs.check_finite(f"{outputs.shown(path)} (robot {r.name})", cols, numeric)
+        rows = []
+        for r in s.robots:
+            for k in range(len(r.t)):
+                pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
+                e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
+                rows.append(
+                    [
+                        r.name,
+                        k,
+                        f"{r.t[k]:.6f}",
+                        f"{r.position_error[k]:.9g}",
+                        f"{r.orientation_error[k]:.9g}",
+                    ]
+                    + [f"{v:.12g}" for v in r.q[k]]
+                    + [f"{v:.12g}" for v in r.q_n[k]]
+                    + [f"{v:.9g}" for v in r.torque[k]]
+                    + [f"{v:.9g}" for v in r.nominal[k]]
+                    + [int(r.saturated[k]), pe]
+                    + e
+                )
+        outputs.write_csv(path, header, rows)
         written.append(str(path))
     jpath = out / "summary.json"
-    jpath.write_text(json.dumps(summary, indent=2))
+    outputs.write_json(jpath, summary)
     written.append(str(jpath))
     if plots:
         from armduet import control_plots
 
         written += [str(p) for p in control_plots.tracking_figures(sims, out)]
     return written
+
+
+def case_table(
+    plan: ArmPlan | None = None,
+    *,
+    baseline: str = "computed_torque",
+    adaptive_options: dict[str, Any] | None = None,
+    baseline_options: dict[str, Any] | None = None,
+    noise: tuple[bool, ...] = (False, True),
+) -> list[dict[str, Any]]:
+    """Every case of :data:`CASES`, without and with :data:`SENSOR_NOISE`,
+    under the adaptive controller (``adaptive_options``; default: its
+    defaults) and under ``baseline`` at its tuned gain (``baseline_options``,
+    e.g. ``{"omega": 20.0}``, override it), on MuJoCo along ``plan``
+    (default: :func:`thesis_line_plan`). One dict per run: ``case``,
+    ``noise``, ``adaptive`` and ``baseline`` (:meth:`RobotRun.metrics`), the
+    baseline's ``omega`` (rad/s), ``ratio_rms`` (baseline RMS position error
+    over the adaptive one's) and ``met`` (the adaptive run within
+    :data:`TARGET_MM` and :data:`TARGET_DEG`)."""
+    plan = plan or thesis_line_plan()
+    peak = np.asarray(armduet.Puma560().torque_envelope["peak"])
+    rows = []
+    omega = (baseline_options or {}).get("omega")
+    if omega is None:
+        omega = _core.Controller(baseline, plan.period, armduet.Puma560(), None, q0=plan.q[0]).omega
+    for label, kwargs in CASES:
+        for noisy in noise:
+            kw = dict(kwargs, **(SENSOR_NOISE if noisy else {}))
+            a = simulate([plan], "adaptive", options=adaptive_options, **kw).robots[0].metrics(peak)
+            b = simulate([plan], baseline, options=baseline_options, **kw).robots[0].metrics(peak)
+            rows.append(
+                {
+                    "case": label,
+                    "noise": noisy,
+                    "adaptive": a,
+                    "baseline": b,
+                    "baseline_kind": baseline,
+                    "omega": omega,
+                    "ratio_rms": b["rms_position_error_mm"] / a["rms_position_error_mm"],
+                    "met": a["max_position_error_mm"] <= TARGET_MM
+                    and a["max_orientation_error_deg"] <= TARGET_DEG,
+                }
+            )
+    return rows

@@ -23,10 +23,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from armduet import _core
+from armduet import _core, inputs
+from armduet.errors import OutputError, ScenarioError
+from armduet.outputs import write_json
 from armduet.planning import Trajectory
 from armduet.workcell import (
-    ScenarioError,
     StandStill,
     TimedPlan,
     Workcell,
@@ -34,7 +35,6 @@ from armduet.workcell import (
     collision_map,
     curve_on_grid,
     detect,
-    write_json,
 )
 
 # No collision-free plan under the constraints; raised by the core for a
@@ -186,6 +186,51 @@ class Resolution:
             raise ConflictError(f"no collision-free plan for {self.cell.name!r}: {self.reason}")
         return self
 
+    def account(self) -> str:
+        """A short account for a terminal: the decision, the alternatives that
+        worked, and the final check of each pair."""
+        lines = []
+        d = self.decision
+        first = self.attempts[0] if self.attempts else None
+        if first is not None and not first.conflict:
+            lines.append(
+                "no conflict: the planned trajectories are clear (swept check)"
+                if self.solved
+                else f"NO SOLUTION under the constraints: {self.reason}"
+            )
+        elif d is None:
+            lines.append(f"NO SOLUTION under the constraints: {self.reason}")
+        else:
+            alt = d.alternatives[d.chosen]
+            how = alt.strategy
+            extra = []
+            if alt.start_delay:
+                extra.append(f"start delay {alt.start_delay:.2f} s")
+            if alt.wait:
+                extra.append(f"wait {alt.wait:.2f} s at {alt.wait_length * 100:.1f} cm")
+            if alt.deviation:
+                extra.append(f"path deviation {alt.deviation * 100:.1f} cm")
+            lines.append(
+                f"case {d.case}: {d.yielding} yields by {how}"
+                + (f" ({', '.join(extra)})" if extra else "")
+                + f"; arrives {alt.arrival:.2f} s; makespan {d.makespan:.2f} s"
+            )
+            ok = [a for a in d.alternatives[1:] if a.ok]
+            lines.append(
+                "alternatives: "
+                + ", ".join(
+                    f"{a.strategy} {a.arrival:.2f} s{'' if a.admissible else ' (inadmissible)'}" for a in ok
+                )
+            )
+        chk = self.check
+        for pair in chk["pairs"]:
+            lines.append(
+                f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
+                f"closest {pair['swept_min_distance_m'] * 1e3:.1f} mm at {pair['swept_min_distance_time_s']:.2f} s; "
+                f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}"
+            )
+        return "\n".join(lines)
+
     def summary(self) -> dict[str, Any]:
         """Everything recorded in decision.json: the workcell (base poses,
         sphere radii, rules), each attempt with every alternative, the choice,
@@ -208,10 +253,28 @@ class Resolution:
     def write(self, out_dir: str | Path, plots: bool = True) -> list[Path]:
         """Writes ``<robot>.csv`` (with ``.json`` sidecars) for each final
         trajectory, ``decision.json``, and the collision maps before and after
-        (PNG and SVG) when ``plots``. Files are written to a temporary name
-        first, so a failure leaves no half-written file."""
+        (PNG and SVG) when ``plots``. Each file is written atomically; file
+        names come only from robot names that pass :func:`armduet.inputs.robot_name`
+        (checked again here, for workcells built in Python), and two robots
+        never write the same file. ``armduet plan`` stages the whole folder
+        (:func:`armduet.outputs.transaction`)."""
+        import json
+
         out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
+        stems: dict[str, str] = {}
+        for name, plan in self.final.items():
+            inputs.robot_name(name, f"robot {name!r}", OutputError)
+            for i in range(len(plan.trajectories)):
+                stem = name if len(plan.trajectories) == 1 else f"{name}_move{i + 1}"
+                if stem.casefold() in stems:
+                    raise OutputError(
+                        f"{out}: robots {stems[stem.casefold()]!r} and {name!r} would both write {stem}.csv"
+                    )
+                stems[stem.casefold()] = name
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise OutputError(f"{out}: cannot create the folder ({err.strerror or err})") from None
         written: list[Path] = []
         for name, plan in self.final.items():
             for i, (traj, start) in enumerate(zip(plan.trajectories, plan.start_times)):
@@ -220,16 +283,14 @@ class Resolution:
                 suffix = "" if len(plan.trajectories) == 1 else f"_move{i + 1}"
                 written.append(traj.to_csv(out / f"{name}{suffix}.csv"))
                 sidecar = out / f"{name}{suffix}.csv.json"
-                meta = __import__("json").loads(sidecar.read_text())
+                meta = json.loads(sidecar.read_text())
                 meta["start_time_s"] = start
                 meta["note"] = (
                     "t is the time within the move; the move starts at start_time_s on the workcell clock"
                 )
                 write_json(sidecar, meta)
         decision = out / "decision.json"
-        tmp = decision.with_name("decision.json.tmp")
-        write_json(tmp, self.summary())
-        tmp.replace(decision)
+        write_json(decision, self.summary())
         written.append(decision)
         if plots:
             written += self.map_figures(out)
