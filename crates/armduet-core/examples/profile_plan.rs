@@ -1,5 +1,5 @@
 //! Times the planner on the thesis line (development aid):
-//! `cargo run --release -p armduet-core --example profile_plan [thesis|optimal] [REPEATS]`.
+//! `cargo run --release -p armduet-core --example profile_plan [thesis|optimal] [REPEATS] [PERIOD_S]`.
 use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, StraightLine};
 use armduet_core::prelude::*;
 use nalgebra::Vector3;
@@ -8,6 +8,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let method = if args.get(1).is_some_and(|a| a == "optimal") { Method::Optimal } else { Method::Thesis };
     let repeats: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5);
+    let period: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.01);
     let d = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
     let line = StraightLine::new(
         Vector3::new(-0.14, 0.56, 0.39),
@@ -18,7 +19,7 @@ fn main() {
     )
     .unwrap();
     let puma = Puma560::new();
-    let mut o = PlanOptions::thesis(0.01, method);
+    let mut o = PlanOptions::thesis(period, method);
     o.start = Start::Flags(Configuration::new(1, 1, 1));
     for _ in 0..repeats {
         let t0 = Instant::now();

@@ -440,6 +440,8 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         let mut grads = vec![Joints::zeros(); k_total + 1];
         let mut torque_rows = Vec::new();
         let mut x0 = vec![0.0; n];
+        // Consecutive LP solves that failed numerically (iteration limit).
+        let mut lp_failures = 0u32;
         for _iter in 0..60 {
             if it.feasible {
                 break;
@@ -470,6 +472,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 |_| {},
             );
             let mut solved = None;
+            let mut lp_failed = false;
             for _round in 0..8 {
                 lp.reset(n, -1.0);
                 for k in 1..k_total {
@@ -498,6 +501,7 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 x0.iter_mut().for_each(|v| *v = 0.0);
                 let out = lp.solve(&x0);
                 if let BandOutcome::Failed(_) = out {
+                    lp_failed = true;
                     break;
                 }
                 // The step's true row values: a row left out that the step pushes
@@ -540,6 +544,20 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
             }
             self.lp = lp;
             self.active = active;
+            if lp_failed {
+                // An LP that does not converge within its iteration limit seldom
+                // converges in a smaller trust region at the same point, and each
+                // attempt costs MAX_ITERATIONS passes over every row: at T = 0.1 ms
+                // (16,000 set points, 43,000 rows) retrying to the end of the trust
+                // schedule took 30 s. Two in a row end this K (the search then
+                // treats it as infeasible, or takes the point reached).
+                lp_failures += 1;
+                if lp_failures >= MAX_LP_FAILURES {
+                    break;
+                }
+            } else {
+                lp_failures = 0;
+            }
             let Some((objective, next)) = solved else {
                 trust *= 0.25;
                 if trust < 1e-9 {
@@ -846,6 +864,9 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
         None
     }
 }
+
+/// Consecutive numerically failed LPs after which [`Planner::solve_k`] gives up on a K.
+const MAX_LP_FAILURES: u32 = 2;
 
 /// Periods of the coarsest level of [`Planner::plan`].
 const COARSE_PERIODS: usize = 24;
