@@ -294,3 +294,19 @@ def test_infeasible_thesis_plan_names_joint_and_bound() -> None:
     # The minimum-time planner slows down instead, and stays within the envelope.
     tr = armduet.plan_line(weak, START, END, limits=limits)
     assert tr.summary()["verification"]["passed"]
+
+
+@pytest.mark.parametrize(
+    "key, value, bound", [("velocity", 1e-6, "VB"), ("velocity", 1e-300, "VB"), ("acceleration", 1e-12, "AB")]
+)
+def test_tiny_limits_from_a_file_are_a_typed_error_naming_the_bound(
+    robot: armduet.Arm, tmp_path: Path, key: str, value: float, bound: str
+) -> None:
+    # Issue 11, family 1: these once asked for 11-40 GB and aborted the process.
+    rows = {"velocity": [1.0] * 6, "acceleration": [1.0] * 6, "jerk": [10.0] * 6}
+    rows[key] = [value] * 6
+    text = 'units = "rad"\ntorque = false\n' + "".join(f"{k} = {v}\n" for k, v in rows.items())
+    (tmp_path / "tiny.toml").write_text(text)
+    limits = armduet.Limits.from_file(tmp_path / "tiny.toml")
+    with pytest.raises(armduet.InfeasibleError, match=rf"{bound} = .*max_periods"):
+        armduet.plan_line(robot, START, END, period=0.01, limits=limits)

@@ -344,3 +344,61 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
     // The sample must exercise the planner, not only the refusals.
     assert!(planned >= cases() / 4, "only {planned} plans of {} cases", cases());
 }
+
+/// Issue 11, family 1: tiny positive bounds are refused from the periods
+/// lower bound before anything is allocated, with a typed error naming the
+/// bound, its value and the work it would take; never an abort. Both methods.
+#[test]
+fn tiny_positive_limits_are_refused_before_any_allocation() {
+    let puma = Puma560::new();
+    let cases: [(&str, fn(&mut PlanOptions)); 4] = [
+        ("VB", |o| o.limits.smoothness.velocity = Joints::repeat(1e-6)),
+        ("VB", |o| o.limits.smoothness.velocity = Joints::repeat(1e-300)),
+        ("AB", |o| o.limits.smoothness.acceleration = Joints::repeat(1e-12)),
+        ("VB", |o| o.limits.smoothness.velocity = Joints::repeat(1e-3)),
+    ];
+    for method in [Method::Optimal, Method::Thesis] {
+        for (bound, set) in cases {
+            let mut o = PlanOptions::thesis(0.01, method);
+            set(&mut o);
+            match plan_line(&puma, &thesis_line(), &o) {
+                Err(Error::Infeasible { detail, .. }) => {
+                    // The message names the bound, the periods it needs and the cap.
+                    assert!(
+                        detail.contains(bound) && detail.contains("periods") && detail.contains("max_periods"),
+                        "{method:?}: {detail}"
+                    );
+                }
+                other => panic!("{method:?} {bound}: {other:?}"),
+            }
+        }
+    }
+}
+
+/// Issue 11, family 2: the README's hand speed limits plan in time
+/// proportional to the set points (a verified plan, at least as long as
+/// the move at hand_speed allows), and a period whose motion needs more
+/// periods than `max_periods` is refused at once, naming the cap.
+#[test]
+fn hand_speed_limits_and_small_periods_finish_or_are_refused() {
+    let puma = Puma560::new();
+    let line = thesis_line();
+    let length = line.length();
+    for hand_speed in [0.5, 0.05] {
+        let mut o = PlanOptions::thesis(0.01, Method::Optimal);
+        o.limits.hand_speed = Some(hand_speed);
+        o.limits.hand_angular_speed = Some(60f64.to_radians());
+        let t = plan_line(&puma, &line, &o).expect("plans");
+        assert!(t.summary.verification.passed(), "{hand_speed}");
+        // No motion covers the line faster than length / hand_speed (1e-9 s of rounding).
+        assert!(t.summary.duration >= length / hand_speed - 1e-9, "{hand_speed}: {}", t.summary.duration);
+    }
+    // T = 0.1 ms needs ~16,300 periods on this line: with max_periods 1,000 it
+    // is refused by the lower bound (1.59 s / 0.1 ms) before planning.
+    let mut o = PlanOptions::thesis(0.0001, Method::Optimal);
+    o.max_periods = 1000;
+    match plan_line(&puma, &line, &o) {
+        Err(Error::Infeasible { detail, .. }) => assert!(detail.contains("max_periods = 1000"), "{detail}"),
+        other => panic!("{other:?}"),
+    }
+}
