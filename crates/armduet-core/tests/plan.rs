@@ -351,7 +351,8 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
 #[test]
 fn tiny_positive_limits_are_refused_before_any_allocation() {
     let puma = Puma560::new();
-    let cases: [(&str, fn(&mut PlanOptions)); 4] = [
+    type Edit = fn(&mut PlanOptions);
+    let cases: [(&str, Edit); 4] = [
         ("VB", |o| o.limits.smoothness.velocity = Joints::repeat(1e-6)),
         ("VB", |o| o.limits.smoothness.velocity = Joints::repeat(1e-300)),
         ("AB", |o| o.limits.smoothness.acceleration = Joints::repeat(1e-12)),
