@@ -6,9 +6,7 @@ written outside the declared outputs and nothing half-written.
 
 About 2,400 cases in CI (``ARMDUET_FUZZ_SCALE`` multiplies the counts);
 ``ARMDUET_FUZZ_TALLY=FILE`` records outcomes for RELIABILITY.md instead of
-failing. Families 1 and 2 (the planner's bounded work) are marked
-``xfail(strict=False)`` until the planner workstream lands; they are still
-run, so the harness finds those failures (recorded in RELIABILITY.md).
+failing.
 """
 
 from __future__ import annotations
@@ -118,10 +116,6 @@ def vec(n: int, base: list[float] | None = None) -> st.SearchStrategy[Any]:
 limit_values = st.sampled_from([1e-300, 1e-12, 1e-9, 1e-6, 1e-4, 1e-3, 1e-2, 1e3, 1e9, 1e100, 1e300, 1.7e308])
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="family 1 is the planner workstream's (bounded work before work starts, crates/armduet-core/src/plan/)",
-)
 @fuzz_settings(40, shrink=False)
 @given(kind=st.sampled_from(["velocity", "acceleration", "jerk"]), value=limit_values, via_cli=st.booleans())
 def test_family1_extreme_limits(sandbox: Sandbox, kind: str, value: float, via_cli: bool) -> None:
@@ -159,11 +153,6 @@ def test_family1_extreme_limits(sandbox: Sandbox, kind: str, value: float, via_c
 # ----------------------------------------------------------------------------- family 2: valid input that never finishes
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="family 2 is the planner workstream's (hand speed limits and tiny periods in time proportional to the "
-    "set points, crates/armduet-core/src/plan/)",
-)
 @fuzz_settings(15, shrink=False)
 @given(
     hand=st.sampled_from([None, 0.5, 0.05, 0.01, 1e-3]),

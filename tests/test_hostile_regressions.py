@@ -30,7 +30,6 @@ SHORT_END = ["-0.12", "0.56", "0.39", "0", "90", "90"]
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 TABLE = (SCENARIOS / "two_pumas_table.toml").read_text()
 
-PLANNER = "the planner workstream's (families 1-2: bounded work, crates/armduet-core/src/plan/)"
 
 
 def tree(folder: Path) -> dict[str, bytes]:
@@ -88,7 +87,6 @@ def _line_subprocess(tmp_path: Path, *args: str, timeout: float) -> subprocess.C
 LIMITS = 'units = "rad"\ntorque = false\nvelocity = {v}\nacceleration = {a}\njerk = {j}\n'
 
 
-@pytest.mark.xfail(strict=False, reason=PLANNER)
 @pytest.mark.parametrize(
     "kind, value", [("velocity", 1e-6), ("velocity", 1e-300), ("acceleration", 1e-12), ("velocity", 1e-3)]
 )
@@ -107,7 +105,6 @@ def test_family1_small_limits_give_a_typed_error_not_an_abort(
         assert len(out.stderr.strip().splitlines()) == 1 and "armduet line:" in out.stderr, out.stderr
 
 
-@pytest.mark.xfail(strict=False, reason=PLANNER)
 def test_family1_inline_limits_of_a_scenario(tmp_path: Path) -> None:
     inline = 'limits = { units = "rad", velocity = [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6], acceleration = [1, 1, 1, 1, 1, 1], jerk = [10, 10, 10, 10, 10, 10], torque = false }'
     (tmp_path / "s.toml").write_text(TABLE.replace('limits = "table_6_2"', inline, 1))
@@ -122,7 +119,6 @@ def test_family1_inline_limits_of_a_scenario(tmp_path: Path) -> None:
 # ----------------------------------------------------------------------------- 2. valid input that never finishes
 
 
-@pytest.mark.xfail(strict=False, reason=PLANNER)
 @pytest.mark.parametrize(
     "args",
     [
