@@ -39,8 +39,9 @@ import sys
 import time
 from collections.abc import Callable
 
-import armduet
 import numpy as np
+
+import armduet
 from armduet import collision as col
 
 RADIUS = 0.1

@@ -36,8 +36,9 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-import armduet
 import numpy as np
+
+import armduet
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from test_crosscheck import pinocchio_model

@@ -52,8 +52,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import armduet
 import numpy as np
+
+import armduet
 
 START = np.array([-0.14, 0.56, 0.39, 0.0, math.radians(90), math.radians(90)])
 END = np.array([0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)])

@@ -20,6 +20,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
 from armduet import _core
 from armduet.control import TARGET_DEG, TARGET_MM, case_table, simulate, thesis_line_plan
 

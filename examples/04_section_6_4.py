@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
 from armduet import plots, resolution, workcell
 
 THESIS = {"k_1": 0.60, "delay": 0.14, "delay_arrival": 1.80, "ts_arrival": 1.97, "original": 1.66}

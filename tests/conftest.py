@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 
 
 @pytest.fixture(scope="session")

@@ -206,7 +206,7 @@ def _classify_error(err: BaseException) -> tuple[str, str]:
 
 
 def run_api(req: dict[str, Any]) -> dict[str, Any]:
-    case, cwd = _prepare(req)
+    case, _cwd = _prepare(req)
     outputs = [os.path.normpath(f"work/cwd/{o}") for o in req.get("outputs", [])]
     before = _snapshot(case)
     fn = TARGETS[req["target"]]
@@ -226,7 +226,7 @@ def run_api(req: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_cli(req: dict[str, Any]) -> dict[str, Any]:
-    case, cwd = _prepare(req)
+    case, _cwd = _prepare(req)
     argv = [a.replace("{CASE}", str(case)) for a in req["argv"]]
     outputs = [
         o.replace("{CASE}/", "") if o.startswith("{CASE}/") else os.path.normpath(f"work/cwd/{o}")
@@ -317,7 +317,8 @@ def main() -> None:
             rep = {"api": run_api, "cli": run_cli, "parse": run_parse}[op](req)
         except MemoryError:
             rep = {"outcome": "panic", "detail": "MemoryError in the worker"}
-        rep["rss_kb"] = int(open("/proc/self/statm").read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
+        with open("/proc/self/statm") as statm:
+            rep["rss_kb"] = int(statm.read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
         _send(rep)
 
 

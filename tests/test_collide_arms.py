@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from armduet import _core
 
 coal = pytest.importorskip("coal")

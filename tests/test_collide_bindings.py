@@ -6,9 +6,10 @@ from __future__ import annotations
 import json
 import math
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 from armduet import collision as col
 
 # ---------------------------------------------------------------- helpers

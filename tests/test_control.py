@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import json
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 from armduet import _core
 from armduet.cli import main
 from armduet.control import CONTROLLERS, simulate, thesis_line_plan
@@ -41,8 +42,8 @@ def test_the_two_cases_that_missed_meet_the_targets_and_the_printed_forms_do_not
     # Example 03's "wrong nominal payload" and "noisy mid-move pick" under the
     # defaults (observed 0.380 mm / 0.048 deg and 0.500 mm / 0.083 deg).
     plan = thesis_line_plan()
-    wrong = dict(payload_kg=0.0, nominal_payload_kg=2.5)
-    noisy_pick = dict(pick_time=0.8, noise_q=1e-5, noise_qd=1e-3)
+    wrong = {"payload_kg": 0.0, "nominal_payload_kg": 2.5}
+    noisy_pick = {"pick_time": 0.8, "noise_q": 1e-5, "noise_qd": 1e-3}
     for kw in (wrong, noisy_pick):
         m = simulate([plan], **kw).robots[0].metrics(PEAK)
         assert m["max_position_error_mm"] <= 1.0 and m["max_orientation_error_deg"] <= 0.1, (kw, m)
@@ -124,7 +125,7 @@ def test_mjcf_model_matches_the_core_dynamics():
 def test_two_robots_at_once_keep_their_planned_clearance():
     from armduet.control import run_scenario
 
-    _, sims, info = run_scenario("two_pumas_apart", ["adaptive"], payload_kg=2.5)
+    _, sims, _info = run_scenario("two_pumas_apart", ["adaptive"], payload_kg=2.5)
     s = sims[0]
     summary = s.summary(PEAK)["sphere_clearance"]
     assert summary["holds"]

@@ -32,11 +32,12 @@ hand frame rotated 180 deg about z and moved back by d6.
 
 from __future__ import annotations
 
-import armduet
 import numpy as np
 import pinocchio as pin
 import pytest
 import roboticstoolbox as rtb
+
+import armduet
 
 # Rounding bounds. Torques reach about 100 N m and each side evaluates a
 # recursion of a few hundred floating-point operations, so rounding alone

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 
 
 def test_nan_and_inf_are_named(robot: armduet.Arm) -> None:

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from fuzz_harness import START_DEG, SHORT_END_DEG, Sandbox, cheap_scenario, fuzz_settings, record
+from fuzz_harness import SHORT_END_DEG, START_DEG, Sandbox, cheap_scenario, fuzz_settings, record
 from hypothesis import given
 from hypothesis import strategies as st
 

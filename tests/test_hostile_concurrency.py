@@ -14,7 +14,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from fuzz_harness import START_DEG, cheap_scenario
 
 N = 8

@@ -12,24 +12,22 @@ nothing changed on disk (no output, no temporary file, no MUJOCO_LOG.TXT).
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fuzz_harness import cheap_scenario
 
 import armduet
 from armduet import cli, scenario
-from fuzz_harness import cheap_scenario
 
 START = ["-0.14", "0.56", "0.39", "0", "90", "90"]
 END = ["0", "0.44", "0.48", "30", "60", "60"]
 SHORT_END = ["-0.12", "0.56", "0.39", "0", "90", "90"]
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 TABLE = (SCENARIOS / "two_pumas_table.toml").read_text()
-
 
 
 def tree(folder: Path) -> dict[str, bytes]:
@@ -257,10 +255,9 @@ def test_family4_an_error_after_some_output_changes_nothing(
     )
     from armduet import outputs
 
-    with pytest.raises(armduet.OutputError, match="NaN and infinity"):
-        with outputs.transaction() as tx:
-            traj.to_csv(tx.file("o.csv"))
-            outputs.write_json(tx.file("s.json"), {"value": float("inf")})
+    with pytest.raises(armduet.OutputError, match="NaN and infinity"), outputs.transaction() as tx:
+        traj.to_csv(tx.file("o.csv"))
+        outputs.write_json(tx.file("s.json"), {"value": float("inf")})
     assert tree(tmp_path) == before
 
 

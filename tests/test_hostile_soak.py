@@ -19,8 +19,6 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
-
 from fuzz_harness import cheap_scenario
 
 CALLS = int(os.environ.get("ARMDUET_SOAK_CALLS", "400"))

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 
 THESIS_START = armduet.pose_from_euler_deg([-0.14, 0.56, 0.39], [0, 90, 90])
 # The thesis names this in-range solution of its start pose (deg, two decimals).

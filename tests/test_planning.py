@@ -7,9 +7,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 
 START = np.array([-0.14, 0.56, 0.39, *np.radians([0, 90, 90])])
 END = np.array([0.0, 0.44, 0.48, *np.radians([30, 60, 60])])

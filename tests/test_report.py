@@ -11,9 +11,10 @@ import re
 import tomllib
 from pathlib import Path
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 from armduet import workcell
 from armduet.progress import Progress, progress, quiet_by_default
 from armduet.report import Report, link_points, scenario_report, scene_from_plans, sections, thesis_values
@@ -168,7 +169,7 @@ def test_report_is_one_self_contained_file_with_figures_beside_it(written: Path)
     ):
         assert must in stems
     assert len(srcs) == len(stems)
-    scene = json.loads(re.search(r'id="armduet-scene-data">(.*?)</script>', text, re.S).group(1))
+    scene = json.loads(re.search(r'id="armduet-scene-data">(.*?)</script>', text, re.DOTALL).group(1))
     assert [r["name"] for r in scene["runs"]] == ["original plan", "resolved plan"]
     assert 1 in scene["runs"][0]["colliding"] and 1 not in scene["runs"][1]["colliding"]
 

@@ -11,9 +11,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 from armduet import resolution, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"

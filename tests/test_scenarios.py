@@ -6,6 +6,7 @@ final check passes."""
 from __future__ import annotations
 
 import pytest
+
 from armduet import workcell
 
 NAMES = sorted(workcell.builtin_scenarios())

@@ -10,8 +10,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import armduet
 import pytest
+
+import armduet
 from armduet import _core
 
 STUB = Path(armduet.__file__).with_name("_core.pyi")

@@ -19,11 +19,12 @@ import json
 import re
 from pathlib import Path
 
-import armduet
 import numpy as np
 import pytest
-from armduet.report import thesis_values
 from test_report_browser import CHROMIUM, _need_browser, _pixels
+
+import armduet
+from armduet.report import thesis_values
 
 FIGURES = [f"6.{n}" for n in range(1, 39)]
 TABLES = [f"6.{n}" for n in range(1, 8)]

@@ -8,9 +8,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 from armduet import collision, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
@@ -62,7 +63,7 @@ def test_map_agrees_with_dense_sampling(report: dict) -> None:
 
 
 def test_world_frame_and_description(table: workcell.Workcell, report: dict) -> None:
-    a, b = report["plans"]
+    _, b = report["plans"]
     # Robot 2's base is turned 180 deg: base (x, y, z) is world (-x, 1.1 - y, z).
     np.testing.assert_allclose(b.centres()[0], [0.25, 0.5, 0.36], atol=1e-12)
     d = table.describe()
@@ -139,9 +140,11 @@ def _broken(message: str) -> str:
         ),
         "limits: velocity\\[2\\] must be positive": (
             'limits = "table_6_2"\npriority = 1',
-            'limits = { units = "deg", velocity = [100, -95, 100, 150, 130, 110], '
-            "acceleration = [45, 40, 75, 70, 90, 80], jerk = [700, 500, 2100, 4000, 2100, 8100], "
-            "torque = false }\npriority = 1",
+            (
+                'limits = { units = "deg", velocity = [100, -95, 100, 150, 130, 110], '
+                "acceleration = [45, 40, 75, 70, 90, 80], jerk = [700, 500, 2100, 4000, 2100, 8100], "
+                "torque = false }\npriority = 1"
+            ),
         ),
         "flags: must be \\[ARM, ELBOW, WRIST\\]": ("priority = 1\n", "priority = 1\nflags = [1, 2, 1]\n"),
         "must be a unique non-empty string": ('name = "robot2"', 'name = "robot1"'),

@@ -41,7 +41,6 @@ from armduet._core import (
     rotation_from_euler,
 )
 from armduet.errors import InputFileError, OutputError, ScenarioError, SimulationError
-
 from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
 from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
 
@@ -63,23 +62,16 @@ def Puma560(*, motor_inertia: bool = True, friction: bool = False, gravity: floa
 __all__ = [
     "Arm",
     "ConflictError",
-    "InternalError",
-    "ModelError",
-    "arm",
-    "arm_names",
     "Error",
-    "Limits",
-    "LimitsError",
-    "Trajectory",
-    "check",
-    "plan_line",
-    "plan_path",
-    "read_csv",
     "IkSolution",
     "InfeasibleError",
     "InputFileError",
+    "InternalError",
     "InvalidInputError",
     "JointLimitError",
+    "Limits",
+    "LimitsError",
+    "ModelError",
     "NoSolutionError",
     "OutputError",
     "ParameterError",
@@ -89,13 +81,20 @@ __all__ = [
     "ScenarioError",
     "SimulationError",
     "SingularError",
+    "Trajectory",
     "UnreachableError",
     "__version__",
     "angular_velocity_map",
+    "arm",
+    "arm_names",
+    "check",
     "euler_deg",
     "euler_from_rotation",
     "euler_rate_map",
+    "plan_line",
+    "plan_path",
     "pose_from_euler",
     "pose_from_euler_deg",
+    "read_csv",
     "rotation_from_euler",
 ]

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 import armduet
 from armduet import _core, collision
 from armduet.errors import ScenarioError
-from armduet.planning import Limits, Trajectory, plan_path
+from armduet.planning import Limits, plan_path
 
 
 def _rotation(euler: ArrayLike) -> NDArray[np.float64]:

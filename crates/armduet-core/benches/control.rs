@@ -56,7 +56,7 @@ fn main() {
     let puma = Puma560::new();
     let traj = plan_line(&puma, &line, &PlanOptions::thesis(0.01, Method::Optimal)).unwrap();
     let mut qs = traj.q.clone();
-    qs.extend(std::iter::repeat(*traj.q.last().unwrap()).take(20));
+    qs.extend(std::iter::repeat_n(*traj.q.last().unwrap(), 20));
     let reference = reference_from_positions(&qs, 0.01);
     let payload = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
     let mut ctrl = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();

@@ -17,6 +17,13 @@
 //! assert!(solutions.iter().any(|s| (s.q - q).norm() < 1e-9));
 //! ```
 
+// `!(x <= bound)` is how this crate refuses NaN together with values over a
+// bound: `partial_cmp` would hide that intent, not clarify it.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Joint loops index several per-joint arrays (bounds, differences, usage)
+// in lockstep by the joint number, as the thesis's equations do.
+#![allow(clippy::needless_range_loop)]
+
 pub mod collide;
 pub mod control;
 pub mod error;

@@ -25,7 +25,7 @@ fn thesis_reference(period: f64) -> Vec<SetPoint> {
     let traj = plan_line(&Puma560::new(), &line, &PlanOptions::thesis(period, Method::Optimal)).unwrap();
     let mut q = traj.q.clone();
     // 0.2 s at rest on the end pose, so the settling after the motion counts too.
-    q.extend(std::iter::repeat(*traj.q.last().unwrap()).take(20));
+    q.extend(std::iter::repeat_n(*traj.q.last().unwrap(), 20));
     reference_from_positions(&q, period)
 }
 
@@ -341,8 +341,8 @@ fn a_control_cycle_does_not_allocate() {
         ALLOCATIONS.store(0, std::sync::atomic::Ordering::Relaxed);
         COUNTING.with(|f| f.set(true));
         // Every step, the first one (which starts the identification) included.
-        for k in 0..reference.len() {
-            std::hint::black_box(c.step(&reference[k], &rec.q[k], &rec.qd[k]).unwrap());
+        for (k, r) in reference.iter().enumerate() {
+            std::hint::black_box(c.step(r, &rec.q[k], &rec.qd[k]).unwrap());
         }
         COUNTING.with(|f| f.set(false));
         assert_eq!(ALLOCATIONS.load(std::sync::atomic::Ordering::Relaxed), 0, "{} allocated", c.name());

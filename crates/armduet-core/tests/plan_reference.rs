@@ -162,6 +162,9 @@ fn parse_reference() -> Vec<Row> {
     rows
 }
 
+/// One line's outcome: "planned" or the error's kind, the periods K (None: refused), verified, compute time (ms).
+type Outcome = (String, Option<usize>, bool, f64);
+
 /// Writes the reference file with the planner of this commit. Run by hand,
 /// once (about half an hour on two cores):
 /// `cargo test --release -p armduet-core --test plan_reference -- --ignored write_reference`
@@ -172,7 +175,7 @@ fn write_reference() {
     let mut rng = ChaCha8Rng::seed_from_u64(REFERENCE_SEED);
     let cases: Vec<Case> = (0..REFERENCE_CASES).map(|n| draw_case(&mut rng, &puma, n)).collect();
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).min(2);
-    let results: Vec<(String, Option<usize>, bool, f64)> = std::thread::scope(|scope| {
+    let results: Vec<Outcome> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..workers)
             .map(|w| {
                 let cases = &cases;
@@ -196,8 +199,7 @@ fn write_reference() {
                 })
             })
             .collect();
-        let mut all: Vec<(usize, (String, Option<usize>, bool, f64))> =
-            handles.into_iter().flat_map(|h| h.join().expect("worker")).collect();
+        let mut all: Vec<(usize, Outcome)> = handles.into_iter().flat_map(|h| h.join().expect("worker")).collect();
         all.sort_by_key(|(n, _)| *n);
         all.into_iter().map(|(_, r)| r).collect()
     });

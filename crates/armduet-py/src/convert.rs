@@ -19,7 +19,7 @@ pub(crate) fn array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn
     let converted = np
         .call_method1("asarray", (obj, "float64"))
         .map_err(|e| InvalidInputError::new_err(format!("cannot read as a float array: {e}")))?;
-    Ok(converted.extract::<PyReadonlyArrayDyn<'py, f64>>()?)
+    converted.extract::<PyReadonlyArrayDyn<'py, f64>>()
 }
 
 /// Rows of an array of shape (k,) or (N, k), with the batch flag.

@@ -41,6 +41,13 @@ def _slug(text: str) -> str:
     return s[:60] or "item"
 
 
+def _flush_figures(inner: list[str], figs: list[str]) -> None:
+    """Moves the figures gathered so far into one row of the section."""
+    if figs:
+        inner.append('<div class="armduet-figures">' + "".join(figs) + "</div>")
+        figs.clear()
+
+
 def _paragraphs(text: str) -> str:
     """Plain text to HTML: blank lines separate paragraphs, lines starting
     with "- " make a list, `code` spans; everything else is escaped."""
@@ -494,30 +501,24 @@ class Report:
     def html(self) -> str:
         """The whole page as a string."""
         self._resolve()
-        now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+        now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
         toc = "".join(f'<a href="#{s.anchor}">{html.escape(s.title)}</a>' for s in self._sections)
         parts = []
         for s in self._sections:
             inner = [f'<h2 id="{s.anchor}">{html.escape(s.title)}</h2>', _paragraphs(s.text)]
             figs: list[str] = []
-
-            def flush() -> None:
-                if figs:
-                    inner.append('<div class="armduet-figures">' + "".join(figs) + "</div>")
-                    figs.clear()
-
             for item in s.items:
                 if isinstance(item, _Figure):
                     figs.append(self._figure_html(item))
                     continue
-                flush()
+                _flush_figures(inner, figs)
                 if isinstance(item, _Table):
                     inner.append(self._table_html(item))
                 elif item[0] == "text":
                     inner.append(_paragraphs(item[1]))
                 elif item[0] == "scene":
                     inner.append(self._scene_html())
-            flush()
+            _flush_figures(inner, figs)
             parts.append("<section>" + "\n".join(inner) + "</section>")
         scene_js = ""
         if self._scene is not None:

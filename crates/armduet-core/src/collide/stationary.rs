@@ -266,7 +266,7 @@ fn corner(radius: f64, d: f64) -> f64 {
 }
 
 fn push_distinct(points: &mut Vec<Vector3<f64>>, p: Vector3<f64>) {
-    if points.last().map_or(true, |q| (p - q).norm() > LENGTH_MERGE) {
+    if points.last().is_none_or(|q| (p - q).norm() > LENGTH_MERGE) {
         points.push(p);
     }
 }

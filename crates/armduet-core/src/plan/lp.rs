@@ -136,7 +136,7 @@ impl LinearProgram {
             }
             b.push(*rhs);
         }
-        triplets.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+        triplets.sort_by_key(|a| (a.0, a.1));
         let mut colptr = vec![0usize; self.n + 1];
         let mut rowval = Vec::with_capacity(triplets.len());
         let mut nzval = Vec::with_capacity(triplets.len());

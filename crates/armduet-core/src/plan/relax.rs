@@ -70,6 +70,7 @@ const LP_MARGIN: f64 = 1e-6;
 
 /// Per joint: can the state (x0, v0, a0) reach `target` at rest in exactly `m` periods?
 /// Returns the joint's positions for j = 1..m if so.
+#[allow(clippy::too_many_arguments)] // one joint's state, target and bounds: a struct would only rename them
 fn stop_joint(x0: f64, v0: f64, a0: f64, target: f64, m: usize, t: f64, vb: f64, ab: f64, jb: f64) -> Option<Vec<f64>> {
     let n = m + 2; // jerks at j = 1..m+2; the last two hold the target
     let (vb, ab, jb) = (vb * (1.0 - LP_MARGIN), ab * (1.0 - LP_MARGIN), jb * (1.0 - LP_MARGIN));

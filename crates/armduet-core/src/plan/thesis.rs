@@ -555,12 +555,11 @@ fn br_from<A: Arm + ?Sized>(
     };
     let mut cache: std::collections::BTreeMap<usize, (Pass, History)> = Default::default();
     let mut run = |s: usize| -> bool {
-        if !cache.contains_key(&s) {
+        let (pass, _) = cache.entry(s).or_insert_with(|| {
             let h = history_at(s);
-            let pass = decelerate(o, tuning, all[s].lambda, h);
-            cache.insert(s, (pass, h));
-        }
-        cache[&s].0.end == PassEnd::Completed
+            (decelerate(o, tuning, all[s].lambda, h), h)
+        });
+        pass.end == PassEnd::Completed
     };
     let last = all.len() - 1;
     let mut s = s0.clamp(1, last.max(1));

@@ -313,6 +313,7 @@ impl Builder {
 }
 
 /// Tables 6.3 / 6.4 quantities of a final search point with joint history `h`.
+#[allow(clippy::too_many_arguments)]
 fn final_point<A: Arm + ?Sized>(
     arm: &A,
     line: &StraightLine,
