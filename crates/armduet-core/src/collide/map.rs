@@ -293,19 +293,8 @@ impl CollisionMap {
                 let (_, first, end) = spans[next_span];
                 let root = find(&mut parent, first);
                 let (lo, hi) = (pieces[first].lo, pieces[first..end].iter().fold(pieces[first].hi, |m, p| m.max(p.hi)));
-                let id = if region_of_root[root] == usize::MAX {
-                    region_of_root[root] = regions.len();
-                    regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });
-                    regions.len() - 1
-                } else {
-                    region_of_root[root]
-                };
-                let r = &mut regions[id];
-                r.k_end = k;
-                r.length_start = r.length_start.min(lo);
-                r.length_end = r.length_end.max(hi);
-                r.intervals += 1;
-                intervals.push(MapInterval { k, lo, hi, region: id });
+                let region = grow_region(&mut regions, &mut region_of_root[root], k, lo, hi);
+                intervals.push(MapInterval { k, lo, hi, region });
                 next_span += 1;
             }
         }
@@ -374,19 +363,8 @@ impl CollisionMap {
             columns_out.push(intervals.len());
             for (p, &(lo, hi)) in flat.iter().enumerate().take(offsets[k + 1]).skip(offsets[k]) {
                 let root = find(&mut parent, p);
-                let id = if region_of_root[root] == usize::MAX {
-                    region_of_root[root] = regions.len();
-                    regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });
-                    regions.len() - 1
-                } else {
-                    region_of_root[root]
-                };
-                let r = &mut regions[id];
-                r.k_end = k;
-                r.length_start = r.length_start.min(lo);
-                r.length_end = r.length_end.max(hi);
-                r.intervals += 1;
-                intervals.push(MapInterval { k, lo, hi, region: id });
+                let region = grow_region(&mut regions, &mut region_of_root[root], k, lo, hi);
+                intervals.push(MapInterval { k, lo, hi, region });
             }
         }
         columns_out.push(intervals.len());
@@ -456,4 +434,20 @@ impl CollisionMap {
         }
         Ok(CurveCheck { contacts })
     }
+}
+
+/// Adds the interval [lo, hi] at servo instant k to the region of its
+/// connected component (`slot`: the component's region index, usize::MAX
+/// until its first interval opens one), and returns the region's index.
+fn grow_region(regions: &mut Vec<Region>, slot: &mut usize, k: usize, lo: f64, hi: f64) -> usize {
+    if *slot == usize::MAX {
+        *slot = regions.len();
+        regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });
+    }
+    let r = &mut regions[*slot];
+    r.k_end = k;
+    r.length_start = r.length_start.min(lo);
+    r.length_end = r.length_end.max(hi);
+    r.intervals += 1;
+    *slot
 }
