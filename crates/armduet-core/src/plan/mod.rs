@@ -729,7 +729,7 @@ fn plan_path_once<A: Arm + ?Sized>(
                     if p + 1 == pieces.len() {
                         q_ends.push(sc.q_end);
                     } else {
-                        q_cut = scan(arm, piece, config, q_cut, Some(s), SCAN_SAMPLES, false)?.q_end;
+                        q_cut = scan(arm, piece, config, q_cut, Some(s), SCAN_SAMPLES, false, false)?.q_end;
                         q_ends.push(q_cut);
                     }
                 }
