@@ -1,7 +1,7 @@
 """Runs the fuzz harness (tests/test_fuzz_hostile.py) in tally mode and prints
 the table of RELIABILITY.md: cases per family and outcome.
 
-    python bench/reliability.py                      # the CI sizes (about 2,400 cases)
+    python bench/reliability.py                      # the CI sizes (about 2,700 cases)
     ARMDUET_FUZZ_SCALE=10 python bench/reliability.py  # the large run
     python bench/reliability.py --pythonpath DIR     # run the cases against another armduet
                                                      # (DIR holds an armduet package, e.g. main's)

@@ -16,7 +16,7 @@ worker process (:mod:`fuzz_worker`), each classified as one of
 - ``escape``: a file was written outside the declared outputs.
 
 Sizes: ``ARMDUET_FUZZ_SCALE`` multiplies every family's CI count (default 1,
-about 2,400 cases in all). ``ARMDUET_FUZZ_TALLY=FILE.json`` records every
+about 2,700 cases in all). ``ARMDUET_FUZZ_TALLY=FILE.json`` records every
 outcome instead of failing the tests (what RELIABILITY.md's table is made
 from: ``python bench/reliability.py``). Generation is seeded (hypothesis's
 ``derandomize``), so a run is reproducible.
