@@ -294,6 +294,7 @@ impl PyArm {
     fn map_joints<'py, const OUT: usize>(
         &self,
         py: Python<'py>,
+        quantity: &str,
         q: &Bound<'py, PyAny>,
         check_range: bool,
         item: &[usize],
@@ -308,7 +309,7 @@ impl PyArm {
                 data.extend_from_slice(&f(&q.joints(i)));
             }
         });
-        finite_output(py, "result", q.batch, n, item, data)
+        finite_output(py, quantity, q.batch, n, item, data)
     }
 }
 
@@ -508,7 +509,7 @@ impl PyArm {
         q: &Bound<'py, PyAny>,
         check_range: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        guard(|| self.map_joints::<16>(py, q, check_range, &[4, 4], |q| pose16(&self.arm().fk(q))))
+        guard(|| self.map_joints::<16>(py, "fk", q, check_range, &[4, 4], |q| pose16(&self.arm().fk(q))))
     }
 
     /// Frame 0 (base) and link frames 1..6 in the base frame: (7, 4, 4) or (N, 7, 4, 4).
@@ -521,7 +522,7 @@ impl PyArm {
         check_range: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(|| {
-            self.map_joints::<112>(py, q, check_range, &[7, 4, 4], |q| {
+            self.map_joints::<112>(py, "link_frames", q, check_range, &[7, 4, 4], |q| {
                 let f = self.arm().link_frames(q);
                 std::array::from_fn(|k| pose16(&f[k / 16])[k % 16])
             })
@@ -540,7 +541,7 @@ impl PyArm {
         check_range: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(|| {
-            self.map_joints::<42>(py, q, check_range, &[14, 3], |q| {
+            self.map_joints::<42>(py, "skeleton", q, check_range, &[14, 3], |q| {
                 let p = self.arm().skeleton(q);
                 std::array::from_fn(|k| p[k / 3][k % 3])
             })
@@ -679,7 +680,9 @@ impl PyArm {
         q: &Bound<'py, PyAny>,
         check_range: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        guard(|| self.map_joints::<36>(py, q, check_range, &[6, 6], |q| row_major6(&self.arm().jacobian(q))))
+        guard(|| {
+            self.map_joints::<36>(py, "jacobian", q, check_range, &[6, 6], |q| row_major6(&self.arm().jacobian(q)))
+        })
     }
 
     /// Jdot(q, qd) qd (m/s^2 and rad/s^2), eq. (2.7): (6,) or (N, 6).
@@ -743,7 +746,9 @@ impl PyArm {
         guard(|| {
             self.check_dynamics()?;
             let load = payload_of(payload.as_ref());
-            self.map_joints::<36>(py, q, check_range, &[6, 6], |q| row_major6(&self.arm().mass_matrix(q, &load)))
+            self.map_joints::<36>(py, "mass_matrix", q, check_range, &[6, 6], |q| {
+                row_major6(&self.arm().mass_matrix(q, &load))
+            })
         })
     }
 
@@ -759,7 +764,7 @@ impl PyArm {
         guard(|| {
             self.check_dynamics()?;
             let load = payload_of(payload.as_ref());
-            self.map_joints::<6>(py, q, check_range, &[6], |q| arr6(&self.arm().gravity(q, &load)))
+            self.map_joints::<6>(py, "gravity", q, check_range, &[6], |q| arr6(&self.arm().gravity(q, &load)))
         })
     }
 
