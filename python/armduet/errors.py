@@ -11,3 +11,37 @@ class ScenarioError(_core.ParameterError):
 
 class LimitsError(_core.ParameterError):
     """A limits file or value is missing, malformed or non-positive (names the key)."""
+
+
+class ObstacleError(_core.ConflictError):
+    """A robot's planned motion hits a fixed obstacle of the workcell (issue 14).
+
+    Attributes: ``robot`` (its name), ``move`` (1-based), ``part`` (the
+    link, tool or wrist sphere, e.g. ``"link3"``), ``obstacle`` (its name),
+    ``lam`` (the path ratio lambda on the move's segment ``segment`` where the
+    least distance occurs), ``time`` (s, within the move), ``penetration``
+    (m: how far the part reaches into the obstacle, or falls short of the
+    required clearance, at that set point; positive)."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        robot: str,
+        move: int,
+        part: str,
+        obstacle: str,
+        lam: float,
+        segment: int,
+        time: float,
+        penetration: float,
+    ) -> None:
+        super().__init__(message)
+        self.robot = robot
+        self.move = move
+        self.part = part
+        self.obstacle = obstacle
+        self.lam = lam
+        self.segment = segment
+        self.time = time
+        self.penetration = penetration

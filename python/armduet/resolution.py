@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from armduet import _core
 from armduet.errors import ScenarioError
+from armduet.geometry import whole_arm_check, base_matrix
 from armduet.outputs import write_json
 from armduet.planning import Trajectory
 from armduet.workcell import (
@@ -223,6 +224,24 @@ class Resolution:
                 )
             )
         chk = self.check
+        if chk.get("collision") == "whole_arm":
+            for pair in chk["pairs"]:
+                lines.append(
+                    f"final check {pair['robots'][0]}-{pair['robots'][1]} (whole arms): closest "
+                    f"{pair['swept_min_distance_m'] * 1e3:.1f} mm ({pair['closest'][0]} - {pair['closest'][1]}) at "
+                    f"{pair['swept_min_distance_time_s']:.2f} s, required {chk['required_clearance_m'] * 1e3:.1f} mm; "
+                    f"{'PASSED' if not pair['swept_collides'] else 'FAILED'}"
+                )
+            for ob in chk["obstacles"]:
+                lines.append(
+                    f"final check {ob['robot']}-obstacles: closest {ob['min_distance_m'] * 1e3:.1f} mm "
+                    f"({ob['closest'][0]} - {ob['closest'][1]}) at {ob['min_distance_time_s']:.2f} s; "
+                    f"{'PASSED' if not ob['swept_collides'] else 'FAILED'}"
+                )
+            lines.append(
+                f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}"
+            )
+            return "\n".join(lines)
         for pair in chk["pairs"]:
             lines.append(
                 f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
@@ -285,7 +304,9 @@ class Resolution:
         the yielding robot's path, with the yielder's traveled-length curve,
         before and after (``None`` for a one-robot scenario with windows)."""
         d = self.decision or (self.attempts[0] if self.attempts else None)
-        if d is None or d.keeping is None:
+        if d is None or d.keeping is None or self.cell.whole_arm:
+            # The figures draw the wrist-sphere map (eq. 4.29); the whole-arm
+            # map is not drawn yet.
             return {}
         out = {}
         for label, plans in (("before", self.original), ("after", self.final)):
@@ -377,6 +398,21 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
             obstacle_radius=cell.robot(keeping).sphere_radius,
             obstacle_deviation=_chord_deviation(other.period, np.vstack(acc)),
         )
+        if cell.whole_arm:
+            # Whole arms (issue 14): every alternative judged on both arms'
+            # capsules and the fixed obstacles.
+            oq = other.joints()
+            kwargs.update(
+                geometry=robot.collision_geometry(),
+                obstacle_arm=other.robot.model,
+                obstacle_geometry=other.robot.collision_geometry(),
+                obstacle_base=base_matrix(other.robot),
+                obstacle_q=oq[0],
+                obstacle_qd=oq[1],
+                obstacle_qdd=oq[2],
+                obstacle_jerk=oq[3],
+                fixed_obstacles=[o.to_core() for o in cell.obstacles],
+            )
     raw = _core.resolve_conflict(robot.model, traj.native, **kwargs)
     alternatives = []
     for c in raw["candidates"]:
@@ -434,6 +470,8 @@ def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> d
             isinstance(t, StandStill) or t.summary()["verification"]["passed"] for t in plan.trajectories
         )
     names = list(plans)
+    if cell.whole_arm:
+        return _check_whole_arm(cell, plans, out, windows_mode)
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             det = detect(plans[a], plans[b])
@@ -452,6 +490,50 @@ def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> d
             )
     out["windows_only"] = windows_mode
     out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"])
+    out["passed"] = out["collision_free"] and all(out["verified"].values())
+    return out
+
+
+def _check_whole_arm(
+    cell: Workcell, plans: dict[str, TimedPlan], out: dict[str, Any], windows_mode: bool
+) -> dict[str, Any]:
+    """The final check on whole arms: each pair of robots and each robot
+    against the fixed obstacles by the whole-arm swept check with the
+    required clearance (every capsule pair at every instant, a proven bound
+    between instants)."""
+    clearance = cell.resolve.clearance
+    names = list(plans)
+    out["collision"] = "whole_arm"
+    out["required_clearance_m"] = clearance
+    out["obstacles"] = []
+    for i, a in enumerate(names):
+        if cell.obstacles:
+            sw = whole_arm_check(plans[a], None, cell.obstacles, clearance)["obstacles"]
+            out["obstacles"].append(
+                {
+                    "robot": a,
+                    "swept_collides": bool(sw["collides"]),
+                    "min_distance_m": sw["min_distance"],
+                    "min_distance_time_s": sw["min_distance_time"],
+                    "closest": list(sw["closest_names"]),
+                    "lower_bound_m": sw["lower_bound"],
+                }
+            )
+        for b in names[i + 1 :]:
+            sw = whole_arm_check(plans[a], plans[b], None, clearance)["pair"]
+            out["pairs"].append(
+                {
+                    "robots": [a, b],
+                    "swept_collides": bool(sw["collides"]),
+                    "swept_min_margin_m": sw["min_margin"],
+                    "swept_min_distance_m": sw["min_distance"],
+                    "swept_min_distance_time_s": sw["min_distance_time"],
+                    "closest": list(sw["closest_names"]),
+                    "lower_bound_m": sw["lower_bound"],
+                }
+            )
+    out["windows_only"] = windows_mode
+    out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"] + out["obstacles"])
     out["passed"] = out["collision_free"] and all(out["verified"].values())
     return out
 
@@ -480,7 +562,9 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None) -> Resolu
     other yields), ``"auto"`` (both tried, the smaller makespan kept), or a
     robot's name. Returns a :class:`Resolution` whether or not a solution
     exists; :meth:`Resolution.require` raises when it does not."""
-    plans = dict(plans) if plans is not None else cell.plan_all()
+    # In the whole-arm model a robot whose line hits a fixed obstacle and
+    # that may change its path goes around it first (via points).
+    plans = dict(plans) if plans is not None else cell.plan_all(avoid_obstacles=True)
     moving = _moving(plans)
     windows_mode = bool(cell.resolve.windows)
     if windows_mode:

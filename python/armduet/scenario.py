@@ -7,6 +7,11 @@ Scenario file (TOML)::
     [scenario]
     name = "two PUMAs across a table"
     period = 0.01                       # servo period (s), shared by all robots
+    collision = "whole_arm"             # optional: "whole_arm" (capsules per link, tools, fixed
+                                        # obstacles; the default for new cells) or "wrist_sphere"
+                                        # (the thesis's model, Section 2.4). A scenario without the key
+                                        # whose robots are all PUMA 560s with limits = "table_6_2" and a
+                                        # sphere_radius is a thesis scenario: "wrist_sphere".
 
     [[robot]]
     name = "robot1"
@@ -14,7 +19,13 @@ Scenario file (TOML)::
                                         # or { urdf = "cell/arm.urdf", base_link = "...", tip_link = "..." }
                                         # or { file = "cell/arm.toml" } (paths relative to this file)
     base = { position = [0, 0, 0], euler_deg = [0, 0, 0] }   # world frame
-    sphere_radius = 0.10                # m, covers links 4-6 and the workpiece
+    sphere_radius = 0.10                # m, covers links 4-6 and the workpiece (wrist_sphere model;
+                                        # required there, unused by whole_arm)
+    tool = { a = [0, 0, 0.02], b = [0, 0, 0.15], radius = 0.03 }   # optional, whole_arm: the tool or
+                                        # workpiece, a capsule a-b (m, hand frame; a = b for a sphere)
+    capsules = [{ link = 1, a = [0, 0, -0.1], b = [0, 0, 0.1], radius = 0.08 }]   # optional, whole_arm:
+                                        # a capsule per link (m, link frame: 0 = base .. 6 = hand), replacing
+                                        # the model's (needed for a URDF or file arm whose data carry none)
     limits = "table_6_2"                # "model" (the arm's data), or a table with the keys of a limits file
     payload_kg = 0.0                    # optional
     method = "optimal"                  # optional: "optimal" or "thesis"
@@ -31,9 +42,20 @@ Scenario file (TOML)::
     via = []                            # optional corner poses (connected segments)
     start_time = 0.0                    # optional, s; default: when the previous move ends
 
+    [[obstacle]]                        # optional, whole_arm: fixed obstacles, world frame (m)
+    name = "table"
+    type = "box"                        # "box", "sphere", "capsule" or "half_space"
+    position = [0.5, 0.3, -0.2]         # box: centre (m)
+    euler_deg = [0, 0, 0]               # box: optional orientation (alpha, beta, gamma, deg, eq. 2.2)
+    half_extents = [0.4, 0.3, 0.02]     # box (m)
+    # sphere: centre = [x, y, z], radius;  capsule: a = [..], b = [..], radius;
+    # half_space: normal = [nx, ny, nz], offset (the solid {x : normal . x <= offset}, e.g. a floor
+    # normal = [0, 0, 1], offset = -0.67)
+
     [resolve]                           # optional: conflict resolution (Section 4.4)
     yield = "priority"                  # "priority" (the lower yields), "auto" (try both), or a robot's name
-    clearance = 0.001                   # m of swept margin required beyond touching
+    clearance = 0.001                   # m of swept margin required beyond touching (whole_arm: between
+                                        # every pair of capsules, and capsules and obstacles)
     max_segments = 3                    # delta 4 of Procedure TS
     bisections = 6                      # delta 5 of Procedure PM
     detour_allowance = 0.02             # m, via points around a settled robot (Section 4.2)
@@ -52,6 +74,7 @@ from numpy.typing import NDArray
 
 import armduet
 from armduet.errors import LimitsError, ScenarioError
+from armduet.geometry import COLLISION_MODES, OBSTACLE_TYPES, Obstacle, Tool
 from armduet.planning import Limits, read_toml
 from armduet.workcell import Move, ResolveSettings, Robot, Workcell
 
@@ -116,9 +139,9 @@ def load_scenario(path: str | Path) -> Workcell:
 
 def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Workcell:
     """A workcell from a parsed scenario mapping; errors name ``source`` and the key."""
-    _check_keys(data, {"scenario", "robot", "resolve", "simulate"}, source)
+    _check_keys(data, {"scenario", "robot", "resolve", "simulate", "obstacle"}, source)
     sc = _need(data, "scenario", source)
-    _check_keys(sc, {"name", "period", "description"}, f"{source}: [scenario]")
+    _check_keys(sc, {"name", "period", "description", "collision"}, f"{source}: [scenario]")
     period = _number(
         _need(sc, "period", f"{source}: [scenario]"), f"{source}: scenario.period", positive=True
     )
@@ -146,6 +169,8 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 "may_change_path",
                 "max_start_delay",
                 "deadline",
+                "tool",
+                "capsules",
             },
             where,
         )
@@ -163,7 +188,11 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         _check_keys(base, {"position", "euler_deg"}, f"{where}.base")
         base_p = _vector(_need(base, "position", f"{where}.base"), 3, f"{where}.base.position (m)")
         base_e = np.radians(_vector(_need(base, "euler_deg", f"{where}.base"), 3, f"{where}.base.euler_deg"))
-        radius = _number(_need(rr, "sphere_radius", where), f"{where}.sphere_radius (m)", positive=True)
+        radius = (
+            _number(rr["sphere_radius"], f"{where}.sphere_radius (m)", positive=True)
+            if "sphere_radius" in rr
+            else None
+        )
         lim = _need(rr, "limits", where)
         try:
             if lim == "table_6_2":
@@ -240,17 +269,157 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 flags,
                 priority,
                 model=model,
+                capsules=_capsules(rr.get("capsules"), f"{where}.capsules"),
+                tool=_tool(rr.get("tool"), f"{where}.tool"),
                 **rules,
             )
         )
+    collision = _collision_mode(sc, robots_raw, source)
+    for r, rr in zip(robots, robots_raw):
+        where = f"{source}: robot {r.name!r}"
+        r.collision = collision
+        if collision == "wrist_sphere":
+            if r.sphere_radius is None:
+                raise ScenarioError(f"{where}: missing key 'sphere_radius' (the wrist_sphere model needs it)")
+            if r.tool is not None or r.capsules is not None:
+                raise ScenarioError(
+                    f'{where}: tool and capsules belong to collision = "whole_arm"; the wrist sphere covers '
+                    "links 4-6 and the workpiece"
+                )
+        else:
+            if r.sphere_radius is None:
+                # Only the wrist-sphere figures and the thesis's constructions read it.
+                r.sphere_radius = 0.1
+            try:
+                r.collision_geometry()
+            except (ValueError, armduet.Error) as err:
+                raise ScenarioError(f"{where}: {err}") from None
+    obstacles = _obstacles(data.get("obstacle", []), source)
+    if obstacles and collision != "whole_arm":
+        raise ScenarioError(f'{source}: [[obstacle]] needs collision = "whole_arm" in [scenario]')
     cell = Workcell(
         robots,
         period,
         sc.get("name", Path(source).stem),
         _resolve_settings(data.get("resolve", {}), source, {r.name for r in robots}),
+        collision=collision,
+        obstacles=obstacles,
     )
     cell.validate(source)
     return cell
+
+
+def _collision_mode(sc: dict[str, Any], robots_raw: list[Any], source: str) -> str:
+    """[scenario].collision, or the thesis's model for a thesis scenario (every
+    robot a PUMA 560 with the Table 6.2 limits and a sphere radius), else "whole_arm"."""
+    if "collision" in sc:
+        mode = sc["collision"]
+        if mode not in COLLISION_MODES:
+            raise ScenarioError(
+                f"{source}: scenario.collision: must be one of {list(COLLISION_MODES)}, got {mode!r}"
+            )
+        return str(mode)
+    thesis = all(
+        isinstance(rr, dict)
+        and rr.get("model", "puma560") == "puma560"
+        and rr.get("limits") == "table_6_2"
+        and "sphere_radius" in rr
+        for rr in robots_raw
+    )
+    return "wrist_sphere" if thesis else "whole_arm"
+
+
+def _capsules(value: Any, where: str) -> list[dict[str, Any]] | None:
+    if value is None:
+        return None
+    if not isinstance(value, list) or not value:
+        raise ScenarioError(f"{where}: must be a non-empty list of {{ link, a, b, radius }}, got {value!r}")
+    out = []
+    for i, c in enumerate(value):
+        cw = f"{where}[{i}]"
+        if not isinstance(c, dict):
+            raise ScenarioError(f"{cw}: must be a table {{ link, a, b, radius }}, got {c!r}")
+        _check_keys(c, {"link", "a", "b", "radius"}, cw)
+        link = _need(c, "link", cw)
+        if isinstance(link, bool) or not isinstance(link, int) or not 0 <= link <= 6:
+            raise ScenarioError(f"{cw}.link: must be an integer from 0 (base) to 6 (hand), got {link!r}")
+        out.append(
+            {
+                "kind": "link",
+                "frame": link,
+                "a": _vector(_need(c, "a", cw), 3, f"{cw}.a (m)"),
+                "b": _vector(_need(c, "b", cw), 3, f"{cw}.b (m)"),
+                "radius": _number(_need(c, "radius", cw), f"{cw}.radius (m)", nonneg=True),
+            }
+        )
+    return out
+
+
+def _tool(value: Any, where: str) -> Tool | None:
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise ScenarioError(f"{where}: must be a table {{ a, b, radius }} (m, hand frame), got {value!r}")
+    _check_keys(value, {"a", "b", "radius"}, where)
+    a = _vector(_need(value, "a", where), 3, f"{where}.a (m)")
+    b = _vector(value.get("b", a.tolist()), 3, f"{where}.b (m)")
+    return Tool(a, b, _number(_need(value, "radius", where), f"{where}.radius (m)", positive=True))
+
+
+def _obstacles(raw: Any, source: str) -> list[Obstacle]:
+    if not isinstance(raw, list):
+        raise ScenarioError(f"{source}: [[obstacle]] must be an array of tables")
+    out: list[Obstacle] = []
+    names: set[str] = set()
+    for i, o in enumerate(raw):
+        where = f"{source}: obstacle[{i}]"
+        if not isinstance(o, dict):
+            raise ScenarioError(f"{where}: must be a table, got {o!r}")
+        kind = _need(o, "type", where)
+        if kind not in OBSTACLE_TYPES:
+            raise ScenarioError(f"{where}.type: must be one of {list(OBSTACLE_TYPES)}, got {kind!r}")
+        name = o.get("name", f"{kind}{i}")
+        if not isinstance(name, str) or not name or name in names:
+            raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {name!r}")
+        names.add(name)
+        where = f"{source}: obstacle {name!r}"
+        params: dict[str, Any]
+        if kind == "box":
+            _check_keys(o, {"name", "type", "position", "euler_deg", "half_extents"}, where)
+            euler = np.radians(_vector(o.get("euler_deg", [0, 0, 0]), 3, f"{where}.euler_deg"))
+            half = _vector(_need(o, "half_extents", where), 3, f"{where}.half_extents (m)")
+            if np.any(half <= 0):
+                raise ScenarioError(f"{where}.half_extents (m): must be positive, got {half.tolist()}")
+            params = {
+                "position": _vector(_need(o, "position", where), 3, f"{where}.position (m)"),
+                "rotation": np.asarray(armduet._core.rotation_from_euler(euler)),
+                "half_extents": half,
+            }
+        elif kind == "sphere":
+            _check_keys(o, {"name", "type", "centre", "radius"}, where)
+            params = {
+                "centre": _vector(_need(o, "centre", where), 3, f"{where}.centre (m)"),
+                "radius": _number(_need(o, "radius", where), f"{where}.radius (m)", positive=True),
+            }
+        elif kind == "capsule":
+            _check_keys(o, {"name", "type", "a", "b", "radius"}, where)
+            params = {
+                "a": _vector(_need(o, "a", where), 3, f"{where}.a (m)"),
+                "b": _vector(_need(o, "b", where), 3, f"{where}.b (m)"),
+                "radius": _number(_need(o, "radius", where), f"{where}.radius (m)", positive=True),
+            }
+        else:
+            _check_keys(o, {"name", "type", "normal", "offset"}, where)
+            normal = _vector(_need(o, "normal", where), 3, f"{where}.normal")
+            norm = float(np.linalg.norm(normal))
+            if norm < 1e-9:
+                raise ScenarioError(f"{where}.normal: must not be zero, got {normal.tolist()}")
+            params = {
+                "normal": normal / norm,
+                "offset": _number(_need(o, "offset", where), f"{where}.offset (m)") / norm,
+            }
+        out.append(Obstacle(name, kind, params))
+    return out
 
 
 def _model(value: Any, where: str, source: str) -> armduet.Arm:

@@ -20,7 +20,8 @@ from numpy.typing import ArrayLike, NDArray
 
 import armduet
 from armduet import _core, collision
-from armduet.errors import ScenarioError
+from armduet.errors import ObstacleError, ScenarioError
+from armduet.geometry import Obstacle, Tool, arm_geometry
 from armduet.planning import Limits, Trajectory, plan_path
 
 
@@ -64,6 +65,24 @@ class Robot:
     may_change_path: bool = False
     max_start_delay: float | None = None
     deadline: float | None = None
+    #: The cell's collision model: "whole_arm" (capsules, tool) or "wrist_sphere" (Section 2.4).
+    collision: str = "wrist_sphere"
+    #: Capsules given in the scenario (part dicts {frame, a, b, radius}, link frames, m); None: the model's.
+    capsules: list[dict[str, Any]] | None = None
+    #: The tool or workpiece at the hand (whole-arm model).
+    tool: Tool | None = None
+    _geometry: Any = field(default=None, init=False, repr=False, compare=False)
+
+    def collision_geometry(self) -> _core.ArmGeometry:
+        """The geometry collisions are checked with: the wrist sphere of
+        ``sphere_radius`` (the thesis's model), or the whole arm (capsules
+        per link and the tool)."""
+        if self._geometry is None:
+            if self.collision == "wrist_sphere":
+                self._geometry = _core.ArmGeometry.wrist_sphere(self.sphere_radius)
+            else:
+                self._geometry = arm_geometry(self.model, self.capsules, self.tool)
+        return self._geometry
 
     @property
     def base_rotation(self) -> NDArray[np.float64]:
@@ -96,6 +115,9 @@ class Robot:
             "may_change_path": self.may_change_path,
             "max_start_delay_s": self.max_start_delay,
             "deadline_s": self.deadline,
+            "collision": self.collision,
+            "geometry": self.collision_geometry_description(),
+            "tool": None if self.tool is None else self.tool.describe(),
             "moves": [
                 {
                     "start": m.start.tolist(),
@@ -108,14 +130,36 @@ class Robot:
             ],
         }
 
+    def collision_geometry_description(self) -> list[dict[str, Any]]:
+        """The parts of :meth:`collision_geometry` (kind, frame, a, b in m, radius in m)."""
+        return [
+            {k: (np.asarray(v).tolist() if k in ("a", "b") else v) for k, v in part.items()}
+            for part in self.collision_geometry().parts
+        ]
+
 
 @dataclass
 class StandStill:
-    """The 'trajectory' of a robot that does not move: one set point (base frame)."""
+    """The 'trajectory' of a robot that does not move: one set point (base
+    frame), and its joint vector ``q_rest`` (rad) for the whole-arm model."""
 
     p: NDArray[np.float64]
     period: float
     duration: float = 0.0
+    q_rest: NDArray[np.float64] | None = None
+
+    @property
+    def q(self) -> NDArray[np.float64]:
+        """Joint vectors (1, 6) rad."""
+        return np.zeros((1, 6)) if self.q_rest is None else self.q_rest[None, :]
+
+    @property
+    def qd(self) -> NDArray[np.float64]:
+        """Joint velocities (1, 6): zero."""
+        return np.zeros((1, 6))
+
+    qdd = qd
+    jerk = qd
 
     @property
     def vdot(self) -> NDArray[np.float64]:
@@ -158,6 +202,15 @@ class TimedPlan:
                 t = start + traj.duration
             self._cache[name] = np.array(rows)
         return self._cache[name]
+
+    def joints(self) -> tuple[NDArray[np.float64], ...]:
+        """Joint vectors, velocities, accelerations and jerks (N, 6) at the
+        instants of :meth:`centres` (rad, rad/s, rad/s^2, rad/s^3), at rest
+        between moves."""
+        return tuple(
+            self._joined(name, lambda _, traj, name=name: np.asarray(getattr(traj, name)))
+            for name in ("q", "qd", "qdd", "jerk")
+        )
 
     def centres(self) -> NDArray[np.float64]:
         """World-frame sphere centres at k = 0 .. N-1 of the whole task, at rest
@@ -244,6 +297,16 @@ class Workcell:
     period: float = 0.01
     name: str = "workcell"
     resolve: ResolveSettings = field(default_factory=ResolveSettings)
+    #: "whole_arm" (capsules per link, tools, fixed obstacles) or
+    #: "wrist_sphere" (the thesis's model, Section 2.4); every robot carries it too.
+    collision: str = "wrist_sphere"
+    #: Fixed obstacles (world frame), checked in the whole-arm model.
+    obstacles: list[Obstacle] = field(default_factory=list)
+
+    @property
+    def whole_arm(self) -> bool:
+        """Whether collisions are checked on whole arms (and fixed obstacles)."""
+        return self.collision == "whole_arm"
 
     def robot(self, name: str) -> Robot:
         """The robot called ``name`` (ScenarioError naming the robots if none is)."""
@@ -257,6 +320,8 @@ class Workcell:
         return {
             "name": self.name,
             "period_s": self.period,
+            "collision": self.collision,
+            "obstacles": [o.describe() for o in self.obstacles],
             "robots": [r.describe() for r in self.robots],
             "resolve": self.resolve.describe(),
         }
@@ -284,6 +349,11 @@ class Workcell:
                         r.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]))
                     except armduet.Error as err:
                         raise ScenarioError(f"robot {r.name!r} move {i + 1} {which}: {err}") from None
+        if self.whole_arm:
+            # Whole arms: which inverse-kinematics branch a robot stands in is
+            # the planner's choice, so overlaps at rest are found on the plans
+            # (the resolver and the final check), not here.
+            return
         for a_i, a in enumerate(self.robots):
             for b in self.robots[a_i + 1 :]:
                 for label, pa, pb in (
@@ -300,37 +370,212 @@ class Workcell:
                             f"less than the radius sum {a.sphere_radius + b.sphere_radius:.4f} m"
                         )
 
-    def plan(self, robot: Robot | str) -> TimedPlan:
-        """Plans every move of one robot (the planner's verifier runs on each)."""
+    def rest_joints(self, robot: Robot, pose: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The joint vector (rad) a robot holds at ``pose`` (base frame): the
+        inverse kinematics solution of its ``flags``, or the first one."""
+        flags = dict(zip(("arm", "elbow", "wrist"), robot.flags)) if robot.flags else {}
+        sols = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)
+        return np.asarray(sols[0].q, dtype=float)
+
+    def _validate_whole_arm(self) -> None:
+        """Whole arms: no two robots and no robot and fixed obstacle overlap
+        where they stand still, at their start and at their final poses."""
+        from armduet.geometry import base_matrix
+
+        for label, which in (("start", lambda r: r.moves[0].start), ("final", lambda r: r.moves[-1].end)):
+            frames = {r.name: r.model.link_frames(self.rest_joints(r, which(r))) for r in self.robots}
+            for a_i, a in enumerate(self.robots):
+                ga = a.collision_geometry()
+                if self.obstacles:
+                    d = _core.arm_obstacle_distance(
+                        ga, frames[a.name], [o.to_core() for o in self.obstacles], base=base_matrix(a)
+                    )
+                    if d["distance"] < 0:
+                        part = ga.parts[d["part"]]["kind"]
+                        raise ScenarioError(
+                            f"robot {a.name!r}'s {part} overlaps obstacle {self.obstacles[d['obstacle']].name!r} at "
+                            f"its {label} pose by {-d['distance'] * 1e3:.1f} mm (point "
+                            f"{np.round(d['point_a'], 4).tolist()} m, world)"
+                        )
+                for b in self.robots[a_i + 1 :]:
+                    gb = b.collision_geometry()
+                    d = _core.arm_distance(
+                        ga, frames[a.name], gb, frames[b.name], base_a=base_matrix(a), base_b=base_matrix(b)
+                    )
+                    if d["distance"] < 0:
+                        raise ScenarioError(
+                            f"robots {a.name!r} ({ga.parts[d['part_a']]['kind']}) and {b.name!r} "
+                            f"({gb.parts[d['part_b']]['kind']}) overlap at their {label} poses by "
+                            f"{-d['distance'] * 1e3:.1f} mm (near {np.round(d['point_a'], 4).tolist()} m, world)"
+                        )
+
+    def plan(self, robot: Robot | str, avoid_obstacles: bool = False) -> TimedPlan:
+        """Plans every move of one robot (the planner's verifier runs on each).
+
+        In the whole-arm model a move that comes closer to a fixed obstacle
+        than the clearance is refused with :class:`ObstacleError` (naming the
+        link, the obstacle, lambda and the penetration), unless
+        ``avoid_obstacles`` and the robot ``may_change_path``: then via points
+        around the obstacle are tried (:meth:`plan_around_obstacles`)."""
         r = self.robot(robot) if isinstance(robot, str) else robot
+        overridden = False
         trajs: list[Trajectory] = []
         starts: list[float] = []
         t = 0.0
-        for m in r.moves:
+        for i, m in enumerate(r.moves):
             start = m.start_time if m.start_time is not None else t
             poses = m.poses()
             if all(np.array_equal(poses[0], p) for p in poses[1:]):
                 # A robot that holds its pose: a stationary obstacle (Section 4.2).
-                trajs.append(StandStill(m.start[None, :3], self.period))
+                trajs.append(StandStill(m.start[None, :3], self.period, q_rest=self.rest_joints(r, m.start)))
                 starts.append(start)
                 continue
-            tr = plan_path(
-                r.model,
-                m.poses(),
-                period=self.period,
-                limits=r.limits,
-                method=r.method,
-                payload=r.payload(),
-                flags=r.flags,
-            )
+            tr = self._plan_move(r, m.poses())
+            if self.whole_arm and self.obstacles:
+                contact = self.obstacle_contact(r, tr)
+                if contact is not None:
+                    if not (avoid_obstacles and r.may_change_path):
+                        raise self._obstacle_error(r, i, contact)
+                    tr = self.plan_around_obstacles(r, i, contact)
+                    overridden = True
             trajs.append(tr)
             starts.append(start)
             t = start + tr.duration
-        return TimedPlan(r, trajs, starts, self.period)
+        plan = TimedPlan(r, trajs, starts, self.period)
+        if overridden:
+            plan.path_override = np.vstack(
+                [np.asarray(tr.native.waypoints) for tr in trajs if not isinstance(tr, StandStill)]
+            )
+        return plan
 
-    def plan_all(self) -> dict[str, TimedPlan]:
+    def _plan_move(self, r: Robot, poses: list[NDArray[np.float64]]) -> Trajectory:
+        return plan_path(
+            r.model,
+            poses,
+            period=self.period,
+            limits=r.limits,
+            method=r.method,
+            payload=r.payload(),
+            flags=r.flags,
+        )
+
+    def obstacle_contact(self, r: Robot, traj: Trajectory) -> dict[str, Any] | None:
+        """Where ``r``'s planned trajectory comes closer to a fixed obstacle
+        than the required clearance ([resolve].clearance), by the whole-arm
+        swept check; None when it keeps clear. The dict names the set point k
+        of least distance within the first contact, the part, the obstacle,
+        the path ratio lambda, its segment, the time (s, within the move),
+        the distance (m) there, the unit normal from the obstacle towards
+        the part (world) and the penetration (m, > 0: clearance less the
+        distance, or less the swept lower bound where the set points are clear)."""
+        from armduet.geometry import base_matrix, whole_arm_check
+
+        clearance = self.resolve.clearance
+        single = TimedPlan(r, [traj], [0.0], self.period)
+        sw = whole_arm_check(single, None, self.obstacles, clearance)["obstacles"]
+        if sw is None or not sw["collides"]:
+            return None
+        geometry = r.collision_geometry()
+        frames = r.model.link_frames(np.asarray(traj.q), check_range=False)
+        d = _core.arm_obstacle_distance(
+            geometry, frames, [o.to_core() for o in self.obstacles], base=base_matrix(r)
+        )
+        first = sw["contacts"][0]
+        k0 = int(np.floor(first["start"] / self.period + 1e-9))
+        k1 = int(np.ceil(first["end"] / self.period - 1e-9))
+        k0, k1 = max(0, min(k0, len(traj) - 1)), max(0, min(k1, len(traj) - 1))
+        k = k0 + int(np.argmin(d["distance"][k0 : k1 + 1]))
+        dist = float(d["distance"][k])
+        return {
+            "k": k,
+            "part": geometry.parts[int(d["part"][k])]["kind"],
+            "obstacle": self.obstacles[int(d["obstacle"][k])].name,
+            "obstacle_index": int(d["obstacle"][k]),
+            "lambda": float(np.asarray(traj.lam)[k]),
+            "segment": int(np.asarray(traj.segment)[k]),
+            "time_s": k * self.period,
+            "distance_m": dist,
+            "normal_world": np.asarray(d["normal"][k], dtype=float),
+            "penetration_m": clearance - min(dist, float(first["lower_bound"])),
+            "clearance_m": clearance,
+        }
+
+    def _obstacle_error(self, r: Robot, move: int, c: dict[str, Any]) -> ObstacleError:
+        return ObstacleError(
+            f"robot {r.name!r} move {move + 1}: its {c['part']} hits obstacle {c['obstacle']!r} at lambda "
+            f"{c['lambda']:.3f} of segment {c['segment'] + 1} (t = {c['time_s']:.2f} s into the move): "
+            f"penetration {c['penetration_m'] * 1e3:.1f} mm beyond the {c['clearance_m'] * 1e3:.1f} mm clearance "
+            f"(exact distance {c['distance_m'] * 1e3:.1f} mm at that set point)",
+            robot=r.name,
+            move=move + 1,
+            part=c["part"],
+            obstacle=c["obstacle"],
+            lam=c["lambda"],
+            segment=c["segment"],
+            time=c["time_s"],
+            penetration=c["penetration_m"],
+        )
+
+    def plan_around_obstacles(
+        self, r: Robot, move: int, contact: dict[str, Any], attempts: int = 12
+    ) -> Trajectory:
+        """Via points around fixed obstacles (Section 4.2's construction,
+        generalised from a sphere to any obstacle): at the set point of least
+        distance in the contact, a via point is put where the hand was,
+        lifted over the obstacle (world +z; away from a half-space, along
+        its outward normal) by the penetration plus the clearance plus 1 cm;
+        while the whole-arm check still finds a contact, the via point of
+        that contact moves on by half as much again (or a new one is added
+        for a contact elsewhere on the path), up to ``attempts`` plans.
+        Orientations at via points follow the move's by the fraction of
+        length travelled. Raises :class:`ObstacleError` (the last contact)
+        when no plan keeps clear."""
+        m = r.moves[move]
+        inv = r.base_rotation.T
+        corners = [np.asarray(p, dtype=float) for p in m.poses()]
+        vias: list[dict[str, Any]] = []
+        traj = self._plan_move(r, corners)
+        c = contact
+        for _ in range(attempts):
+            p_hand = np.asarray(traj.p)[c["k"]]
+            obstacle = self.obstacles[c["obstacle_index"]]
+            # Over a bounded obstacle (world +z: a fixture on a table is
+            # passed above it); away from a half-space along its normal.
+            up = (
+                np.asarray(obstacle.params["normal"])
+                if obstacle.kind == "half_space"
+                else np.array([0.0, 0.0, 1.0])
+            )
+            push = inv @ up * (c["penetration_m"] + c["clearance_m"] + 0.01)
+            s_hand = float(np.asarray(traj.length)[c["k"]])
+            near = [v for v in vias if abs(v["length"] - s_hand) < 0.1]
+            if near:
+                near[0]["offset"] = near[0]["offset"] * 1.5 + push
+            else:
+                vias.append(
+                    {"anchor": p_hand, "offset": push, "length": float(np.asarray(traj.length)[c["k"]])}
+                )
+            pts = [corners[0][:3]]
+            for v in sorted(vias, key=lambda v: v["length"]):
+                pts.append(v["anchor"] + v["offset"])
+            pts.append(corners[-1][:3])
+            poses = detour_poses(corners[0], corners[-1], np.array(pts))
+            try:
+                traj = self._plan_move(r, poses)
+            except armduet.Error as err:
+                raise ScenarioError(
+                    f"robot {r.name!r} move {move + 1}: no plan through via points around obstacle "
+                    f"{c['obstacle']!r}: {err}"
+                ) from None
+            nxt = self.obstacle_contact(r, traj)
+            if nxt is None:
+                return traj
+            c = nxt
+        raise self._obstacle_error(r, move, c)
+
+    def plan_all(self, avoid_obstacles: bool = False) -> dict[str, TimedPlan]:
         """Every robot's :meth:`plan`, by robot name (times in s, centres in m, world frame)."""
-        return {r.name: self.plan(r) for r in self.robots}
+        return {r.name: self.plan(r, avoid_obstacles) for r in self.robots}
 
 
 def detect(a: TimedPlan, b: TimedPlan) -> dict[str, Any]:

@@ -19,8 +19,11 @@ use armduet_core::collide::{
     ArmSeparation, Capsule, CollisionMap, Crossing, Cuboid, Detour, HalfSpace, Measure, Part, PartKind, Plane,
     Polyline, PosedArm, Separation, Shape, Sphere, StationaryProblem, Tool, Track,
 };
+use armduet_core::collide::{detect_swept_arms, detect_swept_obstacles, ArmSweptDetection, ArmTrack};
 use armduet_core::error::Error;
+use armduet_core::limits::Joints;
 use armduet_core::pose::Pose;
+use armduet_core::schedule::{arm_samples, JointSamples};
 use nalgebra::Vector3;
 use numpy::{IntoPyArray, PyArray1, PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
@@ -28,6 +31,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{array, output, vec3};
 use crate::errors::{guard, to_py, InvalidInputError};
+use crate::robot::PyArm;
 
 type V3 = Vector3<f64>;
 
@@ -786,6 +790,10 @@ fn part_from_dict(i: usize, d: &Bound<'_, PyAny>) -> PyResult<Part> {
         None => PartKind::Link(frame),
         Some(k) => match k.extract::<String>()?.as_str() {
             "link" => PartKind::Link(frame),
+            // The names `parts` reports ("link0" .. "link6") read back as links.
+            name if name.strip_prefix("link").and_then(|n| n.parse::<usize>().ok()) == Some(frame) => {
+                PartKind::Link(frame)
+            }
             "tool" => PartKind::Tool,
             "wrist_sphere" => PartKind::WristSphere,
             other => {
@@ -817,7 +825,7 @@ fn part_dict<'py>(py: Python<'py>, p: &Part) -> PyResult<Bound<'py, PyDict>> {
 #[pyclass(module = "armduet._core", name = "ArmGeometry", frozen)]
 #[derive(Debug, Clone)]
 pub(crate) struct PyArmGeometry {
-    inner: ArmGeometry,
+    pub(crate) inner: ArmGeometry,
 }
 
 #[pymethods]
@@ -966,7 +974,7 @@ fn frame_sets(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec<[Pose
     Ok((out, batch))
 }
 
-fn base_pose(base: Option<&Bound<'_, PyAny>>) -> PyResult<Pose> {
+pub(crate) fn base_pose(base: Option<&Bound<'_, PyAny>>) -> PyResult<Pose> {
     match base {
         None => Ok(Pose::identity()),
         Some(b) => {
@@ -1029,7 +1037,7 @@ pub(crate) fn arm_distance<'py>(
     Ok(d)
 }
 
-fn obstacle_from_dict(i: usize, d: &Bound<'_, PyAny>) -> PyResult<Shape> {
+pub(crate) fn obstacle_from_dict(i: usize, d: &Bound<'_, PyAny>) -> PyResult<Shape> {
     let ctx = |e: Error| to_py(e, Some(format!("obstacles[{i}]")));
     let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
         d.get_item(key).map_err(|_| InvalidInputError::new_err(format!("obstacles[{i}] has no key {key:?}")))
@@ -1105,7 +1113,187 @@ pub(crate) fn arm_obstacle_distance<'py>(
     Ok(d)
 }
 
+/// Joint samples read from Python: q (N, 6) rad and, optionally, qd, qdd
+/// and jerk (N, 6) at the same instants.
+pub(crate) struct JointArrays {
+    pub(crate) q: Vec<Joints>,
+    pub(crate) qd: Vec<Joints>,
+    pub(crate) qdd: Vec<Joints>,
+    pub(crate) jerk: Vec<Joints>,
+}
+
+impl JointArrays {
+    pub(crate) fn samples(&self) -> JointSamples<'_> {
+        JointSamples { q: &self.q, qd: &self.qd, qdd: &self.qdd, jerk: &self.jerk }
+    }
+}
+
+pub(crate) fn joint_arrays(
+    names: [&'static str; 4],
+    q: &Bound<'_, PyAny>,
+    qd: Option<&Bound<'_, PyAny>>,
+    qdd: Option<&Bound<'_, PyAny>>,
+    jerk: Option<&Bound<'_, PyAny>>,
+) -> PyResult<JointArrays> {
+    let read = |name: &'static str, obj: &Bound<'_, PyAny>| -> PyResult<Vec<Joints>> {
+        let r = crate::convert::rows(name, obj, 6)?;
+        Ok((0..r.len()).map(|i| r.joints(i)).collect())
+    };
+    let q = read(names[0], q)?;
+    let given = [qd.is_some(), qdd.is_some(), jerk.is_some()];
+    if given.iter().any(|g| *g) && !given.iter().all(|g| *g) {
+        return Err(InvalidInputError::new_err(format!(
+            "give all of {}, {} and {}, or none (the joints then move linearly between set points)",
+            names[1], names[2], names[3]
+        )));
+    }
+    let opt = |name, obj: Option<&Bound<'_, PyAny>>| -> PyResult<Vec<Joints>> {
+        let v = match obj {
+            None => return Ok(Vec::new()),
+            Some(o) => read(name, o)?,
+        };
+        if v.len() != q.len() {
+            return Err(InvalidInputError::new_err(format!("{name} has {} rows for {} rows of q", v.len(), q.len())));
+        }
+        Ok(v)
+    };
+    Ok(JointArrays { qd: opt(names[1], qd)?, qdd: opt(names[2], qdd)?, jerk: opt(names[3], jerk)?, q })
+}
+
+pub(crate) fn obstacle_list(obstacles: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Shape>> {
+    match obstacles {
+        None => Ok(Vec::new()),
+        Some(o) => {
+            let list: Vec<Bound<'_, PyAny>> = o.try_iter()?.collect::<PyResult<_>>()?;
+            list.iter().enumerate().map(|(i, d)| obstacle_from_dict(i, d)).collect()
+        }
+    }
+}
+
+pub(crate) fn swept_arm_dict<'py>(
+    py: Python<'py>,
+    d: &ArmSweptDetection,
+    names_first: &[String],
+    names_second: &[String],
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let finite = |v: f64| v.is_finite().then_some(v);
+    out.set_item("collides", d.collides())?;
+    out.set_item("clearance", d.clearance)?;
+    out.set_item("min_distance", finite(d.min_distance))?;
+    out.set_item("min_margin", finite(d.min_margin()))?;
+    out.set_item("min_distance_time", d.min_distance_time)?;
+    out.set_item("lower_bound", finite(d.lower_bound))?;
+    out.set_item("closest", (d.closest.0, d.closest.1))?;
+    let name = |v: &[String], i: usize| v.get(i).cloned().unwrap_or_else(|| i.to_string());
+    out.set_item("closest_names", (name(names_first, d.closest.0), name(names_second, d.closest.1)))?;
+    let contacts = PyList::empty(py);
+    for c in &d.contacts {
+        let cd = PyDict::new(py);
+        cd.set_item("start", c.interval.start)?;
+        cd.set_item("end", c.interval.end)?;
+        cd.set_item("first", c.first)?;
+        cd.set_item("second", c.second)?;
+        cd.set_item("first_name", name(names_first, c.first))?;
+        cd.set_item("second_name", name(names_second, c.second))?;
+        cd.set_item("lower_bound", c.lower_bound)?;
+        contacts.append(cd)?;
+    }
+    out.set_item("contacts", contacts)?;
+    Ok(out)
+}
+
+pub(crate) fn part_names(g: &ArmGeometry) -> Vec<String> {
+    g.parts().iter().map(|p| kind_name(p.kind)).collect()
+}
+
+/// The whole-arm swept check (issue 14) of arm a on its joint samples
+/// against arm b on its own, and against fixed obstacles (dicts as
+/// `arm_obstacle_distance`'s), with `clearance` (m) required.
+///
+/// Arm a: its model `arm_a` (an `Arm`), `geometry_a`, joint vectors `q_a`
+/// (N, 6) rad at `start_a` + i `period` (s), base `base_a` (4, 4, world);
+/// with `qd_a`, `qdd_a`, `jerk_a` (N, 6) the joints' deviation between set
+/// points is bounded from them, else the joints move linearly between set
+/// points. Arm b likewise (optional). Before its first sample and after its
+/// last an arm rests there.
+///
+/// Returns {"pair": dict or None, "obstacles": dict or None}, each with
+/// collides, clearance, min_distance (m, the least exact distance at the
+/// instants of the common grid), min_margin, min_distance_time (s),
+/// lower_bound (m, a lower bound of the true distance over the whole span),
+/// closest (part indices) and closest_names ("link3", "tool", ...; for
+/// obstacles the obstacle's index), and contacts [{start, end, first,
+/// second, first_name, second_name, lower_bound}].
+#[pyfunction]
+#[pyo3(signature = (
+    arm_a, geometry_a, q_a, *, period, base_a = None, start_a = 0.0, qd_a = None, qdd_a = None, jerk_a = None,
+    arm_b = None, geometry_b = None, q_b = None, base_b = None, start_b = 0.0, qd_b = None, qdd_b = None,
+    jerk_b = None, obstacles = None, clearance = 0.0
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn detect_swept_whole_arm<'py>(
+    py: Python<'py>,
+    arm_a: &PyArm,
+    geometry_a: &PyArmGeometry,
+    q_a: &Bound<'py, PyAny>,
+    period: f64,
+    base_a: Option<&Bound<'py, PyAny>>,
+    start_a: f64,
+    qd_a: Option<&Bound<'py, PyAny>>,
+    qdd_a: Option<&Bound<'py, PyAny>>,
+    jerk_a: Option<&Bound<'py, PyAny>>,
+    arm_b: Option<&PyArm>,
+    geometry_b: Option<&PyArmGeometry>,
+    q_b: Option<&Bound<'py, PyAny>>,
+    base_b: Option<&Bound<'py, PyAny>>,
+    start_b: f64,
+    qd_b: Option<&Bound<'py, PyAny>>,
+    qdd_b: Option<&Bound<'py, PyAny>>,
+    jerk_b: Option<&Bound<'py, PyAny>>,
+    obstacles: Option<&Bound<'py, PyAny>>,
+    clearance: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(|| {
+        let ja = joint_arrays(["q_a", "qd_a", "qdd_a", "jerk_a"], q_a, qd_a, qdd_a, jerk_a)?;
+        let pa = base_pose(base_a)?;
+        let shapes = obstacle_list(obstacles)?;
+        let arm_a = arm_a.shared();
+        let track_a = {
+            let s = arm_samples(arm_a.as_ref(), &geometry_a.inner, &pa, &ja.samples(), period)
+                .map_err(|e| to_py(e, None))?;
+            ArmTrack::new(s, period, start_a).map_err(|e| to_py(e, None))?
+        };
+        let pair = match (arm_b, geometry_b, q_b) {
+            (Some(arm_b), Some(gb), Some(q_b)) => {
+                let jb = joint_arrays(["q_b", "qd_b", "qdd_b", "jerk_b"], q_b, qd_b, qdd_b, jerk_b)?;
+                let pb = base_pose(base_b)?;
+                let arm_b = arm_b.shared();
+                let s =
+                    arm_samples(arm_b.as_ref(), &gb.inner, &pb, &jb.samples(), period).map_err(|e| to_py(e, None))?;
+                let track_b = ArmTrack::new(s, period, start_b).map_err(|e| to_py(e, None))?;
+                let d = py.detach(|| detect_swept_arms(&track_a, &track_b, clearance)).map_err(|e| to_py(e, None))?;
+                Some(swept_arm_dict(py, &d, &part_names(&geometry_a.inner), &part_names(&gb.inner))?)
+            }
+            (None, None, None) => None,
+            _ => return Err(InvalidInputError::new_err("give arm_b, geometry_b and q_b together, or none of them")),
+        };
+        let fixed = if shapes.is_empty() {
+            None
+        } else {
+            let d = py.detach(|| detect_swept_obstacles(&track_a, &shapes, clearance)).map_err(|e| to_py(e, None))?;
+            let names: Vec<String> = (0..shapes.len()).map(|i| format!("obstacle {i}")).collect();
+            Some(swept_arm_dict(py, &d, &part_names(&geometry_a.inner), &names)?)
+        };
+        let out = PyDict::new(py);
+        out.set_item("pair", pair)?;
+        out.set_item("obstacles", fixed)?;
+        Ok(out)
+    })
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(detect_swept_whole_arm, m)?)?;
     m.add_class::<PyCollisionMap>()?;
     m.add_function(wrap_pyfunction!(detect_spheres, m)?)?;
     m.add_function(wrap_pyfunction!(detect_swept, m)?)?;

@@ -75,7 +75,14 @@ fn baseline_of(kind: &str) -> PyResult<Baseline> {
     }
 }
 
-fn tuned_omega(arm: &Arc<dyn Arm>, kind: &str, period: f64, q0: &Joints, payload: &Payload, zeta: f64) -> PyResult<f64> {
+fn tuned_omega(
+    arm: &Arc<dyn Arm>,
+    kind: &str,
+    period: f64,
+    q0: &Joints,
+    payload: &Payload,
+    zeta: f64,
+) -> PyResult<f64> {
     Ok(tune_baseline(arm, baseline_of(kind)?, period, q0, payload, zeta).py()?.omega)
 }
 

@@ -5,12 +5,15 @@
 
 use armduet_core::collide::{Polyline, Track};
 use armduet_core::pose::Pose;
-use armduet_core::schedule::{self, AssumedWindows, Candidate, DetourGeometry, MovingRobot, Occupancy, Rules, Window};
+use armduet_core::schedule::{
+    self, AssumedWindows, Candidate, CellArm, DetourGeometry, JointSamples, MovingRobot, Occupancy, Rules,
+    WholeArmOccupancy, Window,
+};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::collide::points;
+use crate::collide::{base_pose, joint_arrays, obstacle_list, points, PyArmGeometry};
 use crate::convert::{mat3, vec3};
 use crate::errors::{guard, IntoPyResult, InvalidInputError};
 use crate::plan::PyTrajectory;
@@ -99,7 +102,9 @@ fn candidate_dict<'py>(
     obstacle_centres = None, obstacle_period = None, obstacle_start = 0.0, obstacle_path = None,
     obstacle_radius = None, obstacle_deviation = 0.0, windows = None, clearance = 1e-3,
     may_retime = true, may_change_path = false, max_start_delay = None, deadline = None,
-    max_segments = 3, bisections = 6, detour_allowance = 0.02
+    max_segments = 3, bisections = 6, detour_allowance = 0.02,
+    geometry = None, obstacle_arm = None, obstacle_geometry = None, obstacle_base = None, obstacle_q = None,
+    obstacle_qd = None, obstacle_qdd = None, obstacle_jerk = None, fixed_obstacles = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn resolve_conflict<'py>(
@@ -125,6 +130,15 @@ pub(crate) fn resolve_conflict<'py>(
     max_segments: usize,
     bisections: usize,
     detour_allowance: f64,
+    geometry: Option<&PyArmGeometry>,
+    obstacle_arm: Option<&PyArm>,
+    obstacle_geometry: Option<&PyArmGeometry>,
+    obstacle_base: Option<&Bound<'py, PyAny>>,
+    obstacle_q: Option<&Bound<'py, PyAny>>,
+    obstacle_qd: Option<&Bound<'py, PyAny>>,
+    obstacle_qdd: Option<&Bound<'py, PyAny>>,
+    obstacle_jerk: Option<&Bound<'py, PyAny>>,
+    fixed_obstacles: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(|| {
         let position = vec3("base_position", base_position)?;
@@ -135,6 +149,43 @@ pub(crate) fn resolve_conflict<'py>(
             return Err(InvalidInputError::new_err(format!("start_time must be finite, got {start_time}")));
         }
         let occupancy: Box<dyn Occupancy + Send + Sync> = match (obstacle_centres, windows) {
+            (Some(_), None) if geometry.is_some() => {
+                // Whole arms (issue 14): the other robot's geometry on its joint track, fixed obstacles.
+                let (Some(g), Some(other_arm), Some(og), Some(oq)) = (geometry, obstacle_arm, obstacle_geometry, obstacle_q)
+                else {
+                    return Err(InvalidInputError::new_err(
+                        "with geometry (whole arms) give obstacle_arm, obstacle_geometry and obstacle_q too",
+                    ));
+                };
+                let period = obstacle_period
+                    .ok_or_else(|| InvalidInputError::new_err("obstacle_period is required with obstacle_centres"))?;
+                let path = match obstacle_path {
+                    Some(p) => points("obstacle_path", p)?,
+                    None => return Err(InvalidInputError::new_err("obstacle_path (the other robot's corners, (V, 3)) is required")),
+                };
+                let other_joints =
+                    joint_arrays(["obstacle_q", "obstacle_qd", "obstacle_qdd", "obstacle_jerk"], oq, obstacle_qd, obstacle_qdd, obstacle_jerk)?;
+                let other =
+                    CellArm { arm: other_arm.shared(), geometry: og.inner.clone(), base: base_pose(obstacle_base)? };
+                let mover = CellArm { arm: robot.shared(), geometry: g.inner.clone(), base };
+                let traj = &original.inner;
+                let own = JointSamples { q: &traj.q, qd: &traj.qd, qdd: &traj.qdd, jerk: &traj.jerk };
+                Box::new(
+                    WholeArmOccupancy::new(
+                        mover,
+                        &own,
+                        &traj.length,
+                        &other,
+                        &other_joints.samples(),
+                        obstacle_start,
+                        period,
+                        Polyline::new(path).py()?,
+                        obstacle_list(fixed_obstacles)?,
+                        clearance,
+                    )
+                    .py()?,
+                )
+            }
             (Some(c), None) => {
                 let centres = points("obstacle_centres", c)?;
                 let period = obstacle_period

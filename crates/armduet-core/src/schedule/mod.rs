@@ -31,17 +31,20 @@
 //! Times are absolute seconds on the workcell's clock; delays are whole servo
 //! periods, because set points are.
 
+pub mod arm_occupancy;
 pub mod detour;
 pub mod occupancy;
 
 use nalgebra::Vector3;
 
+pub use arm_occupancy::{arm_samples, joint_bounds, CellArm, JointSamples, WholeArmOccupancy};
 pub use detour::{detour_geometry, segment_closest, DetourGeometry};
-pub use occupancy::{Assessment, AssumedWindows, Motion, MovingRobot, Occupancy, Window};
+pub use occupancy::{Assessment, AssumedWindows, JointMotion, Motion, MovingRobot, Occupancy, Window};
 
 use crate::collide::distance::point_segment;
 use crate::collide::{chord_deviation_from_samples, Measure, Polyline, StationaryProblem};
 use crate::error::{Error, Result};
+use crate::limits::Joints;
 use crate::plan::{self, path_through, Phase, PlanOptions, Start, StraightLine, Trajectory};
 use crate::pose::Pose;
 use crate::robot::Arm;
@@ -314,6 +317,11 @@ struct Sampled {
     centres: Vec<Vector3<f64>>,
     lengths: Vec<f64>,
     deviation: f64,
+    /// Joint samples (for a whole-arm occupancy, [`Occupancy::assess_joints`]).
+    q: Vec<Joints>,
+    qd: Vec<Joints>,
+    qdd: Vec<Joints>,
+    jerk: Vec<Joints>,
 }
 
 fn sampled(base: &Pose, traj: &Trajectory) -> Result<Sampled> {
@@ -323,7 +331,15 @@ fn sampled(base: &Pose, traj: &Trajectory) -> Result<Sampled> {
     // finite-difference jerk between them (rotation keeps norms).
     let jerk = traj.acceleration.windows(2).map(|w| (w[1] - w[0]).norm() / t).fold(0.0, f64::max);
     let deviation = chord_deviation_from_samples(t, &traj.acceleration, jerk)?;
-    Ok(Sampled { centres, lengths: traj.length.clone(), deviation })
+    Ok(Sampled {
+        centres,
+        lengths: traj.length.clone(),
+        deviation,
+        q: traj.q.clone(),
+        qd: traj.qd.clone(),
+        qdd: traj.qdd.clone(),
+        jerk: traj.jerk.clone(),
+    })
 }
 
 /// `s` with `n` copies of sample `at` inserted after it.
@@ -449,13 +465,10 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
     }
 
     fn assess(&self, s: &Sampled, start: f64) -> Result<Assessment> {
-        self.occupancy.assess(&Motion {
-            centres: &s.centres,
-            lengths: &s.lengths,
-            start,
-            period: self.period,
-            deviation: s.deviation,
-        })
+        self.occupancy.assess_joints(
+            &Motion { centres: &s.centres, lengths: &s.lengths, start, period: self.period, deviation: s.deviation },
+            &JointMotion { q: &s.q, qd: &s.qd, qdd: &s.qdd, jerk: &s.jerk },
+        )
     }
 
     /// The smallest number of periods of waiting — at the start (`rest_at`
@@ -474,6 +487,10 @@ impl<A: Arm + ?Sized> Context<'_, '_, A> {
                         centres: with_rest(&s.centres, at, n),
                         lengths: with_rest(&s.lengths, at, n),
                         deviation: s.deviation,
+                        q: with_rest(&s.q, at, n),
+                        qd: with_rest(&s.qd, at, n),
+                        qdd: with_rest(&s.qdd, at, n),
+                        jerk: with_rest(&s.jerk, at, n),
                     };
                     self.assess(&shifted, self.mover.start_time)?
                 }

@@ -48,6 +48,21 @@ pub struct Motion<'a> {
     pub deviation: f64,
 }
 
+/// The yielding robot's joint samples at the instants of a [`Motion`] (rad;
+/// eqs. (3.5)-(3.7) for velocities, accelerations and jerks), for an
+/// occupancy that judges the whole arm ([`Occupancy::assess_joints`]).
+#[derive(Debug, Clone, Copy)]
+pub struct JointMotion<'a> {
+    /// Joint vectors (rad).
+    pub q: &'a [crate::limits::Joints],
+    /// Velocities (rad/s).
+    pub qd: &'a [crate::limits::Joints],
+    /// Accelerations (rad/s^2).
+    pub qdd: &'a [crate::limits::Joints],
+    /// Jerks (rad/s^3).
+    pub jerk: &'a [crate::limits::Joints],
+}
+
 /// The verdict on one motion.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assessment {
@@ -78,6 +93,18 @@ pub trait Occupancy: Sync {
     /// # Errors
     /// Invalid geometry.
     fn assess(&self, motion: &Motion<'_>) -> Result<Assessment>;
+
+    /// Whether `motion`, whose joint samples are `joints`, is clear. The
+    /// resolver asks this; an occupancy that needs only the hand's centres
+    /// (the wrist sphere, windows) answers [`Occupancy::assess`], and the
+    /// whole-arm one ([`super::arm_occupancy::WholeArmOccupancy`]) poses the arm.
+    ///
+    /// # Errors
+    /// Invalid geometry.
+    fn assess_joints(&self, motion: &Motion<'_>, joints: &JointMotion<'_>) -> Result<Assessment> {
+        let _ = joints;
+        self.assess(motion)
+    }
 
     /// The obstacle's own path (world), for the geometric detour of Section 4.4.2.
     fn path(&self) -> Option<&Polyline>;
