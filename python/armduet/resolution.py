@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from armduet import _core
 from armduet.errors import ScenarioError
-from armduet.geometry import whole_arm_check, base_matrix
+from armduet.geometry import base_matrix, whole_arm_check
 from armduet.outputs import write_json
 from armduet.planning import Trajectory
 from armduet.workcell import (
@@ -611,4 +611,4 @@ def curve_against_windows(plan: TimedPlan) -> NDArray[np.float64]:
     return np.column_stack([t, plan.traveled_length()])
 
 
-__all__ = ["Alternative", "Attempt", "ConflictError", "Resolution", "resolve", "curve_against_windows"]
+__all__ = ["Alternative", "Attempt", "ConflictError", "Resolution", "curve_against_windows", "resolve"]
