@@ -30,7 +30,8 @@ def test_the_chapter_6_and_two_robot_scenarios_are_all_there() -> None:
 @pytest.mark.parametrize("name", NAMES)
 def test_scenario_runs_and_verifies(name: str, resolved_scenario) -> None:
     cell = workcell.load_scenario(workcell.builtin_scenarios()[name])
-    plans = cell.plan_all()
+    # Robots that may change their path go around fixed obstacles, as `armduet plan` does.
+    plans = cell.plan_all(avoid_obstacles=True)
     for plan in plans.values():
         for traj in plan.trajectories:
             if isinstance(traj, workcell.StandStill):

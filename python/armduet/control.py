@@ -407,7 +407,8 @@ def run_scenario(
     from armduet import resolution, scenario
 
     cell = scenario.load_scenario(scenario.scenario_path(path))
-    timed = cell.plan_all()
+    # As `armduet plan`: a robot that may change its path goes around fixed obstacles.
+    timed = cell.plan_all(avoid_obstacles=True)
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
     moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]
     if resolve and (len(moving) == 2 or cell.resolve.windows):
@@ -443,7 +444,68 @@ def run_scenario(
         )
         for c in controllers
     ]
+    if cell.whole_arm:
+        info["whole_arm_clearance"] = {s.controller: executed_whole_arm_clearance(cell, s) for s in sims}
     return plans, sims, info
+
+
+def executed_whole_arm_clearance(cell: Any, sim: Simulation) -> dict[str, Any]:
+    """The executed whole-arm clearance (m) of one run (issue 14): the least
+    exact distance between every pair of robots' capsules (and tools), and
+    between each robot and each fixed obstacle, over the servo instants of
+    the measured joint vectors, by the core's whole-arm swept check (the
+    joints taken as moving linearly between the measured instants).
+    ``negative`` lists what overlapped."""
+    from armduet import _core
+    from armduet.geometry import base_matrix
+
+    runs = {r.name: r for r in sim.robots}
+    names = list(runs)
+    out: dict[str, Any] = {"pairs": [], "obstacles": [], "units": "m"}
+    for i, a in enumerate(names):
+        ra = cell.robot(a)
+        common = dict(period=sim.period, base_a=base_matrix(ra), start_a=float(runs[a].t[0]))
+        if cell.obstacles:
+            for ob in cell.obstacles:
+                one = _core.detect_swept_whole_arm(
+                    ra.model, ra.collision_geometry(), runs[a].q, obstacles=[ob.to_core()], **common
+                )["obstacles"]
+                out["obstacles"].append(
+                    {
+                        "robot": a,
+                        "obstacle": ob.name,
+                        "min_distance_m": one["min_distance"],
+                        "time_s": one["min_distance_time"],
+                        "closest_part": one["closest_names"][0],
+                    }
+                )
+        for b in names[i + 1 :]:
+            rb = cell.robot(b)
+            d = _core.detect_swept_whole_arm(
+                ra.model,
+                ra.collision_geometry(),
+                runs[a].q,
+                arm_b=rb.model,
+                geometry_b=rb.collision_geometry(),
+                q_b=runs[b].q,
+                base_b=base_matrix(rb),
+                start_b=float(runs[b].t[0]),
+                **common,
+            )["pair"]
+            out["pairs"].append(
+                {
+                    "robots": [a, b],
+                    "min_distance_m": d["min_distance"],
+                    "time_s": d["min_distance_time"],
+                    "closest": list(d["closest_names"]),
+                }
+            )
+    out["negative"] = [
+        e
+        for e in out["pairs"] + out["obstacles"]
+        if e["min_distance_m"] is not None and e["min_distance_m"] < 0
+    ]
+    return out
 
 
 def describe_runs(sims: list[Simulation]) -> list[str]:

@@ -148,18 +148,12 @@ class StandStill:
     duration: float = 0.0
     q_rest: NDArray[np.float64] | None = None
 
-    @property
-    def q(self) -> NDArray[np.float64]:
-        """Joint vectors (1, 6) rad."""
-        return np.zeros((1, 6)) if self.q_rest is None else self.q_rest[None, :]
-
-    @property
-    def qd(self) -> NDArray[np.float64]:
-        """Joint velocities (1, 6): zero."""
+    def joint_rows(self, name: str) -> NDArray[np.float64]:
+        """``"q"``: the joint vector (1, 6) rad; ``"qd"``, ``"qdd"``, ``"jerk"``: zeros (1, 6).
+        (No ``q`` attribute: callers tell a moving trajectory by having one.)"""
+        if name == "q":
+            return np.zeros((1, 6)) if self.q_rest is None else self.q_rest[None, :]
         return np.zeros((1, 6))
-
-    qdd = qd
-    jerk = qd
 
     @property
     def vdot(self) -> NDArray[np.float64]:
@@ -208,7 +202,12 @@ class TimedPlan:
         instants of :meth:`centres` (rad, rad/s, rad/s^2, rad/s^3), at rest
         between moves."""
         return tuple(
-            self._joined(name, lambda _, traj, name=name: np.asarray(getattr(traj, name)))
+            self._joined(
+                name,
+                lambda _, traj, name=name: (
+                    traj.joint_rows(name) if isinstance(traj, StandStill) else np.asarray(getattr(traj, name))
+                ),
+            )
             for name in ("q", "qd", "qdd", "jerk")
         )
 

@@ -61,5 +61,21 @@ def run(args: argparse.Namespace) -> int:
         r = info["resolution"]
         print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
     print("\n".join(control.describe_runs(sims) + control.ratio_lines(sims)))
+    failed = False
+    for kind, wa in info.get("whole_arm_clearance", {}).items():
+        for e in wa["pairs"]:
+            print(
+                f"{kind:16s} whole-arm clearance {e['robots'][0]}-{e['robots'][1]}: executed "
+                f"{e['min_distance_m'] * 1e3:.2f} mm ({e['closest'][0]} - {e['closest'][1]}) at {e['time_s']:.2f} s"
+            )
+        for e in wa["obstacles"]:
+            print(
+                f"{kind:16s} whole-arm clearance {e['robot']}-{e['obstacle']}: executed "
+                f"{e['min_distance_m'] * 1e3:.2f} mm ({e['closest_part']}) at {e['time_s']:.2f} s"
+            )
+        failed = failed or bool(wa["negative"])
     print(f"wrote {len(files)} files to {args.out}")
+    if failed:
+        print("FAILED: an executed whole-arm clearance is negative (parts overlapped)")
+        return 1
     return 0
