@@ -52,6 +52,7 @@ __all__ = [
     "capsule_half_space_distance",
     "arm_distance",
     "arm_obstacle_distance",
+    "detect_swept_whole_arm",
     "Payload",
     "IkSolution",
     "Trajectory",
@@ -645,6 +646,31 @@ def arm_obstacle_distance(
 ) -> dict[str, Any]:
     """Exact distance (m) from an arm's moving parts to fixed obstacles: distance, part, obstacle, points, normal."""
 
+def detect_swept_whole_arm(
+    arm_a: Arm,
+    geometry_a: ArmGeometry,
+    q_a: ArrayLike,
+    *,
+    period: float,
+    base_a: ArrayLike | None = None,
+    start_a: float = 0.0,
+    qd_a: ArrayLike | None = None,
+    qdd_a: ArrayLike | None = None,
+    jerk_a: ArrayLike | None = None,
+    arm_b: Arm | None = None,
+    geometry_b: ArmGeometry | None = None,
+    q_b: ArrayLike | None = None,
+    base_b: ArrayLike | None = None,
+    start_b: float = 0.0,
+    qd_b: ArrayLike | None = None,
+    qdd_b: ArrayLike | None = None,
+    jerk_b: ArrayLike | None = None,
+    obstacles: list[dict[str, Any]] | None = None,
+    clearance: float = 0.0,
+) -> dict[str, Any]:
+    """Whole-arm swept check of joint trajectories (N, 6) against another arm and fixed obstacles:
+    {"pair", "obstacles"}, each with collides, min_distance, min_distance_time, closest(_names), lower_bound, contacts."""
+
 def resolve_conflict(
     robot: Arm,
     original: Trajectory,
@@ -668,6 +694,15 @@ def resolve_conflict(
     max_segments: int = 3,
     bisections: int = 6,
     detour_allowance: float = 0.02,
+    geometry: ArmGeometry | None = None,
+    obstacle_arm: Arm | None = None,
+    obstacle_geometry: ArmGeometry | None = None,
+    obstacle_base: ArrayLike | None = None,
+    obstacle_q: ArrayLike | None = None,
+    obstacle_qd: ArrayLike | None = None,
+    obstacle_qdd: ArrayLike | None = None,
+    obstacle_jerk: ArrayLike | None = None,
+    fixed_obstacles: list[dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """Section 4.4 for one yielding robot against another robot's track (world, m, s) or assumed windows
     (t_start, t_end, length_start, length_end in s and m); every alternative planned, swept-checked and
