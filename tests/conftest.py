@@ -36,7 +36,8 @@ def resolved_scenario():
     def get(name: str):
         if name not in cache:
             cell = workcell.load_scenario(workcell.builtin_scenarios()[name])
-            plans = cell.plan_all()
+            # As `armduet plan`: robots that may change their path go around fixed obstacles.
+            plans = cell.plan_all(avoid_obstacles=True)
             cache[name] = (cell, plans, resolution.resolve(cell, plans))
         return cache[name]
 
