@@ -5,14 +5,16 @@ forward kinematics of those joint vectors at every common servo instant."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
 from pathlib import Path
 
-import armduet
 import numpy as np
 import pytest
+
+import armduet
 from armduet import resolution, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
@@ -161,6 +163,19 @@ def test_section_6_4_reproduced(resolved: dict) -> None:
     t = ts.trajectory.t
     inside = (t >= 0.42) & (t <= 0.74) & (ts.trajectory.length >= 0.049) & (ts.trajectory.length <= 0.108)
     assert not inside.any()
+    # Procedure TS as printed (thesis method): the segments join at l_s
+    # without a stop, so the arm never stands still between its start and the
+    # final relaxation, and the phases are Table 6.7's: ACC-DEC (B), DEC-ACC
+    # (C, the hand-over short of l_s), ACC-DEC (D).
+    phase = list(ts.trajectory.phase)
+    moving = phase[1 : phase.index("relaxation")]
+    assert "dwell" not in moving
+    changes = [(a, b) for a, b in itertools.pairwise(moving) if a != b]
+    assert changes == [
+        ("acceleration", "deceleration"),
+        ("deceleration", "acceleration"),
+        ("acceleration", "deceleration"),
+    ]
     assert d.alternatives[d.chosen].strategy == "delay_at_start"
 
 
@@ -289,11 +304,11 @@ def test_several_regions_several_segments_and_the_auto_mode(tmp_path: Path, mode
     assert len(before.windows) >= 2
     _independent_check(res)
     if mode == "auto":
-        # Robot 1 has two moves, so it cannot be the yielding robot; auto says so and keeps robot 2's plan.
-        assert [a.yielding for a in res.attempts] == ["robot1", "robot2"]
-        assert not res.attempts[0].solved and "2 moves" in res.attempts[0].reason
+        # Robot 2 yields to robot 1's two moves and still arrives before robot 1 is done: the makespan is
+        # robot 1's own arrival, which no order can beat, so the search ends with the first order.
+        assert res.order.robots == ["robot1", "robot2"] and len(res.orders) == 1
         assert res.decision.yielding == "robot2"
-        assert res.decision.makespan == min(a.makespan for a in res.attempts)
+        assert abs(res.makespan - res.lower_bound) < 1e-9
 
 
 def test_execution_of_the_resolved_built_in_cell_keeps_the_margin(resolved: dict) -> None:

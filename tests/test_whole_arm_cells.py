@@ -17,7 +17,7 @@ import pytest
 
 from armduet import resolution, scenario
 from armduet.errors import ObstacleError
-from armduet.planning import read_toml
+from armduet.readers import read_toml
 
 coal = pytest.importorskip("coal")
 
@@ -232,3 +232,15 @@ def test_obstacle_keys_are_checked():
         r["sphere_radius"] = 0.1
     with pytest.raises(scenario.ScenarioError, match="needs collision"):
         scenario.scenario_from_mapping(bad)
+
+
+def test_whole_arm_cell_beyond_two_robots_is_refused():
+    """The cell coordinator (three or more robots, tasks of several moves)
+    judges wrist spheres: a whole-arm cell it would have to coordinate is
+    refused with a ScenarioError naming the count, never resolved on spheres."""
+    data = read_toml(scenario.scenario_path("three_pumas_table"), ValueError, "scenario")
+    assert scenario.scenario_from_mapping(copy.deepcopy(data)).collision == "wrist_sphere"
+    data["scenario"]["collision"] = "whole_arm"
+    cell = scenario.scenario_from_mapping(data, "three")
+    with pytest.raises(scenario.ScenarioError, match=r"resolves two robots with one move each \(3 robots\)"):
+        resolution.resolve(cell)

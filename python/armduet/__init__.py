@@ -40,6 +40,9 @@ from armduet._core import (
     euler_rate_map,
     rotation_from_euler,
 )
+from armduet.errors import InputFileError, OutputError, ScenarioError, SimulationError
+from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
+from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
 
 
 def arm(name: str, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Arm:
@@ -56,41 +59,42 @@ def Puma560(*, motor_inertia: bool = True, friction: bool = False, gravity: floa
     return Arm.puma560(motor_inertia=motor_inertia, friction=friction, gravity=gravity)
 
 
-from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
-from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
-
 __all__ = [
     "Arm",
     "ConflictError",
-    "InternalError",
-    "ModelError",
-    "arm",
-    "arm_names",
     "Error",
-    "Limits",
-    "LimitsError",
-    "Trajectory",
-    "check",
-    "plan_line",
-    "plan_path",
-    "read_csv",
     "IkSolution",
     "InfeasibleError",
+    "InputFileError",
+    "InternalError",
     "InvalidInputError",
     "JointLimitError",
+    "Limits",
+    "LimitsError",
+    "ModelError",
     "NoSolutionError",
+    "OutputError",
     "ParameterError",
     "PathError",
     "Payload",
     "Puma560",
+    "ScenarioError",
+    "SimulationError",
     "SingularError",
+    "Trajectory",
     "UnreachableError",
     "__version__",
     "angular_velocity_map",
+    "arm",
+    "arm_names",
+    "check",
     "euler_deg",
     "euler_from_rotation",
     "euler_rate_map",
+    "plan_line",
+    "plan_path",
     "pose_from_euler",
     "pose_from_euler_deg",
+    "read_csv",
     "rotation_from_euler",
 ]

@@ -8,64 +8,65 @@ runtime module exactly and runs mypy's stubtest on the signatures.
 
 import os
 from collections.abc import Sequence
-from typing import Any, final
+from typing import Any, TypeAlias, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __version__: str
 __all__ = [
-    "__version__",
+    "Arm",
+    "ArmGeometry",
+    "CollisionMap",
+    "ConflictError",
+    "Controller",
     "Error",
+    "IkSolution",
+    "InfeasibleError",
+    "InternalError",
     "InvalidInputError",
     "JointLimitError",
-    "UnreachableError",
+    "ModelError",
     "NoSolutionError",
-    "SingularError",
     "ParameterError",
     "PathError",
-    "InfeasibleError",
-    "ConflictError",
-    "resolve_conflict",
-    "Controller",
-    "control_reference",
-    "control_operation_counts",
-    "tune_baseline_gain",
-    "CollisionMap",
-    "detect_spheres",
-    "detect_swept",
+    "Payload",
+    "SingularError",
+    "Trajectory",
+    "UnreachableError",
+    "__version__",
+    "angular_velocity_map",
+    "arm_distance",
+    "arm_names",
+    "arm_obstacle_distance",
+    "capsule_box_distance",
+    "capsule_distance",
+    "capsule_half_space_distance",
+    "capsule_sphere_distance",
     "chord_deviation",
     "chord_deviation_from_samples",
     "collision_map",
+    "control_operation_counts",
+    "control_reference",
+    "corner_angle",
+    "detect_spheres",
+    "detect_swept",
+    "detect_swept_whole_arm",
+    "euler_from_rotation",
+    "euler_rate_map",
+    "plan_path",
+    "resolve_cell",
+    "resolve_conflict",
+    "rotation_from_euler",
     "stationary_crossing",
     "stationary_detour",
-    "via_count",
-    "corner_angle",
-    "Arm",
-    "arm_names",
-    "ModelError",
-    "InternalError",
-    "ArmGeometry",
-    "capsule_distance",
-    "capsule_sphere_distance",
-    "capsule_box_distance",
-    "capsule_half_space_distance",
-    "arm_distance",
-    "arm_obstacle_distance",
-    "detect_swept_whole_arm",
-    "Payload",
-    "IkSolution",
-    "Trajectory",
-    "plan_path",
-    "verify_trajectory",
     "table_6_2",
-    "rotation_from_euler",
-    "euler_from_rotation",
-    "angular_velocity_map",
-    "euler_rate_map",
+    "tune_baseline_gain",
+    "verify_trajectory",
+    "via_count",
 ]
 
-_F = NDArray[np.float64]
+_F: TypeAlias = NDArray[np.float64]
 
 # ----------------------------------------------------------------------------- errors (errors.rs)
 
@@ -708,6 +709,20 @@ def resolve_conflict(
     (t_start, t_end, length_start, length_end in s and m); every alternative planned, swept-checked and
     verified; "no solution" is an answer (chosen None, reason), not an exception."""
 
+def resolve_cell(
+    robots: list[dict[str, Any]],
+    *,
+    order: list[int],
+    search: str = "first_solved",
+    clearance: float = 1e-3,
+    max_orders: int = 32,
+    baselines: bool = True,
+) -> dict[str, Any]:
+    """Coordinates the robots of a cell (2 to 8, each with a task of moves): each robot of an order resolved
+    against all before it, move by move; orders from ``order`` (robot indices) by ``search`` ("first_solved"
+    or "best"); with ``baselines``, also one robot at a time and interference zones with interlocks. "No
+    order works" is an answer (kept None, a failure per order), not an exception."""
+
 # ----------------------------------------------------------------------------- control (control.rs)
 
 @final
@@ -738,6 +753,7 @@ class Controller:
         trace_bound: float | None = None,
         gain_model: str | None = None,
         bias_drift: float | None = None,
+        schedule_input: bool | None = None,
     ) -> Controller: ...
     @property
     def name(self) -> str:

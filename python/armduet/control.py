@@ -155,6 +155,8 @@ class Simulation:
     robots: list[RobotRun]
     plan_clearance: float | None  # m: min over k of |c1 - c2| - r1 - r2, planned
     executed_clearance: float | None  # m: the same, executed
+    #: Every pair: its robots, and its planned and executed clearance (m), as above.
+    pairs: list[dict[str, Any]] = field(default_factory=list)
 
     def summary(self, peak: NDArray[np.float64] | None = None) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -173,6 +175,7 @@ class Simulation:
                 "bound_m": self.plan_clearance - err,
                 "holds": bool(self.executed_clearance >= self.plan_clearance - err - 1e-12),
             }
+            out["pair_clearances"] = self.pairs
         return out
 
 
@@ -340,28 +343,45 @@ def simulate(
             )
         )
     plan_c = exec_c = None
+    pairs = []
     if m >= 2:
         radii = [p.sphere_radius for p in plans]
-        plan_c = _min_clearance([r.centres_n for r in runs], radii, period)
-        exec_c = _min_clearance([r.centres for r in runs], radii, period)
-    return Simulation(controller, period, payload_kg, pick_time, runs, plan_c, exec_c)
+        planned = _pair_clearances([r.centres_n for r in runs], radii, period)
+        done = _pair_clearances([r.centres for r in runs], radii, period)
+        plan_c, exec_c = min(planned.values()), min(done.values())
+        pairs = [
+            {
+                "robots": [plans[a].name, plans[b].name],
+                "plan_min_m": planned[a, b],
+                "executed_min_m": done[a, b],
+            }
+            for a, b in planned
+        ]
+    return Simulation(controller, period, payload_kg, pick_time, runs, plan_c, exec_c, pairs)
 
 
-def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], period: float) -> float:
+def _pair_clearances(
+    centres: list[NDArray[np.float64]], radii: list[float], period: float
+) -> dict[tuple[int, int], float]:
     """Smallest |c_a - c_b| - r_a - r_b (m) over the servo instants of
-    centre rows that share one grid, over every pair: the core's
+    centre rows that share one grid, for every pair (a, b): the core's
     per-instant detection (:func:`armduet.collision.detect_spheres`)."""
     from armduet import collision
 
-    return min(
-        float(
+    return {
+        (a, b): float(
             collision.detect_spheres(centres[a], period, 0.0, centres[b], period, 0.0, radii[a], radii[b])[
                 "min_margin"
             ]
         )
         for a in range(len(centres))
         for b in range(a + 1, len(centres))
-    )
+    }
+
+
+def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], period: float) -> float:
+    """Smallest |c_a - c_b| - r_a - r_b (m) over every pair (see :func:`_pair_clearances`)."""
+    return min(_pair_clearances(centres, radii, period).values())
 
 
 def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> ArmPlan:
@@ -371,6 +391,59 @@ def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> 
     end = [0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)]
     traj = armduet.plan_line(robot, start, end, period=period)
     return ArmPlan("robot1", np.asarray(traj.q), period)
+
+
+def turn_plan(robot: armduet.Arm, turn_deg: float = 90.0, period: float = 0.01, seed: int = 0) -> ArmPlan:
+    """A move of any arm that turns joint 1 by about ``turn_deg`` (deg), from
+    the arm's own data: the hand, pointing down, goes between the ends of a
+    horizontal chord in front of the arm, at 0.6 of the arm's horizontal reach
+    and the height of joint 2's frame, seen from the base under +-turn_deg/2.
+    The reach is the largest horizontal distance of the hand over 2000
+    configurations drawn uniformly in the joint ranges (``seed``). The joints
+    move between inverse-kinematics solutions of the two ends on one branch,
+    the branch of the shortest move (least largest joint change), by a quintic blend, at rest at
+    both ends, whose duration keeps every joint within half its velocity and
+    acceleration bounds (:meth:`armduet.Limits.of_arm`; quintic peaks
+    1.875 dq / t and 5.77 dq / t^2). This is the move that made the adaptive
+    controller's input matrix G(0) of eq. (5.34) go stale (see
+    ``AdaptiveOptions::schedule_input`` in the core)."""
+    rng = np.random.default_rng(seed)
+    lim = np.asarray(robot.joint_limits)
+    hands = robot.fk(rng.uniform(lim[:, 0], lim[:, 1], size=(2000, 6)), check_range=False)[:, :3, 3]
+    reach = float(np.max(np.hypot(hands[:, 0], hands[:, 1])))
+    height = float(np.asarray(robot.link_frames(np.zeros(6)))[2][2, 3])
+    radius, half = 0.6 * reach, math.radians(turn_deg) / 2
+    ends = []
+    for side in (-1.0, 1.0):
+        pose = np.eye(4)
+        pose[:3, :3] = np.diag([1.0, -1.0, -1.0])  # the hand's approach axis down
+        pose[:3, 3] = [radius * math.cos(half), side * radius * math.sin(half), height]
+        ends.append(pose)
+    moves = []
+    for start in robot.ik(ends[0]):
+        q0 = np.asarray(start.q)
+        try:
+            q1 = np.asarray(
+                robot.ik(ends[1], arm=start.arm, elbow=start.elbow, wrist=start.wrist, nearest=q0)[0].q
+            )
+        except armduet.Error:
+            continue
+        moves.append((float(np.max(np.abs(q1 - q0))), q0, q1))
+    if not moves:
+        raise armduet.UnreachableError(
+            f"{robot.key}: no branch reaches both ends of the {turn_deg} deg chord"
+        )
+    _, q0, q1 = min(moves, key=lambda m: m[0])
+    dq = np.abs(q1 - q0)
+    bounds = armduet.Limits.of_arm(robot)
+    duration = max(
+        float(np.max(1.875 * dq / (0.5 * np.asarray(bounds.velocity)))),
+        float(np.sqrt(np.max(5.7735 * dq / (0.5 * np.asarray(bounds.acceleration))))),
+    )
+    n = max(2, math.ceil(duration / period))
+    s = np.arange(n + 1) / n
+    blend = s**3 * (10 - 15 * s + 6 * s**2)
+    return ArmPlan(robot.key, q0 + np.outer(blend, q1 - q0), period, robot=robot)
 
 
 def clearance(plans: list[ArmPlan], robot: armduet.Arm | None = None) -> float:
@@ -397,10 +470,11 @@ def run_scenario(
     resolve: bool = True,
     options: dict[str, Any] | None = None,
 ) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
-    """Plans a scenario, resolves the conflict of its two robots when their
-    plans collide (:func:`armduet.resolution.resolve`, when ``resolve``), and
-    simulates the resulting plans once per controller kind. ``delays`` (s by
-    robot name) shift robots' starts further, after resolution.
+    """Plans a scenario, coordinates its robots when their plans collide
+    (:func:`armduet.resolution.resolve`, when ``resolve``; two to eight robots),
+    and simulates the resulting plans once per controller kind, every robot at
+    once. ``delays`` (s by robot name) shift robots' starts further, after
+    resolution.
 
     Raises :class:`armduet.ConflictError` when the plans collide and no
     resolution exists under the scenario's rules."""
@@ -411,9 +485,9 @@ def run_scenario(
     timed = cell.plan_all(avoid_obstacles=True)
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
     moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]
-    if resolve and (len(moving) == 2 or cell.resolve.windows):
-        res = resolution.resolve(cell, timed)
-        if res.attempts and res.attempts[0].conflict:
+    if resolve and ((len(moving) >= 2 and len(moving) == len(timed)) or cell.resolve.windows):
+        res = resolution.resolve(cell, timed, baselines=False)
+        if any(a.conflict for a in res.attempts):
             res.require()
             d = res.decision
             alt = d.alternatives[d.chosen]
@@ -423,6 +497,9 @@ def run_scenario(
                 "strategy": alt.strategy,
                 "start_delay_s": alt.start_delay,
                 "arrival_s": alt.arrival,
+                "order": res.order.robots if res.order else None,
+                "waits_s": res.waits(),
+                "makespan_s": res.makespan,
                 "planned_swept_margin_m": [p["swept_min_margin_m"] for p in res.check["pairs"]],
             }
         timed = res.final
@@ -464,7 +541,7 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation) -> dict[str, Any]:
     out: dict[str, Any] = {"pairs": [], "obstacles": [], "units": "m"}
     for i, a in enumerate(names):
         ra = cell.robot(a)
-        common = dict(period=sim.period, base_a=base_matrix(ra), start_a=float(runs[a].t[0]))
+        common = {"period": sim.period, "base_a": base_matrix(ra), "start_a": float(runs[a].t[0])}
         if cell.obstacles:
             for ob in cell.obstacles:
                 one = _core.detect_swept_whole_arm(
@@ -524,6 +601,12 @@ def describe_runs(sims: list[Simulation]) -> list[str]:
                 f"{'':16s} wrist-sphere clearance: planned {s.plan_clearance * 1e3:.2f} mm, executed "
                 f"{s.executed_clearance * 1e3:.2f} mm"
             )
+            if len(s.pairs) > 1:
+                lines += [
+                    f"{'':16s}   {p['robots'][0]}-{p['robots'][1]}: planned {p['plan_min_m'] * 1e3:.2f} mm, "
+                    f"executed {p['executed_min_m'] * 1e3:.2f} mm"
+                    for p in s.pairs
+                ]
     return lines
 
 
@@ -569,13 +652,19 @@ def write_outputs(
 ) -> list[str]:
     """tracking_<controller>.csv per run (one row per servo instant and robot),
     summary.json (metrics, clearances, inputs) and, with ``plots``, figures
-    (errors over time, torques, estimates) as PNG and SVG."""
-    import csv
-    import json
+    (errors over time, torques, estimates) as PNG and SVG. Each file is
+    written atomically by :mod:`armduet.outputs`; a NaN or infinite value
+    raises :class:`armduet.OutputError` naming it (``armduet simulate``
+    stages the whole folder, so then nothing is written)."""
     from pathlib import Path
 
+    from armduet import outputs
+
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise armduet.OutputError(f"{out}: cannot create the folder ({err.strerror or err})") from None
     peak = np.asarray(armduet.arm("puma560").torque_envelope["peak"])
     written = []
     summary = {
@@ -585,41 +674,55 @@ def write_outputs(
         "columns": "robot,k,t(s),position_error(m),orientation_error(rad),q1..q6(rad),q_n1..q_n6(rad),"
         "tau1..tau6(N m),tau_n1..tau_n6(N m),saturated(mask),prediction_error_norm(-),E1..E12",
     }
+    header = (
+        ["robot", "k", "t", "position_error", "orientation_error"]
+        + [f"q{i}" for i in range(1, 7)]
+        + [f"q_n{i}" for i in range(1, 7)]
+        + [f"tau{i}" for i in range(1, 7)]
+        + [f"tau_n{i}" for i in range(1, 7)]
+        + ["saturated", "prediction_error_norm"]
+        + [f"E{i}" for i in range(1, 13)]
+    )
     for s in sims:
         path = out / f"tracking_{s.controller}.csv"
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(
-                ["robot", "k", "t", "position_error", "orientation_error"]
-                + [f"q{i}" for i in range(1, 7)]
-                + [f"q_n{i}" for i in range(1, 7)]
-                + [f"tau{i}" for i in range(1, 7)]
-                + [f"tau_n{i}" for i in range(1, 7)]
-                + ["saturated", "prediction_error_norm"]
-                + [f"E{i}" for i in range(1, 13)]
+        for r in s.robots:
+            # The cells below are formatted text; the one CSV writer sees no
+            # floats, so the finiteness of every number is checked here.
+            numeric = np.column_stack(
+                [r.t, r.position_error, r.orientation_error, r.q, r.q_n, r.torque, r.nominal]
+                + ([] if r.prediction_error is None else [r.prediction_error])
+                + ([] if r.bias is None else [r.bias])
             )
-            for r in s.robots:
-                for k in range(len(r.t)):
-                    pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
-                    e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
-                    w.writerow(
-                        [
-                            r.name,
-                            k,
-                            f"{r.t[k]:.6f}",
-                            f"{r.position_error[k]:.9g}",
-                            f"{r.orientation_error[k]:.9g}",
-                        ]
-                        + [f"{v:.12g}" for v in r.q[k]]
-                        + [f"{v:.12g}" for v in r.q_n[k]]
-                        + [f"{v:.9g}" for v in r.torque[k]]
-                        + [f"{v:.9g}" for v in r.nominal[k]]
-                        + [int(r.saturated[k]), pe]
-                        + e
-                    )
+            cols = (
+                header[2:29]
+                + ([] if r.prediction_error is None else [f"prediction_error[{i}]" for i in range(12)])
+                + ([] if r.bias is None else header[31:])
+            )
+            outputs.check_finite(f"{outputs.shown(path)} (robot {r.name})", cols, numeric)
+        rows = []
+        for r in s.robots:
+            for k in range(len(r.t)):
+                pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
+                e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
+                rows.append(
+                    [
+                        r.name,
+                        k,
+                        f"{r.t[k]:.6f}",
+                        f"{r.position_error[k]:.9g}",
+                        f"{r.orientation_error[k]:.9g}",
+                    ]
+                    + [f"{v:.12g}" for v in r.q[k]]
+                    + [f"{v:.12g}" for v in r.q_n[k]]
+                    + [f"{v:.9g}" for v in r.torque[k]]
+                    + [f"{v:.9g}" for v in r.nominal[k]]
+                    + [int(r.saturated[k]), pe]
+                    + e
+                )
+        outputs.write_csv(path, header, rows)
         written.append(str(path))
     jpath = out / "summary.json"
-    jpath.write_text(json.dumps(summary, indent=2))
+    outputs.write_json(jpath, summary)
     written.append(str(jpath))
     if plots:
         from armduet import control_plots

@@ -152,15 +152,15 @@ def whole_arm_check(
     as :func:`armduet._core.detect_swept_whole_arm` does, obstacle names
     filled in."""
     qa = a.joints()
-    kwargs: dict[str, Any] = dict(
-        period=a.period,
-        base_a=base_matrix(a.robot),
-        start_a=a.start,
-        qd_a=qa[1],
-        qdd_a=qa[2],
-        jerk_a=qa[3],
-        clearance=clearance,
-    )
+    kwargs: dict[str, Any] = {
+        "period": a.period,
+        "base_a": base_matrix(a.robot),
+        "start_a": a.start,
+        "qd_a": qa[1],
+        "qdd_a": qa[2],
+        "jerk_a": qa[3],
+        "clearance": clearance,
+    }
     if b is not None:
         qb = b.joints()
         kwargs.update(

@@ -12,6 +12,8 @@ The scenario file format is :mod:`armduet.scenario`'s.
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,12 +34,16 @@ def _rotation(euler: ArrayLike) -> NDArray[np.float64]:
 @dataclass
 class Move:
     """A straight-line move (or connected lines) in the robot's base frame.
-    Poses are (x, y, z, alpha, beta, gamma) in m and rad."""
+    Poses are (x, y, z, alpha, beta, gamma) in m and rad; ``start_time`` (s)
+    is the earliest start (default: when the previous move and its dwell are
+    over), ``dwell`` (s) the rest after the move (a pick, a place, a gripper
+    action)."""
 
     start: NDArray[np.float64]
     end: NDArray[np.float64]
     via: list[NDArray[np.float64]] = field(default_factory=list)
     start_time: float | None = None
+    dwell: float = 0.0
 
     def poses(self) -> list[NDArray[np.float64]]:
         """Start, corners and end as (x, y, z, alpha, beta, gamma) in m and rad, base frame."""
@@ -65,6 +71,8 @@ class Robot:
     may_change_path: bool = False
     max_start_delay: float | None = None
     deadline: float | None = None
+    cycles: int = 1
+    may_reduce_speed: bool = True
     #: The cell's collision model: "whole_arm" (capsules, tool) or "wrist_sphere" (Section 2.4).
     collision: str = "wrist_sphere"
     #: Capsules given in the scenario (part dicts {frame, a, b, radius}, link frames, m); None: the model's.
@@ -83,6 +91,12 @@ class Robot:
             else:
                 self._geometry = arm_geometry(self.model, self.capsules, self.tool)
         return self._geometry
+
+    def task(self) -> list[Move]:
+        """Its moves in the order they run: the list of moves ``cycles`` times
+        (a move's ``start_time`` holds for the first cycle only)."""
+        later = [Move(m.start, m.end, m.via, None, m.dwell) for m in self.moves]
+        return list(self.moves) + later * (self.cycles - 1)
 
     @property
     def base_rotation(self) -> NDArray[np.float64]:
@@ -113,17 +127,20 @@ class Robot:
             "priority": self.priority,
             "may_retime": self.may_retime,
             "may_change_path": self.may_change_path,
+            "may_reduce_speed": self.may_reduce_speed,
             "max_start_delay_s": self.max_start_delay,
             "deadline_s": self.deadline,
             "collision": self.collision,
             "geometry": self.collision_geometry_description(),
             "tool": None if self.tool is None else self.tool.describe(),
+            "cycles": self.cycles,
             "moves": [
                 {
                     "start": m.start.tolist(),
                     "end": m.end.tolist(),
                     "via": [v.tolist() for v in m.via],
                     "start_time_s": m.start_time,
+                    "dwell_s": m.dwell,
                     "units": "x, y, z in m; alpha, beta, gamma in rad; base frame",
                 }
                 for m in self.moves
@@ -178,7 +195,14 @@ class TimedPlan:
     #: Corner positions (V, 3) in the base frame when the path is not the
     #: robot's task as written (a path changed by conflict resolution).
     path_override: NDArray[np.float64] | None = None
+    #: The moves the trajectories run, one each (default: the robot's task,
+    #: :meth:`Robot.task`); a resolved plan gives the moves with its new corners.
+    moves: list[Move] | None = None
     _cache: dict[str, NDArray[np.float64]] = field(default_factory=dict, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.moves is None:
+            self.moves = self.robot.task()
 
     def _joined(self, name: str, per_move: Any) -> NDArray[np.float64]:
         """Per-move sample arrays joined on the task's servo grid (k = 0 .. N-1):
@@ -229,7 +253,7 @@ class TimedPlan:
     def path_vertices(self) -> NDArray[np.float64]:
         """The task's path (all corner points) in the world frame, (V, 3)."""
         corners = (
-            [p for m in self.robot.moves for p in m.poses()]
+            [p for m in self.moves for p in m.poses()]
             if self.path_override is None
             else list(self.path_override)
         )
@@ -246,7 +270,7 @@ class TimedPlan:
         planner), offset by the lengths of the moves before it."""
         move_lengths = [
             float(np.sum(np.linalg.norm(np.diff([p[:3] for p in m.poses()], axis=0), axis=1)))
-            for m in self.robot.moves
+            for m in self.moves
         ]
         offsets = np.concatenate([[0.0], np.cumsum(move_lengths)])
         return self._joined("length", lambda i, traj: offsets[i] + np.asarray(traj.length))
@@ -263,8 +287,10 @@ def _chord_deviation(period: float, hand_acceleration: NDArray[np.float64]) -> f
 @dataclass
 class ResolveSettings:
     """How conflicts are resolved (Section 4.4): who yields (``"priority"``:
-    the robot with the lower priority; ``"auto"``: try both and keep the
-    smaller makespan; or a robot's name), the swept margin required (m), the
+    robots in order of priority, the lower yielding to the higher; ``"auto"``:
+    try orders and keep the smallest makespan; or a robot's name: it yields to
+    all others), the orders the search evaluates above four robots
+    (``max_orders``), the swept margin required (m), the
     thesis's delta 4 (segments of Procedure TS) and delta 5 (bisections of
     Procedure PM), the via-point allowance around a settled robot (m), and
     collision windows given directly as (t_start, t_end, length_start,
@@ -275,6 +301,7 @@ class ResolveSettings:
     max_segments: int = 3
     bisections: int = 6
     detour_allowance: float = 0.02
+    max_orders: int = 32
     windows: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def describe(self) -> dict[str, Any]:
@@ -284,6 +311,7 @@ class ResolveSettings:
             "max_segments": self.max_segments,
             "bisections": self.bisections,
             "detour_allowance_m": self.detour_allowance,
+            "max_orders": self.max_orders,
             "windows": [{"t_s": [w[0], w[1]], "length_m": [w[2], w[3]]} for w in self.windows],
         }
 
@@ -410,6 +438,13 @@ class Workcell:
 
     def plan(self, robot: Robot | str, avoid_obstacles: bool = False) -> TimedPlan:
         """Plans every move of one robot (the planner's verifier runs on each).
+        Each move after the first starts at the previous move's last joint
+        vector, so the arm keeps one configuration through its task. When the
+        configuration the planner picks for the first move cannot be kept to
+        the end (a later move leaves a joint range) and the robot has no
+        ``flags``, the first move's other branches are tried in turn (ARM,
+        ELBOW, WRIST = +1/-1, in the order of ``itertools.product``); the
+        first error is raised when none works.
 
         In the whole-arm model a move that comes closer to a fixed obstacle
         than the clearance is refused with :class:`ObstacleError` (naming the
@@ -417,37 +452,97 @@ class Workcell:
         ``avoid_obstacles`` and the robot ``may_change_path``: then via points
         around the obstacle are tried (:meth:`plan_around_obstacles`)."""
         r = self.robot(robot) if isinstance(robot, str) else robot
-        overridden = False
-        trajs: list[Trajectory] = []
+        try:
+            return self._plan_task(r, r.flags, avoid_obstacles)
+        except armduet.Error as first:
+            if r.flags is not None or len(r.moves) < 2:
+                raise
+            for flags in itertools.product((1, -1), repeat=3):
+                try:
+                    return self._plan_task(r, flags, avoid_obstacles)
+                except armduet.Error:
+                    continue
+            raise first from None
+
+    def _plan_task(
+        self, r: Robot, first_flags: tuple[int, int, int] | None, avoid_obstacles: bool = False
+    ) -> TimedPlan:
+        trajs: list[Any] = []
         starts: list[float] = []
         t = 0.0
-        for i, m in enumerate(r.moves):
+        # Each move of the list is planned once; later cycles run the same plan.
+        planned: dict[int, Any] = {}
+        # Moves whose path goes around a fixed obstacle: their new corners.
+        detoured: dict[int, Move] = {}
+        task = r.task()
+        for i, m in enumerate(task):
             start = m.start_time if m.start_time is not None else t
+            if start < t - 1e-9:
+                raise ScenarioError(
+                    f"robot {r.name!r} move {i + 1}: start_time {start} s is before the previous move and its "
+                    f"dwell are over ({t:.4f} s)"
+                )
             poses = m.poses()
             if all(np.array_equal(poses[0], p) for p in poses[1:]):
                 # A robot that holds its pose: a stationary obstacle (Section 4.2).
                 trajs.append(StandStill(m.start[None, :3], self.period, q_rest=self.rest_joints(r, m.start)))
                 starts.append(start)
+                t = start + m.dwell if m.dwell else t
                 continue
-            tr = self._plan_move(r, m.poses())
-            if self.whole_arm and self.obstacles:
-                contact = self.obstacle_contact(r, tr)
-                if contact is not None:
-                    if not (avoid_obstacles and r.may_change_path):
-                        raise self._obstacle_error(r, i, contact)
-                    tr = self.plan_around_obstacles(r, i, contact)
-                    overridden = True
+            key = i % len(r.moves)
+            if key not in planned:
+                # A move after another starts where the previous one ended, in joint space too: from the
+                # previous move's last joint vector (the same pose), so that the arm never switches IK
+                # branch between moves.
+                prev = trajs[-1] if trajs and not isinstance(trajs[-1], StandStill) else None
+                flags = first_flags if prev is None else None
+                q_start = None if prev is None else np.asarray(prev.q)[-1]
+                tr = self._plan_move(r, m.poses(), flags, q_start)
+                if self.whole_arm and self.obstacles:
+                    contact = self.obstacle_contact(r, tr)
+                    if contact is not None:
+                        if not (avoid_obstacles and r.may_change_path):
+                            raise self._obstacle_error(r, key, contact)
+                        tr = self.plan_around_obstacles(r, key, contact, flags=flags, q_start=q_start)
+                        wps = np.asarray(tr.native.waypoints)
+                        detoured[key] = Move(wps[0], wps[-1], list(wps[1:-1]), None, r.moves[key].dwell)
+                planned[key] = tr
+            tr = planned[key]
+            if i == len(r.moves) and trajs and not isinstance(trajs[-1], StandStill):
+                # The next cycle reuses the first cycle's plans: the task must come back to its first
+                # joint vector, not only to its first pose (1e-6 rad: far above the rounding of a tracked
+                # IK solution, far below any change of branch or a 2 pi turn).
+                gap = np.abs(np.asarray(trajs[-1].q)[-1] - np.asarray(tr.q)[0])
+                if gap.max() > 1e-6:
+                    j = int(gap.argmax())
+                    raise ScenarioError(
+                        f"robot {r.name!r} cycles: the task ends in another arm configuration than it starts "
+                        f"(joint {j + 1} differs by {gap[j]:.4f} rad), so the cycle cannot repeat"
+                    )
             trajs.append(tr)
             starts.append(start)
-            t = start + tr.duration
-        plan = TimedPlan(r, trajs, starts, self.period)
-        if overridden:
-            plan.path_override = np.vstack(
-                [np.asarray(tr.native.waypoints) for tr in trajs if not isinstance(tr, StandStill)]
-            )
-        return plan
+            # Dwells are whole servo periods, as every time on the grid.
+            t = start + tr.duration + round(m.dwell / self.period) * self.period
+        # A detoured move runs through its new corners (in every cycle), with
+        # the task's start time and dwell.
+        moves = [
+            dataclasses.replace(detoured[i % len(r.moves)], start_time=m.start_time, dwell=m.dwell)
+            if i % len(r.moves) in detoured
+            else m
+            for i, m in enumerate(task)
+        ]
+        return TimedPlan(r, trajs, starts, self.period, moves=moves)
 
-    def _plan_move(self, r: Robot, poses: list[NDArray[np.float64]]) -> Trajectory:
+    def _plan_move(
+        self,
+        r: Robot,
+        poses: list[NDArray[np.float64]],
+        flags: tuple[int, int, int] | None,
+        q_start: NDArray[np.float64] | None,
+    ) -> Trajectory:
+        """One move through ``poses``: from the IK branch ``flags`` (the
+        task's first move) or from the joint vector ``q_start`` (a later
+        move: the previous move's last)."""
         return plan_path(
             r.model,
             poses,
@@ -455,7 +550,8 @@ class Workcell:
             limits=r.limits,
             method=r.method,
             payload=r.payload(),
-            flags=r.flags,
+            flags=flags,
+            q_start=q_start,
         )
 
     def obstacle_contact(self, r: Robot, traj: Trajectory) -> dict[str, Any] | None:
@@ -516,7 +612,13 @@ class Workcell:
         )
 
     def plan_around_obstacles(
-        self, r: Robot, move: int, contact: dict[str, Any], attempts: int = 12
+        self,
+        r: Robot,
+        move: int,
+        contact: dict[str, Any],
+        attempts: int = 12,
+        flags: tuple[int, int, int] | None = None,
+        q_start: NDArray[np.float64] | None = None,
     ) -> Trajectory:
         """Via points around fixed obstacles (Section 4.2's construction,
         generalised from a sphere to any obstacle): at the set point of least
@@ -527,13 +629,14 @@ class Workcell:
         that contact moves on by half as much again (or a new one is added
         for a contact elsewhere on the path), up to ``attempts`` plans.
         Orientations at via points follow the move's by the fraction of
-        length travelled. Raises :class:`ObstacleError` (the last contact)
-        when no plan keeps clear."""
+        length travelled. Each plan starts from the IK branch ``flags`` or
+        the joint vector ``q_start``, as :meth:`plan` plans the move. Raises
+        :class:`ObstacleError` (the last contact) when no plan keeps clear."""
         m = r.moves[move]
         inv = r.base_rotation.T
         corners = [np.asarray(p, dtype=float) for p in m.poses()]
         vias: list[dict[str, Any]] = []
-        traj = self._plan_move(r, corners)
+        traj = self._plan_move(r, corners, flags, q_start)
         c = contact
         for _ in range(attempts):
             p_hand = np.asarray(traj.p)[c["k"]]
@@ -560,7 +663,7 @@ class Workcell:
             pts.append(corners[-1][:3])
             poses = detour_poses(corners[0], corners[-1], np.array(pts))
             try:
-                traj = self._plan_move(r, poses)
+                traj = self._plan_move(r, poses, flags, q_start)
             except armduet.Error as err:
                 raise ScenarioError(
                     f"robot {r.name!r} move {move + 1}: no plan through via points around obstacle "

@@ -56,7 +56,7 @@ fn main() {
     let puma = Puma560::new();
     let traj = plan_line(&puma, &line, &PlanOptions::thesis(0.01, Method::Optimal)).unwrap();
     let mut qs = traj.q.clone();
-    qs.extend(std::iter::repeat(*traj.q.last().unwrap()).take(20));
+    qs.extend(std::iter::repeat_n(*traj.q.last().unwrap(), 20));
     let reference = reference_from_positions(&qs, 0.01);
     let payload = sphere_payload(2.5, Vector3::new(0.0, 0.0, 0.05), 0.03);
     let mut ctrl = AdaptiveController::new(puma.clone(), AdaptiveOptions::for_period(0.01)).unwrap();
@@ -71,6 +71,13 @@ fn main() {
         black_box(adaptive.step(black_box(&reference[k]), black_box(&rec.q[k]), black_box(&rec.qd[k])).unwrap());
     });
     show("adaptive: full step (all stages)", full);
+    let held = AdaptiveOptions { schedule_input: false, ..AdaptiveOptions::for_period(0.01) };
+    let mut thesis_input = AdaptiveController::new(puma.clone(), held).unwrap();
+    let unscheduled = time(n, passes, |k| {
+        black_box(thesis_input.step(black_box(&reference[k]), black_box(&rec.q[k]), black_box(&rec.qd[k])).unwrap());
+    });
+    show("  same, input not scheduled (G in torques)", unscheduled);
+    println!("  the scheduled input M = J D^-1 costs {:.2}x the unscheduled step (one run)", full.0 / unscheduled.0);
     show(
         "  feedforward u_n (Newton-Euler)",
         time(n, passes, |k| {

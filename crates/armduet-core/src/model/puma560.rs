@@ -435,11 +435,6 @@ impl Arm for Puma560 {
 
     fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
         let bias = self.model.inverse_dynamics(q, qd, &Joints::zeros(), payload);
-        let d = self.mass_matrix(q, payload);
-        let chol = d.cholesky().ok_or_else(|| Error::Singular {
-            what: "the mass matrix D(q)",
-            detail: format!("D is not positive definite at q = {:?} rad", q.as_slice()),
-        })?;
-        Ok(chol.solve(&(tau - bias)))
+        super::dynamics::solve_forward(q, &self.mass_matrix(q, payload), &bias, tau)
     }
 }

@@ -19,12 +19,14 @@ use crate::limits::Joints;
 use crate::robot::{Arm, Configuration};
 use crate::verify::{self, Checks};
 
+pub(crate) mod band_lp;
 pub mod differences;
 pub mod line;
 pub(crate) mod lp;
 pub mod optimal;
 pub mod relax;
 pub mod search;
+pub(crate) mod table;
 pub mod thesis;
 pub mod trajectory;
 
@@ -36,6 +38,7 @@ pub use trajectory::{Phase, Summary, ThesisReport, Trajectory};
 
 use line::BranchIk;
 use search::{at_rest, push, History, Oracle};
+use table::BranchTable;
 
 /// The shortest servo period accepted (s).
 pub const MIN_PERIOD: f64 = 1e-4;
@@ -174,11 +177,42 @@ pub(crate) struct Scan {
     pub(crate) q_end: Joints,
     /// Total variation of each joint along the line (rad).
     pub(crate) variation: Joints,
+    /// q and dq/dlambda at every sample (full scans only).
+    pub(crate) table: Option<BranchTable>,
 }
 
-/// Follows the line on `config` from `q_start` at 1/2048 steps of lambda:
-/// the line must stay in the workspace, in the joint ranges, away from
-/// singularities, and continuous (no branch change).
+/// Whether the smallest singular value of J is at least `threshold`,
+/// deciding cheaply where possible: with the LU factors at hand,
+/// sigma_min >= |det J| / ||J||_F^5 (every other singular value is at most
+/// ||J||_2 <= ||J||_F), and sigma_min = 1 / ||J^-1||_2 >= 1 / ||J^-1||_F.
+/// Only when both bounds fall short is the SVD computed. Returns the
+/// smallest singular value when it was computed and is below the threshold.
+fn singular_below(
+    j: &nalgebra::Matrix6<f64>,
+    lu: &nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>,
+    threshold: f64,
+) -> Option<f64> {
+    let det = lu.determinant().abs();
+    let frob = j.norm();
+    if det >= threshold * frob.powi(5) {
+        return None;
+    }
+    if let Some(inv) = lu.try_inverse() {
+        let inv_frob = inv.norm();
+        if inv_frob.is_finite() && inv_frob * threshold <= 1.0 {
+            return None;
+        }
+    }
+    let sigma = j.singular_values().min();
+    (sigma < threshold).then_some(sigma)
+}
+
+/// Follows the line on `config` from `q_start` at 1/`samples` steps of
+/// lambda: the line must stay in the workspace, in the joint ranges, away
+/// from singularities (checked at every fourth sample when
+/// `singular_values`), and continuous (no branch change). With `record` the
+/// samples are kept as the branch's [`BranchTable`].
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn scan<A: Arm + ?Sized>(
     arm: &A,
     line: &StraightLine,
@@ -187,16 +221,34 @@ pub(crate) fn scan<A: Arm + ?Sized>(
     segment: Option<usize>,
     samples: usize,
     singular_values: bool,
+    record: bool,
 ) -> Result<Scan> {
     let ik = BranchIk { arm, line, config };
     let ranges = arm.joint_ranges();
     let mut q = q_start;
     let mut variation = Joints::zeros();
-    let mut dq_prev =
-        ik.dq_dlambda(0.0, &q).map_err(|e| Error::Path { lambda: 0.0, segment, detail: e.to_string() })?;
+    let singular = |lambda: f64, q: &Joints| Error::Singular {
+        what: "the Jacobian",
+        detail: format!("at lambda = {lambda:.9}, q = {:?} rad", q.as_slice()),
+    };
+    let path_error = |lambda: f64, e: Error| Error::Path { lambda, segment, detail: e.to_string() };
+    // dq/dlambda = J^-1 tangent, with the LU factors kept for the singularity test.
+    let slope = |lambda: f64, q: &Joints| {
+        let j = arm.jacobian(q);
+        let lu = j.lu();
+        let dq = lu.solve(&line.tangent(lambda)).filter(|v| v.iter().all(|x| x.is_finite()));
+        (j, lu, dq)
+    };
+    let (_, _, dq0) = slope(0.0, &q);
+    let mut dq_prev = dq0.ok_or_else(|| path_error(0.0, singular(0.0, &q)))?;
+    let mut table = record.then(|| BranchTable::with_capacity(samples));
+    if let Some(t) = table.as_mut() {
+        t.push(q, dq_prev);
+    }
+    let h = 1.0 / samples as f64;
     for j in 1..=samples {
         let lambda = j as f64 / samples as f64;
-        let next = ik.q_at(lambda, &q).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
+        let next = ik.q_at(lambda, &q).map_err(|e| path_error(lambda, e))?;
         if let Err(e) = ranges.check(&next) {
             return Err(Error::Path {
                 lambda,
@@ -204,17 +256,14 @@ pub(crate) fn scan<A: Arm + ?Sized>(
                 detail: format!("the {config} branch leaves its joint range: {e}"),
             });
         }
-        let sigma = if singular_values && (j % 4 == 0 || j == samples) {
-            arm.jacobian(&next).singular_values().min()
-        } else {
-            f64::INFINITY
-        };
-        if sigma < SINGULAR_SIGMA {
-            return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
+        let (jac, lu, dq) = slope(lambda, &next);
+        if singular_values && (j % 4 == 0 || j == samples) {
+            if let Some(sigma) = singular_below(&jac, &lu, SINGULAR_SIGMA) {
+                return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
+            }
         }
-        let dq = ik.dq_dlambda(lambda, &next).map_err(|e| Error::Path { lambda, segment, detail: e.to_string() })?;
+        let dq = dq.ok_or_else(|| path_error(lambda, singular(lambda, &next)))?;
         let step = next - q;
-        let h = 1.0 / samples as f64;
         for i in 0..6 {
             // A smooth branch moves by about the mean slope times the step; a
             // jump several times larger (plus a floor) is a branch change.
@@ -236,8 +285,14 @@ pub(crate) fn scan<A: Arm + ?Sized>(
         variation += step.abs();
         q = next;
         dq_prev = dq;
+        if let Some(t) = table.as_mut() {
+            t.push(q, dq);
+        }
     }
-    Ok(Scan { q_end: q, variation })
+    if let Some(t) = table.as_mut() {
+        t.finish();
+    }
+    Ok(Scan { q_end: q, variation, table })
 }
 
 /// A lower estimate of the duration (s) of a line on a branch: the slowest
@@ -258,12 +313,13 @@ fn scan_path<A: Arm + ?Sized>(
     q0: Joints,
     samples: usize,
     singular_values: bool,
+    record: bool,
 ) -> Result<Vec<Scan>> {
     let mut out = Vec::with_capacity(lines.len());
     let mut q = q0;
     for (s, line) in lines.iter().enumerate() {
         let segment = (lines.len() > 1).then_some(s);
-        let sc = scan(arm, line, config, q, segment, samples, singular_values)?;
+        let sc = scan(arm, line, config, q, segment, samples, singular_values, record)?;
         q = sc.q_end;
         out.push(sc);
     }
@@ -313,7 +369,7 @@ fn choose_start<A: Arm + ?Sized>(
     let mut ranked: Vec<(f64, f64, Joints, Configuration)> = Vec::new();
     let mut failures: Vec<(Configuration, Error)> = Vec::new();
     for (q, config) in candidates {
-        match scan_path(arm, lines, config, q, RANK_SAMPLES, false) {
+        match scan_path(arm, lines, config, q, RANK_SAMPLES, false, false) {
             Ok(scans) => {
                 let estimate: f64 = scans.iter().map(|sc| duration_estimate(sc, &options.limits)).sum();
                 ranked.push((estimate, q.norm(), q, config));
@@ -324,7 +380,7 @@ fn choose_start<A: Arm + ?Sized>(
     // Prefer the fastest; among equals (q6 differing by a turn), the smaller |q|.
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     for (_, _, q, config) in ranked {
-        match scan_path(arm, lines, config, q, SCAN_SAMPLES, true) {
+        match scan_path(arm, lines, config, q, SCAN_SAMPLES, true, options.method == Method::Optimal) {
             Ok(scans) => return Ok((q, config, scans)),
             Err(e) => failures.push((config, e)),
         }
@@ -352,6 +408,81 @@ fn choose_start<A: Arm + ?Sized>(
             if others.is_empty() { String::new() } else { format!(" (other branches: {})", others.join("; ")) }
         ),
     })
+}
+
+/// The most working memory one plan may use (bytes): 8 GiB, a third of a
+/// 24 GiB machine. With [`BYTES_PER_PERIOD`] it caps the periods of a segment
+/// beside [`PlanOptions::max_periods`].
+pub const MAX_WORKING_BYTES: usize = 8 << 30;
+
+/// An upper estimate of the planners' working memory per period (bytes),
+/// measured by `benches/plan.rs` (about 2-3 kB for "optimal", torque bounds off).
+pub const BYTES_PER_PERIOD: usize = 4096;
+
+/// The most periods a segment may take: `max_periods`, and no more than
+/// [`MAX_WORKING_BYTES`] of working memory.
+fn period_cap(options: &PlanOptions) -> usize {
+    options.max_periods.clamp(1, MAX_WORKING_BYTES / BYTES_PER_PERIOD)
+}
+
+/// A lower bound on a segment's number of periods, and what sets it.
+#[derive(Debug, Clone)]
+struct LeastPeriods {
+    periods: f64,
+    reason: String,
+}
+
+/// A lower bound on the periods of one segment from rest to rest. For a
+/// joint that moves by D (net, along the branch), K periods with
+/// |first difference| <= VB T cover at most K VB T; with |second difference|
+/// <= AB T^2 the velocity grows and shrinks by AB T^2 a step, so at most
+/// AB T^2 (K + 1)^2 / 4; with |third difference| <= JB T^3 the continuous
+/// bound J tau^3 / 32 (four jerk phases of tau / 4) taken with a factor 2 to
+/// spare for the discrete sequence. The hand's path length and turning angle
+/// give the same for the hand speed limits. Used to refuse impossible work
+/// before it starts; a refusal never depends on the planner itself.
+fn periods_lower_bound<A: Arm + ?Sized>(
+    arm: &A,
+    line: &StraightLine,
+    q_start: &Joints,
+    scan: &Scan,
+    options: &PlanOptions,
+) -> LeastPeriods {
+    let t = options.period;
+    let b = &options.limits.smoothness;
+    let mut best = LeastPeriods { periods: 0.0, reason: "no motion".into() };
+    let mut consider = |periods: f64, reason: &dyn Fn() -> String| {
+        // NaN or infinity counts as unbounded.
+        let periods = if periods.is_nan() { f64::INFINITY } else { periods };
+        if periods > best.periods {
+            best = LeastPeriods { periods, reason: reason() };
+        }
+    };
+    for i in 0..6 {
+        let d = (scan.q_end[i] - q_start[i]).abs();
+        if d == 0.0 {
+            continue;
+        }
+        consider(d / (b.velocity[i] * t), &|| {
+            format!("joint {} moves {d:.4} rad within VB = {:.4e} rad/s", i + 1, b.velocity[i])
+        });
+        consider(2.0 * (d / (b.acceleration[i] * t * t)).sqrt() - 1.0, &|| {
+            format!("joint {} moves {d:.4} rad within AB = {:.4e} rad/s^2", i + 1, b.acceleration[i])
+        });
+        consider((16.0 * d / (b.jerk[i] * t * t * t)).cbrt() - 2.0, &|| {
+            format!("joint {} moves {d:.4} rad within JB = {:.4e} rad/s^3", i + 1, b.jerk[i])
+        });
+    }
+    if let Some(v) = options.limits.hand_speed {
+        let len = line.length();
+        consider(len / (v * t), &|| format!("the hand travels {len:.4} m within {v:.4e} m/s"));
+    }
+    if let Some(w) = options.limits.hand_angular_speed {
+        let a = arm.fk(q_start).rotation;
+        let angle = crate::pose::rotation_angle_between(&a, &line.rotation_at(1.0));
+        consider(angle / (w * t), &|| format!("the hand turns {angle:.4} rad within {w:.4e} rad/s"));
+    }
+    best
 }
 
 /// The verifier's checks for a plan of `lines` made with `options`; set
@@ -401,23 +532,72 @@ pub fn path_through(poses: &[(Vector3<f64>, Vector3<f64>)], orientation: Orienta
 /// # Errors
 /// As [`plan_line`], naming the segment.
 pub fn plan_path<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
-    match plan_path_once(arm, lines, options) {
+    plan_path_joined(arm, lines, options, &[])
+}
+
+/// As [`plan_path`], with the thesis method, and each line also cut at the
+/// traveled lengths `cuts` (m from the start of the path), where the pieces
+/// join without a stop: the hand-over of Section 6.4 (Procedure TS, Table
+/// 6.7). Each piece is planned by FW, BW, BR and MFW towards rest at its end;
+/// MFW's final search point, just short of the cut (a DEC-ACC break point),
+/// is not relaxed but starts the next piece, whose FW takes its first
+/// estimate from that state (eqs. 3.68-3.74). Only the last piece of a line
+/// is relaxed to rest. The trajectory keeps the path's lines as its segments
+/// (the cuts are on them, so every set point stays on its line).
+///
+/// # Errors
+/// As [`plan_path`]; [`Error::InvalidParameter`] for cuts that are not
+/// finite, increasing, strictly inside the path and off its corners, or with
+/// the optimal method (which plans rest to rest).
+pub fn plan_path_joined<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+    cuts: &[f64],
+) -> Result<Trajectory> {
+    match plan_path_once(arm, lines, options, cuts) {
         Err(Error::Infeasible { detail, .. }) => {
-            Err(Error::Infeasible { speed_scale: largest_speed_scale(arm, lines, options), detail })
+            Err(Error::Infeasible { speed_scale: largest_speed_scale(arm, lines, options, cuts), detail })
         }
         other => other,
     }
+}
+
+/// The part of `line` between path ratios `a` and `b` (the same line, so
+/// that set points on the part are on the line).
+fn sub_line(line: &StraightLine, a: f64, b: f64) -> StraightLine {
+    if a == 0.0 && b == 1.0 {
+        return *line;
+    }
+    let d = line.p1 - line.p0;
+    StraightLine::new(line.p0 + d * a, line.euler_at(a), line.p0 + d * b, line.euler_at(b), line.orientation)
+        .expect("finite")
+}
+
+/// The path ratios [0, ..., 1] of line `s` (starting `offset` m along the
+/// path) at which the cuts fall inside it.
+fn piece_bounds(line: &StraightLine, offset: f64, cuts: &[f64]) -> Vec<f64> {
+    let len = line.length();
+    let mut bounds = vec![0.0];
+    bounds.extend(cuts.iter().filter(|&&c| c > offset && c < offset + len).map(|&c| (c - offset) / len));
+    bounds.push(1.0);
+    bounds
 }
 
 /// For a request with no plan: the largest s in (0, 1) for which the same
 /// request with bounds VB s, AB s^2, JB s^3 (the same motion played s times
 /// as fast) has one, to 1 %, or None if even s = 1/64 has none. Torque
 /// bounds then have the dynamic torques' headroom to work with.
-fn largest_speed_scale<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Option<f64> {
+fn largest_speed_scale<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+    cuts: &[f64],
+) -> Option<f64> {
     let feasible = |s: f64| {
         let mut o = options.clone();
         o.limits.smoothness = options.limits.smoothness.time_scaled(s);
-        plan_path_once(arm, lines, &o).is_ok()
+        plan_path_once(arm, lines, &o, cuts).is_ok()
     };
     let mut lo = 1.0 / 64.0;
     if !feasible(lo) {
@@ -435,11 +615,57 @@ fn largest_speed_scale<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options
     Some(lo)
 }
 
-fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &PlanOptions) -> Result<Trajectory> {
+/// Checks the cuts of [`plan_path_joined`].
+fn validate_cuts(lines: &[StraightLine], offsets: &[f64], options: &PlanOptions, cuts: &[f64]) -> Result<()> {
+    if cuts.is_empty() {
+        return Ok(());
+    }
+    if options.method != Method::Thesis {
+        return Err(Error::InvalidParameter {
+            name: "cuts".into(),
+            detail: "pieces joined without a stop need the thesis method (FW/MFW hand-over); the optimal method plans rest to rest".into(),
+        });
+    }
+    let total: f64 = lines.iter().map(StraightLine::length).sum();
+    // 0.1 mm: a cut closer than that to a corner or another cut would leave
+    // a piece no servo step fits (the thesis line moves ~1 mm per period at speed).
+    const MIN_PIECE: f64 = 1e-4;
+    let mut previous = 0.0;
+    for (i, &c) in cuts.iter().enumerate() {
+        let near_corner = offsets.iter().chain(std::iter::once(&total)).any(|&o| (c - o).abs() < MIN_PIECE);
+        if !c.is_finite() || c < previous + MIN_PIECE || c > total - MIN_PIECE || near_corner {
+            return Err(Error::InvalidParameter {
+                name: format!("cuts[{i}]"),
+                detail: format!(
+                    "{c} m must be finite, increasing by at least {MIN_PIECE} m, and at least {MIN_PIECE} m from the path's corners and ends (0 to {total} m)"
+                ),
+            });
+        }
+        previous = c;
+    }
+    Ok(())
+}
+
+fn plan_path_once<A: Arm + ?Sized>(
+    arm: &A,
+    lines: &[StraightLine],
+    options: &PlanOptions,
+    cuts: &[f64],
+) -> Result<Trajectory> {
     options.validate()?;
     if lines.is_empty() {
         return Err(Error::InvalidParameter { name: "path".into(), detail: "has no segment".into() });
     }
+    // Where each line starts along the path (m).
+    let offsets: Vec<f64> = lines
+        .iter()
+        .scan(0.0, |acc, l| {
+            let start = *acc;
+            *acc += l.length();
+            Some(start)
+        })
+        .collect();
+    validate_cuts(lines, &offsets, options, cuts)?;
     if options.method == Method::Thesis && options.relaxation == Relaxation::Printed && lines.len() > 1 {
         return Err(Error::InvalidParameter {
             name: "relaxation".into(),
@@ -452,6 +678,29 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
         arm.ik_branches(&line.pose_at(1.0), None)?;
     }
     let (q0, config, scans) = choose_start(arm, lines, options)?;
+    // Bounded work before work starts: every segment's least number of
+    // periods, from its joints' net motion and the bounds, against the caps.
+    let cap = period_cap(options);
+    let mut q_from = q0;
+    for (s, (line, sc)) in lines.iter().zip(&scans).enumerate() {
+        let least = periods_lower_bound(arm, line, &q_from, sc, options);
+        if least.periods > cap as f64 {
+            return Err(Error::Infeasible {
+                detail: format!(
+                    "segment {}: needs at least {:.4e} periods of {} s ({}), more than the {cap} allowed (max_periods = {}, and at most {} MiB of working memory at ~{} bytes per period)",
+                    s + 1,
+                    least.periods,
+                    options.period,
+                    least.reason,
+                    options.max_periods,
+                    MAX_WORKING_BYTES >> 20,
+                    BYTES_PER_PERIOD
+                ),
+                speed_scale: None,
+            });
+        }
+        q_from = sc.q_end;
+    }
     let mut traj = trajectory::Builder::new(options.period, config, lines.to_vec());
     let mut q_start = q0;
     let mut thesis_reports = Vec::new();
@@ -460,7 +709,6 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
     for (s, line) in lines.iter().enumerate() {
         let sc = &scans[s];
         let oracle = Oracle::new(arm, line, config, options.period, &options.limits);
-        let base = if s > 0 { traj.len() + differences::REST_TAIL - 1 } else { 0 };
         if s > 0 {
             for _ in 0..differences::REST_TAIL {
                 traj.push(q_start, s, 0.0, Phase::Dwell);
@@ -471,99 +719,135 @@ fn plan_path_once<A: Arm + ?Sized>(arm: &A, lines: &[StraightLine], options: &Pl
         // The planners see the arm at rest at q_start.
         match options.method {
             Method::Thesis => {
-                let reversed = line.reversed();
-                let back = Oracle::new(arm, &reversed, config, options.period, &options.limits);
-                let tp = thesis::plan(&oracle, &back, &options.tuning, q_start, sc.q_end);
+                // The pieces of this line between the cuts (one piece without cuts),
+                // and the joint vector at each piece's end, continuous on the branch.
+                let bounds = piece_bounds(line, offsets[s], cuts);
+                let pieces: Vec<StraightLine> = bounds.windows(2).map(|w| sub_line(line, w[0], w[1])).collect();
+                let mut q_ends = Vec::with_capacity(pieces.len());
+                let mut q_cut = q_start;
+                for (p, piece) in pieces.iter().enumerate() {
+                    if p + 1 == pieces.len() {
+                        q_ends.push(sc.q_end);
+                    } else {
+                        q_cut = scan(arm, piece, config, q_cut, Some(s), SCAN_SAMPLES, false, false)?.q_end;
+                        q_ends.push(q_cut);
+                    }
+                }
                 let mut history: History = at_rest(q_start);
-                for (p, accel) in &tp.points {
-                    traj.push(p.q, s, p.lambda, if *accel { Phase::Acceleration } else { Phase::Deceleration });
-                    history = push(&history, p.q);
-                }
-                let last_lambda = tp.points.last().map_or(0.0, |p| p.0.lambda);
-                let k_last = base + tp.points.len();
-                if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
-                    return Err(Error::Infeasible {
-                        detail: format!(
-                            "segment {}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",
-                            s + 1,
-                            thesis::blocking(&oracle, last_lambda, &history),
-                            tp.passes.join("; ")
+                // The path ratio reached on the whole line.
+                let mut lambda = 0.0;
+                for (p, piece) in pieces.iter().enumerate() {
+                    let (a, b) = (bounds[p], bounds[p + 1]);
+                    let last_piece = p + 1 == pieces.len();
+                    let what = if pieces.len() > 1 {
+                        format!("segment {}, piece {} of {}", s + 1, p + 1, pieces.len())
+                    } else {
+                        format!("segment {}", s + 1)
+                    };
+                    let oracle = Oracle::new(arm, piece, config, options.period, &options.limits);
+                    let reversed = piece.reversed();
+                    let back = Oracle::new(arm, &reversed, config, options.period, &options.limits);
+                    // The piece starts at the set point the previous one ended on (at
+                    // rest for the first): its ratio on this piece is <= 0.
+                    let piece_base = traj.len() - 1;
+                    let start_lambda = (lambda - a) / (b - a);
+                    let tp =
+                        thesis::plan_from(&oracle, &back, &options.tuning, start_lambda, history, p == 0, q_ends[p]);
+                    for (pt, accel) in &tp.points {
+                        let phase = if *accel { Phase::Acceleration } else { Phase::Deceleration };
+                        traj.push(pt.q, s, a + pt.lambda * (b - a), phase);
+                        history = push(&history, pt.q);
+                    }
+                    let last_lambda = tp.points.last().map_or(start_lambda, |p| p.0.lambda);
+                    lambda = a + last_lambda * (b - a);
+                    let k_last = piece_base + tp.points.len();
+                    if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
+                        return Err(Error::Infeasible {
+                            detail: format!(
+                                "{what}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",
+                                thesis::blocking(&oracle, last_lambda, &history),
+                                tp.passes.join("; ")
+                            ),
+                            speed_scale: None,
+                        });
+                    }
+                    // Relaxation joins the vicinity of the end (Section 3.4.3), not a
+                    // pass that stopped far from it; nor does a hand-over.
+                    let gap = (arm.fk(&history[0]).position - piece.p1).norm();
+                    if gap > 0.05 * piece.length().max(1e-3) {
+                        return Err(Error::Infeasible {
+                            detail: format!(
+                                "{what}: the deceleration pass stopped at lambda = {last_lambda:.6} (k = {k_last}), {gap:.4} m from the end: {}",
+                                thesis::blocking(&oracle, last_lambda, &history)
+                            ),
+                            speed_scale: None,
+                        });
+                    }
+                    if !last_piece {
+                        // The hand-over: no relaxation; the next piece starts here.
+                        thesis_reports.push(trajectory::thesis_report(
+                            arm,
+                            piece,
+                            &tp,
+                            &history,
+                            &[],
+                            options,
+                            piece_base,
+                        ));
+                        continue;
+                    }
+                    let feasible = |q: &Joints, h: &History| {
+                        oracle.differences_feasible(
+                            q,
+                            &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period),
+                        )
+                    };
+                    let relaxation_points = match options.relaxation {
+                        Relaxation::Printed => {
+                            Some(relax::printed(&history, options.period, &options.limits.smoothness))
+                        }
+                        Relaxation::Stop => relax::stop(
+                            &history,
+                            &sc.q_end,
+                            options.period,
+                            &options.limits.smoothness,
+                            &feasible,
+                            options.max_periods,
                         ),
-                        speed_scale: None,
-                    });
-                }
-                // Relaxation joins the vicinity of the end (Section 3.4.3), not a
-                // pass that stopped far from it.
-                let gap = (arm.fk(&history[0]).position - line.p1).norm();
-                if gap > 0.05 * line.length().max(1e-3) {
-                    return Err(Error::Infeasible {
-                        detail: format!(
-                            "segment {}: the deceleration pass stopped at lambda = {last_lambda:.6} (k = {k_last}), {gap:.4} m from the end: {}",
-                            s + 1,
-                            thesis::blocking(&oracle, last_lambda, &history)
+                        Relaxation::Spline => relax::spline(
+                            &history,
+                            &sc.q_end,
+                            options.period,
+                            &options.limits.smoothness,
+                            &feasible,
+                            options.max_periods,
                         ),
-                        speed_scale: None,
-                    });
+                    };
+                    let Some(relaxation_points) = relaxation_points else {
+                        return Err(Error::Infeasible {
+                            detail: format!("{what}: no {:?} relaxation from the final search point (lambda = {last_lambda:.6}) within {} periods", options.relaxation, options.max_periods),
+                            speed_scale: None,
+                        });
+                    };
+                    let report =
+                        trajectory::thesis_report(arm, piece, &tp, &history, &relaxation_points, options, piece_base);
+                    for q in &relaxation_points {
+                        let (_, lambda) = line.distance(&arm.fk(q).position);
+                        traj.push(*q, s, lambda, Phase::Relaxation);
+                    }
+                    thesis_reports.push(report);
                 }
-                let feasible = |q: &Joints, h: &History| {
-                    oracle.differences_feasible(
-                        q,
-                        &differences::Differences::from_history(q, &h[0], &h[1], &h[2], options.period),
-                    )
-                };
-                let relaxation_points = match options.relaxation {
-                    Relaxation::Printed => Some(relax::printed(&history, options.period, &options.limits.smoothness)),
-                    Relaxation::Stop => relax::stop(
-                        &history,
-                        &sc.q_end,
-                        options.period,
-                        &options.limits.smoothness,
-                        &feasible,
-                        options.max_periods,
-                    ),
-                    Relaxation::Spline => relax::spline(
-                        &history,
-                        &sc.q_end,
-                        options.period,
-                        &options.limits.smoothness,
-                        &feasible,
-                        options.max_periods,
-                    ),
-                };
-                let Some(relaxation_points) = relaxation_points else {
-                    return Err(Error::Infeasible {
-                        detail: format!("segment {}: no {:?} relaxation from the final search point (lambda = {last_lambda:.6}) within {} periods", s + 1, options.relaxation, options.max_periods),
-                        speed_scale: None,
-                    });
-                };
-                let report = trajectory::thesis_report(arm, line, &tp, &history, &relaxation_points, options, base);
-                for q in &relaxation_points {
-                    let (_, lambda) = line.distance(&arm.fk(q).position);
-                    traj.push(*q, s, lambda, Phase::Relaxation);
-                }
-                thesis_reports.push(report);
             }
             Method::Optimal => {
-                let lower = (duration_estimate(&sc, &options.limits) / options.period).ceil() as usize;
-                // A quintic rest-to-rest shape seeds the first trial: smooth at both
-                // ends, so that the first linearisation starts near feasibility.
-                let shape = |k_total: usize| -> Vec<f64> {
-                    (0..=k_total)
-                        .map(|k| {
-                            let x = k as f64 / k_total as f64;
-                            x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
-                        })
-                        .collect()
-                };
-                let Some((lambdas, qs, stats)) =
-                    optimal::plan(&oracle, &q_start, lower.max(1), options.max_periods, &shape)
-                else {
+                let table = sc.table.as_ref().expect("the optimal method's full scans keep their samples");
+                let estimate = duration_estimate(sc, &options.limits) / options.period;
+                let estimate = if estimate.is_finite() { estimate.clamp(1.0, cap as f64) } else { cap as f64 };
+                let mut planner = optimal::Planner::new(&oracle, table, q_start);
+                let planned = planner.plan(estimate, cap);
+                let stats = planner.into_stats();
+                let Some((lambdas, qs)) = planned else {
                     return Err(Error::Infeasible {
-                        detail: format!(
-                            "segment {}: no on-line trajectory within {} periods",
-                            s + 1,
-                            options.max_periods
-                        ),
+                        detail: format!("segment {}: no on-line trajectory within {cap} periods", s + 1),
                         speed_scale: None,
                     });
                 };

@@ -6,7 +6,8 @@
 //!
 //! It plugs into [`super::resolve`] as any [`Occupancy`]: every alternative
 //! the resolver builds (delays, Procedure TS, C2, Procedure PM, via points
-//! around the settled robot) is judged by [`Occupancy::assess_joints`], the
+//! around the settled robot) is judged by [`Occupancy::assess`] on the
+//! motion's joint samples ([`Motion::joints`]), the
 //! conservative whole-arm swept check between servo instants
 //! ([`crate::collide::detect_swept_arms`] and
 //! [`crate::collide::detect_swept_obstacles`]) with the required clearance;
@@ -22,7 +23,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use super::occupancy::{Assessment, JointMotion, Motion, Occupancy, Window};
+use super::occupancy::{Assessment, Motion, Occupancy, Window};
 use crate::collide::arm::FRAME_COUNT;
 use crate::collide::{
     arm_collision_map, detect_swept_arms, detect_swept_obstacles, ArmGeometry, ArmPath, ArmSamples, ArmSweptDetection,
@@ -258,14 +259,19 @@ impl Occupancy for WholeArmOccupancy {
             .collect())
     }
 
-    fn assess(&self, _motion: &Motion<'_>) -> Result<Assessment> {
-        Err(Error::InvalidParameter {
-            name: "motion".into(),
-            detail: "the whole-arm occupancy needs the yielding robot's joint vectors (assess_joints)".into(),
-        })
-    }
-
-    fn assess_joints(&self, motion: &Motion<'_>, joints: &JointMotion<'_>) -> Result<Assessment> {
+    fn assess(&self, motion: &Motion<'_>) -> Result<Assessment> {
+        let Some(joints) = motion.joints else {
+            return Err(Error::InvalidParameter {
+                name: "motion.joints".into(),
+                detail: "is None; the whole-arm occupancy needs the yielding robot's joint vectors".into(),
+            });
+        };
+        // A motion judged on a bounded span (a move in the middle of a
+        // task, Motion::span) is judged here over all time, the robot
+        // resting at its first sample before and at its last after: a
+        // superset of the span's instants, so no contact in the span is
+        // missed (conservative; only the cell scheduler bounds spans, and it
+        // judges sphere centres).
         let samples = JointSamples { q: joints.q, qd: joints.qd, qdd: joints.qdd, jerk: joints.jerk };
         let (pair, fixed) = self.detect(&samples, motion.start, motion.period)?;
         let mut min_distance = pair.min_distance;
