@@ -253,6 +253,11 @@ def test_scenario_model_keys(tmp_path: Path) -> None:
     (tmp_path / "arm.urdf").write_text(armduet.arm("ur5e").to_urdf())
     base["robot"][0]["model"] = {"urdf": "arm.urdf"}
     base["robot"][0]["limits"] = "table_6_2"
+    # The exported URDF has no collision geometry, so the whole-arm model
+    # (the default for a cell that is not the thesis's) has no capsules for it.
+    with pytest.raises(scenario.ScenarioError, match="carries no collision capsules"):
+        scenario.scenario_from_mapping(base, str(tmp_path / "cell.toml"))
+    base["scenario"]["collision"] = "wrist_sphere"
     cell = scenario.scenario_from_mapping(base, str(tmp_path / "cell.toml"))
     assert cell.robots[0].model.family == "ur"
     base["robot"][0]["model"] = "ur7"

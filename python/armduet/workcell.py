@@ -12,6 +12,7 @@ The scenario file format is :mod:`armduet.scenario`'s.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from dataclasses import dataclass, field
 from typing import Any
@@ -21,8 +22,9 @@ from numpy.typing import ArrayLike, NDArray
 
 import armduet
 from armduet import _core, collision
-from armduet.errors import ScenarioError
-from armduet.planning import Limits, plan_path
+from armduet.errors import ObstacleError, ScenarioError
+from armduet.geometry import Obstacle, Tool, arm_geometry
+from armduet.planning import Limits, Trajectory, plan_path
 
 
 def _rotation(euler: ArrayLike) -> NDArray[np.float64]:
@@ -71,6 +73,24 @@ class Robot:
     deadline: float | None = None
     cycles: int = 1
     may_reduce_speed: bool = True
+    #: The cell's collision model: "whole_arm" (capsules, tool) or "wrist_sphere" (Section 2.4).
+    collision: str = "wrist_sphere"
+    #: Capsules given in the scenario (part dicts {frame, a, b, radius}, link frames, m); None: the model's.
+    capsules: list[dict[str, Any]] | None = None
+    #: The tool or workpiece at the hand (whole-arm model).
+    tool: Tool | None = None
+    _geometry: Any = field(default=None, init=False, repr=False, compare=False)
+
+    def collision_geometry(self) -> _core.ArmGeometry:
+        """The geometry collisions are checked with: the wrist sphere of
+        ``sphere_radius`` (the thesis's model), or the whole arm (capsules
+        per link and the tool)."""
+        if self._geometry is None:
+            if self.collision == "wrist_sphere":
+                self._geometry = _core.ArmGeometry.wrist_sphere(self.sphere_radius)
+            else:
+                self._geometry = arm_geometry(self.model, self.capsules, self.tool)
+        return self._geometry
 
     def task(self) -> list[Move]:
         """Its moves in the order they run: the list of moves ``cycles`` times
@@ -110,6 +130,9 @@ class Robot:
             "may_reduce_speed": self.may_reduce_speed,
             "max_start_delay_s": self.max_start_delay,
             "deadline_s": self.deadline,
+            "collision": self.collision,
+            "geometry": self.collision_geometry_description(),
+            "tool": None if self.tool is None else self.tool.describe(),
             "cycles": self.cycles,
             "moves": [
                 {
@@ -124,14 +147,30 @@ class Robot:
             ],
         }
 
+    def collision_geometry_description(self) -> list[dict[str, Any]]:
+        """The parts of :meth:`collision_geometry` (kind, frame, a, b in m, radius in m)."""
+        return [
+            {k: (np.asarray(v).tolist() if k in ("a", "b") else v) for k, v in part.items()}
+            for part in self.collision_geometry().parts
+        ]
+
 
 @dataclass
 class StandStill:
-    """The 'trajectory' of a robot that does not move: one set point (base frame)."""
+    """The 'trajectory' of a robot that does not move: one set point (base
+    frame), and its joint vector ``q_rest`` (rad) for the whole-arm model."""
 
     p: NDArray[np.float64]
     period: float
     duration: float = 0.0
+    q_rest: NDArray[np.float64] | None = None
+
+    def joint_rows(self, name: str) -> NDArray[np.float64]:
+        """``"q"``: the joint vector (1, 6) rad; ``"qd"``, ``"qdd"``, ``"jerk"``: zeros (1, 6).
+        (No ``q`` attribute: callers tell a moving trajectory by having one.)"""
+        if name == "q":
+            return np.zeros((1, 6)) if self.q_rest is None else self.q_rest[None, :]
+        return np.zeros((1, 6))
 
     @property
     def vdot(self) -> NDArray[np.float64]:
@@ -181,6 +220,20 @@ class TimedPlan:
                 t = start + traj.duration
             self._cache[name] = np.array(rows)
         return self._cache[name]
+
+    def joints(self) -> tuple[NDArray[np.float64], ...]:
+        """Joint vectors, velocities, accelerations and jerks (N, 6) at the
+        instants of :meth:`centres` (rad, rad/s, rad/s^2, rad/s^3), at rest
+        between moves."""
+        return tuple(
+            self._joined(
+                name,
+                lambda _, traj, name=name: (
+                    traj.joint_rows(name) if isinstance(traj, StandStill) else np.asarray(getattr(traj, name))
+                ),
+            )
+            for name in ("q", "qd", "qdd", "jerk")
+        )
 
     def centres(self) -> NDArray[np.float64]:
         """World-frame sphere centres at k = 0 .. N-1 of the whole task, at rest
@@ -271,6 +324,16 @@ class Workcell:
     period: float = 0.01
     name: str = "workcell"
     resolve: ResolveSettings = field(default_factory=ResolveSettings)
+    #: "whole_arm" (capsules per link, tools, fixed obstacles) or
+    #: "wrist_sphere" (the thesis's model, Section 2.4); every robot carries it too.
+    collision: str = "wrist_sphere"
+    #: Fixed obstacles (world frame), checked in the whole-arm model.
+    obstacles: list[Obstacle] = field(default_factory=list)
+
+    @property
+    def whole_arm(self) -> bool:
+        """Whether collisions are checked on whole arms (and fixed obstacles)."""
+        return self.collision == "whole_arm"
 
     def robot(self, name: str) -> Robot:
         """The robot called ``name`` (ScenarioError naming the robots if none is)."""
@@ -284,6 +347,8 @@ class Workcell:
         return {
             "name": self.name,
             "period_s": self.period,
+            "collision": self.collision,
+            "obstacles": [o.describe() for o in self.obstacles],
             "robots": [r.describe() for r in self.robots],
             "resolve": self.resolve.describe(),
         }
@@ -311,6 +376,11 @@ class Workcell:
                         r.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]))
                     except armduet.Error as err:
                         raise ScenarioError(f"robot {r.name!r} move {i + 1} {which}: {err}") from None
+        if self.whole_arm:
+            # Whole arms: which inverse-kinematics branch a robot stands in is
+            # the planner's choice, so overlaps at rest are found on the plans
+            # (the resolver and the final check), not here.
+            return
         for a_i, a in enumerate(self.robots):
             for b in self.robots[a_i + 1 :]:
                 for label, pa, pb in (
@@ -327,7 +397,46 @@ class Workcell:
                             f"less than the radius sum {a.sphere_radius + b.sphere_radius:.4f} m"
                         )
 
-    def plan(self, robot: Robot | str) -> TimedPlan:
+    def rest_joints(self, robot: Robot, pose: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The joint vector (rad) a robot holds at ``pose`` (base frame): the
+        inverse kinematics solution of its ``flags``, or the first one."""
+        flags = dict(zip(("arm", "elbow", "wrist"), robot.flags)) if robot.flags else {}
+        sols = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)
+        return np.asarray(sols[0].q, dtype=float)
+
+    def _validate_whole_arm(self) -> None:
+        """Whole arms: no two robots and no robot and fixed obstacle overlap
+        where they stand still, at their start and at their final poses."""
+        from armduet.geometry import base_matrix
+
+        for label, which in (("start", lambda r: r.moves[0].start), ("final", lambda r: r.moves[-1].end)):
+            frames = {r.name: r.model.link_frames(self.rest_joints(r, which(r))) for r in self.robots}
+            for a_i, a in enumerate(self.robots):
+                ga = a.collision_geometry()
+                if self.obstacles:
+                    d = _core.arm_obstacle_distance(
+                        ga, frames[a.name], [o.to_core() for o in self.obstacles], base=base_matrix(a)
+                    )
+                    if d["distance"] < 0:
+                        part = ga.parts[d["part"]]["kind"]
+                        raise ScenarioError(
+                            f"robot {a.name!r}'s {part} overlaps obstacle {self.obstacles[d['obstacle']].name!r} at "
+                            f"its {label} pose by {-d['distance'] * 1e3:.1f} mm (point "
+                            f"{np.round(d['point_a'], 4).tolist()} m, world)"
+                        )
+                for b in self.robots[a_i + 1 :]:
+                    gb = b.collision_geometry()
+                    d = _core.arm_distance(
+                        ga, frames[a.name], gb, frames[b.name], base_a=base_matrix(a), base_b=base_matrix(b)
+                    )
+                    if d["distance"] < 0:
+                        raise ScenarioError(
+                            f"robots {a.name!r} ({ga.parts[d['part_a']]['kind']}) and {b.name!r} "
+                            f"({gb.parts[d['part_b']]['kind']}) overlap at their {label} poses by "
+                            f"{-d['distance'] * 1e3:.1f} mm (near {np.round(d['point_a'], 4).tolist()} m, world)"
+                        )
+
+    def plan(self, robot: Robot | str, avoid_obstacles: bool = False) -> TimedPlan:
         """Plans every move of one robot (the planner's verifier runs on each).
         Each move after the first starts at the previous move's last joint
         vector, so the arm keeps one configuration through its task. When the
@@ -335,26 +444,36 @@ class Workcell:
         the end (a later move leaves a joint range) and the robot has no
         ``flags``, the first move's other branches are tried in turn (ARM,
         ELBOW, WRIST = +1/-1, in the order of ``itertools.product``); the
-        first error is raised when none works."""
+        first error is raised when none works.
+
+        In the whole-arm model a move that comes closer to a fixed obstacle
+        than the clearance is refused with :class:`ObstacleError` (naming the
+        link, the obstacle, lambda and the penetration), unless
+        ``avoid_obstacles`` and the robot ``may_change_path``: then via points
+        around the obstacle are tried (:meth:`plan_around_obstacles`)."""
         r = self.robot(robot) if isinstance(robot, str) else robot
         try:
-            return self._plan_task(r, r.flags)
+            return self._plan_task(r, r.flags, avoid_obstacles)
         except armduet.Error as first:
             if r.flags is not None or len(r.moves) < 2:
                 raise
             for flags in itertools.product((1, -1), repeat=3):
                 try:
-                    return self._plan_task(r, flags)
+                    return self._plan_task(r, flags, avoid_obstacles)
                 except armduet.Error:
                     continue
             raise first from None
 
-    def _plan_task(self, r: Robot, first_flags: tuple[int, int, int] | None) -> TimedPlan:
+    def _plan_task(
+        self, r: Robot, first_flags: tuple[int, int, int] | None, avoid_obstacles: bool = False
+    ) -> TimedPlan:
         trajs: list[Any] = []
         starts: list[float] = []
         t = 0.0
         # Each move of the list is planned once; later cycles run the same plan.
         planned: dict[int, Any] = {}
+        # Moves whose path goes around a fixed obstacle: their new corners.
+        detoured: dict[int, Move] = {}
         task = r.task()
         for i, m in enumerate(task):
             start = m.start_time if m.start_time is not None else t
@@ -366,7 +485,7 @@ class Workcell:
             poses = m.poses()
             if all(np.array_equal(poses[0], p) for p in poses[1:]):
                 # A robot that holds its pose: a stationary obstacle (Section 4.2).
-                trajs.append(StandStill(m.start[None, :3], self.period))
+                trajs.append(StandStill(m.start[None, :3], self.period, q_rest=self.rest_joints(r, m.start)))
                 starts.append(start)
                 t = start + m.dwell if m.dwell else t
                 continue
@@ -376,16 +495,18 @@ class Workcell:
                 # previous move's last joint vector (the same pose), so that the arm never switches IK
                 # branch between moves.
                 prev = trajs[-1] if trajs and not isinstance(trajs[-1], StandStill) else None
-                planned[key] = plan_path(
-                    r.model,
-                    m.poses(),
-                    period=self.period,
-                    limits=r.limits,
-                    method=r.method,
-                    payload=r.payload(),
-                    flags=first_flags if prev is None else None,
-                    q_start=None if prev is None else np.asarray(prev.q)[-1],
-                )
+                flags = first_flags if prev is None else None
+                q_start = None if prev is None else np.asarray(prev.q)[-1]
+                tr = self._plan_move(r, m.poses(), flags, q_start)
+                if self.whole_arm and self.obstacles:
+                    contact = self.obstacle_contact(r, tr)
+                    if contact is not None:
+                        if not (avoid_obstacles and r.may_change_path):
+                            raise self._obstacle_error(r, key, contact)
+                        tr = self.plan_around_obstacles(r, key, contact, flags=flags, q_start=q_start)
+                        wps = np.asarray(tr.native.waypoints)
+                        detoured[key] = Move(wps[0], wps[-1], list(wps[1:-1]), None, r.moves[key].dwell)
+                planned[key] = tr
             tr = planned[key]
             if i == len(r.moves) and trajs and not isinstance(trajs[-1], StandStill):
                 # The next cycle reuses the first cycle's plans: the task must come back to its first
@@ -402,11 +523,161 @@ class Workcell:
             starts.append(start)
             # Dwells are whole servo periods, as every time on the grid.
             t = start + tr.duration + round(m.dwell / self.period) * self.period
-        return TimedPlan(r, trajs, starts, self.period, moves=task)
+        # A detoured move runs through its new corners (in every cycle), with
+        # the task's start time and dwell.
+        moves = [
+            dataclasses.replace(detoured[i % len(r.moves)], start_time=m.start_time, dwell=m.dwell)
+            if i % len(r.moves) in detoured
+            else m
+            for i, m in enumerate(task)
+        ]
+        return TimedPlan(r, trajs, starts, self.period, moves=moves)
 
-    def plan_all(self) -> dict[str, TimedPlan]:
+    def _plan_move(
+        self,
+        r: Robot,
+        poses: list[NDArray[np.float64]],
+        flags: tuple[int, int, int] | None,
+        q_start: NDArray[np.float64] | None,
+    ) -> Trajectory:
+        """One move through ``poses``: from the IK branch ``flags`` (the
+        task's first move) or from the joint vector ``q_start`` (a later
+        move: the previous move's last)."""
+        return plan_path(
+            r.model,
+            poses,
+            period=self.period,
+            limits=r.limits,
+            method=r.method,
+            payload=r.payload(),
+            flags=flags,
+            q_start=q_start,
+        )
+
+    def obstacle_contact(self, r: Robot, traj: Trajectory) -> dict[str, Any] | None:
+        """Where ``r``'s planned trajectory comes closer to a fixed obstacle
+        than the required clearance ([resolve].clearance), by the whole-arm
+        swept check; None when it keeps clear. The dict names the set point k
+        of least distance within the first contact, the part, the obstacle,
+        the path ratio lambda, its segment, the time (s, within the move),
+        the distance (m) there, the unit normal from the obstacle towards
+        the part (world) and the penetration (m, > 0: clearance less the
+        distance, or less the swept lower bound where the set points are clear)."""
+        from armduet.geometry import base_matrix, whole_arm_check
+
+        clearance = self.resolve.clearance
+        single = TimedPlan(r, [traj], [0.0], self.period)
+        sw = whole_arm_check(single, None, self.obstacles, clearance)["obstacles"]
+        if sw is None or not sw["collides"]:
+            return None
+        geometry = r.collision_geometry()
+        frames = r.model.link_frames(np.asarray(traj.q), check_range=False)
+        d = _core.arm_obstacle_distance(
+            geometry, frames, [o.to_core() for o in self.obstacles], base=base_matrix(r)
+        )
+        first = sw["contacts"][0]
+        k0 = int(np.floor(first["start"] / self.period + 1e-9))
+        k1 = int(np.ceil(first["end"] / self.period - 1e-9))
+        k0, k1 = max(0, min(k0, len(traj) - 1)), max(0, min(k1, len(traj) - 1))
+        k = k0 + int(np.argmin(d["distance"][k0 : k1 + 1]))
+        dist = float(d["distance"][k])
+        return {
+            "k": k,
+            "part": geometry.parts[int(d["part"][k])]["kind"],
+            "obstacle": self.obstacles[int(d["obstacle"][k])].name,
+            "obstacle_index": int(d["obstacle"][k]),
+            "lambda": float(np.asarray(traj.lam)[k]),
+            "segment": int(np.asarray(traj.segment)[k]),
+            "time_s": k * self.period,
+            "distance_m": dist,
+            "normal_world": np.asarray(d["normal"][k], dtype=float),
+            "penetration_m": clearance - min(dist, float(first["lower_bound"])),
+            "clearance_m": clearance,
+        }
+
+    def _obstacle_error(self, r: Robot, move: int, c: dict[str, Any]) -> ObstacleError:
+        return ObstacleError(
+            f"robot {r.name!r} move {move + 1}: its {c['part']} hits obstacle {c['obstacle']!r} at lambda "
+            f"{c['lambda']:.3f} of segment {c['segment'] + 1} (t = {c['time_s']:.2f} s into the move): "
+            f"penetration {c['penetration_m'] * 1e3:.1f} mm beyond the {c['clearance_m'] * 1e3:.1f} mm clearance "
+            f"(exact distance {c['distance_m'] * 1e3:.1f} mm at that set point)",
+            robot=r.name,
+            move=move + 1,
+            part=c["part"],
+            obstacle=c["obstacle"],
+            lam=c["lambda"],
+            segment=c["segment"],
+            time=c["time_s"],
+            penetration=c["penetration_m"],
+        )
+
+    def plan_around_obstacles(
+        self,
+        r: Robot,
+        move: int,
+        contact: dict[str, Any],
+        attempts: int = 12,
+        flags: tuple[int, int, int] | None = None,
+        q_start: NDArray[np.float64] | None = None,
+    ) -> Trajectory:
+        """Via points around fixed obstacles (Section 4.2's construction,
+        generalised from a sphere to any obstacle): at the set point of least
+        distance in the contact, a via point is put where the hand was,
+        lifted over the obstacle (world +z; away from a half-space, along
+        its outward normal) by the penetration plus the clearance plus 1 cm;
+        while the whole-arm check still finds a contact, the via point of
+        that contact moves on by half as much again (or a new one is added
+        for a contact elsewhere on the path), up to ``attempts`` plans.
+        Orientations at via points follow the move's by the fraction of
+        length travelled. Each plan starts from the IK branch ``flags`` or
+        the joint vector ``q_start``, as :meth:`plan` plans the move. Raises
+        :class:`ObstacleError` (the last contact) when no plan keeps clear."""
+        m = r.moves[move]
+        inv = r.base_rotation.T
+        corners = [np.asarray(p, dtype=float) for p in m.poses()]
+        vias: list[dict[str, Any]] = []
+        traj = self._plan_move(r, corners, flags, q_start)
+        c = contact
+        for _ in range(attempts):
+            p_hand = np.asarray(traj.p)[c["k"]]
+            obstacle = self.obstacles[c["obstacle_index"]]
+            # Over a bounded obstacle (world +z: a fixture on a table is
+            # passed above it); away from a half-space along its normal.
+            up = (
+                np.asarray(obstacle.params["normal"])
+                if obstacle.kind == "half_space"
+                else np.array([0.0, 0.0, 1.0])
+            )
+            push = inv @ up * (c["penetration_m"] + c["clearance_m"] + 0.01)
+            s_hand = float(np.asarray(traj.length)[c["k"]])
+            near = [v for v in vias if abs(v["length"] - s_hand) < 0.1]
+            if near:
+                near[0]["offset"] = near[0]["offset"] * 1.5 + push
+            else:
+                vias.append(
+                    {"anchor": p_hand, "offset": push, "length": float(np.asarray(traj.length)[c["k"]])}
+                )
+            pts = [corners[0][:3]]
+            for v in sorted(vias, key=lambda v: v["length"]):
+                pts.append(v["anchor"] + v["offset"])
+            pts.append(corners[-1][:3])
+            poses = detour_poses(corners[0], corners[-1], np.array(pts))
+            try:
+                traj = self._plan_move(r, poses, flags, q_start)
+            except armduet.Error as err:
+                raise ScenarioError(
+                    f"robot {r.name!r} move {move + 1}: no plan through via points around obstacle "
+                    f"{c['obstacle']!r}: {err}"
+                ) from None
+            nxt = self.obstacle_contact(r, traj)
+            if nxt is None:
+                return traj
+            c = nxt
+        raise self._obstacle_error(r, move, c)
+
+    def plan_all(self, avoid_obstacles: bool = False) -> dict[str, TimedPlan]:
         """Every robot's :meth:`plan`, by robot name (times in s, centres in m, world frame)."""
-        return {r.name: self.plan(r) for r in self.robots}
+        return {r.name: self.plan(r, avoid_obstacles) for r in self.robots}
 
 
 def detect(a: TimedPlan, b: TimedPlan) -> dict[str, Any]:

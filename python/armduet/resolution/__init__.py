@@ -14,7 +14,9 @@ admissible arrival of each move wins. The same run gives two baselines
 (one robot at a time; interference zones with interlocks). The result is
 checked once more here, independently (:func:`_check`): every final
 trajectory by the planner's verifier, and every pair by the swept sphere
-check between servo instants.
+check between servo instants. With ``collision = "whole_arm"`` (issue 14)
+two robots are resolved on whole arms, tools and fixed obstacles
+(:mod:`armduet.resolution.whole_arm`) and checked the same way.
 
 Units: s, m, rad; positions in the world frame unless a name says ``base``.
 """
@@ -27,6 +29,7 @@ from numpy.typing import NDArray
 from armduet import _core
 from armduet.errors import ScenarioError
 from armduet.resolution import cell as _cell
+from armduet.resolution import whole_arm as _whole_arm
 from armduet.resolution.check import _check, _windows_clear
 from armduet.resolution.model import Alternative, Attempt, Failure, Order
 from armduet.resolution.result import ConflictError, Resolution
@@ -91,7 +94,9 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None, baselines
     robots one at a time and by interference zones with interlocks. Returns a
     :class:`Resolution` whether or not a solution exists;
     :meth:`Resolution.require` raises when it does not."""
-    plans = dict(plans) if plans is not None else cell.plan_all()
+    # In the whole-arm model a robot whose line hits a fixed obstacle and
+    # that may change its path goes around it first (via points).
+    plans = dict(plans) if plans is not None else cell.plan_all(avoid_obstacles=True)
     moving = _moving(plans)
     windows_mode = bool(cell.resolve.windows)
     if windows_mode:
@@ -110,6 +115,12 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None, baselines
             raise ScenarioError(
                 f"{cell.name}: conflict resolution handles 2 to 8 robots; the workcell has {len(plans)}"
             )
+        if cell.whole_arm:
+            # Two robots on whole arms: the pair resolver of the core (whole_arm.py).
+            found, kept = _whole_arm.orders(cell, plans)
+            res = Resolution(cell, plans, found, kept, {})
+            res.check = _check(cell, res.final, windows_mode)
+            return res
         raw = _cell.coordinate(cell, plans, baselines)
         orders = _cell.orders(raw, plans)
         res = Resolution(

@@ -1,7 +1,9 @@
 """The independent final check of resolved plans, in Python: every
 trajectory by the planner's verifier, every pair of robots by the swept
 sphere check between servo instants (recomputed here from the plans, not
-taken from the resolver), and assumed windows by step TS4 at every instant.
+taken from the resolver) or, in the whole-arm model, by the whole-arm swept
+check of every pair and of every robot against the fixed obstacles, and
+assumed windows by step TS4 at every instant.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from armduet.geometry import whole_arm_check
 from armduet.workcell import StandStill, TimedPlan, Workcell, detect
 
 
@@ -22,6 +25,8 @@ def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> d
             isinstance(t, StandStill) or t.summary()["verification"]["passed"] for t in plan.trajectories
         )
     names = list(plans)
+    if cell.whole_arm:
+        return _check_whole_arm(cell, plans, out, windows_mode)
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             det = detect(plans[a], plans[b])
@@ -40,6 +45,50 @@ def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> d
             )
     out["windows_only"] = windows_mode
     out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"])
+    out["passed"] = out["collision_free"] and all(out["verified"].values())
+    return out
+
+
+def _check_whole_arm(
+    cell: Workcell, plans: dict[str, TimedPlan], out: dict[str, Any], windows_mode: bool
+) -> dict[str, Any]:
+    """The final check on whole arms: each pair of robots and each robot
+    against the fixed obstacles by the whole-arm swept check with the
+    required clearance (every capsule pair at every instant, a proven bound
+    between instants)."""
+    clearance = cell.resolve.clearance
+    names = list(plans)
+    out["collision"] = "whole_arm"
+    out["required_clearance_m"] = clearance
+    out["obstacles"] = []
+    for i, a in enumerate(names):
+        if cell.obstacles:
+            sw = whole_arm_check(plans[a], None, cell.obstacles, clearance)["obstacles"]
+            out["obstacles"].append(
+                {
+                    "robot": a,
+                    "swept_collides": bool(sw["collides"]),
+                    "min_distance_m": sw["min_distance"],
+                    "min_distance_time_s": sw["min_distance_time"],
+                    "closest": list(sw["closest_names"]),
+                    "lower_bound_m": sw["lower_bound"],
+                }
+            )
+        for b in names[i + 1 :]:
+            sw = whole_arm_check(plans[a], plans[b], None, clearance)["pair"]
+            out["pairs"].append(
+                {
+                    "robots": [a, b],
+                    "swept_collides": bool(sw["collides"]),
+                    "swept_min_margin_m": sw["min_margin"],
+                    "swept_min_distance_m": sw["min_distance"],
+                    "swept_min_distance_time_s": sw["min_distance_time"],
+                    "closest": list(sw["closest_names"]),
+                    "lower_bound_m": sw["lower_bound"],
+                }
+            )
+    out["windows_only"] = windows_mode
+    out["collision_free"] = all(not p["swept_collides"] for p in out["pairs"] + out["obstacles"])
     out["passed"] = out["collision_free"] and all(out["verified"].values())
     return out
 

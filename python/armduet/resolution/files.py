@@ -83,7 +83,9 @@ def map_figures(res: Resolution, out: Path) -> list[Path]:
     from armduet import plots
 
     paths: list[Path] = []
-    if res.cell.resolve.windows or len(res.original) < 2:
+    if res.cell.resolve.windows or len(res.original) < 2 or res.cell.whole_arm:
+        # The figures draw the wrist-sphere map (eq. 4.29); the whole-arm
+        # map is not drawn yet.
         return paths
     if len(res.original) == 2:
         d = res.decision or (res.attempts[0] if res.attempts else None)

@@ -156,6 +156,24 @@ class Resolution:
                     f"baseline {name}: makespan {span}" + ("" if b["clear"] else f" ({b['failure']})")
                 )
         chk = self.check
+        if chk.get("collision") == "whole_arm":
+            for pair in chk["pairs"]:
+                lines.append(
+                    f"final check {pair['robots'][0]}-{pair['robots'][1]} (whole arms): closest "
+                    f"{pair['swept_min_distance_m'] * 1e3:.1f} mm ({pair['closest'][0]} - {pair['closest'][1]}) at "
+                    f"{pair['swept_min_distance_time_s']:.2f} s, required {chk['required_clearance_m'] * 1e3:.1f} mm; "
+                    f"{'PASSED' if not pair['swept_collides'] else 'FAILED'}"
+                )
+            for ob in chk["obstacles"]:
+                lines.append(
+                    f"final check {ob['robot']}-obstacles: closest {ob['min_distance_m'] * 1e3:.1f} mm "
+                    f"({ob['closest'][0]} - {ob['closest'][1]}) at {ob['min_distance_time_s']:.2f} s; "
+                    f"{'PASSED' if not ob['swept_collides'] else 'FAILED'}"
+                )
+            lines.append(
+                f"verified {all(chk['verified'].values())}; {'PASSED' if chk['passed'] else 'FAILED'}"
+            )
+            return "\n".join(lines)
         for pair in chk["pairs"]:
             lines.append(
                 f"final check {pair['robots'][0]}-{pair['robots'][1]}: swept margin {pair['swept_min_margin_m'] * 1e3:.2f} mm, "
@@ -217,7 +235,9 @@ class Resolution:
         from armduet.resolution import files
 
         d = self.decision or (self.attempts[0] if self.attempts else None)
-        if d is None or d.keeping is None:
+        if d is None or d.keeping is None or self.cell.whole_arm:
+            # The figures draw the wrist-sphere map (eq. 4.29); the whole-arm
+            # map is not drawn yet.
             return {}
         return files.pair_maps(self, d.keeping, d.yielding)
 

@@ -8,12 +8,13 @@ use std::sync::Mutex;
 use nalgebra::Vector3;
 
 use super::obstacles::Obstacles;
-use super::occupancy::{Assessment, Motion};
+use super::occupancy::{Assessment, JointMotion, Motion};
 use super::outcome::{Limit, Outcome, Planned, Rejection};
 use super::rules::{Rules, Wait};
 use super::Mover;
 use crate::collide::chord_deviation_from_samples;
 use crate::error::Result;
+use crate::limits::Joints;
 use crate::plan::{self, path_through, Phase, PlanOptions, Trajectory};
 use crate::prelude::{Arm, Error, Pose};
 use crate::verify;
@@ -70,12 +71,17 @@ fn key(waypoints: &[(Vector3<f64>, Vector3<f64>)]) -> Vec<u64> {
     waypoints.iter().flat_map(|(p, e)| p.iter().chain(e.iter()).map(|v| v.to_bits())).collect()
 }
 
-/// World-frame centres, traveled lengths and chord deviation of a trajectory.
+/// World-frame centres, traveled lengths and chord deviation of a
+/// trajectory, and its joint samples (for a whole-arm occupancy).
 #[derive(Debug, Clone)]
 pub(crate) struct Sampled {
     pub(crate) centres: Vec<Vector3<f64>>,
     pub(crate) lengths: Vec<f64>,
     pub(crate) deviation: f64,
+    pub(crate) q: Vec<Joints>,
+    pub(crate) qd: Vec<Joints>,
+    pub(crate) qdd: Vec<Joints>,
+    pub(crate) jerk: Vec<Joints>,
 }
 
 pub(crate) fn sampled(base: &Pose, traj: &Trajectory) -> Result<Sampled> {
@@ -85,7 +91,15 @@ pub(crate) fn sampled(base: &Pose, traj: &Trajectory) -> Result<Sampled> {
     // finite-difference jerk between them (rotation keeps norms).
     let jerk = traj.acceleration.windows(2).map(|w| (w[1] - w[0]).norm() / t).fold(0.0, f64::max);
     let deviation = chord_deviation_from_samples(t, &traj.acceleration, jerk)?;
-    Ok(Sampled { centres, lengths: traj.length.clone(), deviation })
+    Ok(Sampled {
+        centres,
+        lengths: traj.length.clone(),
+        deviation,
+        q: traj.q.clone(),
+        qd: traj.qd.clone(),
+        qdd: traj.qdd.clone(),
+        jerk: traj.jerk.clone(),
+    })
 }
 
 /// `s` with `n` copies of sample `at` inserted after it.
@@ -239,6 +253,7 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
             deviation: s.deviation,
             from: self.span.from,
             hold: self.span.hold,
+            joints: Some(JointMotion { q: &s.q, qd: &s.qd, qdd: &s.qdd, jerk: &s.jerk }),
         }
     }
 
@@ -257,6 +272,10 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
                     centres: with_rest(&s.centres, at, n),
                     lengths: with_rest(&s.lengths, at, n),
                     deviation: s.deviation,
+                    q: with_rest(&s.q, at, n),
+                    qd: with_rest(&s.qd, at, n),
+                    qdd: with_rest(&s.qdd, at, n),
+                    jerk: with_rest(&s.jerk, at, n),
                 }),
                 self.mover.start_time,
             ),

@@ -21,8 +21,10 @@
 //!
 //! Every alternative is judged against every obstacle ([`Obstacles`]) by the
 //! [`Occupancy`] test: for a robot, the swept check between servo instants
-//! with chord-deviation bounds for both robots and a required clearance; for
-//! windows given directly (Section 6.4's assumed box), step TS4 at every
+//! with chord-deviation bounds for both robots and a required clearance (of
+//! the wrist spheres, [`MovingRobot`], or, beyond the thesis, of the whole
+//! arms, tools and fixed obstacles, [`WholeArmOccupancy`]); for windows given
+//! directly (Section 6.4's assumed box), step TS4 at every
 //! servo instant. Every trajectory returned has passed the planner's
 //! independent verifier.
 //!
@@ -32,6 +34,7 @@
 //! Times are absolute seconds on the workcell's clock; delays are whole servo
 //! periods, because set points are.
 
+pub mod arm_occupancy;
 pub mod cell;
 mod context;
 mod moving;
@@ -44,8 +47,9 @@ pub mod settled;
 pub mod timing;
 mod windows;
 
+pub use arm_occupancy::{arm_samples, joint_bounds, CellArm, JointSamples, WholeArmOccupancy};
 pub use context::{PlanCache, Span, MAX_WAIT_PERIODS};
-pub use occupancy::{Assessment, AssumedWindows, Motion, MovingRobot, Obstacles, Occupancy, Window};
+pub use occupancy::{Assessment, AssumedWindows, JointMotion, Motion, MovingRobot, Obstacles, Occupancy, Window};
 pub use outcome::{Alternative, Limit, Outcome, Planned, PmLack, PmStep, Rejection};
 pub use path::{detour_geometry, segment_closest, DetourGeometry};
 pub use rules::{Case, Rules, Strategy, Wait};

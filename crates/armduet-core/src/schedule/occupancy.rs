@@ -64,6 +64,11 @@ pub struct Motion<'a> {
     pub from: f64,
     /// Judged until this long after the last sample (s, >= 0; inf for ever).
     pub hold: f64,
+    /// The yielding robot's joint samples at the same instants, for an
+    /// occupancy that judges the whole arm ([`super::WholeArmOccupancy`],
+    /// which refuses a motion without them); None when only the hand's
+    /// centres are known (a cell's timeline of sphere centres).
+    pub joints: Option<JointMotion<'a>>,
 }
 
 impl Motion<'_> {
@@ -77,6 +82,21 @@ impl Motion<'_> {
         let until = self.end() + self.hold;
         (self.from.is_finite() || until.is_finite()).then_some((self.from, until))
     }
+}
+
+/// The yielding robot's joint samples at the instants of a [`Motion`] (rad;
+/// eqs. (3.5)-(3.7) for velocities, accelerations and jerks), for an
+/// occupancy that judges the whole arm ([`Motion::joints`]).
+#[derive(Debug, Clone, Copy)]
+pub struct JointMotion<'a> {
+    /// Joint vectors (rad).
+    pub q: &'a [crate::limits::Joints],
+    /// Velocities (rad/s).
+    pub qd: &'a [crate::limits::Joints],
+    /// Accelerations (rad/s^2).
+    pub qdd: &'a [crate::limits::Joints],
+    /// Jerks (rad/s^3).
+    pub jerk: &'a [crate::limits::Joints],
 }
 
 /// The verdict on one motion.

@@ -51,6 +51,7 @@ pub fn resolve_task(
                 deviation: 0.0,
                 from: f64::NEG_INFINITY,
                 hold: f64::INFINITY,
+                joints: None,
             };
             let (a, worst) = ob.assess(&motion)?;
             if !a.clear {
@@ -260,6 +261,7 @@ fn chunk_delay(
             deviation: shape.deviation,
             from: before.unwrap_or(f64::NEG_INFINITY),
             hold,
+            joints: None,
         };
         if obstacles.is_clear(&motion, &mut culprit)? {
             return Ok(Some(planned(earliest + n as f64 * period)));
