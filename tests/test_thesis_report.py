@@ -166,8 +166,16 @@ def test_section_6_4_procedure_ts_as_printed(written: Path) -> None:
     # back since its segments join: 2.10 s when measured, where stopping at
     # rest at l_s took 2.34 s (the thesis's 1.97 s); 2.2 s separates the two.
     assert delay < ts < 2.2
-    # Region C's half of conclusion (2): the pure delay beats TS, as printed.
-    assert rows["region C: delay earlier than TS"][0] is True
+    # Conclusion (2) on the arrivals at rest on the final pose: for region C
+    # the pure delay beats TS, for region D TS beats it, as printed (the
+    # thesis's 1.93 s and 2.03 s against its 1.97 s). Measured: 2.20 s and
+    # 2.31 s against TS's 2.23 s, three and eight periods apart.
+    assert rows["region C: delay earlier than TS, arrivals at rest"][0] is True
+    assert rows["region D: delay earlier than TS, arrivals at rest"][0] is False
+    arrive_c = rows["region C: arrival by pure delay, at rest (s)"][0]
+    arrive_d = rows["region D: arrival by pure delay, at rest (s)"][0]
+    ts_rest = rows["arrival by Procedure TS with relaxation (s)"][0]
+    assert arrive_c < ts_rest < arrive_d
     t67 = tables["Table 6.7: time scheduled trajectory location information"]
     points = [r[0] for r in t67["rows"]]
     # C is the DEC-ACC hand-over, one final search point (the second segment's).

@@ -730,6 +730,7 @@ def _section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
             ts.arrival - relax(ts.trajectory) * T,
             tv["ts_arrival_s"],
         ],
+        ["arrival by pure delay with relaxation (s)", delay.arrival, None],
         ["arrival by Procedure TS with relaxation (s)", ts.arrival, tv["ts_arrival_relaxed_s"]],
         ["TS curve's servo instants inside the box", str(r["inside"]), "0"],
     ]
@@ -745,7 +746,13 @@ def _section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
                 c["arrival_bare"],
                 ref["arrival_s"],
             ],
-            [f"region {label}: delay earlier than TS", c["delay_earlier"], label == "C"],
+            [f"region {label}: arrival by pure delay, at rest (s)", c["arrival"], None],
+            [f"region {label}: delay earlier than TS, arrivals at rest", c["delay_earlier"], label == "C"],
+            [
+                f"region {label}: delay earlier than TS, final search points",
+                c["delay_earlier_bare"],
+                label == "C",
+            ],
         ]
     rep.add_table(
         "Section 6.4: arrivals by pure delay and by speed reduction, and conclusion (2)",
@@ -784,22 +791,37 @@ def _section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
         + f" The original arrives at {orig.duration - relax(orig) * T:.2f} s without relaxation against 1.66 s for "
         "the reason under Table 6.3, which moves k_1 and every later time by the same periods (Figures 6.29 and 6.38)."
     )
-    verdict = (
-        "holds"
-        if r["regions"]["C"]["delay_earlier"] and not r["regions"]["D"]["delay_earlier"]
-        else ("shows only its first half" if r["regions"]["C"]["delay_earlier"] else "does not show")
+    regions = r["regions"]
+
+    def verdict_of(key: str) -> str:
+        c, d = regions["C"][key], regions["D"][key]
+        return "holds" if c and not d else ("shows only its first half" if c else "does not show")
+
+    def order(key: str, label: str) -> str:
+        return "before" if regions[label][key] else "after"
+
+    text += (
+        f" On our curves conclusion (2) {verdict_of('delay_earlier')} on the arrivals at rest on the final pose: "
+        f"the pure delay arrives {order('delay_earlier', 'C')} TS for region C ({regions['C']['arrival']:.2f} s "
+        f"against {ts.arrival:.2f} s) and {order('delay_earlier', 'D')} it for region D "
+        f"({regions['D']['arrival']:.2f} s), as the thesis's 1.93 s and 2.03 s stand against its 1.97 s (Figure 6.38)."
     )
-    text += f" On our curves conclusion (2) {verdict}: region C by delay {'before' if r['regions']['C']['delay_earlier'] else 'after'} TS, region D by delay {'before' if r['regions']['D']['delay_earlier'] else 'after'} TS (Figure 6.38)."
     orig_bare = orig.duration - relax(orig) * T
-    lags = [r["regions"]["C"]["delay"], r["regions"]["D"]["delay"], bare_ts - orig_bare]
-    if r["regions"]["D"]["delay_earlier"]:
+    if verdict_of("delay_earlier_bare") != verdict_of("delay_earlier"):
         dec = r["deceleration"]
         text += (
-            " Region D's half fails because our TS curve's lag behind the original grows from "
-            f"{lags[0]:.2f} s (region C) to {lags[1]:.2f} s (region D) and {lags[2]:.2f} s at the end, where the "
-            "thesis's shrinks from 0.37 s at region D to 0.31 s at the end: the thesis's original takes 0.82 s for "
-            f"its final deceleration and its TS 0.63 s (Table 6.7, D to E), ours {dec['orig']:.2f} s and "
-            f"{dec['ts']:.2f} s, so our original, {orig_bare:.2f} s against 1.66 s, leaves TS no time to gain back."
+            f" On the final search points, the thesis's own measure, it {verdict_of('delay_earlier_bare')} "
+            f"(region D by delay {regions['D']['arrival_bare']:.2f} s against TS {bare_ts:.2f} s). The thesis's "
+            "relaxation is a fixed ramp of m - 1 periods, so its final search points compare like with like; ours "
+            f"ends at rest on the final pose, and the original's MFW pass completes farther short of the end "
+            f"({relax(orig)} relaxation periods) than TS's ({relax(ts.trajectory)}): its final deceleration takes "
+            f"{dec['orig']:.2f} s (the thesis's 0.82 s) against TS's {dec['ts']:.2f} s (the thesis's 0.63 s, Table "
+            f"6.7 D to E), and the original's final search point comes at {orig_bare:.2f} s against 1.66 s. Between "
+            "the two the curves run nearly the same deceleration to the same end pose at the same bounds (at "
+            f"13.29 cm the original moves at {r['speed_at_D']['orig'] * 100:.1f} cm/s, TS at "
+            f"{r['speed_at_D']['ts'] * 100:.1f} cm/s), so TS gains its time back in the last approach to rest: "
+            f"{regions['D']['arrival'] - orig.duration:.2f} s behind the original at region D, "
+            f"{ts.arrival - orig.duration:.2f} s behind at rest."
         )
     _why(rep, text)
     plt = _plt()
@@ -878,9 +900,11 @@ def _section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
             "--",
             color=color,
             lw=1,
-            label=f"OM delayed {c['delay']:.2f} s: arrives {c['arrival_bare']:.2f} s (thesis {tv[label]['arrival_s']:.2f})",
+            label=f"OM delayed {c['delay']:.2f} s: final search point {c['arrival_bare']:.2f} s "
+            f"(thesis {tv[label]['arrival_s']:.2f}), at rest {c['arrival']:.2f} s",
         )
     ax.axvline(bare_ts, color="C1", ls=":", lw=1)
+    ax.axvline(ts.arrival, color="C1", ls="--", lw=1, label=f"TS at rest {ts.arrival:.2f} s")
     ax.set_xlabel("servo time (s)")
     ax.set_ylabel("traveled length (cm)")
     ax.set_title("Figure 6.38: comparison of final arrival times", fontsize=10)
@@ -1073,7 +1097,14 @@ def _schedule() -> dict[str, Any]:
             "delay": alt.start_delay,
             "start_delay": alt.start_time,
             "arrival_bare": bare,
-            "delay_earlier": bool(bare < ts.arrival - relax(ts.trajectory) * T),
+            "arrival": alt.arrival,
+            # The thesis compares final search points (its relaxation is a
+            # fixed ramp of m - 1 periods); ours ends at rest on the final
+            # pose after a relaxation whose length depends on how far short
+            # of the end each MFW pass completed (26 periods on the original,
+            # 13 on TS), so the arrival at rest is the like-for-like time.
+            "delay_earlier": bool(alt.arrival < ts.arrival),
+            "delay_earlier_bare": bool(bare < ts.arrival - relax(ts.trajectory) * T),
         }
 
     def deceleration(traj: Any) -> float:
@@ -1084,7 +1115,13 @@ def _schedule() -> dict[str, Any]:
         final = max(k for k in range(len(ph)) if ph[k] == "deceleration")
         return (final - breaks[-1]) * T if breaks else float("nan")
 
+    def speed_at(traj: Any, length: float) -> float:
+        k = int(np.argmax(traj.length >= length))
+        return float((traj.length[k] - traj.length[k - 1]) / T)
+
+    lo_d = TV.SECTION_6_4["D"]["length_cm"][0] / 100
     return {
+        "speed_at_D": {"orig": speed_at(orig, lo_d), "ts": speed_at(ts.trajectory, lo_d)},
         "orig": orig,
         "delay": delay,
         "ts": ts,
