@@ -4,7 +4,7 @@ naming the input and the value. Scenario files, limits, the command line and
 the Python API all call these functions, so one class of bad value is refused
 the same way wherever it comes from.
 
-The bounds below are documented in the README ("Input bounds"). They are wide
+The bounds below are documented in docs/api.md ("Input bounds"). They are wide
 (a workcell, not a planet; an hour, not a year) and exist so that a
 finite-looking value can never overflow into NaN or infinity further on, or
 size an allocation.

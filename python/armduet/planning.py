@@ -457,7 +457,7 @@ def plan_line(
     strict_estimate, max_periods.
 
     Raises :class:`armduet.Error` subclasses: ``UnreachableError``,
-    ``ParameterError``, and ``InfeasibleError``/``PathError`` (see README).
+    ``ParameterError``, and ``InfeasibleError``/``PathError`` (see docs/api.md).
     """
     return plan_path(
         robot,

@@ -8,7 +8,7 @@
 //!
 //! `ARMDUET_COLLIDE_CASES` scales the randomized tests (default 1);
 //! `ARMDUET_SWEPT_MOTIONS` sets the number of two-arm motions of the swept
-//! check (default 100; the 2,000: see README "Tests" for the time).
+//! check (default 100; the 2,000: see docs/testing.md for the time).
 
 use std::f64::consts::PI;
 

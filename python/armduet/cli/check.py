@@ -29,7 +29,7 @@ def add(sub: Any) -> None:
         "--period", type=PERIOD, help="servo period (s); default: recorded, else from the t column"
     )
     chk.add_argument(
-        "--limits", metavar="TOML", help="limits file (see README); default: recorded, else Table 6.2"
+        "--limits", metavar="TOML", help="limits file (see docs/api.md); default: recorded, else Table 6.2"
     )
     chk.add_argument("--torque", action="store_true", default=None, help="check the torque envelope")
     chk.add_argument("--payload", type=PAYLOAD, metavar="KG", help="point mass at the hand origin (kg)")

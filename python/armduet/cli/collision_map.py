@@ -26,7 +26,7 @@ def add(sub: Any) -> None:
     )
     mp.add_argument(
         "scenario",
-        help="scenario TOML file (see README), or the name of a built-in one "
+        help="scenario TOML file (see docs/scenarios.md), or the name of a built-in one "
         "(two_pumas_table, stationary_robot)",
     )
     mp.add_argument("--out", default="map_out", help="output folder (default map_out)")

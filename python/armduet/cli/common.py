@@ -113,7 +113,7 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
         help="optimal: fewest periods (default); thesis: Chapter 3's FW/BW/BR/MFW/ESLT",
     )
     p.add_argument(
-        "--limits", metavar="TOML", help="limits file (see README); default: Table 6.2, torque off"
+        "--limits", metavar="TOML", help="limits file (see docs/api.md); default: Table 6.2, torque off"
     )
     p.add_argument("--torque", action="store_true", help="apply the robot's torque envelope (eq. 3.23)")
     p.add_argument(

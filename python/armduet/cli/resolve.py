@@ -26,7 +26,9 @@ def add(sub: Any) -> None:
             "the final check fails."
         ),
     )
-    pl.add_argument("scenario", help="scenario TOML file, or the name of a built-in one (README lists them)")
+    pl.add_argument(
+        "scenario", help="scenario TOML file, or the name of a built-in one (docs/cli.md lists them)"
+    )
     pl.add_argument("--out", default="armduet_plan", help="output folder (default armduet_plan)")
     pl.add_argument("--no-plots", action="store_true", help="skip the collision-map figures")
     pl.set_defaults(run=run)
