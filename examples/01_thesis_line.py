@@ -7,12 +7,9 @@ methods at 10, 20 and 30 ms, and the thesis method's break-point comparison
 
 from __future__ import annotations
 
-import numpy as np
-
 import armduet
 
-START = [-0.14, 0.56, 0.39, *np.radians([0, 90, 90])]
-END = [0.0, 0.44, 0.48, *np.radians([30, 60, 60])]
+START, END = armduet.THESIS_START, armduet.THESIS_END  # Table 6.1
 
 # Table 6.3 (10 ms): break point -> (position mm, orientation deg, velocity mm/s,
 # acceleration mm/s^2, set points, relaxation points, total).

@@ -56,7 +56,7 @@ def test_not_a_rotation(robot: armduet.Arm) -> None:
 
 
 def test_flags_that_exclude_every_solution(robot: armduet.Arm) -> None:
-    pose = armduet.pose_from_euler_deg([-0.14, 0.56, 0.39], [0, 90, 90])
+    pose = armduet.pose_from_euler(armduet.THESIS_START[:3], armduet.THESIS_START[3:])
     with pytest.raises(armduet.NoSolutionError, match=r"arm=-1, elbow=\+1, wrist=\+1"):
         robot.ik(pose, arm=-1, elbow=1, wrist=1)
     with pytest.raises(armduet.InvalidInputError, match="arm must be"):

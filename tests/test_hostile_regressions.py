@@ -250,8 +250,8 @@ def test_family4_an_error_after_some_output_changes_nothing(
     # A failure in the middle of writing (a NaN reaching the writer) leaves the old file too.
     traj = armduet.plan_line(
         armduet.Puma560(),
-        [-0.14, 0.56, 0.39, 0, np.pi / 2, np.pi / 2],
-        [-0.12, 0.56, 0.39, 0, np.pi / 2, np.pi / 2],
+        armduet.THESIS_START,
+        armduet.THESIS_START + [0.02, 0, 0, 0, 0, 0],
     )
     from armduet import outputs
 
@@ -485,8 +485,8 @@ def test_family10_inverse_dynamics_refuses_what_gives_nan() -> None:
 
 def _calls(tmp_path: Path) -> list[tuple[str, object]]:
     robot = armduet.Puma560()
-    start = [-0.14, 0.56, 0.39, 0, np.pi / 2, np.pi / 2]
-    end = [-0.12, 0.56, 0.39, 0, np.pi / 2, np.pi / 2]
+    start = list(armduet.THESIS_START)
+    end = list(armduet.THESIS_START + [0.02, 0, 0, 0, 0, 0])
     (tmp_path / "latin1.csv").write_bytes(b"t,q1\n\xff\n")
     return [
         ("pose_from_euler strings", lambda: armduet.pose_from_euler("abc", [1, 2])),

@@ -35,7 +35,7 @@ def rss_kb():
 calls, warmup = int(sys.argv[1]), int(sys.argv[2])
 robot = armduet.Puma560()
 rng = np.random.default_rng(20261217)
-base = np.array([-0.14, 0.56, 0.39, 0.0, np.pi / 2, np.pi / 2])
+base = armduet.THESIS_START.copy()
 samples, ok, errors = [], 0, 0
 for i in range(calls):
     start = base + np.concatenate([rng.uniform(-0.05, 0.05, 3), rng.uniform(-0.1, 0.1, 3)])

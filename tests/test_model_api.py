@@ -7,7 +7,7 @@ import pytest
 
 import armduet
 
-THESIS_START = armduet.pose_from_euler_deg([-0.14, 0.56, 0.39], [0, 90, 90])
+THESIS_START = armduet.pose_from_euler(armduet.THESIS_START[:3], armduet.THESIS_START[3:])
 # The thesis names this in-range solution of its start pose (deg, two decimals).
 THESIS_START_Q_DEG = np.array([-57.83, -99.07, 6.91, 86.57, 32.23, 94.05])
 

@@ -12,9 +12,7 @@ import pytest
 
 import armduet
 
-START = np.array([-0.14, 0.56, 0.39, *np.radians([0, 90, 90])])
-END = np.array([0.0, 0.44, 0.48, *np.radians([30, 60, 60])])
-VIA_END = np.array([0.0, 0.34, 0.48, *np.radians([45, 40, 50])])
+START, END, VIA_END = armduet.THESIS_START, armduet.THESIS_END, armduet.SECTION_6_3_END
 
 
 @pytest.fixture(scope="module")

@@ -93,11 +93,11 @@ def test_location_rows_follow_the_planner(plans: dict) -> None:
     robot = armduet.Puma560()
     traj = armduet.plan_line(
         robot,
-        sections.THESIS_START,
-        sections.THESIS_END,
+        armduet.THESIS_START,
+        armduet.THESIS_END,
         period=0.01,
         method="thesis",
-        flags=sections.THESIS_FLAGS,
+        flags=armduet.THESIS_FLAGS,
     )
     s = traj.summary()
     rows = {r[0]: r for r in sections.location_rows(traj)}
@@ -184,11 +184,11 @@ def test_thesis_tables_hold_ours_and_the_thesis_values(written: Path) -> None:
     # Ours: the planner's own numbers for the chosen break point.
     s = armduet.plan_line(
         armduet.Puma560(),
-        sections.THESIS_START,
-        sections.THESIS_END,
+        armduet.THESIS_START,
+        armduet.THESIS_END,
         period=0.01,
         method="thesis",
-        flags=sections.THESIS_FLAGS,
+        flags=armduet.THESIS_FLAGS,
     ).summary()
     fsp = s["thesis"][0]["final_search_point"]
     assert ours84[2] == pytest.approx(fsp["position_error_mm"])

@@ -19,7 +19,6 @@ import json
 import re
 from pathlib import Path
 
-import numpy as np
 import pytest
 from test_report_browser import CHROMIUM, _need_browser, _pixels
 
@@ -70,8 +69,8 @@ def test_tables_hold_ours_the_thesis_and_the_difference(written: Path) -> None:
     ours, theirs, diff = rows["number of forward search points"]
     s = armduet.plan_line(
         armduet.Puma560(),
-        [-0.14, 0.56, 0.39, *np.radians([0, 90, 90])],
-        [0.0, 0.44, 0.48, *np.radians([30, 60, 60])],
+        armduet.THESIS_START,
+        armduet.THESIS_END,
         period=0.01,
         method="thesis",
         flags=(-1, -1, 1),

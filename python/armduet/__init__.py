@@ -42,7 +42,15 @@ from armduet._core import (
 )
 from armduet.errors import InputFileError, OutputError, ScenarioError, SimulationError
 from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
-from armduet.poses import euler_deg, pose_from_euler, pose_from_euler_deg
+from armduet.poses import (
+    SECTION_6_3_END,
+    THESIS_END,
+    THESIS_FLAGS,
+    THESIS_START,
+    euler_deg,
+    pose_from_euler,
+    pose_from_euler_deg,
+)
 
 
 def arm(name: str, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Arm:
@@ -60,6 +68,10 @@ def Puma560(*, motor_inertia: bool = True, friction: bool = False, gravity: floa
 
 
 __all__ = [
+    "SECTION_6_3_END",
+    "THESIS_END",
+    "THESIS_FLAGS",
+    "THESIS_START",
     "Arm",
     "ConflictError",
     "Error",

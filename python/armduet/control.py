@@ -387,9 +387,7 @@ def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], perio
 def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> ArmPlan:
     """The thesis's line (Table 6.1) planned by the optimal method, as an ArmPlan."""
     robot = robot or armduet.arm("puma560")
-    start = [-0.14, 0.56, 0.39, 0.0, math.radians(90), math.radians(90)]
-    end = [0.0, 0.44, 0.48, math.radians(30), math.radians(60), math.radians(60)]
-    traj = armduet.plan_line(robot, start, end, period=period)
+    traj = armduet.plan_line(robot, armduet.THESIS_START, armduet.THESIS_END, period=period)
     return ArmPlan("robot1", np.asarray(traj.q), period)
 
 

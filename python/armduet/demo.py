@@ -26,8 +26,6 @@ import numpy as np
 
 import armduet
 
-THESIS_END = (0.0, 0.44, 0.48, 30.0, 60.0, 60.0)
-
 
 def _model(robot: armduet.Arm, pose_m_deg: Sequence[float], payload_kg: float) -> None:
     pose = armduet.pose_from_euler_deg(pose_m_deg[:3], pose_m_deg[3:])
@@ -62,7 +60,7 @@ def _lines(robot: armduet.Arm, start: Sequence[float], out: Path) -> None:
     from armduet import outputs, plots
 
     s_rad = np.concatenate([start[:3], np.radians(start[3:])])
-    e_rad = np.concatenate([THESIS_END[:3], np.radians(THESIS_END[3:])])
+    e_rad = armduet.THESIS_END
     print("2. The thesis line, T = 10 ms, bounds of Table 6.2, torque bounds off:")
     for method in ("optimal", "thesis"):
         traj = armduet.plan_line(robot, s_rad, e_rad, period=0.01, method=method)

@@ -14,8 +14,9 @@ import numpy as np
 import armduet
 from armduet import inputs
 
-#: The thesis start pose of Table 6.1: metres, then Euler angles in degrees.
-THESIS_START = (-0.14, 0.56, 0.39, 0.0, 90.0, 90.0)
+#: The thesis start pose of Table 6.1 as the command line gives poses: metres,
+#: then Euler angles in degrees.
+THESIS_START = (*map(float, armduet.THESIS_START[:3]), *map(float, np.degrees(armduet.THESIS_START[3:])))
 
 #: What argparse should read as a (negative) number rather than an option:
 #: any float literal, with exponent (``-1e-3``, ``-1.4E-1``), and ``-inf``/``-nan``

@@ -9,13 +9,13 @@ from typing import Any
 import numpy as np
 
 import armduet
-from armduet.report import sections
+from armduet.poses import SECTION_6_3_END, THESIS_END, THESIS_FLAGS, THESIS_START
 from armduet.report.builder import FigurePool, Report
 
-START = sections.THESIS_START
-END = sections.THESIS_END
-CORNER_END = sections.SECTION_6_3_END
-FLAGS = sections.THESIS_FLAGS
+START = THESIS_START
+END = THESIS_END
+CORNER_END = SECTION_6_3_END
+FLAGS = THESIS_FLAGS
 #: Markers every 50 ms as in Figs. 6.1-6.7 (every 60 ms at 20 ms, Figs. 6.8-6.13).
 MARK_EVERY_S = {0.01: 0.05, 0.02: 0.06, 0.03: 0.06}
 PERIOD_COLORS = {0.01: "C0", 0.02: "C1", 0.03: "C2"}

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from armduet.report import sections
+from armduet.report import thesis_tables
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
 from armduet.thesis._common import (
@@ -88,8 +88,8 @@ def section_6_1_1(rep: Report, ctx: dict[str, Any]) -> None:
         difference=True,
         note="Inputs: armduet's Limits.table_6_2(); the transcript prints all three rows as epsilon_i^0.",
     )
-    sections.add_table_6_3(rep, s, difference=True)
-    sections.add_table_6_4(rep, s, difference=True)
+    thesis_tables.add_table_6_3(rep, s, difference=True)
+    thesis_tables.add_table_6_4(rep, s, difference=True)
     cand = {c["break_point"] + 1: c for c in th["break_point_candidates"]}
     ours84 = cand.get(84)
     ref = TV.TABLE_6_4[84]
