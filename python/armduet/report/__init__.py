@@ -10,7 +10,8 @@ figures and tables beside ours and an interactive 3D view of the workcell.
   ``armduet report`` runs.
 """
 
-from armduet.report.builder import Report, format_value
+from armduet.report.builder import Report
+from armduet.report.markup import format_value
 from armduet.report.scenario import scenario_report, write_scenario_report
 from armduet.report.scene import Scene, SceneRun, link_points, run_from_plans, scene_from_plans
 from armduet.report.sections import joint_series_figure

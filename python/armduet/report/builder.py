@@ -15,87 +15,16 @@ from __future__ import annotations
 import base64
 import datetime as _dt
 import html
-import importlib
-import io
 import json
-import math
-import os
-import pickle
-import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
-from typing import Any, Self
+from typing import Any
 
 import armduet
+from armduet.report.figures import FigurePool, render_figure
+from armduet.report.markup import asset, difference, flush_figures, format_value, paragraphs, slug
 from armduet.report.scene import Scene
-
-
-def _asset(name: str) -> str:
-    return (resources.files("armduet.report") / name).read_text(encoding="utf-8")
-
-
-def _slug(text: str) -> str:
-    s = re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
-    return s[:60] or "item"
-
-
-def _flush_figures(inner: list[str], figs: list[str]) -> None:
-    """Moves the figures gathered so far into one row of the section."""
-    if figs:
-        inner.append('<div class="armduet-figures">' + "".join(figs) + "</div>")
-        figs.clear()
-
-
-def _paragraphs(text: str) -> str:
-    """Plain text to HTML: blank lines separate paragraphs, lines starting
-    with "- " make a list, `code` spans; everything else is escaped."""
-    out = []
-    for block in re.split(r"\n\s*\n", text.strip()):
-        lines = [ln.strip() for ln in block.strip().splitlines()]
-        if not lines or not lines[0]:
-            continue
-
-        def inline(s: str) -> str:
-            return re.sub(r"`([^`]+)`", r"<code>\1</code>", html.escape(s))
-
-        if all(ln.startswith("- ") for ln in lines):
-            out.append("<ul>" + "".join(f"<li>{inline(ln[2:])}</li>" for ln in lines) + "</ul>")
-        else:
-            out.append(f"<p>{inline(' '.join(lines))}</p>")
-    return "\n".join(out)
-
-
-def format_value(value: Any, spec: str | None = None) -> str:
-    """A table cell: None as an en dash, booleans as yes/no, floats by
-    ``spec`` (a format spec such as ".3f") or 4 significant digits."""
-    if value is None:
-        return "\u2013"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            return str(value)
-        text = format(value, spec) if spec else f"{value:.4g}"
-        # No "-0.000": a value that rounds to zero prints without a sign.
-        return text[1:] if text.startswith("-") and float(text) == 0 else text
-    if isinstance(value, int) and spec and not spec.endswith(("d", "s")):
-        return format(float(value), spec)
-    return str(value)
-
-
-def _difference(ours: Any, theirs: Any) -> float | int | None:
-    """ours - theirs when both are numbers (not booleans), else None."""
-    numbers = (int, float)
-    if isinstance(ours, bool) or isinstance(theirs, bool):
-        return None
-    if isinstance(ours, int) and isinstance(theirs, int):
-        return ours - theirs
-    if isinstance(ours, numbers) and isinstance(theirs, numbers):
-        d = float(ours) - float(theirs)
-        return d if math.isfinite(d) else None
-    return None
 
 
 @dataclass
@@ -106,114 +35,6 @@ class _Figure:
     png: bytes | None
     #: For a figure rendered by a :class:`FigurePool`: returns (svg, png) when done.
     pending: Callable[[], tuple[bytes, bytes]] | None = None
-
-
-def render_figure(fig: Any, tight: bool = True, dpi: int = 110) -> tuple[bytes, bytes]:
-    """A matplotlib figure as SVG (text as text) and PNG bytes."""
-    import matplotlib
-
-    # Text as <text> elements, not glyph outlines: several times smaller.
-    crop = {"bbox_inches": "tight"} if tight else {}
-    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "armduet"}):
-        buf = io.BytesIO()
-        fig.savefig(buf, format="svg", **crop)
-        svg = buf.getvalue()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, **crop)
-    return svg, buf.getvalue()
-
-
-def _render_pickled(data: bytes, tight: bool, dpi: int) -> tuple[bytes, bytes]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    return render_figure(pickle.loads(data), tight, dpi)
-
-
-def _build_and_render(
-    factory: Callable[..., Any], args: tuple[Any, ...], tight: bool, dpi: int
-) -> tuple[bytes, bytes]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig = factory(*args)
-    try:
-        return render_figure(fig, tight, dpi)
-    finally:
-        plt.close(fig)
-
-
-def _warm_up() -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    importlib.import_module("matplotlib.pyplot")
-
-
-class FigurePool:
-    """Renders matplotlib figures (two draws each: SVG and PNG, most of a
-    figure-heavy report's time) in worker processes while the caller goes
-    on building the next ones. ``workers``: default the environment's
-    ``ARMDUET_FIGURE_WORKERS``, else 2 (at most the CPU count); 0 renders in
-    this process. A figure that cannot be pickled is rendered here. The
-    output is byte-identical to :meth:`Report.add_figure`'s."""
-
-    def __init__(self, workers: int | None = None) -> None:
-        if workers is None:
-            env = os.environ.get("ARMDUET_FIGURE_WORKERS")
-            workers = int(env) if env else min(2, os.cpu_count() or 1)
-        self._pool = None
-        if workers > 0:
-            import multiprocessing
-            from concurrent.futures import ProcessPoolExecutor
-
-            # spawn, not fork: the parent may hold threads (the core's, the caller's).
-            self._pool = ProcessPoolExecutor(
-                workers, mp_context=multiprocessing.get_context("spawn"), initializer=_warm_up
-            )
-            # Start the workers (their matplotlib import) now, while the caller computes.
-            for _ in range(workers):
-                self._pool.submit(_warm_up)
-
-    def submit(self, fig: Any, tight: bool = True, dpi: int = 110) -> Callable[[], tuple[bytes, bytes]]:
-        """Starts rendering ``fig``; returns a function giving (svg, png). The
-        figure may be closed as soon as this returns."""
-        data = None
-        if self._pool is not None:
-            try:
-                data = pickle.dumps(fig)
-            except (pickle.PicklingError, TypeError, AttributeError):  # a lambda, say: render it here
-                data = None
-        if data is None:
-            done = render_figure(fig, tight, dpi)
-            return lambda: done
-        return self._pool.submit(_render_pickled, data, tight, dpi).result
-
-    def submit_built(
-        self, factory: Callable[..., Any], args: tuple[Any, ...], tight: bool = True, dpi: int = 110
-    ) -> Callable[[], tuple[bytes, bytes]]:
-        """Builds ``factory(*args)`` (a module-level function returning a
-        matplotlib figure; picklable arguments) and renders it in a worker, so
-        that building it costs this process nothing; returns a function
-        giving (svg, png)."""
-        if self._pool is None:
-            done = _build_and_render(factory, args, tight, dpi)
-            return lambda: done
-        return self._pool.submit(_build_and_render, factory, args, tight, dpi).result
-
-    def close(self) -> None:
-        """Stops the workers (after the figures submitted)."""
-        if self._pool is not None:
-            self._pool.shutdown(wait=True)
-            self._pool = None
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
 
 
 @dataclass
@@ -253,9 +74,9 @@ class Report:
 
     # ------------------------------------------------------------------ building
     def _unique(self, base: str) -> str:
-        name, i = _slug(base), 2
+        name, i = slug(base), 2
         while name in self._names:
-            name, i = f"{_slug(base)}_{i}", i + 1
+            name, i = f"{slug(base)}_{i}", i + 1
         self._names.add(name)
         return name
 
@@ -452,7 +273,7 @@ class Report:
                         f'<td class="thesis">{html.escape(format_value(tv, fmt[j]) if not isinstance(tv, str) else tv)}</td>'
                     )
                     if t.difference:
-                        d = _difference(v, tv)
+                        d = difference(v, tv)
                         cells.append(f'<td class="diff">{html.escape(format_value(d, fmt[j]))}</td>')
             body.append("<tr>" + "".join(cells) + "</tr>")
         heads = "<tr>" + "".join(head1) + "</tr>" + ("<tr>" + "".join(head2) + "</tr>" if head2 else "")
@@ -505,20 +326,20 @@ class Report:
         toc = "".join(f'<a href="#{s.anchor}">{html.escape(s.title)}</a>' for s in self._sections)
         parts = []
         for s in self._sections:
-            inner = [f'<h2 id="{s.anchor}">{html.escape(s.title)}</h2>', _paragraphs(s.text)]
+            inner = [f'<h2 id="{s.anchor}">{html.escape(s.title)}</h2>', paragraphs(s.text)]
             figs: list[str] = []
             for item in s.items:
                 if isinstance(item, _Figure):
                     figs.append(self._figure_html(item))
                     continue
-                _flush_figures(inner, figs)
+                flush_figures(inner, figs)
                 if isinstance(item, _Table):
                     inner.append(self._table_html(item))
                 elif item[0] == "text":
-                    inner.append(_paragraphs(item[1]))
+                    inner.append(paragraphs(item[1]))
                 elif item[0] == "scene":
                     inner.append(self._scene_html())
-            _flush_figures(inner, figs)
+            flush_figures(inner, figs)
             parts.append("<section>" + "\n".join(inner) + "</section>")
         scene_js = ""
         if self._scene is not None:
@@ -526,7 +347,7 @@ class Report:
             payload = json.dumps(self._scene.to_json(), separators=(",", ":")).replace("</", "<\\/")
             scene_js = (
                 f'<script type="application/json" id="armduet-scene-data">{payload}</script>\n'
-                f"<script>\n{_asset('viewer.js')}\n</script>"
+                f"<script>\n{asset('viewer.js')}\n</script>"
             )
         sub = f'<p class="meta">{html.escape(self.subtitle)}</p>' if self.subtitle else ""
         return (
@@ -534,7 +355,7 @@ class Report:
             '<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{html.escape(self.title)}</title>"
             '<link rel="icon" href="data:,">'
-            f"<style>\n{_asset('style.css')}</style></head>\n<body>"
+            f"<style>\n{asset('style.css')}</style></head>\n<body>"
             f"<header><h1>{html.escape(self.title)}</h1>{sub}"
             f'<p class="meta">armduet {html.escape(armduet.__version__)}, written {now}. Self-contained: '
             "it needs no network.</p></header>"
@@ -558,7 +379,7 @@ class Report:
                 }
                 if t.difference and t.thesis is not None:
                     d["difference"] = [
-                        None if th is None else [_difference(v, tv) for v, tv in zip(r[t.key_columns :], th)]
+                        None if th is None else [difference(v, tv) for v, tv in zip(r[t.key_columns :], th)]
                         for r, th in zip(t.rows, t.thesis)
                     ]
                 out.append(d)

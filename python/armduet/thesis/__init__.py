@@ -27,7 +27,8 @@ from pathlib import Path
 from typing import Any
 
 from armduet.progress import Progress
-from armduet.report.builder import FigurePool, Report
+from armduet.report.builder import Report
+from armduet.report.figures import FigurePool
 from armduet.thesis import _common
 from armduet.thesis._common import CORNER_END, END, START, attempt, plan_line
 from armduet.thesis.control import section_5_5, section_control

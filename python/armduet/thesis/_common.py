@@ -10,7 +10,8 @@ import numpy as np
 
 import armduet
 from armduet.poses import SECTION_6_3_END, THESIS_END, THESIS_FLAGS, THESIS_START
-from armduet.report.builder import FigurePool, Report
+from armduet.report.builder import Report
+from armduet.report.figures import FigurePool
 
 START = THESIS_START
 END = THESIS_END
