@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from armduet.planning import Limits
+from armduet.limits import Limits
 from armduet.workcell import Move, ResolveSettings, Robot, StandStill, TimedPlan, Workcell, _chord_deviation
 
 #: Orientation of every pose (deg): the hand along the base's y axis, as in the built-in scenarios.

@@ -40,8 +40,9 @@ from armduet._core import (
     euler_rate_map,
     rotation_from_euler,
 )
-from armduet.errors import InputFileError, OutputError, ScenarioError, SimulationError
-from armduet.planning import Limits, LimitsError, Trajectory, check, plan_line, plan_path, read_csv
+from armduet.errors import InputFileError, LimitsError, OutputError, ScenarioError, SimulationError
+from armduet.limits import Limits
+from armduet.planning import check, plan_line, plan_path, read_csv
 from armduet.poses import (
     SECTION_6_3_END,
     THESIS_END,
@@ -51,6 +52,7 @@ from armduet.poses import (
     pose_from_euler,
     pose_from_euler_deg,
 )
+from armduet.trajectory import Trajectory
 
 
 def arm(name: str, *, motor_inertia: bool = True, friction: bool = False, gravity: float = 9.81) -> Arm:

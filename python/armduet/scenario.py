@@ -84,7 +84,7 @@ from armduet import inputs
 from armduet.errors import LimitsError, ScenarioError
 from armduet.geometry import COLLISION_MODES, OBSTACLE_TYPES, Obstacle, Tool
 from armduet.inputs import boundary
-from armduet.planning import Limits
+from armduet.limits import Limits
 from armduet.readers import read_toml
 from armduet.workcell import Move, ResolveSettings, Robot, Workcell
 

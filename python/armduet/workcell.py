@@ -24,7 +24,9 @@ import armduet
 from armduet import _core, collision
 from armduet.errors import ObstacleError, ScenarioError
 from armduet.geometry import Obstacle, Tool, arm_geometry
-from armduet.planning import Limits, Trajectory, plan_path
+from armduet.limits import Limits
+from armduet.planning import plan_path
+from armduet.trajectory import Trajectory
 
 
 def _rotation(euler: ArrayLike) -> NDArray[np.float64]:

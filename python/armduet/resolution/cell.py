@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from armduet import _core
-from armduet.planning import Trajectory
 from armduet.resolution.model import Alternative, Attempt, Failure, Order
+from armduet.trajectory import Trajectory
 from armduet.workcell import Move, StandStill, TimedPlan, Workcell
 
 

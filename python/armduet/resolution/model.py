@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from armduet.planning import Trajectory
+from armduet.trajectory import Trajectory
 from armduet.workcell import TimedPlan
 
 
