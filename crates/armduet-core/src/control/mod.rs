@@ -20,6 +20,7 @@
 //! with no sec(beta) (see [`state`]).
 
 pub mod adaptive;
+pub mod adaptive_options;
 pub mod baselines;
 pub mod linearize;
 pub mod ops;
@@ -32,7 +33,8 @@ use crate::error::{ensure_finite, Error, Result};
 use crate::limits::Joints;
 use crate::robot::Arm;
 
-pub use adaptive::{AdaptiveController, AdaptiveOptions, GainModel};
+pub use adaptive::AdaptiveController;
+pub use adaptive_options::{AdaptiveOptions, GainModel};
 pub use baselines::{ComputedTorque, Feedforward, JointPd};
 pub use plant::{reference_from_positions, run_closed_loop, PayloadChange, Rk4Plant, RunRecord};
 pub use state::{CartesianState, STATE_DIM};
