@@ -18,7 +18,7 @@ use armduet_core::control::ops::{feedback_counts, TABLE_5_1};
 use armduet_core::control::plant::sphere_payload;
 use armduet_core::control::rls::Rls;
 use armduet_core::control::*;
-use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine};
+use armduet_core::plan::{plan_line, Method, PlanOptions};
 use armduet_core::prelude::*;
 use nalgebra::{SMatrix, SVector, Vector3};
 
@@ -44,15 +44,7 @@ fn time(n: usize, passes: usize, mut f: impl FnMut(usize)) -> (f64, f64, f64) {
 
 fn main() {
     let passes = std::env::var("ARMDUET_BENCH_PASSES").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_PASSES);
-    let deg = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        deg(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        deg(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .unwrap();
+    let line = armduet_core::reference::thesis_line();
     let puma = Puma560::new();
     let traj = plan_line(&puma, &line, &PlanOptions::thesis(0.01, Method::Optimal)).unwrap();
     let mut qs = traj.q.clone();

@@ -2,21 +2,12 @@
 //!
 //! `cargo run --release -p armduet-core --example 01_straight_line [PERIOD_S]`
 
-use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine};
+use armduet_core::plan::{plan_line, Method, PlanOptions};
 use armduet_core::prelude::*;
-use nalgebra::Vector3;
 
 fn main() {
     let period: f64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(0.01);
-    let d = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        d(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        d(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .expect("finite");
+    let line = armduet_core::reference::thesis_line(); // Table 6.1
     let puma = Puma560::new();
     for method in [Method::Thesis, Method::Optimal] {
         let mut options = PlanOptions::thesis(period, method);

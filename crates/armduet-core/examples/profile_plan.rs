@@ -1,23 +1,14 @@
 //! Times the planner on the thesis line (development aid):
 //! `cargo run --release -p armduet-core --example profile_plan [thesis|optimal] [REPEATS] [PERIOD_S]`.
-use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, StraightLine};
+use armduet_core::plan::{plan_line, Method, PlanOptions, Start};
 use armduet_core::prelude::*;
-use nalgebra::Vector3;
 use std::time::Instant;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let method = if args.get(1).is_some_and(|a| a == "optimal") { Method::Optimal } else { Method::Thesis };
     let repeats: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5);
     let period: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.01);
-    let d = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        d(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        d(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .unwrap();
+    let line = armduet_core::reference::thesis_line();
     let puma = Puma560::new();
     let mut o = PlanOptions::thesis(period, method);
     o.start = Start::Flags(Configuration::new(1, 1, 1));

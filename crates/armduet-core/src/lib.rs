@@ -52,8 +52,7 @@
 //! let puma = Puma560::new();
 //! let options = PlanOptions::thesis(0.01, Method::Optimal);
 //! // Stage 2: robot 1 on the thesis line (Table 6.1), robot 2 across the table.
-//! let line1 = StraightLine::new(Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0),
-//!                               Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0), Orientation::Euler)?;
+//! let line1 = armduet_core::reference::thesis_line();
 //! let line2 = StraightLine::new(Vector3::new(-0.25, 0.60, 0.36), deg(0.0, 90.0, 90.0),
 //!                               Vector3::new(0.20, 0.55, 0.46), deg(0.0, 90.0, 90.0), Orientation::Euler)?;
 //! let (plan1, plan2) = (plan_line(&puma, &line1, &options)?, plan_line(&puma, &line2, &options)?);
@@ -91,6 +90,7 @@ pub mod control;
 pub mod error;
 pub mod model;
 pub mod plan;
+pub mod reference;
 pub mod schedule;
 pub mod tolerance;
 pub mod verify;

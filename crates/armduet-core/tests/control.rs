@@ -6,22 +6,14 @@ use armduet_core::control::linearize::{discretise, perturbation_jacobians};
 use armduet_core::control::plant::sphere_payload;
 use armduet_core::control::rls::Rls;
 use armduet_core::control::*;
-use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine};
+use armduet_core::plan::{plan_line, Method, PlanOptions};
 use armduet_core::prelude::*;
 use nalgebra::{SMatrix, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn thesis_reference(period: f64) -> Vec<SetPoint> {
-    let deg = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    let line = StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        deg(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        deg(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .unwrap();
+    let line = armduet_core::reference::thesis_line();
     let traj = plan_line(&Puma560::new(), &line, &PlanOptions::thesis(period, Method::Optimal)).unwrap();
     let mut q = traj.q.clone();
     // 0.2 s at rest on the end pose, so the settling after the motion counts too.

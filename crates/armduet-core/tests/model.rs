@@ -79,8 +79,8 @@ fn ik_round_trip_recovers_q_and_every_solution_reaches_the_target() {
 #[test]
 fn thesis_start_pose_has_the_named_solution() {
     let puma = Puma560::new();
-    let start =
-        Pose::from_euler(Vector3::new(-0.14, 0.56, 0.39), Vector3::new(0.0, 90f64.to_radians(), 90f64.to_radians()));
+    let (position, euler) = armduet_core::reference::thesis_start();
+    let start = Pose::from_euler(position, euler);
     let sols = puma.ik(&start, &IkQuery::default()).unwrap();
     let want = [-57.83, -99.07, 6.91, 86.57, 32.23, 94.05];
     let found = sols.iter().any(|s| s.q.iter().zip(want).all(|(q, w)| (q.to_degrees() - w).abs() < 0.005 + 1e-9));

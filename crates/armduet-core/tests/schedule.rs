@@ -18,14 +18,7 @@ fn deg(a: f64, b: f64, c: f64) -> Vector3<f64> {
 }
 
 fn thesis_line() -> StraightLine {
-    StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        deg(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        deg(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .unwrap()
+    armduet_core::reference::thesis_line()
 }
 
 fn thesis_options() -> PlanOptions {
