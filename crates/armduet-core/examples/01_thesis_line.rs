@@ -1,11 +1,11 @@
 //! Plans the thesis's line (Table 6.1) with both methods and prints the summary.
 //!
-//! `cargo run --release -p armduet-core --example 01_straight_line [PERIOD_S]`
+//! `cargo run --release -p armduet-core --example 01_thesis_line [PERIOD_S]`
 
 use armduet_core::plan::{plan_line, Method, PlanOptions};
 use armduet_core::prelude::*;
 
-fn main() {
+pub(crate) fn main() {
     let period: f64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(0.01);
     let line = armduet_core::reference::thesis_line(); // Table 6.1
     let puma = Puma560::new();
@@ -61,8 +61,9 @@ fn main() {
                 for o in &s.optimal {
                     println!("   tried {:?}, {} LPs", o.tried, o.lp_solves);
                 }
+                assert!(s.verification.passed(), "{method:?}: the verifier refuses the plan");
             }
-            Err(e) => println!("{method:?}: error: {e}"),
+            Err(e) => panic!("{method:?}: error: {e}"),
         }
     }
 }
