@@ -41,3 +41,11 @@ fn example_04_section_6_4() {
 fn example_05_conflict_resolution() {
     conflict_resolution::main();
 }
+
+#[path = "../examples/06_robot_cell.rs"]
+mod robot_cell;
+
+#[test]
+fn example_06_robot_cell() {
+    robot_cell::main();
+}
