@@ -93,7 +93,7 @@ pub(crate) fn main() {
             println!("   {:6} waits before its moves (s): {}", names[i], waits.join(", "));
         }
     }
-    let one_at_a_time = sequential(&robots, &[best.order.clone()], CLEARANCE).expect("valid cell");
+    let one_at_a_time = sequential(&robots, std::slice::from_ref(&best.order), CLEARANCE).expect("valid cell");
     let zones = interlocks(&robots, &[0, 1, 2], CLEARANCE).expect("valid cell");
     println!("   baseline one robot at a time: makespan {:.2} s", one_at_a_time.makespan.unwrap_or(f64::NAN));
     println!("   baseline interlocks:          makespan {:.2} s", zones.makespan.unwrap_or(f64::NAN));
