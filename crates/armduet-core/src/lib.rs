@@ -89,6 +89,7 @@ pub mod collide;
 pub mod control;
 pub mod error;
 pub mod model;
+pub mod path;
 pub mod plan;
 pub mod reference;
 pub mod schedule;

@@ -12,8 +12,8 @@ use nalgebra::Vector3;
 
 use crate::dynamics::Payload;
 use crate::limits::{Joints, SmoothnessBounds};
-use crate::plan::differences::{Differences, REST_TAIL};
-use crate::plan::line::StraightLine;
+use crate::path::differences::{Differences, REST_TAIL};
+use crate::path::line::StraightLine;
 use crate::pose::rotation_angle_between;
 use crate::robot::Arm;
 

@@ -66,12 +66,12 @@ pub struct AdaptiveOptions {
     /// Run the identification (false: F, G stay at F(0), G(0) and E at 0,
     /// a fixed-model one-step controller, for comparison).
     pub adapt: bool,
-    /// Bound on trace P (None: eq. 5.32 unbounded); see [`Rls::trace_bound`].
+    /// Bound on trace P (None: eq. 5.32 unbounded); see [`Rls::trace_bound`](super::rls::Rls::trace_bound).
     pub trace_bound: Option<f64>,
     /// The model F(0), G(0) come from (eq. 5.34); see [`GainModel`].
     pub gain_model: GainModel,
     /// Random-walk variance of the bias e_i per step, relative to the
-    /// residual's (0: eq. 5.32 as printed); see [`Rls::drift`]. The bias's
+    /// residual's (0: eq. 5.32 as printed); see [`Rls::drift`](super::rls::Rls::drift). The bias's
     /// regressor entry is the constant 1, so this number has no unit.
     ///
     /// Why: a payload picked up mid-move is a step in E. Under eq. (5.32)

@@ -20,8 +20,7 @@ use crate::robot::{Arm, Configuration};
 use crate::verify::{self, Checks};
 
 pub(crate) mod band_lp;
-pub mod differences;
-pub mod line;
+pub use crate::path::{differences, line};
 pub(crate) mod lp;
 pub mod optimal;
 pub mod relax;
