@@ -9,11 +9,11 @@ from typing import Any
 
 import numpy as np
 
-from armduet.plots import _pyplot, _save
+from armduet.plots import pyplot, save_figure
 
 
 def tracking_figures(sims: list[Any], out_dir: str | Path) -> list[Path]:
-    plt = _pyplot()
+    plt = pyplot()
     out = Path(out_dir)
     paths: list[Path] = []
     names = [r.name for r in sims[0].robots]
@@ -32,7 +32,7 @@ def tracking_figures(sims: list[Any], out_dir: str | Path) -> list[Path]:
         for ax in axes:
             ax.grid(alpha=0.3, which="both")
             ax.legend(fontsize=8)
-        paths += _save(fig, out, f"errors_{name}")
+        paths += save_figure(fig, out, f"errors_{name}")
         plt.close(fig)
         for s in sims:
             r = s.robots[i]
@@ -45,7 +45,7 @@ def tracking_figures(sims: list[Any], out_dir: str | Path) -> list[Path]:
             ax.set_title(f"{name}: torques, {s.controller}")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7, ncol=3)
-            paths += _save(fig, out, f"torques_{name}_{s.controller}")
+            paths += save_figure(fig, out, f"torques_{name}_{s.controller}")
             plt.close(fig)
             if r.prediction_error is not None:
                 fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
@@ -72,6 +72,6 @@ def tracking_figures(sims: list[Any], out_dir: str | Path) -> list[Path]:
                 axes[0].set_title(f"{name}: identification (eq. 5.32)")
                 for ax in axes:
                     ax.grid(alpha=0.3)
-                paths += _save(fig, out, f"estimates_{name}")
+                paths += save_figure(fig, out, f"estimates_{name}")
                 plt.close(fig)
     return paths

@@ -49,7 +49,8 @@ _MOVE_SUFFIX = re.compile(r"_move[0-9]+$", re.IGNORECASE)
 _RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(10)), *(f"lpt{i}" for i in range(10))}
 
 
-def _fmt(value: Any) -> str:
+def shown(value: Any) -> str:
+    """A refused value as an error message quotes it: its repr, cut at 80 characters."""
     text = repr(value)
     return text if len(text) <= 80 else text[:77] + "..."
 
@@ -71,7 +72,7 @@ def number(
     u = f" {unit}" if unit else ""
     pu = f" ({unit})" if unit else ""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise error(f"{name}: must be a number{pu}, got {_fmt(value)}")
+        raise error(f"{name}: must be a number{pu}, got {shown(value)}")
     try:
         x = float(value)
     except OverflowError:
@@ -92,10 +93,10 @@ def integer(
 ) -> int:
     """``value`` as an int within [lo, hi] (Python or numpy integers, not booleans or floats)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise error(f"{name}: must be an integer from {lo} to {hi}, got {_fmt(value)}")
+        raise error(f"{name}: must be an integer from {lo} to {hi}, got {shown(value)}")
     if not lo <= int(value) <= hi:
-        shown = value if len(str(value)) <= 20 else f"an integer of {len(str(value))} digits"
-        raise error(f"{name}: must be an integer from {lo} to {hi}, got {shown}")
+        amount = value if len(str(value)) <= 20 else f"an integer of {len(str(value))} digits"
+        raise error(f"{name}: must be an integer from {lo} to {hi}, got {amount}")
     return int(value)
 
 
@@ -107,7 +108,7 @@ def vector(
     if isinstance(value, np.ndarray):
         value = value.tolist() if value.ndim == 1 else value
     if not isinstance(value, (list, tuple)) or len(value) != n:
-        raise error(f"{name}: must be a list of {n} numbers, got {_fmt(value)}")
+        raise error(f"{name}: must be a list of {n} numbers, got {shown(value)}")
     return np.array([number(v, f"{name}[{i}]", error=error, **bounds) for i, v in enumerate(value)])
 
 
@@ -123,11 +124,11 @@ def array(
     every entry finite (and within +-``max_abs``). Strings, objects and ragged
     lists are refused with the name and what was given."""
     if isinstance(value, (str, bytes, dict, set)) or value is None:
-        raise error(f"{name}: must be an array of numbers, got {_fmt(value)}")
+        raise error(f"{name}: must be an array of numbers, got {shown(value)}")
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError, OverflowError) as err:
-        raise error(f"{name}: must be an array of numbers, got {_fmt(value)} ({err})") from None
+        raise error(f"{name}: must be an array of numbers, got {shown(value)} ({err})") from None
     if not any(len(s) == a.ndim and all(d is None or d == m for d, m in zip(s, a.shape)) for s in shapes):
         want = " or ".join("(" + ", ".join("N" if d is None else str(d) for d in s) + ")" for s in shapes)
         raise error(f"{name}: must have shape {want}, got {a.shape}")
@@ -148,7 +149,7 @@ def choice(
 ) -> str:
     """``value`` if it is one of the strings ``options``."""
     if not isinstance(value, str) or value not in options:
-        raise error(f"{name}: must be one of {', '.join(repr(o) for o in options)}, got {_fmt(value)}")
+        raise error(f"{name}: must be one of {', '.join(repr(o) for o in options)}, got {shown(value)}")
     return value
 
 
@@ -157,7 +158,7 @@ def robot_name(value: Any, where: str, error: type[Exception] = _core.InvalidInp
     if not isinstance(value, str) or not ROBOT_NAME_PATTERN.fullmatch(value):
         raise error(
             f"{where}: a robot name must be 1 to 64 letters, digits, '_', '-' or '.', starting with a letter "
-            f"or digit and not ending with '.', got {_fmt(value)}"
+            f"or digit and not ending with '.', got {shown(value)}"
         )
     if _MOVE_SUFFIX.search(value):
         raise error(
@@ -194,7 +195,7 @@ def pose(
     if not isinstance(value, (list, tuple)) or len(value) != 6:
         unit = "deg" if degrees else "rad"
         raise error(
-            f"{name}: must be 6 numbers (x, y, z in m; alpha, beta, gamma in {unit}), got {_fmt(value)}"
+            f"{name}: must be 6 numbers (x, y, z in m; alpha, beta, gamma in {unit}), got {shown(value)}"
         )
     xyz = [
         number(v, f"{name}[{i}]", unit="m", lo=-MAX_POSITION_M, hi=MAX_POSITION_M, error=error)

@@ -45,7 +45,7 @@ class Limits:
             try:
                 value = np.array(raw, dtype=float)
             except (TypeError, ValueError, OverflowError):
-                raise LimitsError(f"limits.{name} must be 6 numbers, got {inputs._fmt(raw)}") from None
+                raise LimitsError(f"limits.{name} must be 6 numbers, got {inputs.shown(raw)}") from None
             if value.shape != (6,):
                 raise LimitsError(f"limits.{name} must have 6 entries, got shape {value.shape}")
             for i, v in enumerate(value):
@@ -53,13 +53,13 @@ class Limits:
                     raise LimitsError(f"limits.{name}[{i + 1}] must be finite and positive, got {v}")
             object.__setattr__(self, name, value)
         if not isinstance(self.torque, (bool, np.bool_)):
-            raise LimitsError(f"limits.torque must be True or False, got {inputs._fmt(self.torque)}")
+            raise LimitsError(f"limits.torque must be True or False, got {inputs.shown(self.torque)}")
         object.__setattr__(self, "torque", bool(self.torque))
         for name in ("hand_speed", "hand_angular_speed"):
             v = getattr(self, name)
             if v is not None:
                 if not _positive(v):
-                    raise LimitsError(f"limits.{name} must be positive, got {inputs._fmt(v)}")
+                    raise LimitsError(f"limits.{name} must be positive, got {inputs.shown(v)}")
                 object.__setattr__(self, name, float(v))
 
     @classmethod
@@ -110,7 +110,7 @@ class Limits:
         """Limits from a mapping with the keys of :meth:`from_file`."""
         if not isinstance(data, dict):
             raise LimitsError(
-                f"{source}: must be a table of limits (keys units, velocity, ...), got {inputs._fmt(data)}"
+                f"{source}: must be a table of limits (keys units, velocity, ...), got {inputs.shown(data)}"
             )
         known = {"units", "velocity", "acceleration", "jerk", "torque", "hand_speed", "hand_angular_speed"}
         unknown = sorted(set(data) - known)
@@ -134,7 +134,7 @@ class Limits:
                 raise LimitsError(f"{source}: {key} must be a list of 6 numbers, got {v!r}")
             for i, x in enumerate(v):
                 if not _positive(x):
-                    raise LimitsError(f"{source}: {key}[{i + 1}] must be positive, got {inputs._fmt(x)}")
+                    raise LimitsError(f"{source}: {key}[{i + 1}] must be positive, got {inputs.shown(x)}")
             values[key] = np.array(v, dtype=float) * scale
         if not isinstance(data["torque"], bool):
             raise LimitsError(f"{source}: torque must be true or false, got {data['torque']!r}")

@@ -45,7 +45,7 @@ def _tuning(tuning: Any) -> dict[str, Any]:
     if tuning is None:
         return {}
     if not isinstance(tuning, dict):
-        raise _core.InvalidInputError(f"tuning: must be a dict of tuning values, got {inputs._fmt(tuning)}")
+        raise _core.InvalidInputError(f"tuning: must be a dict of tuning values, got {inputs.shown(tuning)}")
     known = (*_TUNING_FLOATS, "max_bisections", "strict_estimate", "max_periods")
     out: dict[str, Any] = {}
     for key, v in tuning.items():
@@ -59,7 +59,7 @@ def _tuning(tuning: Any) -> dict[str, Any]:
             out[key] = inputs.integer(v, where, lo=1, hi=2**32, error=_core.ParameterError)
         elif key == "strict_estimate":
             if not isinstance(v, (bool, np.bool_)):
-                raise _core.ParameterError(f"{where}: must be True or False, got {inputs._fmt(v)}")
+                raise _core.ParameterError(f"{where}: must be True or False, got {inputs.shown(v)}")
             out[key] = bool(v)
         else:
             raise _core.ParameterError(f"tuning: unknown key {key!r}; known: {', '.join(known)}")
@@ -75,7 +75,7 @@ def _flags(flags: Any) -> tuple[int, int, int] | None:
         or any(isinstance(f, (bool, np.bool_)) or f not in (1, -1) for f in flags)
     ):
         raise _core.InvalidInputError(
-            f"flags: must be (ARM, ELBOW, WRIST), each +1 or -1, got {inputs._fmt(flags)}"
+            f"flags: must be (ARM, ELBOW, WRIST), each +1 or -1, got {inputs.shown(flags)}"
         )
     return (int(flags[0]), int(flags[1]), int(flags[2]))
 
@@ -94,10 +94,12 @@ def _options(
         period, "period", unit="s", lo=0.0, lo_open=True, hi=inputs.MAX_PERIOD_S, error=_core.ParameterError
     )
     if limits is not None and not isinstance(limits, Limits):
-        raise _core.InvalidInputError(f"limits: must be an armduet.Limits or None, got {inputs._fmt(limits)}")
+        raise _core.InvalidInputError(
+            f"limits: must be an armduet.Limits or None, got {inputs.shown(limits)}"
+        )
     if payload is not None and not isinstance(payload, Payload):
         raise _core.InvalidInputError(
-            f"payload: must be an armduet.Payload or None, got {inputs._fmt(payload)}"
+            f"payload: must be an armduet.Payload or None, got {inputs.shown(payload)}"
         )
     inputs.choice(orientation, "orientation", ("euler", "slerp"))
     inputs.choice(method, "method", ("optimal", "thesis"))
@@ -211,7 +213,7 @@ def plan_path(
         poses = list(poses)
     if not isinstance(poses, (list, tuple)) or len(poses) < 2:
         raise _core.InvalidInputError(
-            f"poses: must be a list of at least 2 poses (start and end), got {inputs._fmt(poses)}"
+            f"poses: must be a list of at least 2 poses (start and end), got {inputs.shown(poses)}"
         )
     waypoints = np.vstack([as_waypoint(p, f"poses[{i}]") for i, p in enumerate(poses)])
     return _plan(
@@ -261,11 +263,11 @@ def check(
     if off_path is not None:
         if isinstance(off_path, (str, bytes)) or not hasattr(off_path, "__len__") or len(off_path) != len(q):
             raise _core.InvalidInputError(
-                f"off_path: must be {len(q)} booleans (one per set point), got {inputs._fmt(off_path)}"
+                f"off_path: must be {len(q)} booleans (one per set point), got {inputs.shown(off_path)}"
             )
         off_path = [bool(x) for x in off_path]
     if not isinstance(rest_after, (bool, np.bool_)):
-        raise _core.InvalidInputError(f"rest_after: must be True or False, got {inputs._fmt(rest_after)}")
+        raise _core.InvalidInputError(f"rest_after: must be True or False, got {inputs.shown(rest_after)}")
     return _core.verify_trajectory(
         robot,
         q,

@@ -12,7 +12,8 @@ from typing import Any
 import numpy as np
 
 
-def _pyplot() -> Any:
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend (files only, no display), imported on first use."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -21,7 +22,7 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(fig: Any, out: Path, name: str) -> list[Path]:
+def save_figure(fig: Any, out: Path, name: str) -> list[Path]:
     paths = []
     for ext in ("png", "svg"):
         p = out / f"{name}.{ext}"
@@ -34,7 +35,7 @@ def joint_figures(traj: Any, out_dir: str | Path, label: str = "") -> list[Path]
     """One figure per joint (position deg, velocity deg/s, acceleration deg/s^2
     against time, relaxation points marked) and the traveled-length curve.
     Writes PNG and SVG; returns the paths."""
-    plt = _pyplot()
+    plt = pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t = traj.t
@@ -62,7 +63,7 @@ def joint_figures(traj: Any, out_dir: str | Path, label: str = "") -> list[Path]
             f"Joint {i + 1} trajectory of the straight line (servo time {period_ms:g} ms){label}"
         )
         axes[-1].set_xlabel("time (s)")
-        paths += _save(fig, out, f"joint{i + 1}")
+        paths += save_figure(fig, out, f"joint{i + 1}")
         plt.close(fig)
     fig, ax = plt.subplots(figsize=(6.5, 4))
     ax.plot(t, traj.length * 100, "-", color="C0")
@@ -70,7 +71,7 @@ def joint_figures(traj: Any, out_dir: str | Path, label: str = "") -> list[Path]
     ax.set_ylabel("traveled length (cm)")
     ax.set_title(f"Traveled length versus time{label}")
     ax.grid(alpha=0.3)
-    paths += _save(fig, out, "traveled_length")
+    paths += save_figure(fig, out, "traveled_length")
     plt.close(fig)
     return paths
 
@@ -88,7 +89,7 @@ def collision_map_figure(
     horizontal axis, traveled length of robot 2's path (cm) on the vertical;
     each instant's colliding interval(s) shaded, each region's window
     (k_s, k_e, l_s, l_e) outlined, and robot 2's traveled-length curve."""
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.patches import Rectangle
 
     out = Path(out_dir)
@@ -130,6 +131,6 @@ def collision_map_figure(
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="best", fontsize=8)
-    paths = _save(fig, out, name)
+    paths = save_figure(fig, out, name)
     plt.close(fig)
     return paths

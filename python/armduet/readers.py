@@ -213,13 +213,13 @@ def read_sidecar(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise err(f"{path}: missing key 'inputs'")
     rec = data["inputs"]
     if not isinstance(rec, dict):
-        raise err(f"{path}: 'inputs' must be an object, got {inputs._fmt(rec)}")
+        raise err(f"{path}: 'inputs' must be an object, got {inputs.shown(rec)}")
     where = f"{path}: inputs"
     out: dict[str, Any] = dict(rec)
     if rec.get("waypoints") is not None:
         wp = rec["waypoints"]
         if not isinstance(wp, list) or len(wp) < 2:
-            raise err(f"{where}.waypoints: must be a list of at least 2 poses, got {inputs._fmt(wp)}")
+            raise err(f"{where}.waypoints: must be a list of at least 2 poses, got {inputs.shown(wp)}")
         out["waypoints"] = np.array(
             [inputs.pose(p, f"{where}.waypoints[{i}]", degrees=False, error=err) for i, p in enumerate(wp)]
         )
@@ -237,14 +237,14 @@ def read_sidecar(path: str | os.PathLike[str]) -> dict[str, Any]:
             rec["orientation"], f"{where}.orientation", ("euler", "slerp"), err
         )
     if "rest_after" in rec and not isinstance(rec["rest_after"], bool):
-        raise err(f"{where}.rest_after: must be true or false, got {inputs._fmt(rec['rest_after'])}")
+        raise err(f"{where}.rest_after: must be true or false, got {inputs.shown(rec['rest_after'])}")
     if rec.get("limits") is not None and not isinstance(rec["limits"], dict):
-        raise err(f"{where}.limits: must be an object, got {inputs._fmt(rec['limits'])}")
+        raise err(f"{where}.limits: must be an object, got {inputs.shown(rec['limits'])}")
     payload = rec.get("payload")
     if payload is not None:
         if not isinstance(payload, dict):
             raise err(
-                f"{where}.payload: must be an object with 'mass' (kg) or null, got {inputs._fmt(payload)}"
+                f"{where}.payload: must be an object with 'mass' (kg) or null, got {inputs.shown(payload)}"
             )
         out["payload"] = {
             "mass": inputs.number(

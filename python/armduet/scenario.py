@@ -108,7 +108,7 @@ def _number(
 ) -> float:
     """A finite number; ``hi``/``lo`` are the documented bounds of :mod:`armduet.inputs`."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ScenarioError(f"{where}: must be a number, got {inputs._fmt(value)}")
+        raise ScenarioError(f"{where}: must be a number, got {inputs.shown(value)}")
     try:
         x = float(value)
     except OverflowError:
@@ -130,7 +130,7 @@ def _number(
 
 def _vector(value: Any, n: int, where: str, bound: float | None = None) -> NDArray[np.float64]:
     if not isinstance(value, list) or len(value) != n:
-        raise ScenarioError(f"{where}: must be a list of {n} numbers, got {inputs._fmt(value)}")
+        raise ScenarioError(f"{where}: must be a list of {n} numbers, got {inputs.shown(value)}")
     lo = None if bound is None else -bound
     return np.array([_number(v, f"{where}[{i}]", hi=bound, lo=lo) for i, v in enumerate(value)])
 
@@ -157,7 +157,7 @@ def _table(value: Any, where: str) -> dict[str, Any]:
     """``value`` if it is a TOML table; an entry of another kind (``scenario = 7``,
     ``robot = [1, 2]``, ``move = [1]``) is refused with what was found."""
     if not isinstance(value, dict):
-        raise ScenarioError(f"{where}: must be a table, got {inputs._fmt(value)}")
+        raise ScenarioError(f"{where}: must be a table, got {inputs.shown(value)}")
     return value
 
 
@@ -179,7 +179,7 @@ def builtin_scenarios() -> dict[str, Path]:
 def scenario_path(name_or_path: str | Path) -> Path:
     """A scenario file, or a built-in scenario's file when given its name."""
     if not isinstance(name_or_path, (str, Path)):
-        raise ScenarioError(f"a scenario is a file path or a built-in name, got {inputs._fmt(name_or_path)}")
+        raise ScenarioError(f"a scenario is a file path or a built-in name, got {inputs.shown(name_or_path)}")
     p = Path(name_or_path)
     try:
         if p.exists():
@@ -211,7 +211,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
     )
     for key in ("name", "description"):
         if key in sc and not isinstance(sc[key], str):
-            raise ScenarioError(f"{source}: scenario.{key}: must be a string, got {inputs._fmt(sc[key])}")
+            raise ScenarioError(f"{source}: scenario.{key}: must be a string, got {inputs.shown(sc[key])}")
     robots_raw = _need(data, "robot", source)
     if not isinstance(robots_raw, list) or not robots_raw:
         raise ScenarioError(f"{source}: [[robot]] must list at least one robot")
@@ -245,7 +245,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         )
         name = _need(rr, "name", where)
         if not isinstance(name, str) or not name or name in names:
-            raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {inputs._fmt(name)}")
+            raise ScenarioError(f"{where}.name: must be a unique non-empty string, got {inputs.shown(name)}")
         inputs.robot_name(name, f"{where}.name", ScenarioError)
         names.add(name)
         inputs.unique_names(sorted(names), f"{where}.name", ScenarioError)
@@ -302,7 +302,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         priority = rr.get("priority", 0)
         if isinstance(priority, bool) or not isinstance(priority, int) or abs(priority) > 10**9:
             raise ScenarioError(
-                f"{where}.priority: must be an integer within +-10^9, got {inputs._fmt(priority)}"
+                f"{where}.priority: must be an integer within +-10^9, got {inputs.shown(priority)}"
             )
         moves_raw = _need(rr, "move", where)
         if not isinstance(moves_raw, list) or not moves_raw:
@@ -313,7 +313,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             _check_keys(mm, {"start", "end", "via", "start_time", "dwell"}, mw)
             via = mm.get("via", [])
             if not isinstance(via, list):
-                raise ScenarioError(f"{mw}.via: must be a list of poses, got {inputs._fmt(via)}")
+                raise ScenarioError(f"{mw}.via: must be a list of poses, got {inputs.shown(via)}")
             st = mm.get("start_time")
             moves.append(
                 Move(
@@ -552,7 +552,7 @@ def _model(value: Any, where: str, source: str) -> armduet.Arm:
 def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings:
     where = f"{source}: [resolve]"
     if not isinstance(raw, dict):
-        raise ScenarioError(f"{where}: must be a table, got {inputs._fmt(raw)}")
+        raise ScenarioError(f"{where}: must be a table, got {inputs.shown(raw)}")
     _check_keys(
         raw,
         {"yield", "clearance", "max_segments", "bisections", "detour_allowance", "windows", "max_orders"},

@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from armduet.plots import pyplot
 from armduet.report.builder import Report
 
 #: Colours of the Gantt chart's bars.
@@ -18,15 +19,6 @@ COLOURS = {
     "dwell": "#dd6b20",
     "inside": "#718096",
 }
-
-
-def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def schedule_rows(res: Any) -> list[dict[str, Any]]:
@@ -62,7 +54,7 @@ def gantt_figure(res: Any) -> Any:
     """The Gantt chart of the kept schedule: a row per robot, bars for moves
     (changed ones in violet), waits (grey), dwells (orange); the makespan and
     the baselines' as lines."""
-    plt = _pyplot()
+    plt = pyplot()
     rows = schedule_rows(res)
     fig, ax = plt.subplots(figsize=(9, 0.6 * len(rows) + 1.8))
     for y, row in enumerate(reversed(rows)):
@@ -102,7 +94,7 @@ def gantt_figure(res: Any) -> Any:
 
 def write_gantt(res: Any, out: Path, name: str) -> list[Path]:
     """The Gantt chart as ``name``.png and .svg in ``out``."""
-    plt = _pyplot()
+    plt = pyplot()
     fig = gantt_figure(res)
     paths = []
     for ext in ("png", "svg"):
@@ -165,7 +157,7 @@ def add_cell(rep: Report, res: Any) -> None:
     )
     fig = gantt_figure(res)
     rep.add_figure(fig, "Gantt chart of the schedule: moves, waits and dwells of every robot", name="gantt")
-    _pyplot().close(fig)
+    pyplot().close(fig)
     rows = [
         [
             f"{p['robots'][0]}-{p['robots'][1]}",

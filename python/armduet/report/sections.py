@@ -21,17 +21,9 @@ from numpy.typing import ArrayLike
 
 import armduet
 from armduet import plots
+from armduet.plots import pyplot
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
-
-
-def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def joint_series_figure(
@@ -47,7 +39,7 @@ def joint_series_figure(
     (N,) s, with optional bounds ``lower``/``upper`` (N, 6) dashed. For
     torques (N m), tracking errors (give the unit in ``ylabel``) and the
     like. Returns the matplotlib Figure (close it after adding it)."""
-    plt = _pyplot()
+    plt = pyplot()
     tt = np.asarray(t, dtype=float)
     v = np.asarray(values, dtype=float)
     if v.ndim != 2 or v.shape[1] != 6 or len(v) != len(tt):
@@ -111,7 +103,7 @@ def add_torques(rep: Report, traj: Any, robot: armduet.Arm, label: str) -> None:
         f"{label}: joint torques of the plan (solid) and the torque envelope of eq. (3.23) (dashed)",
         name=f"{label}_torques",
     )
-    _pyplot().close(fig)
+    pyplot().close(fig)
 
 
 def add_collision_map(

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 import armduet
+from armduet.plots import pyplot
 from armduet.poses import SECTION_6_3_END, THESIS_END, THESIS_FLAGS, THESIS_START
 from armduet.report.builder import Report
 from armduet.report.figures import FigurePool
@@ -21,15 +22,6 @@ FLAGS = THESIS_FLAGS
 MARK_EVERY_S = {0.01: 0.05, 0.02: 0.06, 0.03: 0.06}
 PERIOD_COLORS = {0.01: "C0", 0.02: "C1", 0.03: "C2"}
 BOUNDS = armduet.Limits.table_6_2()
-
-
-def pyplot_module() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def pose_m_rad(p: Sequence[float], euler_deg: Sequence[float]) -> np.ndarray:
@@ -73,7 +65,7 @@ def joint_figure(
     50 ms (60 ms at 20 ms), relaxation points as squares, Table 6.2's
     velocity and acceleration bounds dashed, and vertical lines at ``marks``
     (time s, label) such as the thesis's printed instants."""
-    plt = pyplot_module()
+    plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(6.6, 7.4), sharex=True)
     i = joint
     vb, ab = np.degrees(BOUNDS.velocity[i]), np.degrees(BOUNDS.acceleration[i])
@@ -132,7 +124,7 @@ def length_figure(
     marks: Sequence[tuple[float, str]] = (),
     without_relaxation: bool = False,
 ) -> Any:
-    plt = pyplot_module()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.6, 4.0))
     for traj, label, color in runs:
         t, length = np.asarray(traj.t), np.asarray(traj.length) * 100
@@ -163,7 +155,7 @@ def path_figure(
 ) -> Any:
     """The straight-line path (polyline through ``path``, m) in 3-D with our
     points (filled) and the thesis's printed points (hollow), labelled."""
-    plt = pyplot_module()
+    plt = pyplot()
     fig = plt.figure(figsize=(6.6, 5.4))
     ax = fig.add_subplot(projection="3d")
     pts = np.asarray(path) * 100
@@ -194,10 +186,7 @@ POOL: FigurePool | None = None
 
 
 def add_numbered_figure(rep: Report, fig: Any, number: str, caption: str) -> None:
-    if (
-        not fig.get_constrained_layout()
-        and fig.subplotpars.left == pyplot_module().rcParams["figure.subplot.left"]
-    ):
+    if not fig.get_constrained_layout() and fig.subplotpars.left == pyplot().rcParams["figure.subplot.left"]:
         fig.subplots_adjust(left=0.12, right=0.97, top=0.92, bottom=0.12)
     rep.add_figure(
         fig,
@@ -207,7 +196,7 @@ def add_numbered_figure(rep: Report, fig: Any, number: str, caption: str) -> Non
         dpi=90,
         pool=POOL,
     )
-    pyplot_module().close(fig)
+    pyplot().close(fig)
 
 
 @dataclass

@@ -9,7 +9,7 @@ import numpy as np
 from armduet.report import sections
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
-from armduet.thesis._common import add_numbered_figure, joint_set, path_figure, pyplot_module, why_ours_differ
+from armduet.thesis._common import add_numbered_figure, joint_set, path_figure, pyplot, why_ours_differ
 
 
 def section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
@@ -135,7 +135,7 @@ def section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
             f"{ts.arrival - orig.duration:.2f} s behind at rest."
         )
     why_ours_differ(rep, text)
-    plt = pyplot_module()
+    plt = pyplot()
     from matplotlib.patches import Rectangle
 
     def box(ax: Any, t0: float, t1: float, l0: float, l1: float, label: str, color: str = "C3") -> None:
