@@ -1,4 +1,4 @@
-"""The fuzz harness (issue 11): hostile cases per family, run in a sandboxed
+"""The fuzz harness: hostile cases per family, run in a sandboxed
 worker process (:mod:`fuzz_worker`), each classified as one of
 
 - ``ok`` / ``clean_error``: the acceptable outcomes (a result with every number

@@ -1,4 +1,4 @@
-"""Any six-axis arm (issue 13): the built-in arms and published URDFs against
+"""Any six-axis arm: the built-in arms and published URDFs against
 pinocchio built from the same URDF by pinocchio's own reader, the IK round
 trip through Python, the typed errors for bad descriptions, and the CLI.
 

@@ -1,4 +1,4 @@
-"""Issue 11, "Must show" 3: concurrent use. Eight ``armduet`` processes at once
+"""Concurrent use. Eight ``armduet`` processes at once
 writing the same ``--out`` leave one complete, valid file, byte for byte one
 writer's (the last to finish wins) with its own sidecar, and none of them
 crashes; eight writing different outputs leave files byte-identical to the

@@ -1,8 +1,9 @@
-"""Issue 11, "Must show" 2: one regression test per family, with the issue's
-own examples. Commands run in-process through :func:`armduet.cli.main`
-(they cannot abort the session once their input is checked) except the
-planner's families 1 and 2, which run in a subprocess with a time limit
-because, until the planner workstream lands, they abort or hang.
+"""One regression test per hostile-input family, with the family's own
+examples. Commands run in-process through :func:`armduet.cli.main` (they
+cannot abort the session once their input is checked) except the planner's
+families 1 and 2, which run in a subprocess with a time limit, so that a
+regression to the aborts and hangs they once caused fails one test instead
+of the session.
 
 Every refused case is checked for the same three things: exit status 2,
 exactly one line on stderr naming the error class and the input, and

@@ -1,4 +1,4 @@
-"""Issue 11, "Must show" 4: a soak and a kill.
+"""A soak and a kill.
 
 - ``plan_line`` on seeded random lines (and lines that fail), in a fresh
   process: resident memory stays flat, within 5 MB of its level after a

@@ -301,7 +301,7 @@ def test_infeasible_thesis_plan_names_joint_and_bound() -> None:
 def test_tiny_limits_from_a_file_are_a_typed_error_naming_the_bound(
     robot: armduet.Arm, tmp_path: Path, key: str, value: float, bound: str
 ) -> None:
-    # Issue 11, family 1: these once asked for 11-40 GB and aborted the process.
+    # Hostile input, family 1 (tiny bounds): these once asked for 11-40 GB and aborted the process.
     rows = {"velocity": [1.0] * 6, "acceleration": [1.0] * 6, "jerk": [10.0] * 6}
     rows[key] = [value] * 6
     text = 'units = "rad"\ntorque = false\n' + "".join(f"{k} = {v}\n" for k, v in rows.items())

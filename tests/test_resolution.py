@@ -317,7 +317,7 @@ def test_execution_of_the_resolved_built_in_cell_keeps_the_margin(resolved: dict
     res = resolved["two_pumas_table"]
     sim = control.simulate(control.plans_from_workcell(res.final), "adaptive", payload_kg=2.5)
     errs = [r.position_error.max() for r in sim.robots]
-    # Issue 6's targets at T = 10 ms with an unknown 2.5 kg payload: 1 mm and 0.1 deg.
+    # The control targets at T = 10 ms with an unknown 2.5 kg payload: 1 mm and 0.1 deg.
     assert max(errs) <= 1e-3 and max(np.degrees(r.orientation_error.max()) for r in sim.robots) <= 0.1
     # The spheres never come closer than the planned clearance minus both tracking errors (1e-12 m: rounding).
     assert sim.executed_clearance >= sim.plan_clearance - sum(errs) - 1e-12

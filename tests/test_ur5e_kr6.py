@@ -1,4 +1,4 @@
-"""Two different arms in one cell (issue 13, must-show 3): the built-in
+"""Two different arms in one cell: the built-in
 ``ur5e_kr6_table`` scenario, a UR5e and a KUKA KR6 R900 sharing a table,
 planned, its conflict resolved, verified, executed on MuJoCo under the
 adaptive controller with an unknown 2 kg payload, and drawn in the report;

@@ -14,7 +14,7 @@ class LimitsError(_core.ParameterError):
 
 
 class ObstacleError(_core.ConflictError):
-    """A robot's planned motion hits a fixed obstacle of the workcell (issue 14).
+    """A robot's planned motion hits a fixed obstacle of the workcell.
 
     Attributes: ``robot`` (its name), ``move`` (1-based), ``part`` (the
     link, tool or wrist sphere, e.g. ``"link3"``), ``obstacle`` (its name),

@@ -1,4 +1,4 @@
-//! Issue 11: seeded hostile-input properties of the core's checked public
+//! Seeded hostile-input properties of the core's checked public
 //! functions outside the planner (the planner's bounded work is another
 //! workstream's): poses from matrices, the Euler rate map, inverse
 //! kinematics and forward dynamics at finite but extreme values, and every

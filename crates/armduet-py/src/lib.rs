@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 
 mod cell;
 mod collide;
-// control (issue 6)
+// control
 mod control;
 mod convert;
 mod errors;
@@ -33,7 +33,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pose::euler_from_rotation, m)?)?;
     m.add_function(wrap_pyfunction!(pose::angular_velocity_map, m)?)?;
     m.add_function(wrap_pyfunction!(pose::euler_rate_map, m)?)?;
-    // control (issue 6)
+    // control
     m.add_class::<control::PyController>()?;
     m.add_function(wrap_pyfunction!(control::control_reference, m)?)?;
     m.add_function(wrap_pyfunction!(control::control_operation_counts, m)?)?;
