@@ -30,5 +30,8 @@ fn main() {
             tr.summary.compute_time * 1e3,
             tr.len()
         );
+        for st in &tr.summary.optimal {
+            println!("  optimal: {} LP solves, K tried {:?}", st.lp_solves, st.tried);
+        }
     }
 }

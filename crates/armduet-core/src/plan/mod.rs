@@ -806,11 +806,13 @@ fn plan_path_once<A: Arm + ?Sized>(
                         Relaxation::Printed => {
                             Some(relax::printed(&history, options.period, &options.limits.smoothness))
                         }
-                        Relaxation::Stop => relax::stop(
+                        // `feasible` checks VB/AB/JB, the joint ranges and, when on, the torques.
+                        Relaxation::Stop => relax::stop_with(
                             &history,
                             &sc.q_end,
                             options.period,
                             &options.limits.smoothness,
+                            (!options.limits.torque).then(|| arm.joint_ranges()),
                             &feasible,
                             options.max_periods,
                         ),
