@@ -1,6 +1,6 @@
 //! Straight-line planner timings and memory in the core, on the thesis line
-//! (Table 6.1: (-0.14, 0.56, 0.39) m, (0, 90, 90) deg to (0, 0.44, 0.48) m,
-//! (30, 60, 60) deg) with the bounds of Table 6.2, torque bounds off.
+//! (Table 6.1, `reference::thesis_line`) with the bounds of Table 6.2, torque
+//! bounds off.
 //!
 //! `CARGO_TARGET_DIR=/tmp/target-plan cargo bench -p armduet-core --bench plan`
 //!
@@ -27,9 +27,8 @@ use std::hint::black_box;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, Start, StraightLine, Trajectory};
+use armduet_core::plan::{plan_line, Method, PlanOptions, Start, StraightLine, Trajectory};
 use armduet_core::prelude::*;
-use nalgebra::Vector3;
 
 /// The system allocator, counting the bytes in use and their peak.
 struct Counting;
@@ -78,15 +77,7 @@ static ALLOCATOR: Counting = Counting;
 const DEFAULT_REPEATS: usize = 10;
 
 fn thesis_line() -> StraightLine {
-    let d = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
-    StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        d(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        d(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .expect("the thesis line is finite")
+    armduet_core::reference::thesis_line()
 }
 
 fn options(period: f64, method: Method, start: Start) -> PlanOptions {

@@ -18,14 +18,7 @@ fn deg(a: f64, b: f64, c: f64) -> Vector3<f64> {
 
 /// Table 6.1's line.
 fn thesis_line() -> StraightLine {
-    StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        deg(0.0, 90.0, 90.0),
-        Vector3::new(0.0, 0.44, 0.48),
-        deg(30.0, 60.0, 60.0),
-        Orientation::Euler,
-    )
-    .unwrap()
+    armduet_core::reference::thesis_line()
 }
 
 /// The in-range configuration the issue names for the thesis line (deg).
@@ -124,9 +117,9 @@ fn spline_relaxation_on_the_thesis_branch() {
     }
     let lines = path_through(
         &[
-            (Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0)),
-            (Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0)),
-            (Vector3::new(0.0, 0.34, 0.48), deg(45.0, 40.0, 50.0)),
+            armduet_core::reference::thesis_start(),
+            armduet_core::reference::thesis_end(),
+            armduet_core::reference::section_6_3_end(),
         ],
         Orientation::Euler,
     )
@@ -202,9 +195,9 @@ fn section_6_3_connected_segments() {
     let puma = Puma560::new();
     let lines = path_through(
         &[
-            (Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0)),
-            (Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0)),
-            (Vector3::new(0.0, 0.34, 0.48), deg(45.0, 40.0, 50.0)),
+            armduet_core::reference::thesis_start(),
+            armduet_core::reference::thesis_end(),
+            armduet_core::reference::section_6_3_end(),
         ],
         Orientation::Euler,
     )
@@ -223,22 +216,18 @@ fn section_6_3_connected_segments() {
 fn typed_errors_for_impossible_requests() {
     let puma = Puma560::new();
     // An unreachable end is refused before any branch is followed.
-    let far = StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        deg(0.0, 90.0, 90.0),
-        Vector3::new(1.5, 0.0, 0.4),
-        deg(0.0, 90.0, 90.0),
-        Orientation::Euler,
-    )
-    .unwrap();
+    let (start, start_euler) = armduet_core::reference::thesis_start();
+    let far =
+        StraightLine::new(start, start_euler, Vector3::new(1.5, 0.0, 0.4), deg(0.0, 90.0, 90.0), Orientation::Euler)
+            .unwrap();
     assert!(matches!(
         plan_line(&puma, &far, &PlanOptions::thesis(0.01, Method::Optimal)),
         Err(Error::Unreachable { .. })
     ));
     // Both ends reachable, the line through the shoulder-offset cylinder: a path error at the lambda where it fails.
     let through = StraightLine::new(
-        Vector3::new(-0.14, 0.56, 0.39),
-        deg(0.0, 90.0, 90.0),
+        start,
+        start_euler,
         Vector3::new(0.14, -0.56, 0.39),
         deg(0.0, 90.0, 90.0),
         Orientation::Euler,
@@ -345,7 +334,7 @@ fn random_lines_give_a_verified_plan_or_a_typed_error() {
     assert!(planned >= cases() / 4, "only {planned} plans of {} cases", cases());
 }
 
-/// Issue 11, family 1: tiny positive bounds are refused from the periods
+/// Hostile input, family 1: tiny positive bounds are refused from the periods
 /// lower bound before anything is allocated, with a typed error naming the
 /// bound, its value and the work it would take; never an abort. Both methods.
 #[test]
@@ -376,7 +365,7 @@ fn tiny_positive_limits_are_refused_before_any_allocation() {
     }
 }
 
-/// Issue 11, family 2: the README's hand speed limits plan in time
+/// Hostile input, family 2: the README's hand speed limits plan in time
 /// proportional to the set points (a verified plan, at least as long as
 /// the move at hand_speed allows), and a period whose motion needs more
 /// periods than `max_periods` is refused at once, naming the cap.

@@ -1,5 +1,5 @@
 //! The optimal planner against a committed reference of its earlier
-//! durations (issue 12, must-show 2).
+//! durations: a faster planner must never plan a longer trajectory.
 //!
 //! `tests/data/plan_reference.csv` holds 2,000 seeded random PUMA 560 lines
 //! and periods (8-30 ms, one case in five with torque bounds and a payload)

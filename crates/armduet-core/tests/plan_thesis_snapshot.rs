@@ -1,5 +1,5 @@
-//! The "thesis" method against a committed snapshot of its output (issue 12:
-//! the method is made faster without changing its result).
+//! The "thesis" method against a committed snapshot of its output (the planner
+//! may get faster, never change its result).
 //!
 //! `tests/data/thesis_snapshot.txt` holds, for a few requests on the thesis
 //! line (and the two-segment path of Section 6.3), every set point's joint
@@ -20,17 +20,10 @@ fn snapshot_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/thesis_snapshot.txt")
 }
 
-fn deg(a: f64, b: f64, c: f64) -> Vector3<f64> {
-    Vector3::new(a.to_radians(), b.to_radians(), c.to_radians())
-}
-
 /// Table 6.1's line, and the Section 6.3 corner after it.
 fn poses() -> [(Vector3<f64>, Vector3<f64>); 3] {
-    [
-        (Vector3::new(-0.14, 0.56, 0.39), deg(0.0, 90.0, 90.0)),
-        (Vector3::new(0.0, 0.44, 0.48), deg(30.0, 60.0, 60.0)),
-        (Vector3::new(0.0, 0.34, 0.48), deg(45.0, 40.0, 50.0)),
-    ]
+    use armduet_core::reference::{section_6_3_end, thesis_end, thesis_start};
+    [thesis_start(), thesis_end(), section_6_3_end()]
 }
 
 /// The snapshot's requests: (name, path, options).

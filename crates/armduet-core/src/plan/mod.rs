@@ -760,7 +760,7 @@ fn plan_path_once<A: Arm + ?Sized>(
                     let last_lambda = tp.points.last().map_or(start_lambda, |p| p.0.lambda);
                     lambda = a + last_lambda * (b - a);
                     let k_last = piece_base + tp.points.len();
-                    if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
+                    if tp.stalled {
                         return Err(Error::Infeasible {
                             detail: format!(
                                 "{what}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",

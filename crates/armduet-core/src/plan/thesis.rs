@@ -361,6 +361,9 @@ pub struct ThesisPlan {
     pub backward_points: Option<usize>,
     /// Whether Procedure ESLT was needed.
     pub eslt: bool,
+    /// Whether ESLT stopped without progress: no pass could move on, so the
+    /// line has no trajectory within these bounds from where it stands.
+    pub stalled: bool,
     /// A log of the passes (for the summary).
     pub passes: Vec<String>,
     /// Table 6.3-like rows: (break point k, MFW end, final search point k_g, its lambda, its q, the history at k_g).
@@ -408,6 +411,7 @@ pub(crate) fn plan_from<A: Arm + ?Sized>(
         forward_points,
         backward_points: None,
         eslt: false,
+        stalled: false,
         passes: Vec::new(),
         candidates: Vec::new(),
     };
@@ -503,6 +507,7 @@ pub(crate) fn plan_from<A: Arm + ?Sized>(
         if !matches!(dec.end, PassEnd::Stalled | PassEnd::Completed) || dec.points.is_empty() && pass.points.is_empty()
         {
             passes.push("ESLT: no progress possible; the line has no trajectory within these bounds".into());
+            out.stalled = true;
             break;
         }
         pass = forward_from(o, tuning, lambda, history);

@@ -1,10 +1,11 @@
 //! Times the planner on the thesis line (development aid):
-//! `cargo run --release -p armduet-core --example profile_plan [thesis|optimal] [REPEATS] [PERIOD_S]`.
+//! `cargo bench -p armduet-core --bench profile_plan -- [thesis|optimal] [REPEATS] [PERIOD_S]`.
 use armduet_core::plan::{plan_line, Method, PlanOptions, Start};
 use armduet_core::prelude::*;
 use std::time::Instant;
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
+    // `cargo bench` appends `--bench` to the arguments; it is not ours.
+    let args: Vec<String> = std::env::args().filter(|a| a != "--bench").collect();
     let method = if args.get(1).is_some_and(|a| a == "optimal") { Method::Optimal } else { Method::Thesis };
     let repeats: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5);
     let period: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.01);
