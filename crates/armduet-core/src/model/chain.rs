@@ -19,6 +19,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::error::{Error, Result};
 use crate::limits::Joints;
+use crate::model::fixed_rotation::FixedRotation;
 use crate::pose::Pose;
 
 /// One revolute joint as a description gives it.
@@ -48,8 +49,9 @@ pub struct SerialChain {
     pub link_in_body: [Pose; 6],
     /// The hand (tool) frame in body frame 6.
     pub tip: Pose,
-    identity_rotation: [bool; 6],
-    tip_identity_rotation: bool,
+    /// X_i's rotation in the form that applies it cheapest.
+    fixed: [FixedRotation; 6],
+    tip_rotation: FixedRotation,
 }
 
 /// A rotation Q with Q e_z = `axis` (unit), exact for the coordinate axes.
@@ -84,10 +86,6 @@ fn align_z_to(axis: &Vector3<f64>) -> Matrix3<f64> {
     let x = (pick - axis * axis.dot(&pick)).normalize();
     let y = axis.cross(&x);
     Matrix3::from_columns(&[x, y, *axis])
-}
-
-fn is_identity(r: &Matrix3<f64>) -> bool {
-    *r == Matrix3::identity()
 }
 
 /// Rotation R_z(theta) applied on the right of `r` (columns 0 and 1 mix).
@@ -150,25 +148,40 @@ impl SerialChain {
             offsets,
             link_in_body,
             tip,
-            identity_rotation: std::array::from_fn(|i| is_identity(&joints[i].rotation)),
-            tip_identity_rotation: is_identity(&tip.rotation),
+            fixed: std::array::from_fn(|i| FixedRotation::of(&joints[i].rotation)),
+            tip_rotation: FixedRotation::of(&tip.rotation),
         }
+    }
+
+    /// X_i's rotation, specialised (see [`FixedRotation`]).
+    #[inline(always)]
+    pub(crate) fn fixed_rotation(&self, i: usize) -> &FixedRotation {
+        &self.fixed[i]
+    }
+
+    /// (sin, cos) of theta_i = q_i + offset_i.
+    #[inline(always)]
+    pub(crate) fn joint_sin_cos(&self, q: &Joints) -> ([f64; 6], [f64; 6]) {
+        crate::model::trig::sin_cos_6(&std::array::from_fn(|i| q[i] + self.offsets[i]))
+    }
+
+    /// Body frame i from body frame i-1 (rotation `r`, origin `p`), in place.
+    #[inline(always)]
+    fn step(&self, i: usize, r: &mut Matrix3<f64>, p: &mut Vector3<f64>, s: f64, c: f64) {
+        *p += *r * self.joints[i].position;
+        *r = self.fixed[i].right_of(r);
+        turn_z(r, s, c);
     }
 
     /// Body frames B_1..B_6 in the base frame.
     #[inline]
     pub fn body_frames(&self, q: &Joints) -> [Pose; 6] {
+        let (s, c) = self.joint_sin_cos(q);
         let mut out = [Pose::identity(); 6];
         let mut r = Matrix3::identity();
         let mut p = Vector3::zeros();
         for i in 0..6 {
-            let x = &self.joints[i];
-            p += r * x.position;
-            if !self.identity_rotation[i] {
-                r *= x.rotation;
-            }
-            let (s, c) = (q[i] + self.offsets[i]).sin_cos();
-            turn_z(&mut r, s, c);
+            self.step(i, &mut r, &mut p, s[i], c[i]);
             out[i] = Pose { position: p, rotation: r };
         }
         out
@@ -178,14 +191,20 @@ impl SerialChain {
     #[inline]
     fn hand_of(&self, b6: &Pose) -> Pose {
         let position = b6.position + b6.rotation * self.tip.position;
-        let rotation = if self.tip_identity_rotation { b6.rotation } else { b6.rotation * self.tip.rotation };
+        let rotation = self.tip_rotation.right_of(&b6.rotation);
         Pose { position, rotation }
     }
 
     /// Pose of the hand frame in the base frame.
     #[inline]
     pub fn fk(&self, q: &Joints) -> Pose {
-        self.hand_of(&self.body_frames(q)[5])
+        let (s, c) = self.joint_sin_cos(q);
+        let mut r = Matrix3::identity();
+        let mut p = Vector3::zeros();
+        for i in 0..6 {
+            self.step(i, &mut r, &mut p, s[i], c[i]);
+        }
+        self.hand_of(&Pose { position: p, rotation: r })
     }
 
     /// Frame 0 (the base) and link frames 1..6 in the base frame.

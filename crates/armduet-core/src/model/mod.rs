@@ -8,8 +8,11 @@
 //! from [`dynamics::ChainModel`] through the default methods of [`robot::Arm`].
 
 pub mod chain;
+pub mod chain_model;
 pub mod dh;
+pub mod dh_dynamics;
 pub mod dynamics;
+pub(crate) mod fixed_rotation;
 pub mod limits;
 pub mod numeric;
 pub mod opw;
@@ -18,5 +21,6 @@ pub mod puma560;
 pub mod registry;
 pub mod robot;
 pub mod serial;
+pub mod trig;
 pub mod ur;
 pub mod urdf;

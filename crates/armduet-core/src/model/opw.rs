@@ -20,6 +20,7 @@ use crate::chain::{JointSpec, SerialChain};
 use crate::dh::{DhForm, DhLink};
 use crate::error::{Error, Result, Unreachable};
 use crate::limits::Joints;
+use crate::model::trig::sin_cos;
 use crate::pose::{wrap_angle, Pose};
 use crate::robot::{Configuration, IkSolution};
 use crate::tolerance::{REACH_SLACK, WRIST_SINGULAR_SIN};
@@ -151,11 +152,14 @@ impl TwoLink {
         Ok(Self { cos_beta, sin_beta_abs: (1.0 - cos_beta * cos_beta).max(0.0).sqrt(), angle: y.atan2(x) })
     }
 
-    /// (theta2, beta) for the elbow sign `e` (beta = theta3 + phi).
-    pub(crate) fn branch(&self, e: f64, a2: f64, l3: f64) -> (f64, f64) {
-        let sb = e * self.sin_beta_abs;
-        let beta = sb.atan2(self.cos_beta);
-        (self.angle - (l3 * sb).atan2(a2 + l3 * self.cos_beta), beta)
+    /// (theta2, beta) of both elbow branches (beta = theta3 + phi): for
+    /// elbow sign e, beta = atan2(e |sin beta|, cos beta) and theta2 =
+    /// angle - atan2(l3 e |sin beta|, a2 + l3 cos beta), so the second's two
+    /// angles are the first's negated (atan2 is odd in y): two atan2, not four.
+    pub(crate) fn branches(&self, a2: f64, l3: f64) -> [(f64, f64); 2] {
+        let beta = self.sin_beta_abs.atan2(self.cos_beta);
+        let shoulder = (l3 * self.sin_beta_abs).atan2(a2 + l3 * self.cos_beta);
+        [(self.angle - shoulder, beta), (self.angle + shoulder, -beta)]
     }
 }
 
@@ -212,13 +216,12 @@ pub(crate) fn wrist_angles(r36: &Matrix3<f64>, s4: f64, s5: f64, w: f64, t4_ref:
     ([t4, t5, t6], false)
 }
 
-/// Rz(t1) Rx(alpha1) Rz(t23) Rx(alpha3) for alpha = sigma 90 deg.
-fn r03(t1: f64, t23: f64, s1: f64, s3: f64) -> Matrix3<f64> {
-    let (st1, ct1) = t1.sin_cos();
-    let (st, ct) = t23.sin_cos();
-    let rz = |s: f64, c: f64| Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
-    let rx = |s: f64| Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -s, 0.0, s, 0.0);
-    rz(st1, ct1) * rx(s1) * rz(st, ct) * rx(s3)
+/// Rz(t1) Rx(alpha1) Rz(t23) Rx(alpha3) for alpha = sigma 90 deg, in closed
+/// form from (sin, cos) of t1 and t23: each entry is a signed product of one
+/// sine or cosine of each angle (or zero).
+fn r03(st1: f64, ct1: f64, st: f64, ct: f64, s1: f64, s3: f64) -> Matrix3<f64> {
+    let s13 = s1 * s3;
+    Matrix3::new(ct1 * ct, s13 * st1, ct1 * s3 * st, st1 * ct, -s13 * ct1, st1 * s3 * st, s1 * st, 0.0, -s13 * ct)
 }
 
 impl SphericalWristIk {
@@ -300,11 +303,14 @@ impl SphericalWristIk {
                     continue;
                 }
             };
-            let mut elbow_plus = 1;
-            for (k, e) in [1.0, -1.0].into_iter().enumerate() {
-                let (t2, beta) = two.branch(e, a2, self.l3);
+            let (st1, ct1) = sin_cos(t1);
+            let [(t2, beta), mirror] = two.branches(a2, self.l3);
+            // The mirror solution has the other flag, even where sin(beta) = 0.
+            let elbow_plus = elbow_flag(self.sigma1, a2, sin_cos(beta).0, x);
+            for (elbow, (t2, beta)) in [(elbow_plus, (t2, beta)), (-elbow_plus, mirror)] {
                 let t3 = beta - self.phi;
-                let r36 = r03(t1, t2 + t3, self.sigma1, self.sigma3).transpose() * t6.rotation;
+                let (st, ct) = sin_cos(t2 + t3);
+                let r36 = r03(st1, ct1, st, ct, self.sigma1, self.sigma3).tr_mul(&t6.rotation);
                 let ([t4, t5, t6a], singular) = wrist_angles(&r36, self.sigma4, self.sigma5, 1.0, t4_ref);
                 let flipped = if singular {
                     wrist_angles(&r36, self.sigma4, self.sigma5, -1.0, t4_ref).0
@@ -312,9 +318,6 @@ impl SphericalWristIk {
                     use std::f64::consts::PI;
                     [wrap_angle(t4 + PI), -t5, wrap_angle(t6a + PI)]
                 };
-                // The mirror solution has the other flag, even where sin(beta) = 0.
-                let elbow = if k == 0 { elbow_flag(self.sigma1, a2, beta.sin(), x) } else { -elbow_plus };
-                elbow_plus = elbow;
                 for (wrist, [a4, a5, a6]) in [(1i8, [t4, t5, t6a]), (-1, flipped)] {
                     let config = Configuration { arm: flag(shoulder), elbow, wrist };
                     let q = self.dh.joints_of(&[t1, t2, t3, a4, a5, a6]);

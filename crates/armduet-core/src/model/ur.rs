@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 use crate::dh::DhForm;
 use crate::error::{Error, Result, Unreachable};
 use crate::limits::Joints;
+use crate::model::trig::sin_cos;
 use crate::opw::{branch_index, elbow_flag, flag, TwoLink};
 use crate::pose::{wrap_angle, Pose};
 use crate::robot::{Configuration, IkSolution};
@@ -99,25 +100,26 @@ impl UrIk {
         );
         let mut slots: [Option<IkSolution>; 8] = [None; 8];
         let mut last_err = None;
+        let rot = &t6.rotation;
         for shoulder in [1.0, -1.0] {
             // sin(t1 - psi) = sigma1 b / rho; front (+1) when cos(t1 - psi) >= 0.
             let t1 = if shoulder > 0.0 { psi + lean } else { psi + std::f64::consts::PI - lean };
-            let (s1, c1) = t1.sin_cos();
+            let (s1, c1) = sin_cos(t1);
             let z1 = Vector3::new(self.sigma1 * s1, -self.sigma1 * c1, 0.0);
             let c5 = (-self.sigma4 * self.sigma5 * z6.dot(&z1)).clamp(-1.0, 1.0);
             let s5_abs = (1.0 - c5 * c5).max(0.0).sqrt();
             let singular = s5_abs < WRIST_SINGULAR_SIN;
             // R01 = Rz(t1) Rx(alpha1): x1 = (c1, s1, 0), y1 = (0, 0, sigma1).
-            let rot = &t6.rotation;
             let row0 = Vector3::new(c1, s1, 0.0).transpose() * rot;
             let row1 = rot.row(2) * self.sigma1;
             let p1 = Vector3::new(c1 * p5.x + s1 * p5.y, self.sigma1 * (p5.z - d1), 0.0);
             let (lx, ly) = (x6.dot(&z1), y6.dot(&z1));
-            for w in [1.0, -1.0] {
+            // Joints 5, 6 and t234 = t2 + t3 + t4 of wrist sign w: (t5, t6, t234, sin t234, cos t234).
+            let wrist = |w: f64| {
                 let s5 = w * s5_abs;
                 let t5 = s5.atan2(c5);
                 let (t6a, s6, c6) = if singular {
-                    let (s, c) = t6_ref.sin_cos();
+                    let (s, c) = sin_cos(t6_ref);
                     (t6_ref, s, c)
                 } else {
                     // (sigma4 s5 c6, -sigma4 s5 s6) = (lx, ly).
@@ -129,7 +131,21 @@ impl UrIk {
                 // R16 times row 0 of R46, (c5 c6, -c5 s6, sigma5 s5).
                 let v = Vector3::new(c5 * c6, -c5 * s6, self.sigma5 * s5);
                 let t234 = (row1 * v)[0].atan2((row0 * v)[0]);
-                let (s234, c234) = t234.sin_cos();
+                let (s234, c234) = sin_cos(t234);
+                (t5, t6a, t234, s234, c234)
+            };
+            let upper = wrist(1.0);
+            let lower = if singular {
+                wrist(-1.0)
+            } else {
+                // The other wrist of a regular pose: s5, sin t6 and cos t6 change sign, so
+                // v does, and t5 -> -t5, t6 -> t6 + pi, t234 -> t234 + pi (two atan2
+                // and a hypot instead of four atan2, a hypot and a sin_cos).
+                let (t5, t6a, t234, s234, c234) = upper;
+                let turn = |a: f64| if a > 0.0 { a - std::f64::consts::PI } else { a + std::f64::consts::PI };
+                (-t5, turn(t6a), turn(t234), -s234, -c234)
+            };
+            for (w, (t5, t6a, t234, s234, c234)) in [(1.0, upper), (-1.0, lower)] {
                 let x = p1.x - d5 * self.sigma4 * s234;
                 let y = p1.y + d5 * self.sigma4 * c234;
                 let two = match TwoLink::solve(x, y, a2, self.l3) {
@@ -139,13 +155,12 @@ impl UrIk {
                         continue;
                     }
                 };
-                let mut elbow_plus = 1;
-                for (k, e) in [1.0, -1.0].into_iter().enumerate() {
-                    let (t2, beta) = two.branch(e, a2, self.l3);
+                let [(t2, beta), mirror] = two.branches(a2, self.l3);
+                // The mirror solution has the other flag, even where sin(beta) = 0.
+                let elbow = elbow_flag(self.sigma1, a2, sin_cos(beta).0, x);
+                for (elbow, (t2, beta)) in [(elbow, (t2, beta)), (-elbow, mirror)] {
                     let t3 = beta - self.phi;
                     let t4 = t234 - t2 - t3;
-                    let elbow = if k == 0 { elbow_flag(self.sigma1, a2, beta.sin(), x) } else { -elbow_plus };
-                    elbow_plus = elbow;
                     let config = Configuration { arm: flag(shoulder), elbow, wrist: flag(w) };
                     let q = self.dh.joints_of(&[t1, t2, t3, wrap_angle(t4), t5, t6a]);
                     slots[branch_index(config)] = Some(IkSolution { q, config, wrist_singular: singular });

@@ -1,0 +1,267 @@
+//! [`ChainModel`]: the rigid-body dynamics of any [`SerialChain`], by
+//! recursive Newton-Euler (inverse dynamics, gravity, Coriolis) and the
+//! composite-rigid-body algorithm (the mass matrix), every vector of link i
+//! in its body frame B_i (origin on axis i, z along it; see
+//! [`crate::chain`]).
+//!
+//! Speed: the six sines and cosines come from [`crate::model::trig`]; in
+//! Newton-Euler each joint's fixed rotation X_i is applied in its
+//! specialised form (most are the identity or a quarter turn, a move of
+//! coordinates, see `FixedRotation`) and the joint's own Rz(theta) by its
+//! sine and cosine, so no 3x3 product is formed for an axis-aligned chain.
+
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+use crate::chain::SerialChain;
+use crate::dynamics::{drive_torques, solve_forward, validate_parts, Drive, LinkInertia, Payload};
+use crate::error::Result;
+use crate::limits::Joints;
+use crate::pose::Pose;
+
+/// Mass properties of one body in its body frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BodyInertia {
+    mass: f64,
+    /// Centre of mass (m).
+    com: Vector3<f64>,
+    /// m * com (kg m).
+    first_moment: Vector3<f64>,
+    /// Inertia about the centre of mass (kg m^2).
+    inertia: Matrix3<f64>,
+    /// Inertia about the body-frame origin (kg m^2).
+    inertia_origin: Matrix3<f64>,
+}
+
+impl BodyInertia {
+    fn of(l: &LinkInertia) -> Self {
+        let c = l.com;
+        let origin = l.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * l.mass;
+        Self { mass: l.mass, com: c, first_moment: c * l.mass, inertia: l.inertia, inertia_origin: origin }
+    }
+}
+
+/// `link` (given in the frame `frame` is in the body frame) expressed in the body frame.
+fn to_body(link: &LinkInertia, frame: &Pose) -> LinkInertia {
+    let r = frame.rotation;
+    LinkInertia { mass: link.mass, com: frame.position + r * link.com, inertia: r * link.inertia * r.transpose() }
+}
+
+/// Rz(theta) v from sin and cos of theta.
+#[inline(always)]
+fn rz(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+}
+
+/// Rz(theta)^T v.
+#[inline(always)]
+fn rz_t(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
+}
+
+/// The general rigid-body model of a [`SerialChain`]: link inertias, drives
+/// and gravity, with recursive Newton-Euler inverse dynamics and the
+/// composite-rigid-body mass matrix. Every arm family uses it (the PUMA 560
+/// keeps its DH-specialised [`crate::dynamics::RigidBodyModel`] as a fast
+/// path for inverse dynamics, checked against this one).
+///
+/// The chain and the links are fixed at construction (the body-frame
+/// inertias are derived from them once); the switches and gravity may change.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainModel {
+    chain: SerialChain,
+    links: [LinkInertia; 6],
+    body: [BodyInertia; 6],
+    /// Drives 1..6.
+    pub drives: [Drive; 6],
+    /// Include the reflected rotor inertia G^2 J_m in D(q).
+    pub motor_inertia: bool,
+    /// Include friction f(qdot) in inverse dynamics.
+    pub friction: bool,
+    /// Gravitational acceleration in the base frame (m/s^2).
+    pub gravity: Vector3<f64>,
+}
+
+impl ChainModel {
+    /// A model from a chain, the links' mass properties in their link frames
+    /// (see [`SerialChain::link_frames`]), drives and gravity (m/s^2, base frame).
+    pub fn new(chain: SerialChain, links: [LinkInertia; 6], drives: [Drive; 6], gravity: Vector3<f64>) -> Self {
+        let body = std::array::from_fn(|i| BodyInertia::of(&to_body(&links[i], &chain.link_in_body[i])));
+        Self { chain, links, body, drives, motor_inertia: true, friction: false, gravity }
+    }
+
+    /// The kinematic chain.
+    pub fn chain(&self) -> &SerialChain {
+        &self.chain
+    }
+
+    /// Links 1..6 in their link frames, as given.
+    pub fn links(&self) -> &[LinkInertia; 6] {
+        &self.links
+    }
+
+    /// Link i (0-based) expressed in its body frame (origin on joint axis i, z along it).
+    pub fn link_in_body_frame(&self, i: usize) -> LinkInertia {
+        let b = &self.body[i];
+        LinkInertia { mass: b.mass, com: b.com, inertia: b.inertia }
+    }
+
+    /// Checks the model's parameters.
+    ///
+    /// # Errors
+    /// [`crate::error::Error::InvalidParameter`] naming the link or drive.
+    pub fn validate(&self) -> Result<()> {
+        validate_parts(&self.links, &self.drives, &self.gravity)
+    }
+
+    /// The body inertias with `payload` merged into link 6; borrowed when there is none.
+    fn bodies_with<'a>(&'a self, payload: &Payload, merged: &'a mut [BodyInertia; 6]) -> &'a [BodyInertia; 6] {
+        if payload.is_none() {
+            return &self.body;
+        }
+        *merged = self.body;
+        let load = to_body(&payload.as_link(), &self.chain.tip);
+        merged[5] = BodyInertia::of(&self.link_in_body_frame(5).combined(&load));
+        merged
+    }
+
+    /// Inverse dynamics tau(q, qdot, qddot) (N m) with gravity, drives as configured, `payload` in the hand.
+    pub fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
+        let mut merged = self.body;
+        let tau = self.rne(self.bodies_with(payload, &mut merged), q, qd, qdd, -self.gravity);
+        tau + drive_torques(&self.drives, self.motor_inertia, self.friction, qd, qdd)
+    }
+
+    /// Gravity torques c(q) (N m).
+    pub fn gravity_torques(&self, q: &Joints, payload: &Payload) -> Joints {
+        let z = Joints::zeros();
+        let mut merged = self.body;
+        self.rne(self.bodies_with(payload, &mut merged), q, &z, &z, -self.gravity)
+    }
+
+    /// Coriolis and centrifugal torques h(q, qdot) (N m), without friction.
+    pub fn coriolis_torques(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
+        let mut merged = self.body;
+        self.rne(self.bodies_with(payload, &mut merged), q, qd, &Joints::zeros(), Vector3::zeros())
+    }
+
+    /// Friction torques f(qdot) (N m); zero when friction is off.
+    pub fn friction_torques(&self, qd: &Joints) -> Joints {
+        crate::dynamics::friction_torques(&self.drives, self.friction, qd)
+    }
+
+    /// D(q) (kg m^2) by the composite-rigid-body algorithm: composite
+    /// inertias of the subtrees from the hand inward, then D_ji = z_j . n_j,
+    /// n_j the moment about origin j of the spatial force that a unit
+    /// acceleration of joint i needs (Featherstone, *Rigid Body Dynamics
+    /// Algorithms*, 2008, Sec. 6.2). Rotor inertia on the diagonal when enabled.
+    pub fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
+        let mut merged = self.body;
+        let body = self.bodies_with(payload, &mut merged);
+        let (s, c) = self.chain.joint_sin_cos(q);
+        // R_i = X_i Rz(theta_i): body frame i in body frame i-1.
+        let rot: [Matrix3<f64>; 6] = std::array::from_fn(|i| {
+            let mut r = self.chain.joints[i].rotation;
+            crate::chain::turn_z(&mut r, s[i], c[i]);
+            r
+        });
+        // Composite (m, h = m c, I about the origin) of bodies i..6 in body frame i.
+        let mut m = [0.0; 6];
+        let mut h = [Vector3::zeros(); 6];
+        let mut io = [Matrix3::zeros(); 6];
+        for i in (0..6).rev() {
+            m[i] += body[i].mass;
+            h[i] += body[i].first_moment;
+            io[i] += body[i].inertia_origin;
+            if i > 0 {
+                // Shift to body i-1: rotate by R_i, move the origin by p_i:
+                // I' = R I R^T - m [p]x[p]x - [p]x[rh]x - [rh]x[p]x, and
+                // [a]x[b]x = b a^T - (a . b) E.
+                let r = &rot[i];
+                let p = self.chain.joints[i].position;
+                let rh = r * h[i];
+                let outer = p * (p * m[i] + rh * 2.0).transpose();
+                let sym = (outer + outer.transpose()) * 0.5;
+                let shifted = r * io[i] * r.transpose() - sym
+                    + Matrix3::identity() * (m[i] * p.norm_squared() + 2.0 * p.dot(&rh));
+                m[i - 1] += m[i];
+                h[i - 1] += rh + p * m[i];
+                io[i - 1] += shifted;
+            }
+        }
+        let mut d = Matrix6::zeros();
+        for i in 0..6 {
+            // Unit acceleration about z_i through origin i.
+            let mut n = io[i].column(2).into_owned();
+            let mut f = Vector3::new(-h[i].y, h[i].x, 0.0); // e_z x h
+            d[(i, i)] = n.z;
+            for j in (0..i).rev() {
+                // Force at origin j+1 in frame j+1 -> origin j in frame j.
+                let r = &rot[j + 1];
+                let p = self.chain.joints[j + 1].position;
+                let rf = r * f;
+                n = r * n + p.cross(&rf);
+                f = rf;
+                d[(j, i)] = n.z;
+                d[(i, j)] = n.z;
+            }
+        }
+        if self.motor_inertia {
+            for i in 0..6 {
+                d[(i, i)] += self.drives[i].reflected_inertia();
+            }
+        }
+        d
+    }
+
+    /// Forward dynamics qddot = D^-1 (tau - h - c - f) (rad/s^2).
+    ///
+    /// # Errors
+    /// As [`solve_forward`].
+    pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
+        solve_forward(q, &self.mass_matrix(q, payload), &self.inverse_dynamics(q, qd, &Joints::zeros(), payload), tau)
+    }
+
+    /// Newton-Euler in body frames (Luh, Walker and Paul 1980): velocities
+    /// and accelerations outward, forces and moments inward; `base_acc` is
+    /// the base's linear acceleration (minus gravity for gravity). Link i's
+    /// force and moment about its origin come from its first moment h and
+    /// its inertia about the origin: f = m a + wd x h + w x (w x h),
+    /// n = I_o wd + w x (I_o w) + h x a (a the origin's acceleration).
+    fn rne(&self, body: &[BodyInertia; 6], q: &Joints, qd: &Joints, qdd: &Joints, base_acc: Vector3<f64>) -> Joints {
+        let (s, c) = self.chain.joint_sin_cos(q);
+        let mut w = Vector3::zeros();
+        let mut wd = Vector3::zeros();
+        let mut vd = base_acc;
+        let mut force = [Vector3::zeros(); 6];
+        let mut moment = [Vector3::zeros(); 6];
+        for i in 0..6 {
+            let x = self.chain.fixed_rotation(i);
+            let p = &self.chain.joints[i].position;
+            // Acceleration of origin i, in frame i-1, then in frame i.
+            let a = vd + wd.cross(p) + w.cross(&w.cross(p));
+            vd = rz_t(s[i], c[i], &x.apply_t(&a));
+            let w_in = rz_t(s[i], c[i], &x.apply_t(&w));
+            let wd_in = rz_t(s[i], c[i], &x.apply_t(&wd));
+            w = Vector3::new(w_in.x, w_in.y, w_in.z + qd[i]);
+            // w_in x (z qd) = (w_in.y qd, -w_in.x qd, 0).
+            wd = Vector3::new(wd_in.x + w_in.y * qd[i], wd_in.y - w_in.x * qd[i], wd_in.z + qdd[i]);
+            let b = &body[i];
+            let h = &b.first_moment;
+            force[i] = vd * b.mass + wd.cross(h) + w.cross(&w.cross(h));
+            moment[i] = b.inertia_origin * wd + w.cross(&(b.inertia_origin * w)) + h.cross(&vd);
+        }
+        let mut f = force[5];
+        let mut n = moment[5];
+        let mut tau = Joints::zeros();
+        tau[5] = n.z;
+        for i in (0..5).rev() {
+            let x = self.chain.fixed_rotation(i + 1);
+            let p_next = &self.chain.joints[i + 1].position;
+            let f_next = x.apply(&rz(s[i + 1], c[i + 1], &f));
+            n = moment[i] + x.apply(&rz(s[i + 1], c[i + 1], &n)) + p_next.cross(&f_next);
+            f = force[i] + f_next;
+            tau[i] = n.z;
+        }
+        tau
+    }
+}
