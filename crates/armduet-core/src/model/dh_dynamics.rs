@@ -111,11 +111,10 @@ impl RigidBodyModel {
 
     /// Rotation of frame i in frame i-1 for each link.
     fn rotations(&self, q: &Joints) -> [LinkRotation; 6] {
+        let (st, ct) = crate::model::trig::sin_cos_6(&std::array::from_fn(|i| q[i] + self.chain.links[i].offset));
         std::array::from_fn(|i| {
-            let l = &self.chain.links[i];
-            let (st, ct) = (q[i] + l.offset).sin_cos();
-            let (sa, ca) = crate::dh::twist_sin_cos(l.alpha);
-            LinkRotation { st, ct, sa, ca }
+            let (sa, ca) = crate::dh::twist_sin_cos(self.chain.links[i].alpha);
+            LinkRotation { st: st[i], ct: ct[i], sa, ca }
         })
     }
 

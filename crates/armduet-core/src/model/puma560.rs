@@ -8,6 +8,7 @@ use crate::dh::{DhChain, DhLink};
 use crate::dynamics::{ChainModel, Drive, LinkInertia, Payload, RigidBodyModel};
 use crate::error::{Error, Result, Unreachable};
 use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+use crate::model::trig::sin_cos;
 use crate::pose::{wrap_angle, Pose};
 use crate::robot::{Arm, Configuration, IkSolution};
 use crate::tolerance::{REACH_SLACK, WRIST_SINGULAR_SIN};
@@ -309,13 +310,13 @@ impl ArmGeometry {
         // Joint 1: C1 wx + S1 wy = X and -S1 wx + C1 wy = d2, with X = -ARM r.
         let x = -f64::from(arm) * self.r_xy;
         let q1 = (x * w.y - D2 * w.x).atan2(x * w.x + D2 * w.y);
-        let (s1, c1) = q1.sin_cos();
+        let (s1, c1) = sin_cos(q1);
         // Joints 2, 3: the planar two-link problem in (X, -Z) with links a2 and
         // L3 = |(a3, d4)|; ELBOW above (+1) for a right arm is the negative relative angle.
         let sign = -f64::from(arm) * f64::from(elbow);
         let q3 = sign * self.rel_angle + self.phi;
         let q2 = (-w.z).atan2(x) - sign * self.shoulder;
-        let (s23, c23) = (q2 + q3).sin_cos();
+        let (s23, c23) = sin_cos(q2 + q3);
         // R03 = Rz(q1) Rx(-90) Rz(q2 + q3) Rx(90).
         let r03 = Matrix3::new(c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23);
         ([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)], r03.transpose() * target.rotation)
