@@ -18,6 +18,7 @@ pub mod numeric;
 pub mod opw;
 pub mod pose;
 pub mod puma560;
+pub mod puma560_data;
 pub mod registry;
 pub mod robot;
 pub mod serial;

@@ -5,9 +5,10 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::dh::{DhChain, DhLink};
-use crate::dynamics::{ChainModel, Drive, LinkInertia, Payload, RigidBodyModel};
+use crate::dynamics::{ChainModel, Payload, RigidBodyModel};
 use crate::error::{Error, Result, Unreachable};
 use crate::limits::{JointRanges, Joints, TorqueEnvelope};
+pub use crate::model::puma560_data::{cah94_drives, cah94_links, default_envelope};
 use crate::model::trig::sin_cos;
 use crate::pose::{wrap_angle, Pose};
 use crate::robot::{Arm, Configuration, IkSolution};
@@ -37,78 +38,6 @@ pub fn thesis_chain() -> DhChain {
     use std::f64::consts::FRAC_PI_2 as H;
     let l = |a: f64, alpha: f64, d: f64| DhLink { a, alpha, d, offset: 0.0 };
     DhChain { links: [l(0.0, -H, 0.0), l(A2, 0.0, D2), l(A3, H, 0.0), l(0.0, -H, D4), l(0.0, H, 0.0), l(0.0, 0.0, D6)] }
-}
-
-/// Link inertial parameters in this model's link frames.
-///
-/// Source: P. Corke and B. Armstrong-Helouvry, "A search for consensus among
-/// model parameters reported for the PUMA 560 robot", ICRA 1994 (CAH94),
-/// which builds on B. Armstrong, O. Khatib and J. Burdick, "The explicit
-/// dynamic model and inertial parameters of the PUMA 560 arm", ICRA 1986.
-/// CAH94 states them in frames whose DH twists are the negatives of the
-/// thesis's; re-expressed here: links 1, 3, 4, 5 have x and y negated, link
-/// 2's centre is shifted along z by the shoulder offset, link 6's x and y are
-/// negated and its centre moved by d6 (the thesis's hand frame lies d6 beyond
-/// CAH94's frame 6). Products of inertia are zero in the source.
-///
-/// Known flaws of the published set, kept as published: link 1's mass is 0
-/// (only its inertia about the joint-1 axis, 0.35 kg m^2, acts), and link 3's
-/// inertia violates the triangle inequality (0.066 + 0.0125 < 0.086).
-pub fn cah94_links() -> [LinkInertia; 6] {
-    let l = |mass: f64, com: [f64; 3], diag: [f64; 3]| LinkInertia {
-        mass,
-        com: Vector3::from(com),
-        inertia: Matrix3::from_diagonal(&Vector3::from(diag)),
-    };
-    [
-        l(0.0, [0.0, 0.0, 0.0], [0.0, 0.35, 0.0]),
-        l(17.4, [-0.3638, 0.006, 0.0790], [0.13, 0.524, 0.539]),
-        l(4.8, [0.0203, 0.0141, 0.070], [0.066, 0.086, 0.0125]),
-        l(0.82, [0.0, -0.019, 0.0], [1.8e-3, 1.3e-3, 1.8e-3]),
-        l(0.34, [0.0, 0.0, 0.0], [0.3e-3, 0.4e-3, 0.3e-3]),
-        l(0.09, [0.0, 0.0, -0.0265], [0.15e-3, 0.15e-3, 0.04e-3]),
-    ]
-}
-
-/// Drive parameters.
-///
-/// Source: CAH94 (as carried by Robotics Toolbox for Python,
-/// `models/DH/Puma560.py`): gear ratios G, rotor inertias J_m (motor side,
-/// kg m^2), viscous friction B and Coulomb friction Tc (motor side). They are
-/// reflected here to the joint side: viscous B G^2, Coulomb Tc |G|.
-pub fn cah94_drives() -> [Drive; 6] {
-    // (G, Jm, B, Tc+, Tc-) motor side.
-    let data = [
-        (-62.6111, 200e-6, 1.48e-3, 0.395, 0.435),
-        (107.815, 200e-6, 0.817e-3, 0.126, 0.071),
-        (-53.7063, 200e-6, 1.38e-3, 0.132, 0.105),
-        (76.0364, 33e-6, 71.2e-6, 11.2e-3, 16.9e-3),
-        (71.923, 33e-6, 82.6e-6, 9.26e-3, 14.5e-3),
-        (76.686, 33e-6, 36.7e-6, 3.96e-3, 10.5e-3),
-    ];
-    data.map(|(g, jm, b, tcp, tcn): (f64, f64, f64, f64, f64)| Drive {
-        motor_inertia: jm,
-        gear_ratio: g,
-        viscous: b * g * g,
-        coulomb_positive: tcp * g.abs(),
-        coulomb_negative: tcn * g.abs(),
-    })
-}
-
-/// The default torque envelope.
-///
-/// Peak torques tau_I: Armstrong, Khatib and Burdick 1986, Table 7
-/// (97.6, 186.4, 89.4, 24.2, 20.1, 21.3 N m). No-load speeds at the joint:
-/// P. Corke, *Visual Control of Robots*, 1996, Table 2.21, the speed at
-/// which the amplifier voltage saturates (1.92, 1.51, 2.40, 5.34, 5.09,
-/// 5.74 rad/s). The stall torque is not published; the default takes
-/// tau_0 = tau_I, the least capable drive consistent with both numbers, so
-/// that the driving torque falls linearly from tau_I at rest to zero at the
-/// no-load speed. With it, joint 2 cannot drive beyond 86.6 deg/s, below the
-/// thesis's 95 deg/s velocity bound: torque bounds, when on, are the tighter.
-pub fn default_envelope() -> TorqueEnvelope {
-    let peak = Joints::from([97.6, 186.4, 89.4, 24.2, 20.1, 21.3]);
-    TorqueEnvelope { peak, stall: peak, no_load_speed: Joints::from([1.92, 1.51, 2.40, 5.34, 5.09, 5.74]) }
 }
 
 /// The PUMA 560 with the thesis's geometry.
@@ -304,23 +233,41 @@ impl ArmGeometry {
         })
     }
 
-    /// Joints 1-3 of one (ARM, ELBOW) branch and R36 = R03^T R.
-    fn position_branch(&self, target: &Pose, arm: i8, elbow: i8) -> ([f64; 3], Matrix3<f64>) {
+    /// The parts of one ARM branch that both ELBOW branches share: X = -ARM
+    /// r, q1 and its (sin, cos), and the direction atan2(-Z, X) of the wrist
+    /// in the arm plane.
+    fn arm_branch(&self, arm: i8) -> ArmSide {
         let w = &self.w;
         // Joint 1: C1 wx + S1 wy = X and -S1 wx + C1 wy = d2, with X = -ARM r.
         let x = -f64::from(arm) * self.r_xy;
         let q1 = (x * w.y - D2 * w.x).atan2(x * w.x + D2 * w.y);
         let (s1, c1) = sin_cos(q1);
+        ArmSide { arm, q1, s1, c1, direction: (-w.z).atan2(x) }
+    }
+
+    /// Joints 1-3 of one (ARM, ELBOW) branch and R36 = R03^T R.
+    fn position_branch(&self, side: &ArmSide, target: &Pose, elbow: i8) -> ([f64; 3], Matrix3<f64>) {
+        let (q1, s1, c1) = (side.q1, side.s1, side.c1);
         // Joints 2, 3: the planar two-link problem in (X, -Z) with links a2 and
         // L3 = |(a3, d4)|; ELBOW above (+1) for a right arm is the negative relative angle.
-        let sign = -f64::from(arm) * f64::from(elbow);
+        let sign = -f64::from(side.arm) * f64::from(elbow);
         let q3 = sign * self.rel_angle + self.phi;
-        let q2 = (-w.z).atan2(x) - sign * self.shoulder;
+        let q2 = side.direction - sign * self.shoulder;
         let (s23, c23) = sin_cos(q2 + q3);
         // R03 = Rz(q1) Rx(-90) Rz(q2 + q3) Rx(90).
         let r03 = Matrix3::new(c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23);
         ([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)], r03.transpose() * target.rotation)
     }
+}
+
+/// What both ELBOW branches of one ARM branch share (see `ArmGeometry::arm_branch`).
+#[derive(Debug, Clone, Copy)]
+struct ArmSide {
+    arm: i8,
+    q1: f64,
+    s1: f64,
+    c1: f64,
+    direction: f64,
 }
 
 impl Arm for Puma560 {
@@ -353,8 +300,9 @@ impl Arm for Puma560 {
         let q4_reference = reference.map_or(0.0, |r| r[3]);
         let mut out = Vec::with_capacity(8);
         for arm in [1i8, -1] {
+            let side = g.arm_branch(arm);
             for elbow in [1i8, -1] {
-                let (q123, r36) = g.position_branch(target, arm, elbow);
+                let (q123, r36) = g.position_branch(&side, target, elbow);
                 let ([q4, q5, q6], singular) = Self::solve_orientation(&r36, 1, q4_reference);
                 let flipped = if singular {
                     Self::solve_orientation(&r36, -1, q4_reference).0
@@ -374,7 +322,7 @@ impl Arm for Puma560 {
 
     fn ik_branch(&self, target: &Pose, config: Configuration, reference: Option<&Joints>) -> Result<IkSolution> {
         let g = ArmGeometry::of(target)?;
-        let (q123, r36) = g.position_branch(target, config.arm, config.elbow);
+        let (q123, r36) = g.position_branch(&g.arm_branch(config.arm), target, config.elbow);
         let q4_reference = reference.map_or(0.0, |r| r[3]);
         // Derived exactly as in ik_branches, so that both give the same bits.
         let ([mut q4, mut q5, mut q6], singular) = Self::solve_orientation(&r36, 1, q4_reference);
