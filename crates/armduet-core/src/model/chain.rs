@@ -39,6 +39,10 @@ pub struct JointSpec {
 }
 
 /// Six revolute joints in canonical form (see the module documentation).
+///
+/// Build it with [`SerialChain::new`] or [`SerialChain::assemble`]: the
+/// fixed rotations are specialised there, so a changed `joints` or `tip`
+/// takes effect only through `assemble` (the fields are public for reading).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SerialChain {
     /// X_i: pose of joint frame i (z along the axis) in body frame i-1 (the base for i = 1).
