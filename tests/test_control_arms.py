@@ -41,9 +41,15 @@ def test_adaptive_control_of_every_arm_stays_within_a_millimetre_through_a_90_de
 @pytest.mark.parametrize("name", ["kuka_kr6_r900", "ur5e"])
 def test_a_held_input_matrix_loses_the_arm_through_the_same_turn(name: str) -> None:
     # The thesis's form (G identified from G(0), not scheduled by J D^-1)
-    # on the same move: KR6 1291 mm, UR5e 22 mm; what the test above guards.
+    # on the same move: what the test above guards. The KR6 is lost (1,073 to
+    # 1,286 mm for payloads of 1.99 to 2.01 kg); the UR5e's error is chaotic
+    # in the last bits of the model: 5.2 to 21.3 mm over 13 payloads from 1.9
+    # to 2.1 kg (22 mm, then 8.3 mm at 2 kg after a change of the model's
+    # rounding), always with 93 to 153 saturated periods. So: at least 3x the
+    # 1 mm target and saturated drives, which the scheduled controller never has.
     m = _run(name, schedule_input=False)
-    assert m["max_position_error_mm"] > 10.0, (name, m)
+    assert m["max_position_error_mm"] > 3.0, (name, m)
+    assert m["saturated_periods"] > 0, (name, m)
 
 
 def _linearisation(robot, ref, k, payload=None, schedule=False):
