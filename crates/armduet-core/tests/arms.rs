@@ -250,10 +250,10 @@ fn numerical_ik_solves_a_chain_without_closed_form() {
     // The UR5e with its wrist-2 axis tilted by 1 deg: no closed form fits.
     let ur = registry::serial_arm("ur5e").unwrap();
     let c = *ur.chain_model().chain();
-    let mut joints = c.joints;
+    let mut joints = *c.joints();
     let tilt = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), 1f64.to_radians());
     joints[4].rotation *= tilt.matrix();
-    let chain = armduet_core::chain::SerialChain::assemble(joints, c.offsets, c.link_in_body, c.tip);
+    let chain = armduet_core::chain::SerialChain::assemble(joints, *c.offsets(), *c.link_in_body(), *c.tip());
     let arm = SerialArm::new(
         "tilted UR5e",
         chain,

@@ -41,18 +41,18 @@ pub struct JointSpec {
 /// Six revolute joints in canonical form (see the module documentation).
 ///
 /// Build it with [`SerialChain::new`] or [`SerialChain::assemble`]: the
-/// fixed rotations are specialised there, so a changed `joints` or `tip`
-/// takes effect only through `assemble` (the fields are public for reading).
+/// fixed rotations are specialised there, so the description is read-only
+/// afterwards (the accessors below); a changed chain is a new `assemble`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SerialChain {
     /// X_i: pose of joint frame i (z along the axis) in body frame i-1 (the base for i = 1).
-    pub joints: [Pose; 6],
+    joints: [Pose; 6],
     /// theta_i = q_i + offset_i (rad).
-    pub offsets: [f64; 6],
+    offsets: [f64; 6],
     /// A_i: link frame i in body frame i.
-    pub link_in_body: [Pose; 6],
+    link_in_body: [Pose; 6],
     /// The hand (tool) frame in body frame 6.
-    pub tip: Pose,
+    tip: Pose,
     /// X_i's rotation in the form that applies it cheapest.
     fixed: [FixedRotation; 6],
     tip_rotation: FixedRotation,
@@ -104,6 +104,27 @@ pub(crate) fn turn_z(r: &mut Matrix3<f64>, s: f64, c: f64) {
 }
 
 impl SerialChain {
+    /// X_i: the pose of joint frame i (z along its axis) in body frame i-1
+    /// (the base for i = 1).
+    pub fn joints(&self) -> &[Pose; 6] {
+        &self.joints
+    }
+
+    /// The joint offsets: theta_i = q_i + offset_i (rad).
+    pub fn offsets(&self) -> &[f64; 6] {
+        &self.offsets
+    }
+
+    /// A_i: link frame i in body frame i.
+    pub fn link_in_body(&self) -> &[Pose; 6] {
+        &self.link_in_body
+    }
+
+    /// The hand (tool) frame in body frame 6.
+    pub fn tip(&self) -> &Pose {
+        &self.tip
+    }
+
     /// A chain from six joint descriptions and the hand frame in link 6's frame.
     ///
     /// # Errors

@@ -85,7 +85,7 @@ impl ChainModel {
     /// A model from a chain, the links' mass properties in their link frames
     /// (see [`SerialChain::link_frames`]), drives and gravity (m/s^2, base frame).
     pub fn new(chain: SerialChain, links: [LinkInertia; 6], drives: [Drive; 6], gravity: Vector3<f64>) -> Self {
-        let body = std::array::from_fn(|i| BodyInertia::of(&to_body(&links[i], &chain.link_in_body[i])));
+        let body = std::array::from_fn(|i| BodyInertia::of(&to_body(&links[i], &chain.link_in_body()[i])));
         Self { chain, links, body, drives, motor_inertia: true, friction: false, gravity }
     }
 
@@ -119,7 +119,7 @@ impl ChainModel {
             return &self.body;
         }
         *merged = self.body;
-        let load = to_body(&payload.as_link(), &self.chain.tip);
+        let load = to_body(&payload.as_link(), self.chain.tip());
         merged[5] = BodyInertia::of(&self.link_in_body_frame(5).combined(&load));
         merged
     }
@@ -160,7 +160,7 @@ impl ChainModel {
         let (s, c) = self.chain.joint_sin_cos(q);
         // R_i = X_i Rz(theta_i): body frame i in body frame i-1.
         let rot: [Matrix3<f64>; 6] = std::array::from_fn(|i| {
-            let mut r = self.chain.joints[i].rotation;
+            let mut r = self.chain.joints()[i].rotation;
             crate::chain::turn_z(&mut r, s[i], c[i]);
             r
         });
@@ -177,7 +177,7 @@ impl ChainModel {
                 // I' = R I R^T - m [p]x[p]x - [p]x[rh]x - [rh]x[p]x, and
                 // [a]x[b]x = b a^T - (a . b) E.
                 let r = &rot[i];
-                let p = self.chain.joints[i].position;
+                let p = self.chain.joints()[i].position;
                 let rh = r * h[i];
                 let outer = p * (p * m[i] + rh * 2.0).transpose();
                 let sym = (outer + outer.transpose()) * 0.5;
@@ -197,7 +197,7 @@ impl ChainModel {
             for j in (0..i).rev() {
                 // Force at origin j+1 in frame j+1 -> origin j in frame j.
                 let r = &rot[j + 1];
-                let p = self.chain.joints[j + 1].position;
+                let p = self.chain.joints()[j + 1].position;
                 let rf = r * f;
                 n = r * n + p.cross(&rf);
                 f = rf;
@@ -236,7 +236,7 @@ impl ChainModel {
         let mut moment = [Vector3::zeros(); 6];
         for i in 0..6 {
             let x = self.chain.fixed_rotation(i);
-            let p = &self.chain.joints[i].position;
+            let p = &self.chain.joints()[i].position;
             // Acceleration of origin i, in frame i-1, then in frame i.
             let a = vd + wd.cross(p) + w.cross(&w.cross(p));
             vd = rz_t(s[i], c[i], &x.apply_t(&a));
@@ -256,7 +256,7 @@ impl ChainModel {
         tau[5] = n.z;
         for i in (0..5).rev() {
             let x = self.chain.fixed_rotation(i + 1);
-            let p_next = &self.chain.joints[i + 1].position;
+            let p_next = &self.chain.joints()[i + 1].position;
             let f_next = x.apply(&rz(s[i + 1], c[i + 1], &f));
             n = moment[i] + x.apply(&rz(s[i + 1], c[i + 1], &n)) + p_next.cross(&f_next);
             f = force[i] + f_next;

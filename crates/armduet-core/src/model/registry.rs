@@ -199,7 +199,7 @@ pub fn arm_from_toml(text: &str, source: &str) -> Result<SerialArm> {
             };
             let c = p.chain().map_err(|e| err("[opw]".into(), e.to_string()))?;
             let tip = f.tip.as_ref().map_or(Pose::identity(), |t| pose(t.xyz, t.rpy));
-            SerialChain::assemble(c.joints, c.offsets, c.link_in_body, c.tip.compose(&tip))
+            SerialChain::assemble(*c.joints(), *c.offsets(), *c.link_in_body(), c.tip().compose(&tip))
         }
         None => {
             let mut specs = Vec::with_capacity(6);

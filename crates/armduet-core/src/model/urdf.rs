@@ -418,9 +418,9 @@ pub fn to_urdf(arm: &dyn crate::robot::Arm, robot_name: &str) -> String {
             n = i + 1, com = fmt3(&l.com), mass = l.mass
         );
         let parent = if i == 0 { "base_link".to_string() } else { format!("link_{i}") };
-        let x = &c.joints[i];
+        let x = &c.joints()[i];
         // A nonzero offset becomes a fixed turn about z before the joint.
-        let (s, co) = c.offsets[i].sin_cos();
+        let (s, co) = c.offsets()[i].sin_cos();
         let mut origin = *x;
         crate::chain::turn_z(&mut origin.rotation, s, co);
         out += &format!(
@@ -431,8 +431,8 @@ pub fn to_urdf(arm: &dyn crate::robot::Arm, robot_name: &str) -> String {
     }
     out += &format!(
         "  <link name=\"tool0\"/>\n  <joint name=\"tool0_fixed\" type=\"fixed\">\n    <parent link=\"link_6\"/>\n    <child link=\"tool0\"/>\n    <origin xyz=\"{}\" rpy=\"{}\"/>\n  </joint>\n</robot>\n",
-        fmt3(&c.tip.position),
-        rpy(&c.tip)
+        fmt3(&c.tip().position),
+        rpy(c.tip())
     );
     out
 }

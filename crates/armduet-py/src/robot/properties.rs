@@ -34,25 +34,25 @@ impl PyArm {
     #[getter]
     fn joint_origins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
         let c = self.arm().chain_model().chain();
-        poses_out(py, &c.joints, false, 1, &[6, 4, 4])
+        poses_out(py, c.joints(), false, 1, &[6, 4, 4])
     }
 
     /// Constant joint offsets of the chain (rad), shape (6,): body angle = q + offset.
     #[getter]
     fn joint_offsets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.arm().chain_model().chain().offsets.to_vec().into_pyarray(py)
+        self.arm().chain_model().chain().offsets().to_vec().into_pyarray(py)
     }
 
     /// The hand frame in body frame 6, shape (4, 4).
     #[getter]
     fn tip_frame<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
-        poses_out(py, &[self.arm().chain_model().chain().tip], false, 1, &[4, 4])
+        poses_out(py, &[*self.arm().chain_model().chain().tip()], false, 1, &[4, 4])
     }
 
     /// Link frame i in body frame i, shape (6, 4, 4).
     #[getter]
     fn link_in_body<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
-        poses_out(py, &self.arm().chain_model().chain().link_in_body, false, 1, &[6, 4, 4])
+        poses_out(py, self.arm().chain_model().chain().link_in_body(), false, 1, &[6, 4, 4])
     }
 
     /// Link masses (kg), shape (6,).
