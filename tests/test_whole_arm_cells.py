@@ -15,7 +15,7 @@ import copy
 import numpy as np
 import pytest
 
-from armduet import resolution, scenario
+from armduet import geometry, resolution, scenario
 from armduet.errors import ObstacleError
 from armduet.readers import read_toml
 
@@ -187,6 +187,75 @@ def test_table_fixture_resolved_plans_clear_independently(table_fixture):
     }
     for pair, d in least.items():
         assert d >= required - COAL_TOL, f"{pair}: {d * 1e3:.3f} mm < {required * 1e3:.1f} mm"
+
+
+@pytest.fixture(scope="module")
+def reach_over():
+    cell = scenario.load_scenario(scenario.scenario_path("whole_arm_reach_over"))
+    return cell, resolution.resolve(cell)
+
+
+def hand_centres(robot, plan, times: np.ndarray) -> np.ndarray:
+    """The hand-frame origin (the wrist sphere's centre, Section 2.4) in the world at ``times``, by numpy FK."""
+    out = []
+    for t in times:
+        f = dh_frames(q_at(plan, t))[6]
+        out.append(robot.base_rotation @ f[:3, 3] + robot.base_position)
+    return np.array(out)
+
+
+def test_reach_over_only_the_whole_arm_model_sees_the_conflict(reach_over):
+    """Must-show 3, first half: on the plans as first made (both robots start
+    at once), robot 2's hand passes through robot 1's forearm, by numpy FK and
+    coal, while the two wrist spheres stay far apart; the whole-arm resolver
+    finds the conflict, and the same scenario with collision = "wrist_sphere"
+    finds none."""
+    cell, res = reach_over
+    assert cell.collision == "whole_arm"
+    first = res.original
+    assert all(p.start == 0.0 for p in first.values())
+    # Independently: the arms overlap by centimetres (coal's 1e-6 m tolerance is far below that).
+    least = independent_clearances(cell, first, substeps=2)
+    assert least["robot1-robot2"] < -0.05, least
+    # ... while the wrist spheres (10 cm each) keep over 30 cm between them at every instant.
+    t = np.arange(0.0, max(p.end for p in first.values()) + 1e-9, cell.period / 2)
+    gap = np.linalg.norm(
+        hand_centres(cell.robot("robot1"), first["robot1"], t)
+        - hand_centres(cell.robot("robot2"), first["robot2"], t),
+        axis=1,
+    )
+    radii = cell.robot("robot1").sphere_radius + cell.robot("robot2").sphere_radius
+    assert gap.min() - radii > 0.3, gap.min()
+    # The whole-arm resolver sees it (robot 2, the lower priority, yields) ...
+    assert any(a.conflict for a in res.attempts)
+    assert res.decision.yielding == "robot2"
+    # ... the thesis's model of the same cell does not.
+    data = read_toml(scenario.scenario_path("whole_arm_reach_over"), ValueError, "scenario")
+    data["scenario"]["collision"] = "wrist_sphere"
+    spheres = scenario.scenario_from_mapping(data, "reach over, wrist spheres")
+    assert spheres.collision == "wrist_sphere"
+    sres = resolution.resolve(spheres, baselines=False)
+    assert not any(a.conflict for a in sres.attempts)
+    assert not sres.check["pairs"][0]["swept_collides"]
+
+
+def test_reach_over_resolved_plans_clear_independently(reach_over):
+    """Must-show 3: the resolved plans keep the required clearance (the
+    whole-arm default, 5 mm) between every pair of parts at every servo
+    instant and ten sub-steps between, by numpy FK and coal."""
+    cell, res = reach_over
+    res.require()
+    assert res.check["passed"]
+    required = cell.resolve.clearance
+    assert required == pytest.approx(geometry.WHOLE_ARM_CLEARANCE)
+    assert "tracking" in cell.resolve.describe()["clearance_source"]
+    plans = res.final
+    # Robot 2 waits at its start (case 1), its path unchanged.
+    assert plans["robot2"].start > 0.5
+    least = independent_clearances(cell, plans)
+    assert set(least) == {"robot1-robot2"}
+    d = least["robot1-robot2"]
+    assert d >= required - COAL_TOL, f"{d * 1e3:.3f} mm < {required * 1e3:.1f} mm"
 
 
 def test_thesis_scenarios_use_the_wrist_sphere():

@@ -32,12 +32,30 @@ if TYPE_CHECKING:
 
 __all__ = [
     "COLLISION_MODES",
+    "WHOLE_ARM_CLEARANCE",
     "Obstacle",
     "Tool",
     "arm_geometry",
     "base_matrix",
     "whole_arm_check",
 ]
+
+#: The required clearance (m) of a whole-arm cell whose scenario gives no
+#: ``[resolve].clearance``: 5 mm. Derived from the tracking the adaptive
+#: controller (Chapter 5) shows on the built-in two-robot scenarios: every
+#: executed clearance is at least the planned one less the two robots' link
+#: tracking errors (the largest displacement of any capsule end point from
+#: its planned place, :func:`armduet.control.link_tracking_error`; a capsule
+#: distance is 1-Lipschitz in its end points). Measured 2026-12-17 on MuJoCo
+#: (``armduet simulate``'s defaults: an unknown 2.5 kg payload from t = 0,
+#: 10 ms servo period), the adaptive controller's worst link tracking error
+#: over the nine built-in two-robot scenarios is 0.63 mm (ur5e_kr6_table;
+#: 0.58 mm on the PUMAs of table_fixture, with the tool), so two robots lose
+#: at most 1.25 mm; 5 mm is four times that, and it also covers computed
+#: torque's 1.84 mm per robot (3.7 mm a pair), reported beside it. The
+#: measurement is repeated by tests/test_executed_clearance.py. The thesis's
+#: wrist-sphere scenarios keep their 1 mm (Section 2.4 results unchanged).
+WHOLE_ARM_CLEARANCE = 0.005
 
 #: The collision models a workcell may use.
 COLLISION_MODES = ("whole_arm", "wrist_sphere")

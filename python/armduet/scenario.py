@@ -61,8 +61,10 @@ Scenario file (TOML)::
     yield = "priority"                  # "priority" (the lower yields), "auto" (try orders, keep the
                                         # smallest makespan), or a robot's name (it yields to all others)
     max_orders = 32                     # optional: orders the search evaluates above four robots
-    clearance = 0.001                   # m of swept margin required beyond touching (whole_arm: between
-                                        # every pair of capsules, and capsules and obstacles)
+    clearance = 0.001                   # m of swept margin required beyond touching; default 1 mm for
+                                        # wrist_sphere, 5 mm for whole_arm (between every pair of capsules,
+                                        # and capsules and obstacles; from the adaptive controller's
+                                        # measured tracking, armduet.geometry.WHOLE_ARM_CLEARANCE)
     max_segments = 3                    # delta 4 of Procedure TS
     bisections = 6                      # delta 5 of Procedure PM
     detour_allowance = 0.02             # m, via points around a settled robot (Section 4.2)
@@ -82,7 +84,7 @@ from numpy.typing import NDArray
 import armduet
 from armduet import inputs
 from armduet.errors import LimitsError, ScenarioError
-from armduet.geometry import COLLISION_MODES, OBSTACLE_TYPES, Obstacle, Tool
+from armduet.geometry import COLLISION_MODES, OBSTACLE_TYPES, WHOLE_ARM_CLEARANCE, Obstacle, Tool
 from armduet.inputs import boundary
 from armduet.planning import Limits
 from armduet.readers import read_toml
@@ -401,7 +403,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         robots,
         period,
         sc.get("name", Path(source).stem),
-        _resolve_settings(data.get("resolve", {}), source, {r.name for r in robots}),
+        _resolve_settings(data.get("resolve", {}), source, {r.name for r in robots}, collision),
         collision=collision,
         obstacles=obstacles,
     )
@@ -549,7 +551,9 @@ def _model(value: Any, where: str, source: str) -> armduet.Arm:
     )
 
 
-def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings:
+def _resolve_settings(
+    raw: Any, source: str, names: set[str], collision: str = "wrist_sphere"
+) -> ResolveSettings:
     where = f"{source}: [resolve]"
     if not isinstance(raw, dict):
         raise ScenarioError(f"{where}: must be a table, got {inputs._fmt(raw)}")
@@ -559,6 +563,13 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
         where,
     )
     settings = ResolveSettings()
+    if collision == "whole_arm":
+        settings.clearance = WHOLE_ARM_CLEARANCE
+        settings.clearance_source = (
+            f"default for whole arms: {WHOLE_ARM_CLEARANCE * 1e3:g} mm, four times the sum of two robots' "
+            "worst link tracking errors under the adaptive controller (0.63 mm each, measured on MuJoCo "
+            "with an unknown 2.5 kg payload; armduet.geometry.WHOLE_ARM_CLEARANCE)"
+        )
     if "yield" in raw:
         mode = raw["yield"]
         if not isinstance(mode, str) or (mode not in ("priority", "auto") and mode not in names):
@@ -570,6 +581,7 @@ def _resolve_settings(raw: Any, source: str, names: set[str]) -> ResolveSettings
         settings.clearance = _number(
             raw["clearance"], f"{where}.clearance (m)", nonneg=True, hi=inputs.MAX_LENGTH_M
         )
+        settings.clearance_source = "the scenario's [resolve].clearance"
     for key, hi in (("max_segments", 64), ("bisections", 60), ("max_orders", 10_000)):
         if key in raw:
             v = raw[key]

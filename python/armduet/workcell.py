@@ -303,11 +303,16 @@ class ResolveSettings:
     detour_allowance: float = 0.02
     max_orders: int = 32
     windows: list[tuple[float, float, float, float]] = field(default_factory=list)
+    #: Where ``clearance`` comes from: the scenario's ``[resolve].clearance``, or a default
+    #: (the thesis's 1 mm for wrist spheres; for whole arms the adaptive controller's
+    #: measured tracking, :data:`armduet.geometry.WHOLE_ARM_CLEARANCE`).
+    clearance_source: str = "default: 1 mm (the wrist-sphere model's margin)"
 
     def describe(self) -> dict[str, Any]:
         return {
             "yield": self.yield_mode,
             "clearance_m": self.clearance,
+            "clearance_source": self.clearance_source,
             "max_segments": self.max_segments,
             "bisections": self.bisections,
             "detour_allowance_m": self.detour_allowance,
