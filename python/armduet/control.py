@@ -27,6 +27,15 @@ from armduet.mujoco_plant import ArmSpec, MujocoPlant, core_payload
 
 CONTROLLERS = ("adaptive", "feedforward", "pd", "computed_torque")
 
+#: The controllers whose executed whole-arm clearance ``armduet simulate``
+#: judges (exit 1 when negative): the adaptive controller of Chapter 5, whose
+#: measured link tracking error the whole-arm default clearance is derived
+#: from (:data:`armduet.geometry.WHOLE_ARM_CLEARANCE`). The baselines are
+#: reported beside it, not judged: computed torque and PD are the comparisons
+#: of Chapter 5 (their errors are 2.5-4x the adaptive one's), and the
+#: feed-forward baseline runs open loop and drifts by decimetres.
+JUDGED_CONTROLLERS = ("adaptive",)
+
 #: The payload cases of ``examples/03_adaptive_control.py`` on the thesis line:
 #: (label, keyword arguments of :func:`simulate`). Each runs without and with
 #: :data:`SENSOR_NOISE`; the targets are :data:`TARGET_MM` and :data:`TARGET_DEG`.
@@ -78,14 +87,16 @@ def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | N
     ``start_times`` overrides a robot's start (s), e.g. to delay it."""
     out = []
     for name, tp in plans.items():
-        if any(not hasattr(tr, "q") for tr in tp.trajectories):
-            raise armduet.ParameterError(f"robot {name}: a stationary robot has no joint plan to execute")
         r = tp.robot
         if abs(r.base_euler[0]) > 1e-12 or abs(r.base_euler[1]) > 1e-12:
             raise armduet.ParameterError(
                 f"robot {name}: only bases turned about z are simulated (gravity along -z)"
             )
-        q = tp._joined("q", lambda _, traj: np.asarray(traj.q))
+        q = tp.joints()[0]
+        if len(q) < 2:
+            # A robot that stands still for its whole task holds its rest joints (the
+            # controller still works against gravity and the payload).
+            q = np.repeat(q, 2, axis=0)
         start = (start_times or {}).get(name, tp.start)
         out.append(
             ArmPlan(
@@ -484,8 +495,9 @@ def run_scenario(
     # As `armduet plan`: a robot that may change its path goes around fixed obstacles.
     timed = cell.plan_all(avoid_obstacles=True)
     info: dict[str, Any] = {"scenario": str(path), "delays_s": {}}
-    moving = [n for n, p in timed.items() if all(hasattr(t, "q") for t in p.trajectories)]
-    if resolve and ((len(moving) >= 2 and len(moving) == len(timed)) or cell.resolve.windows):
+    # A robot standing still is an obstacle the others are resolved around (Section 4.2).
+    moving = [n for n, p in timed.items() if any(hasattr(t, "q") for t in p.trajectories)]
+    if resolve and ((len(timed) >= 2 and moving) or cell.resolve.windows):
         res = resolution.resolve(cell, timed, baselines=False)
         if any(a.conflict for a in res.attempts):
             res.require()
@@ -526,17 +538,21 @@ def run_scenario(
     return plans, sims, info
 
 
-def executed_whole_arm_clearance(cell: Any, sim: Simulation) -> dict[str, Any]:
+def executed_whole_arm_clearance(cell: Any, sim: Simulation, planned: bool = False) -> dict[str, Any]:
     """The executed whole-arm clearance (m) of one run (issue 14): the least
     exact distance between every pair of robots' capsules (and tools), and
     between each robot and each fixed obstacle, over the servo instants of
     the measured joint vectors, by the core's whole-arm swept check (the
     joints taken as moving linearly between the measured instants).
-    ``negative`` lists what overlapped."""
+    ``negative`` lists what overlapped; ``link_tracking_error_m`` is
+    :func:`link_tracking_error` by robot. With ``planned``, the same of the
+    planned joint vectors on the same instants (what the executed figures
+    are compared with)."""
     from armduet import _core
     from armduet.geometry import base_matrix
 
     runs = {r.name: r for r in sim.robots}
+    joints = {r.name: r.q_n if planned else r.q for r in sim.robots}
     names = list(runs)
     out: dict[str, Any] = {"pairs": [], "obstacles": [], "units": "m"}
     for i, a in enumerate(names):
@@ -545,7 +561,7 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation) -> dict[str, Any]:
         if cell.obstacles:
             for ob in cell.obstacles:
                 one = _core.detect_swept_whole_arm(
-                    ra.model, ra.collision_geometry(), runs[a].q, obstacles=[ob.to_core()], **common
+                    ra.model, ra.collision_geometry(), joints[a], obstacles=[ob.to_core()], **common
                 )["obstacles"]
                 out["obstacles"].append(
                     {
@@ -561,10 +577,10 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation) -> dict[str, Any]:
             d = _core.detect_swept_whole_arm(
                 ra.model,
                 ra.collision_geometry(),
-                runs[a].q,
+                joints[a],
                 arm_b=rb.model,
                 geometry_b=rb.collision_geometry(),
-                q_b=runs[b].q,
+                q_b=joints[b],
                 base_b=base_matrix(rb),
                 start_b=float(runs[b].t[0]),
                 **common,
@@ -582,6 +598,40 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation) -> dict[str, Any]:
         for e in out["pairs"] + out["obstacles"]
         if e["min_distance_m"] is not None and e["min_distance_m"] < 0
     ]
+    if not planned:
+        out["link_tracking_error_m"] = link_tracking_error(cell, sim)
+        out["judged"] = sim.controller in JUDGED_CONTROLLERS
+    return out
+
+
+def link_tracking_error(cell: Any, sim: Simulation) -> dict[str, float]:
+    """Per robot, the largest distance (m) by which any end point of any of
+    its collision parts (link capsules, tool; :meth:`Robot.collision_geometry`)
+    lies from where the plan puts it, over every servo instant of the run:
+    max over k, parts and ends of |p(q_k) - p(q_n,k)|, q measured and q_n
+    planned.
+
+    Why it is the number that matters: the distance between two capsules is
+    1-Lipschitz in each end point of their axes (the closest points are convex
+    combinations of the ends, so moving every end by at most e moves every
+    point of the axis by at most e), hence every executed clearance is at least
+    the planned one less the two robots' link tracking errors (less one
+    robot's, against a fixed obstacle). The whole-arm default clearance
+    (:data:`armduet.geometry.WHOLE_ARM_CLEARANCE`) is set from it."""
+    from armduet.geometry import base_matrix
+
+    out = {}
+    for run in sim.robots:
+        robot = cell.robot(run.name)
+        geometry = robot.collision_geometry()
+        base = base_matrix(robot)
+        executed = geometry.pose(robot.model.link_frames(run.q, check_range=False), base)
+        planned = geometry.pose(robot.model.link_frames(run.q_n, check_range=False), base)
+        err = max(
+            float(np.max(np.linalg.norm(np.asarray(executed[k]) - np.asarray(planned[k]), axis=-1)))
+            for k in ("a", "b")
+        )
+        out[run.name] = err
     return out
 
 

@@ -48,13 +48,15 @@ __all__ = [
 #: its planned place, :func:`armduet.control.link_tracking_error`; a capsule
 #: distance is 1-Lipschitz in its end points). Measured 2026-12-17 on MuJoCo
 #: (``armduet simulate``'s defaults: an unknown 2.5 kg payload from t = 0,
-#: 10 ms servo period), the adaptive controller's worst link tracking error
-#: over the nine built-in two-robot scenarios is 0.63 mm (ur5e_kr6_table;
-#: 0.58 mm on the PUMAs of table_fixture, with the tool), so two robots lose
-#: at most 1.25 mm; 5 mm is four times that, and it also covers computed
-#: torque's 1.84 mm per robot (3.7 mm a pair), reported beside it. The
-#: measurement is repeated by tests/test_executed_clearance.py. The thesis's
-#: wrist-sphere scenarios keep their 1 mm (Section 2.4 results unchanged).
+#: 10 ms servo period) over the ten built-in two-robot scenarios (the
+#: wrist-sphere ones measured on their whole arms): one robot's worst link
+#: tracking error is 0.63 mm (ur5e_kr6_table; 0.58 mm on table_fixture's
+#: PUMAs with the tool), the worst sum over the two robots of one scenario
+#: 1.03 mm. 5 mm is 4.8 times that sum and 4 times twice the worst single
+#: error; it also covers computed torque's worst sum, 2.92 mm (1.84 mm for
+#: one robot), reported beside it. tests/test_executed_clearance.py repeats
+#: the measurement and asserts the margin (>= 3.5x). The thesis's
+#: wrist-sphere scenarios keep their 1 mm (Section 2.4's results unchanged).
 WHOLE_ARM_CLEARANCE = 0.005
 
 #: The collision models a workcell may use.

@@ -566,9 +566,10 @@ def _resolve_settings(
     if collision == "whole_arm":
         settings.clearance = WHOLE_ARM_CLEARANCE
         settings.clearance_source = (
-            f"default for whole arms: {WHOLE_ARM_CLEARANCE * 1e3:g} mm, four times the sum of two robots' "
-            "worst link tracking errors under the adaptive controller (0.63 mm each, measured on MuJoCo "
-            "with an unknown 2.5 kg payload; armduet.geometry.WHOLE_ARM_CLEARANCE)"
+            f"default for whole arms: {WHOLE_ARM_CLEARANCE * 1e3:g} mm, 4.8 times the worst sum of two "
+            "robots' link tracking errors under the adaptive controller (1.03 mm, measured on MuJoCo on "
+            "the built-in two-robot scenarios with an unknown 2.5 kg payload; "
+            "armduet.geometry.WHOLE_ARM_CLEARANCE)"
         )
     if "yield" in raw:
         mode = raw["yield"]

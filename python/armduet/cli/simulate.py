@@ -18,8 +18,10 @@ def add(sub: Any) -> None:
             "with its own controller called every servo period on measured q, qd. Each hand picks up "
             "--payload kg at --pick-time s, which no controller is told of. If the plans' wrist spheres "
             "collide, the robots are coordinated first (as armduet plan does). Writes tracking_<controller>.csv, "
-            "summary.json (errors, torque use, sphere clearances, planned and executed for every pair) and "
-            "figures (errors, torques, estimates)."
+            "summary.json (errors, torque use, sphere clearances, planned and executed for every pair; for a "
+            "whole-arm cell the executed whole-arm clearance per robot pair and robot-obstacle pair and each "
+            "robot's link tracking error) and figures (errors, torques, estimates). Exits 1 when an executed "
+            "whole-arm clearance of the adaptive controller is negative; the baselines' are reported, not judged."
         ),
     )
     sim.add_argument("scenario", help="scenario TOML file, or a built-in name (e.g. two_pumas_apart)")
@@ -77,21 +79,36 @@ def run(args: argparse.Namespace) -> int:
         else:
             print(f"conflict resolved first: {r['yielding']} yields by {r['strategy']} (case {r['case']})")
     print("\n".join(control.describe_runs(sims) + control.ratio_lines(sims)))
-    failed = False
+    failed = []
+    judged = [k for k in info.get("whole_arm_clearance", {}) if k in control.JUDGED_CONTROLLERS]
     for kind, wa in info.get("whole_arm_clearance", {}).items():
+        role = "judged" if kind in control.JUDGED_CONTROLLERS else "reported"
         for e in wa["pairs"]:
             print(
                 f"{kind:16s} whole-arm clearance {e['robots'][0]}-{e['robots'][1]}: executed "
-                f"{e['min_distance_m'] * 1e3:.2f} mm ({e['closest'][0]} - {e['closest'][1]}) at {e['time_s']:.2f} s"
+                f"{e['min_distance_m'] * 1e3:.2f} mm ({e['closest'][0]} - {e['closest'][1]}) at "
+                f"{e['time_s']:.2f} s [{role}]"
             )
         for e in wa["obstacles"]:
             print(
                 f"{kind:16s} whole-arm clearance {e['robot']}-{e['obstacle']}: executed "
-                f"{e['min_distance_m'] * 1e3:.2f} mm ({e['closest_part']}) at {e['time_s']:.2f} s"
+                f"{e['min_distance_m'] * 1e3:.2f} mm ({e['closest_part']}) at {e['time_s']:.2f} s [{role}]"
             )
-        failed = failed or bool(wa["negative"])
+        errs = ", ".join(f"{n} {v * 1e3:.3f} mm" for n, v in wa["link_tracking_error_m"].items())
+        print(f"{kind:16s} link tracking error (largest capsule end displacement): {errs}")
+        if role == "judged" and wa["negative"]:
+            failed.append(kind)
     print(f"wrote {len(files)} files to {args.out}")
+    if "whole_arm_clearance" in info:
+        others = [k for k in info["whole_arm_clearance"] if k not in judged]
+        print(
+            f"judged: {', '.join(judged) or 'none'} (exit 1 if an executed whole-arm clearance is negative; the "
+            f"required clearance is derived from the adaptive controller's tracking)"
+            + (f"; reported only: {', '.join(others)}" if others else "")
+        )
     if failed:
-        print("FAILED: an executed whole-arm clearance is negative (parts overlapped)")
+        print(
+            f"FAILED: an executed whole-arm clearance of {', '.join(failed)} is negative (parts overlapped)"
+        )
         return 1
     return 0
