@@ -54,8 +54,11 @@ __all__ = [
 #: PUMAs with the tool), the worst sum over the two robots of one scenario
 #: 1.03 mm. 5 mm is 4.8 times that sum and 4 times twice the worst single
 #: error; it also covers computed torque's worst sum, 2.92 mm (1.84 mm for
-#: one robot), reported beside it. tests/test_executed_clearance.py repeats
-#: the measurement and asserts the margin (>= 3.5x). The thesis's
+#: one robot), reported beside it. With the payload picked up mid-move
+#: (0.8 s) or joint sensor noise (1e-5 rad, 1e-3 rad/s) the worst sum is
+#: 1.18 mm (4.3x). tests/test_executed_clearance.py repeats the measurement
+#: (the extra cases with ARMDUET_EXECUTED_FULL=1) and asserts the margin
+#: (>= 3.5x). The thesis's
 #: wrist-sphere scenarios keep their 1 mm (Section 2.4's results unchanged).
 WHOLE_ARM_CLEARANCE = 0.005
 
