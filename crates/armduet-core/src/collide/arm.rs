@@ -424,26 +424,28 @@ pub(crate) fn closest_pair(a: &[Seg], balls_a: &[(V3, f64)], b: &[Seg], balls_b:
         heap.resize(na * nb, 0.0);
         &mut heap
     };
-    let mut seed = (0, f64::INFINITY);
-    for (i, (ma, ra)) in balls_a.iter().enumerate() {
-        for (j, (mb, rb)) in balls_b.iter().enumerate() {
-            let lb = (ma - mb).norm() - ra - rb;
-            bounds[i * nb + j] = lb;
-            if lb < seed.1 {
-                seed = (i * nb + j, lb);
+    let mut seed = (0, 0, f64::INFINITY);
+    for ((i, (ma, ra)), row) in balls_a.iter().enumerate().zip(bounds.chunks_exact_mut(nb)) {
+        for ((j, (mb, rb)), lb) in balls_b.iter().enumerate().zip(row.iter_mut()) {
+            *lb = (ma - mb).norm() - ra - rb;
+            if *lb < seed.2 {
+                seed = (i, j, *lb);
             }
         }
     }
-    let (si, sj) = (seed.0 / nb, seed.0 % nb);
+    let (si, sj) = (seed.0, seed.1);
     let mut best = (si, sj, seg_seg_distance(&a[si], &b[sj]));
-    for (k, &lb) in bounds.iter().enumerate() {
-        if lb > best.2 || k == seed.0 {
-            continue;
-        }
-        let (i, j) = (k / nb, k % nb);
-        let d = seg_seg_distance(&a[i], &b[j]);
-        if d < best.2 || d == best.2 && (i, j) < (best.0, best.1) {
-            best = (i, j, d);
+    // Rows and columns by iteration, not k / nb and k % nb: an integer
+    // division costs more than the bound test it would index.
+    for ((i, x), row) in a.iter().enumerate().zip(bounds.chunks_exact(nb)) {
+        for ((j, y), &lb) in b.iter().enumerate().zip(row) {
+            if lb > best.2 || (i, j) == (si, sj) {
+                continue;
+            }
+            let d = seg_seg_distance(x, y);
+            if d < best.2 || d == best.2 && (i, j) < (best.0, best.1) {
+                best = (i, j, d);
+            }
         }
     }
     best
