@@ -144,3 +144,50 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
     assert (np.abs(_pixels(home) - _pixels(moved)).max(axis=2) > 0.1).sum() > 2000
     assert ticks == 1  # one colliding interval, 0.74-1.61 s
     assert playing["playing"] is True
+
+
+def test_whole_arm_report_draws_red_capsules_where_the_arms_overlap(tmp_path: Path) -> None:
+    """Issue 14: the 3D view of a whole-arm cell draws every capsule and turns
+    red the links that overlap (whole_arm_reach_over's original plan at its
+    deepest overlap, 1.34 s), none at t = 0; no page errors."""
+    _need_browser()
+    from playwright.sync_api import sync_playwright
+
+    from armduet import workcell
+    from armduet.report import write_scenario_report
+
+    cell = workcell.load_scenario(workcell.scenario_path("whole_arm_reach_over"))
+    page_path = write_scenario_report(cell, tmp_path / "report", thesis_tables=False, quiet=True)
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        ctx = pw.chromium.launch_persistent_context(
+            str(tmp_path / "profile"),
+            executable_path=CHROMIUM,
+            headless=True,
+            args=["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run"],
+            viewport={"width": 1200, "height": 900},
+            offline=True,
+        )
+        try:
+            page = ctx.new_page()
+            page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.goto(page_path.as_uri())
+            page.wait_for_function("window.armduetView && window.armduetView.ready === true", timeout=15000)
+            canvas = page.locator("#armduet-canvas")
+            canvas.scroll_into_view_if_needed()
+            page.evaluate("window.armduetView.setRun(0)")
+            page.evaluate("window.armduetView.setTime(0)")
+            start = _pixels(canvas.screenshot())
+            page.evaluate("window.armduetView.setTime(1.34)")
+            assert page.evaluate("window.armduetView.state().colliding") is True
+            overlap = _pixels(canvas.screenshot())
+        finally:
+            ctx.close()
+    assert not errors, errors
+
+    def red(img: np.ndarray) -> int:
+        return int(((img[..., 0] > 0.75) & (img[..., 1] < 0.45) & (img[..., 2] < 0.45)).sum())
+
+    # Five capsules turn red (robot 1's upper arm and forearm, robot 2's wrist and hand): thousands of pixels.
+    assert red(overlap) > red(start) + 1000, (red(overlap), red(start))

@@ -313,3 +313,38 @@ def test_whole_arm_cell_beyond_two_robots_is_refused():
     cell = scenario.scenario_from_mapping(data, "three")
     with pytest.raises(scenario.ScenarioError, match=r"resolves two robots with one move each \(3 robots\)"):
         resolution.resolve(cell)
+
+
+def test_reach_over_scene_draws_capsules_and_marks_the_overlapping_links(reach_over):
+    """The report's 3D view (issue 14): in a whole-arm cell every frame
+    carries each robot's posed capsules, which parts overlap another robot's
+    (drawn red) and the closest pair; checked against coal at every 10th
+    frame, and the overlapping links are robot 1's upper arm and forearm and
+    robot 2's wrist and hand."""
+    from armduet.report.scene import scene_from_plans
+
+    cell, res = reach_over
+    scene = scene_from_plans(res.original, res.final)
+    names = {r["name"]: r["partNames"] for r in scene.robots}
+    assert names["robot1"][:6] == [f"link{i}" for i in range(1, 7)]
+    original, resolved = scene.runs
+    for run in (original, resolved):
+        for k in range(0, len(run.times), 10):
+            t = run.times[k]
+            plans = res.final if run is resolved else res.original
+            parts = {n: world_capsules(cell.robot(n), q_at(p, t)) for n, p in plans.items()}
+            d = min(distance(pa[2], pb[2]) for pa in parts["robot1"] for pb in parts["robot2"])
+            # coal's GJK/EPA tolerance (COAL_TOL); the scene's distance is the core's exact one.
+            assert run.distance[k] == pytest.approx(d, abs=COAL_TOL), (run.name, t)
+            assert bool(run.colliding[k]) == (run.distance[k] < 0)
+    red = {n: {names[n][i] for i in np.flatnonzero(h.any(axis=0))} for n, h in original.hits.items()}
+    assert red == {"robot1": {"link2", "link3"}, "robot2": {"link4", "link5", "link6"}}
+    worst = int(np.argmin(original.distance))
+    r1, p1, r2, p2 = original.closest[worst]
+    assert (r1, names[r1][p1], r2, names[r2][p2]) == ("robot1", "link3", "robot2", "link6")
+    assert not resolved.colliding.any() and not any(h.any() for h in resolved.hits.values())
+    data = scene.to_json()["runs"][0]
+    assert (
+        len(data["capsules"]["robot1"][0]) == len(names["robot1"])
+        and len(data["capsules"]["robot1"][0][0]) == 6
+    )

@@ -70,6 +70,14 @@ class SceneRun:
     colliding: NDArray[np.bool_]
     distance: NDArray[np.float64]
     note: str = ""
+    #: Whole-arm cells (issue 14): per robot its parts' axes (F, P, 6) m in
+    #: the world (a then b), which parts overlap a part of another robot
+    #: (F, P) bool, and per frame the closest pair of parts between robots
+    #: (robot, part index, robot, part index); ``distance`` is then that
+    #: pair's signed distance (m) and ``colliding`` any overlap.
+    capsules: dict[str, NDArray[np.float64]] | None = None
+    hits: dict[str, NDArray[np.bool_]] | None = None
+    closest: list[tuple[str, int, str, int]] | None = None
 
 
 @dataclass
@@ -96,6 +104,15 @@ class Scene:
                     "points": {k: np.round(v, 4).tolist() for k, v in r.points.items()},
                     "colliding": [int(c) for c in r.colliding],
                     "distance": np.round(r.distance, 5).tolist(),
+                    **(
+                        {}
+                        if r.capsules is None or r.hits is None
+                        else {
+                            "capsules": {k: np.round(v, 4).tolist() for k, v in r.capsules.items()},
+                            "hits": {k: v.astype(int).tolist() for k, v in r.hits.items()},
+                            "closest": [list(c) for c in r.closest or []],
+                        }
+                    ),
                 }
                 for r in self.runs
             ],
@@ -146,6 +163,21 @@ def run_from_plans(
     names = [k for k, _ in items]
     distance = np.full(n, np.inf)
     colliding = np.zeros(n, dtype=bool)
+    if all(p.robot.collision == "whole_arm" for _, p in items) and len(items) > 1:
+        caps, hits, closest, distance = _whole_arm_frames(items, times, period)
+        colliding = np.any([h.any(axis=1) for h in hits.values()], axis=0)
+        keep = _decimate(n, colliding, max_frames)
+        return SceneRun(
+            name,
+            times[keep],
+            {k: v[keep] for k, v in points.items()},
+            colliding[keep],
+            distance[keep],
+            note,
+            {k: v[keep] for k, v in caps.items()},
+            {k: v[keep] for k, v in hits.items()},
+            [closest[i] for i in keep],
+        )
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             d = np.linalg.norm(centres[a] - centres[b], axis=1)
@@ -155,6 +187,56 @@ def run_from_plans(
     return SceneRun(
         name, times[keep], {k: v[keep] for k, v in points.items()}, colliding[keep], distance[keep], note
     )
+
+
+def _whole_arm_frames(
+    items: list[tuple[str, Any]], times: NDArray[np.float64], period: float
+) -> tuple[
+    dict[str, NDArray[np.float64]],
+    dict[str, NDArray[np.bool_]],
+    list[tuple[str, int, str, int]],
+    NDArray[np.float64],
+]:
+    """Every robot's parts (link capsules, tool) posed at ``times``, which
+    of them overlap a part of another robot, and the closest pair of parts
+    between robots with its signed distance, by the core's exact capsule
+    distance (:func:`armduet._core.capsule_distance`) over every pair."""
+    from armduet import _core
+    from armduet.geometry import base_matrix
+
+    n = len(times)
+    posed: dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]] = {}
+    for rname, plan in items:
+        robot = plan.robot
+        q = _plan_joints(plan)
+        idx = np.clip(np.round((times - plan.start) / period).astype(int), 0, len(q) - 1)
+        g = robot.collision_geometry()
+        parts = g.pose(robot.model.link_frames(q[idx], check_range=False), base_matrix(robot))
+        radii = np.array([p["radius"] for p in g.parts])
+        posed[rname] = (np.asarray(parts["a"]), np.asarray(parts["b"]), radii)
+    hits = {k: np.zeros((n, len(v[2])), dtype=bool) for k, v in posed.items()}
+    best = np.full(n, np.inf)
+    closest: list[tuple[str, int, str, int]] = [("", 0, "", 0)] * n
+    names = list(posed)
+    for i, ra in enumerate(names):
+        a0, a1, rad_a = posed[ra]
+        for rb in names[i + 1 :]:
+            b0, b1, rad_b = posed[rb]
+            for pa in range(len(rad_a)):
+                for pb in range(len(rad_b)):
+                    d = np.asarray(
+                        _core.capsule_distance(
+                            a0[:, pa], a1[:, pa], rad_a[pa], b0[:, pb], b1[:, pb], rad_b[pb]
+                        )["distance"]
+                    )
+                    hits[ra][:, pa] |= d < 0
+                    hits[rb][:, pb] |= d < 0
+                    better = np.flatnonzero(d < best)
+                    best[better] = d[better]
+                    for f in better:
+                        closest[f] = (ra, pa, rb, pb)
+    caps = {k: np.concatenate([v[0], v[1]], axis=2) for k, v in posed.items()}
+    return caps, hits, closest, best
 
 
 def scene_from_plans(
@@ -173,6 +255,14 @@ def scene_from_plans(
                 "baseRotation": np.round(r.base_rotation, 9).tolist(),
                 "sphereRadius": r.sphere_radius,
                 "path": np.round(plan.path_vertices(), 5).tolist(),
+                **(
+                    {
+                        "capsuleRadii": [p["radius"] for p in r.collision_geometry().parts],
+                        "partNames": [p["kind"] for p in r.collision_geometry().parts],
+                    }
+                    if r.collision == "whole_arm"
+                    else {}
+                ),
             }
         )
     radius_sum = sum(sorted(p.robot.sphere_radius for p in plans.values())[-2:])

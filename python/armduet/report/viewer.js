@@ -1,6 +1,8 @@
 /* armduet 3D view: a small perspective renderer on a 2D canvas, written for
  * armduet (no third-party code, nothing fetched). It draws each arm's links
- * as shaded tubes between its DH frame points, the wrist spheres as shaded
+ * as shaded tubes between its DH frame points (in a whole-arm cell its
+ * capsules, red where they overlap another robot, the closest pair marked
+ * by a dashed line), the wrist spheres as shaded
  * discs of projected radius, the floor grid, pedestals and base frames, and
  * plays the runs embedded in #armduet-scene-data (world frame, metres,
  * seconds, z up). Drag to orbit, wheel to zoom, double-click to reset.
@@ -192,6 +194,14 @@
       var color = COLORS[i % COLORS.length];
       var frame = run.points[r.name][k];
       var base = r.basePosition;
+      if (run.capsules && run.capsules[r.name]) {
+        // Whole arms (issue 14): every part as its capsule, red where it overlaps another robot's.
+        run.capsules[r.name][k].forEach(function (c, p) {
+          var hitPart = run.hits[r.name][k][p] === 1;
+          segment(list, [c[0], c[1], c[2]], [c[3], c[4], c[5]], 2 * r.capsuleRadii[p], hitPart ? RED : color, 0);
+        });
+        return;
+      }
       segment(list, [base[0], base[1], floorZ], base, PEDESTAL_DIAMETER, "#718096", 0.02);
       for (var j = 1; j < frame.length; j++) {
         var wrist = j >= frame.length - 1;
@@ -219,12 +229,25 @@
     ctx.font = "14px sans-serif";
     ctx.fillText(run.name + "   t = " + run.times[k].toFixed(2) + " s", 12, 22);
     ctx.font = "12px sans-serif";
-    ctx.fillText("closest wrist spheres: centres " + run.distance[k].toFixed(3) + " m apart (radius sum " +
-      data.radiusSum.toFixed(3) + " m)", 12, 40);
+    if (run.closest) {
+      var c = run.closest[k];
+      var partName = function (rn, p) {
+        var rr = data.robots.filter(function (x) { return x.name === rn; })[0];
+        return rn + " " + (rr && rr.partNames ? rr.partNames[p] : "part " + p);
+      };
+      ctx.fillText("closest parts: " + partName(c[0], c[1]) + " - " + partName(c[2], c[3]) + ", " +
+        (run.distance[k] * 1000).toFixed(1) + " mm", 12, 40);
+      var pa = run.capsules[c[0]][k][c[1]], pb = run.capsules[c[2]][k][c[3]];
+      line([(pa[0] + pa[3]) / 2, (pa[1] + pa[4]) / 2, (pa[2] + pa[5]) / 2],
+        [(pb[0] + pb[3]) / 2, (pb[1] + pb[4]) / 2, (pb[2] + pb[5]) / 2], colliding ? RED : "#4a5568", 1.5, [3, 3]);
+    } else {
+      ctx.fillText("closest wrist spheres: centres " + run.distance[k].toFixed(3) + " m apart (radius sum " +
+        data.radiusSum.toFixed(3) + " m)", 12, 40);
+    }
     if (colliding) {
       ctx.fillStyle = RED;
       ctx.font = "bold 14px sans-serif";
-      ctx.fillText("wrist spheres collide", 12, 60);
+      ctx.fillText(run.closest ? "parts overlap (red)" : "wrist spheres collide", 12, 60);
     }
     timeOut.textContent = "t = " + run.times[k].toFixed(2) + " s (" + (k + 1) + " / " + run.times.length + ")";
     status.textContent = colliding ? "colliding" : "clear";
