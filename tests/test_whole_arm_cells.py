@@ -348,3 +348,29 @@ def test_reach_over_scene_draws_capsules_and_marks_the_overlapping_links(reach_o
         len(data["capsules"]["robot1"][0]) == len(names["robot1"])
         and len(data["capsules"]["robot1"][0][0]) == 6
     )
+
+
+def test_table_fixture_scene_draws_the_obstacles_and_marks_parts_inside_them(table_fixture):
+    """The 3D view draws the table and the fixture (boxes by their corners),
+    and marks red a part inside an obstacle: a sphere put around robot 2's
+    hand marks its hand parts, and nothing of robot 1."""
+    from armduet.geometry import Obstacle, base_matrix
+    from armduet.report.scene import scene_from_plans
+
+    cell, res = table_fixture
+    scene = scene_from_plans(res.final, None, obstacles=cell.obstacles)
+    assert [o["name"] for o in scene.obstacles] == ["table", "fixture"]
+    fixture = np.array(scene.obstacles[1]["corners"])
+    # The fixture's corners: centre (0, 0.55, -0.015) m, half extents (0.06, 0.06, 0.285) m.
+    assert np.allclose(fixture.min(axis=0), [-0.06, 0.49, -0.3]) and np.allclose(
+        fixture.max(axis=0), [0.06, 0.61, 0.27]
+    )
+    assert not scene.runs[0].colliding.any()
+    robot2 = cell.robot("robot2")
+    hand = (base_matrix(robot2) @ robot2.model.link_frames(res.final["robot2"].joints()[0][0])[6])[:3, 3]
+    ball = Obstacle("ball", "sphere", {"centre": hand, "radius": 0.02})
+    run = scene_from_plans(res.final, None, obstacles=[*cell.obstacles, ball]).runs[0]
+    names = [p["kind"] for p in robot2.collision_geometry().parts]
+    red = {names[i] for i in np.flatnonzero(run.hits["robot2"][0])}
+    assert red and red <= {"link4", "link5", "link6"}, red
+    assert not run.hits["robot1"][0].any()

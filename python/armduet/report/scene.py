@@ -89,6 +89,9 @@ class Scene:
     runs: list[SceneRun] = field(default_factory=list)
     radius_sum: float = 0.0
     highlight_run: int = 0
+    #: Fixed obstacles to draw (whole-arm cells): boxes by their 8 corners,
+    #: spheres and capsules; half-spaces are left to the floor grid.
+    obstacles: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         """Plain data for the viewer (coordinates rounded to 0.1 mm)."""
@@ -96,6 +99,7 @@ class Scene:
             "robots": self.robots,
             "radiusSum": self.radius_sum,
             "highlightRun": self.highlight_run,
+            "obstacles": self.obstacles,
             "runs": [
                 {
                     "name": r.name,
@@ -133,7 +137,11 @@ def _decimate(n: int, keep: NDArray[np.bool_], limit: int) -> NDArray[np.int64]:
 
 
 def run_from_plans(
-    name: str, plans: dict[str, Any], note: str = "", max_frames: int = MAX_FRAMES
+    name: str,
+    plans: dict[str, Any],
+    note: str = "",
+    max_frames: int = MAX_FRAMES,
+    obstacles: list[Any] | None = None,
 ) -> SceneRun:
     """A run from timed plans (``workcell.TimedPlan`` by robot name) of one
     cell: the common grid runs from the earliest start to the latest end at
@@ -164,7 +172,7 @@ def run_from_plans(
     distance = np.full(n, np.inf)
     colliding = np.zeros(n, dtype=bool)
     if all(p.robot.collision == "whole_arm" for _, p in items) and len(items) > 1:
-        caps, hits, closest, distance = _whole_arm_frames(items, times, period)
+        caps, hits, closest, distance = _whole_arm_frames(items, times, period, obstacles or [])
         colliding = np.any([h.any(axis=1) for h in hits.values()], axis=0)
         keep = _decimate(n, colliding, max_frames)
         return SceneRun(
@@ -190,7 +198,7 @@ def run_from_plans(
 
 
 def _whole_arm_frames(
-    items: list[tuple[str, Any]], times: NDArray[np.float64], period: float
+    items: list[tuple[str, Any]], times: NDArray[np.float64], period: float, obstacles: list[Any]
 ) -> tuple[
     dict[str, NDArray[np.float64]],
     dict[str, NDArray[np.bool_]],
@@ -200,7 +208,8 @@ def _whole_arm_frames(
     """Every robot's parts (link capsules, tool) posed at ``times``, which
     of them overlap a part of another robot, and the closest pair of parts
     between robots with its signed distance, by the core's exact capsule
-    distance (:func:`armduet._core.capsule_distance`) over every pair."""
+    distance (:func:`armduet._core.capsule_distance`) over every pair. A
+    moving part (frame > 0) that overlaps a fixed obstacle is marked too."""
     from armduet import _core
     from armduet.geometry import base_matrix
 
@@ -235,16 +244,71 @@ def _whole_arm_frames(
                     best[better] = d[better]
                     for f in better:
                         closest[f] = (ra, pa, rb, pb)
+    for rname, plan in items:
+        a0, a1, rad = posed[rname]
+        moving = [i for i, p in enumerate(plan.robot.collision_geometry().parts) if p["frame"] > 0]
+        for ob in obstacles:
+            for i in moving:
+                hits[rname][:, i] |= _part_obstacle_distance(a0[:, i], a1[:, i], rad[i], ob) < 0
     caps = {k: np.concatenate([v[0], v[1]], axis=2) for k, v in posed.items()}
     return caps, hits, closest, best
 
 
+def _part_obstacle_distance(
+    a0: NDArray[np.float64], a1: NDArray[np.float64], radius: float, ob: Any
+) -> NDArray[np.float64]:
+    """Signed distances (m) of one part's capsules (N, 3) to a fixed obstacle (:class:`armduet.geometry.Obstacle`)."""
+    from armduet import _core
+
+    c = ob.to_core()
+    if c["type"] == "box":
+        out = _core.capsule_box_distance(a0, a1, radius, c["pose"], c["half_extents"])
+    elif c["type"] == "sphere":
+        out = _core.capsule_sphere_distance(a0, a1, radius, c["centre"], c["radius"])
+    elif c["type"] == "capsule":
+        out = _core.capsule_distance(a0, a1, radius, c["a"], c["b"], c["radius"])
+    else:
+        out = _core.capsule_half_space_distance(a0, a1, radius, c["normal"], c["offset"])
+    return np.asarray(out["distance"])
+
+
+def _obstacle_drawing(ob: Any) -> dict[str, Any] | None:
+    """What the viewer draws of a fixed obstacle (world frame, m)."""
+    p = ob.params
+    if ob.kind == "box":
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+        corners = (signs * np.asarray(p["half_extents"])) @ np.asarray(p["rotation"]).T + np.asarray(
+            p["position"]
+        )
+        return {"name": ob.name, "type": "box", "corners": np.round(corners, 5).tolist()}
+    if ob.kind == "sphere":
+        return {
+            "name": ob.name,
+            "type": "sphere",
+            "centre": list(map(float, p["centre"])),
+            "radius": float(p["radius"]),
+        }
+    if ob.kind == "capsule":
+        return {
+            "name": ob.name,
+            "type": "capsule",
+            "a": list(map(float, p["a"])),
+            "b": list(map(float, p["b"])),
+            "radius": float(p["radius"]),
+        }
+    return None
+
+
 def scene_from_plans(
-    plans: dict[str, Any], resolved: dict[str, Any] | None = None, max_frames: int = MAX_FRAMES
+    plans: dict[str, Any],
+    resolved: dict[str, Any] | None = None,
+    max_frames: int = MAX_FRAMES,
+    obstacles: list[Any] | None = None,
 ) -> Scene:
     """The scene of a workcell's original timed plans (whose colliding
     instants the viewer highlights) and, when given, the resolved plans as a
-    second run."""
+    second run. ``obstacles`` (a whole-arm cell's :class:`armduet.geometry.Obstacle`
+    list) are drawn, and parts that overlap them marked."""
     robots = []
     for rname, plan in plans.items():
         r = plan.robot
@@ -266,7 +330,15 @@ def scene_from_plans(
             }
         )
     radius_sum = sum(sorted(p.robot.sphere_radius for p in plans.values())[-2:])
-    scene = Scene(robots, [run_from_plans("original plan", plans, max_frames=max_frames)], float(radius_sum))
+    obstacles = obstacles or []
+    scene = Scene(
+        robots,
+        [run_from_plans("original plan", plans, max_frames=max_frames, obstacles=obstacles)],
+        float(radius_sum),
+        obstacles=[d for d in (_obstacle_drawing(o) for o in obstacles) if d is not None],
+    )
     if resolved is not None:
-        scene.runs.append(run_from_plans("resolved plan", resolved, max_frames=max_frames))
+        scene.runs.append(
+            run_from_plans("resolved plan", resolved, max_frames=max_frames, obstacles=obstacles)
+        )
     return scene

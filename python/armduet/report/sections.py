@@ -545,7 +545,7 @@ def scenario_report(
         formats=[None, None, None, ".3f", "d", ".2f", ".2f", None],
     )
     rep.set_scene(
-        scene_from_plans(plans, resolved),
+        scene_from_plans(plans, resolved, obstacles=cell.obstacles),
         "3D view of the workcell",
         "Both arms over time, as planned. Wrist spheres turn red at the instants where they overlap in the "
         "original plan; those instants are marked red on the time slider."

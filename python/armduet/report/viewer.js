@@ -1,8 +1,9 @@
 /* armduet 3D view: a small perspective renderer on a 2D canvas, written for
  * armduet (no third-party code, nothing fetched). It draws each arm's links
  * as shaded tubes between its DH frame points (in a whole-arm cell its
- * capsules, red where they overlap another robot, the closest pair marked
- * by a dashed line), the wrist spheres as shaded
+ * capsules, red where they overlap another robot or an obstacle, the
+ * closest pair marked by a dashed line, the fixed obstacles drawn), the
+ * wrist spheres as shaded
  * discs of projected radius, the floor grid, pedestals and base frames, and
  * plays the runs embedded in #armduet-scene-data (world frame, metres,
  * seconds, z up). Drag to orbit, wheel to zoom, double-click to reset.
@@ -190,6 +191,19 @@
       ctx.globalAlpha = 1;
     });
     var list = [];
+    // Fixed obstacles (whole-arm cells): boxes as wire frames, spheres and capsules shaded grey.
+    (data.obstacles || []).forEach(function (o) {
+      if (o.type === "box") {
+        var c = o.corners;
+        [[0, 1], [2, 3], [4, 5], [6, 7], [0, 2], [1, 3], [4, 6], [5, 7], [0, 4], [1, 5], [2, 6], [3, 7]].forEach(
+          function (e) { line(c[e[0]], c[e[1]], "#4a5568", 1.5); });
+        label(c[7], o.name, "#4a5568");
+      } else if (o.type === "sphere") {
+        sphere(list, o.centre, o.radius, "#a0aec0", 0.5);
+      } else if (o.type === "capsule") {
+        segment(list, o.a, o.b, 2 * o.radius, "#a0aec0", 0);
+      }
+    });
     data.robots.forEach(function (r, i) {
       var color = COLORS[i % COLORS.length];
       var frame = run.points[r.name][k];
