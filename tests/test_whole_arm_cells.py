@@ -374,3 +374,21 @@ def test_table_fixture_scene_draws_the_obstacles_and_marks_parts_inside_them(tab
     red = {names[i] for i in np.flatnonzero(run.hits["robot2"][0])}
     assert red and red <= {"link4", "link5", "link6"}, red
     assert not run.hits["robot1"][0].any()
+
+
+def test_report_of_table_fixture_goes_around_the_fixture(tmp_path):
+    """`armduet report` plans as `armduet plan` does (robot 1's line over the
+    fixture) and reports a whole-arm resolution, which has no lower bound on
+    the makespan; it used to stop at the fixture (ObstacleError) and then at
+    the missing bound."""
+    import json
+
+    from armduet.cli import main
+
+    out = tmp_path / "rep"
+    assert main(["report", "table_fixture", "--out", str(out), "--no-thesis-tables", "--quiet"]) == 0
+    html = (out / "report.html").read_text()
+    start = html.index('id="armduet-scene-data"')
+    data = json.loads(html[html.index(">", start) + 1 : html.index("</script>", start)])
+    assert [o["name"] for o in data["obstacles"]] == ["table", "fixture"]
+    assert "capsules" in data["runs"][0]

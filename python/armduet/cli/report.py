@@ -52,7 +52,8 @@ def _run(args: argparse.Namespace, out: Any) -> tuple[str, Any, float]:
     cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
     if args.moving is not None or args.other is not None:
         moving_and_other(cell, args.moving, args.other)
-    plans = cell.plan_all()
+    # As `armduet plan`: a robot that may change its path goes around fixed obstacles.
+    plans = cell.plan_all(avoid_obstacles=True)
     moving = [
         n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
     ]

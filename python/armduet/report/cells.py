@@ -128,8 +128,13 @@ def add_cell(rep: Report, res: Any) -> None:
             f"The robots in the order {o.label}: the first keeps its plan, each later one yields to "
             f"all before it, move by move"
             + (" (then, refined, each robot resolved again against all the others)" if o.refined else "")
-            + f". Makespan {o.makespan:.2f} s (no order can finish before "
-            f"{res.lower_bound:.2f} s, every robot's own arrival)."
+            + f". Makespan {o.makespan:.2f} s"
+            # The whole-arm pair resolver (issue 14) computes no lower bound.
+            + (
+                f" (no order can finish before {res.lower_bound:.2f} s, every robot's own arrival)."
+                if res.lower_bound is not None
+                else "."
+            )
         )
     else:
         text = f"No order of the robots can be completed: {res.reason}"

@@ -500,7 +500,8 @@ def scenario_report(
     bar = Progress(steps, "report", quiet=quiet)
     plans = {}
     for r in cell.robots:
-        plans[r.name] = cell.plan(r)
+        # As `armduet plan`: a robot that may change its path goes around fixed obstacles.
+        plans[r.name] = cell.plan(r, avoid_obstacles=True)
         bar.update(1, f"planned {r.name}")
     rep = Report(
         title or f"armduet report: {cell.name}",
