@@ -1,4 +1,4 @@
-"""Executed clearance on MuJoCo (issue 14, must-show 4).
+"""Executed clearance on MuJoCo: whole arms, the default clearance and the controllers.
 
 Every built-in two-robot scenario is planned, resolved as ``armduet
 simulate`` does, and executed on MuJoCo (an independent plant) under the

@@ -147,7 +147,7 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
 
 
 def test_whole_arm_report_draws_red_capsules_where_the_arms_overlap(tmp_path: Path) -> None:
-    """Issue 14: the 3D view of a whole-arm cell draws every capsule and turns
+    """The 3D view of a whole-arm cell draws every capsule and turns
     red the links that overlap (whole_arm_reach_over's original plan at its
     deepest overlap, 1.34 s), none at t = 0; no page errors."""
     _need_browser()

@@ -316,7 +316,7 @@ def test_whole_arm_cell_beyond_two_robots_is_refused():
 
 
 def test_reach_over_scene_draws_capsules_and_marks_the_overlapping_links(reach_over):
-    """The report's 3D view (issue 14): in a whole-arm cell every frame
+    """The report's 3D view of a whole-arm cell: every frame
     carries each robot's posed capsules, which parts overlap another robot's
     (drawn red) and the closest pair; checked against coal at every 10th
     frame, and the overlapping links are robot 1's upper arm and forearm and

@@ -70,7 +70,7 @@ class SceneRun:
     colliding: NDArray[np.bool_]
     distance: NDArray[np.float64]
     note: str = ""
-    #: Whole-arm cells (issue 14): per robot its parts' axes (F, P, 6) m in
+    #: Whole-arm cells: per robot its parts' axes (F, P, 6) m in
     #: the world (a then b), which parts overlap a part of another robot
     #: (F, P) bool, and per frame the closest pair of parts between robots
     #: (robot, part index, robot, part index); ``distance`` is then that

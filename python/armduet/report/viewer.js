@@ -209,7 +209,7 @@
       var frame = run.points[r.name][k];
       var base = r.basePosition;
       if (run.capsules && run.capsules[r.name]) {
-        // Whole arms (issue 14): every part as its capsule, red where it overlaps another robot's.
+        // Whole arms: every part as its capsule, red where it overlaps another robot's.
         run.capsules[r.name][k].forEach(function (c, p) {
           var hitPart = run.hits[r.name][k][p] === 1;
           segment(list, [c[0], c[1], c[2]], [c[3], c[4], c[5]], 2 * r.capsuleRadii[p], hitPart ? RED : color, 0);
