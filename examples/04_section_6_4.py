@@ -108,7 +108,7 @@ def main() -> int:
         f"ours: C {verdicts[0]}, D {verdicts[1]}"
     )
     # Fig. 6.30 in our numbers: the box and both curves.
-    plt = plots._pyplot()
+    plt = plots.pyplot()
     from matplotlib.patches import Rectangle
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -136,7 +136,7 @@ def main() -> int:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     out.mkdir(parents=True, exist_ok=True)
-    paths = plots._save(fig, out, "section_6_4_collision_map")
+    paths = plots.save_figure(fig, out, "section_6_4_collision_map")
     print(f"wrote {', '.join(str(p) for p in paths)}")
     return 0 if (delay.verified and ts.verified and not inside.any()) else 1
 
