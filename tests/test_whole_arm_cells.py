@@ -15,7 +15,7 @@ import copy
 import numpy as np
 import pytest
 
-from armduet import resolution, scenario
+from armduet import geometry, resolution, scenario
 from armduet.errors import ObstacleError
 from armduet.readers import read_toml
 
@@ -189,6 +189,75 @@ def test_table_fixture_resolved_plans_clear_independently(table_fixture):
         assert d >= required - COAL_TOL, f"{pair}: {d * 1e3:.3f} mm < {required * 1e3:.1f} mm"
 
 
+@pytest.fixture(scope="module")
+def reach_over():
+    cell = scenario.load_scenario(scenario.scenario_path("whole_arm_reach_over"))
+    return cell, resolution.resolve(cell)
+
+
+def hand_centres(robot, plan, times: np.ndarray) -> np.ndarray:
+    """The hand-frame origin (the wrist sphere's centre, Section 2.4) in the world at ``times``, by numpy FK."""
+    out = []
+    for t in times:
+        f = dh_frames(q_at(plan, t))[6]
+        out.append(robot.base_rotation @ f[:3, 3] + robot.base_position)
+    return np.array(out)
+
+
+def test_reach_over_only_the_whole_arm_model_sees_the_conflict(reach_over):
+    """Must-show 3, first half: on the plans as first made (both robots start
+    at once), robot 2's hand passes through robot 1's forearm, by numpy FK and
+    coal, while the two wrist spheres stay far apart; the whole-arm resolver
+    finds the conflict, and the same scenario with collision = "wrist_sphere"
+    finds none."""
+    cell, res = reach_over
+    assert cell.collision == "whole_arm"
+    first = res.original
+    assert all(p.start == 0.0 for p in first.values())
+    # Independently: the arms overlap by centimetres (coal's 1e-6 m tolerance is far below that).
+    least = independent_clearances(cell, first, substeps=2)
+    assert least["robot1-robot2"] < -0.05, least
+    # ... while the wrist spheres (10 cm each) keep over 30 cm between them at every instant.
+    t = np.arange(0.0, max(p.end for p in first.values()) + 1e-9, cell.period / 2)
+    gap = np.linalg.norm(
+        hand_centres(cell.robot("robot1"), first["robot1"], t)
+        - hand_centres(cell.robot("robot2"), first["robot2"], t),
+        axis=1,
+    )
+    radii = cell.robot("robot1").sphere_radius + cell.robot("robot2").sphere_radius
+    assert gap.min() - radii > 0.3, gap.min()
+    # The whole-arm resolver sees it (robot 2, the lower priority, yields) ...
+    assert any(a.conflict for a in res.attempts)
+    assert res.decision.yielding == "robot2"
+    # ... the thesis's model of the same cell does not.
+    data = read_toml(scenario.scenario_path("whole_arm_reach_over"), ValueError, "scenario")
+    data["scenario"]["collision"] = "wrist_sphere"
+    spheres = scenario.scenario_from_mapping(data, "reach over, wrist spheres")
+    assert spheres.collision == "wrist_sphere"
+    sres = resolution.resolve(spheres, baselines=False)
+    assert not any(a.conflict for a in sres.attempts)
+    assert not sres.check["pairs"][0]["swept_collides"]
+
+
+def test_reach_over_resolved_plans_clear_independently(reach_over):
+    """Must-show 3: the resolved plans keep the required clearance (the
+    whole-arm default, 5 mm) between every pair of parts at every servo
+    instant and ten sub-steps between, by numpy FK and coal."""
+    cell, res = reach_over
+    res.require()
+    assert res.check["passed"]
+    required = cell.resolve.clearance
+    assert required == pytest.approx(geometry.WHOLE_ARM_CLEARANCE)
+    assert "tracking" in cell.resolve.describe()["clearance_source"]
+    plans = res.final
+    # Robot 2 waits at its start (case 1), its path unchanged.
+    assert plans["robot2"].start > 0.5
+    least = independent_clearances(cell, plans)
+    assert set(least) == {"robot1-robot2"}
+    d = least["robot1-robot2"]
+    assert d >= required - COAL_TOL, f"{d * 1e3:.3f} mm < {required * 1e3:.1f} mm"
+
+
 def test_thesis_scenarios_use_the_wrist_sphere():
     """Must-show 5: every built-in scenario written for the thesis says so."""
     for name, path in scenario.builtin_scenarios().items():
@@ -244,3 +313,82 @@ def test_whole_arm_cell_beyond_two_robots_is_refused():
     cell = scenario.scenario_from_mapping(data, "three")
     with pytest.raises(scenario.ScenarioError, match=r"resolves two robots with one move each \(3 robots\)"):
         resolution.resolve(cell)
+
+
+def test_reach_over_scene_draws_capsules_and_marks_the_overlapping_links(reach_over):
+    """The report's 3D view of a whole-arm cell: every frame
+    carries each robot's posed capsules, which parts overlap another robot's
+    (drawn red) and the closest pair; checked against coal at every 10th
+    frame, and the overlapping links are robot 1's upper arm and forearm and
+    robot 2's wrist and hand."""
+    from armduet.report.scene import scene_from_plans
+
+    cell, res = reach_over
+    scene = scene_from_plans(res.original, res.final)
+    names = {r["name"]: r["partNames"] for r in scene.robots}
+    assert names["robot1"][:6] == [f"link{i}" for i in range(1, 7)]
+    original, resolved = scene.runs
+    for run in (original, resolved):
+        for k in range(0, len(run.times), 10):
+            t = run.times[k]
+            plans = res.final if run is resolved else res.original
+            parts = {n: world_capsules(cell.robot(n), q_at(p, t)) for n, p in plans.items()}
+            d = min(distance(pa[2], pb[2]) for pa in parts["robot1"] for pb in parts["robot2"])
+            # coal's GJK/EPA tolerance (COAL_TOL); the scene's distance is the core's exact one.
+            assert run.distance[k] == pytest.approx(d, abs=COAL_TOL), (run.name, t)
+            assert bool(run.colliding[k]) == (run.distance[k] < 0)
+    red = {n: {names[n][i] for i in np.flatnonzero(h.any(axis=0))} for n, h in original.hits.items()}
+    assert red == {"robot1": {"link2", "link3"}, "robot2": {"link4", "link5", "link6"}}
+    worst = int(np.argmin(original.distance))
+    r1, p1, r2, p2 = original.closest[worst]
+    assert (r1, names[r1][p1], r2, names[r2][p2]) == ("robot1", "link3", "robot2", "link6")
+    assert not resolved.colliding.any() and not any(h.any() for h in resolved.hits.values())
+    data = scene.to_json()["runs"][0]
+    assert (
+        len(data["capsules"]["robot1"][0]) == len(names["robot1"])
+        and len(data["capsules"]["robot1"][0][0]) == 6
+    )
+
+
+def test_table_fixture_scene_draws_the_obstacles_and_marks_parts_inside_them(table_fixture):
+    """The 3D view draws the table and the fixture (boxes by their corners),
+    and marks red a part inside an obstacle: a sphere put around robot 2's
+    hand marks its hand parts, and nothing of robot 1."""
+    from armduet.geometry import Obstacle, base_matrix
+    from armduet.report.scene import scene_from_plans
+
+    cell, res = table_fixture
+    scene = scene_from_plans(res.final, None, obstacles=cell.obstacles)
+    assert [o["name"] for o in scene.obstacles] == ["table", "fixture"]
+    fixture = np.array(scene.obstacles[1]["corners"])
+    # The fixture's corners: centre (0, 0.55, -0.015) m, half extents (0.06, 0.06, 0.285) m.
+    assert np.allclose(fixture.min(axis=0), [-0.06, 0.49, -0.3]) and np.allclose(
+        fixture.max(axis=0), [0.06, 0.61, 0.27]
+    )
+    assert not scene.runs[0].colliding.any()
+    robot2 = cell.robot("robot2")
+    hand = (base_matrix(robot2) @ robot2.model.link_frames(res.final["robot2"].joints()[0][0])[6])[:3, 3]
+    ball = Obstacle("ball", "sphere", {"centre": hand, "radius": 0.02})
+    run = scene_from_plans(res.final, None, obstacles=[*cell.obstacles, ball]).runs[0]
+    names = [p["kind"] for p in robot2.collision_geometry().parts]
+    red = {names[i] for i in np.flatnonzero(run.hits["robot2"][0])}
+    assert red and red <= {"link4", "link5", "link6"}, red
+    assert not run.hits["robot1"][0].any()
+
+
+def test_report_of_table_fixture_goes_around_the_fixture(tmp_path):
+    """`armduet report` plans as `armduet plan` does (robot 1's line over the
+    fixture) and reports a whole-arm resolution, which has no lower bound on
+    the makespan; it used to stop at the fixture (ObstacleError) and then at
+    the missing bound."""
+    import json
+
+    from armduet.cli import main
+
+    out = tmp_path / "rep"
+    assert main(["report", "table_fixture", "--out", str(out), "--no-thesis-tables", "--quiet"]) == 0
+    html = (out / "report.html").read_text()
+    start = html.index('id="armduet-scene-data"')
+    data = json.loads(html[html.index(">", start) + 1 : html.index("</script>", start)])
+    assert [o["name"] for o in data["obstacles"]] == ["table", "fixture"]
+    assert "capsules" in data["runs"][0]

@@ -32,12 +32,35 @@ if TYPE_CHECKING:
 
 __all__ = [
     "COLLISION_MODES",
+    "WHOLE_ARM_CLEARANCE",
     "Obstacle",
     "Tool",
     "arm_geometry",
     "base_matrix",
     "whole_arm_check",
 ]
+
+#: The required clearance (m) of a whole-arm cell whose scenario gives no
+#: ``[resolve].clearance``: 5 mm. Derived from the tracking the adaptive
+#: controller (Chapter 5) shows on the built-in two-robot scenarios: every
+#: executed clearance is at least the planned one less the two robots' link
+#: tracking errors (the largest displacement of any capsule end point from
+#: its planned place, :func:`armduet.control.link_tracking_error`; a capsule
+#: distance is 1-Lipschitz in its end points). Measured 2026-12-17 on MuJoCo
+#: (``armduet simulate``'s defaults: an unknown 2.5 kg payload from t = 0,
+#: 10 ms servo period) over the ten built-in two-robot scenarios (the
+#: wrist-sphere ones measured on their whole arms): one robot's worst link
+#: tracking error is 0.63 mm (ur5e_kr6_table; 0.58 mm on table_fixture's
+#: PUMAs with the tool), the worst sum over the two robots of one scenario
+#: 1.03 mm. 5 mm is 4.8 times that sum and 4 times twice the worst single
+#: error; it also covers computed torque's worst sum, 2.92 mm (1.84 mm for
+#: one robot), reported beside it. With the payload picked up mid-move
+#: (0.8 s) or joint sensor noise (1e-5 rad, 1e-3 rad/s) the worst sum is
+#: 1.18 mm (4.3x). tests/test_executed_clearance.py repeats the measurement
+#: (the extra cases with ARMDUET_EXECUTED_FULL=1) and asserts the margin
+#: (>= 3.5x). The thesis's
+#: wrist-sphere scenarios keep their 1 mm (Section 2.4's results unchanged).
+WHOLE_ARM_CLEARANCE = 0.005
 
 #: The collision models a workcell may use.
 COLLISION_MODES = ("whole_arm", "wrist_sphere")

@@ -55,7 +55,8 @@ def scenario_report(
     bar = Progress(steps, "report", quiet=quiet)
     plans = {}
     for r in cell.robots:
-        plans[r.name] = cell.plan(r)
+        # As `armduet plan`: a robot that may change its path goes around fixed obstacles.
+        plans[r.name] = cell.plan(r, avoid_obstacles=True)
         bar.update(1, f"planned {r.name}")
     rep = Report(
         title or f"armduet report: {cell.name}",
@@ -100,7 +101,7 @@ def scenario_report(
         formats=[None, None, None, ".3f", "d", ".2f", ".2f", None],
     )
     rep.set_scene(
-        scene_from_plans(plans, resolved),
+        scene_from_plans(plans, resolved, obstacles=cell.obstacles),
         "3D view of the workcell",
         "Both arms over time, as planned. Wrist spheres turn red at the instants where they overlap in the "
         "original plan; those instants are marked red on the time slider."
