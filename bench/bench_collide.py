@@ -2,7 +2,7 @@
 wrist-sphere detection per sphere pair beside the Coal collision library
 (PyPI ``coal``, Python bindings of Coal, the successor of hpp-fcl) doing
 sphere-sphere distance queries on the same pairs, and armduet's collision map
-for about 200 set points; then whole arms (issue 14): the exact capsule,
+for about 200 set points; then whole arms: the exact capsule,
 sphere, box and half-space distances on arrays beside Coal's, and the
 whole-arm distance of two PUMA 560s (six capsules each) per state pair
 beside Pinocchio + Coal (``pin.computeDistances``: forward kinematics and
@@ -116,7 +116,7 @@ def coal_functor_loop(coal, pa: np.ndarray, pb: np.ndarray) -> Callable[[], np.n
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=200)
-    ap.add_argument("--arms-only", action="store_true", help="only the whole-arm cases (issue 14)")
+    ap.add_argument("--arms-only", action="store_true", help="only the whole-arm cases")
     args = ap.parse_args()
     reps = args.repeats
     if args.arms_only:
@@ -249,7 +249,7 @@ def main() -> int:
     return whole_arms(reps)
 
 
-# ---------------------------------------------------------------------------- whole arms (issue 14)
+# ---------------------------------------------------------------------------- whole arms
 
 A2, D2, A3, D4, D6 = 0.432, 0.1485, -0.02032, 0.432, 0.0585  # thesis Appendix A
 DH_TABLE = [
@@ -332,7 +332,7 @@ def whole_arms(reps: int) -> int:
     except ImportError:
         pin = None
     print(
-        f"whole arms (issue 14): armduet {armduet.__version__}, coal {getattr(coal, '__version__', '?')}, "
+        f"whole arms: armduet {armduet.__version__}, coal {getattr(coal, '__version__', '?')}, "
         f"pinocchio {getattr(pin, '__version__', 'not installed')}"
     )
     rows: list[tuple[str, float, float]] = []  # case, ns per item (median), best

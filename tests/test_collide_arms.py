@@ -1,4 +1,4 @@
-"""Whole arms, tools and fixed obstacles (issue 14) through the bindings:
+"""Whole arms, tools and fixed obstacles through the bindings:
 the exact distances against coal (the collision library of Pinocchio, PyPI
 ``coal``) on 10,000 seeded random pairs of each kind, the PUMA 560 capsules
 against the link meshes of Robotics Toolbox for Python they were fitted to,

@@ -1,4 +1,4 @@
-"""Whole arms, tools and fixed obstacles in workcells (issue 14, must-shows 3 and 5).
+"""Whole arms, tools and fixed obstacles in workcells.
 
 The final plans are checked here independently of the core: forward
 kinematics of q by the thesis's DH table (Appendix A) in numpy, every capsule

@@ -582,7 +582,7 @@ def via_count(measure: str, phi: float, radius_sum: float, allowable: float) -> 
 def corner_angle(radius_sum: float, allowable: float) -> float:
     """Measure (2)'s corner angle delta (rad), eq. (4.22); radius_sum and allowable in m."""
 
-# ----------------------------------------------------------------------------- whole arms (collide.rs, issue 14)
+# ----------------------------------------------------------------------------- whole arms (collide.rs)
 
 def capsule_distance(
     a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, b0: ArrayLike, b1: ArrayLike, radius_b: ArrayLike

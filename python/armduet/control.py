@@ -537,7 +537,7 @@ def run_scenario(
 
 
 def executed_whole_arm_clearance(cell: Any, sim: Simulation, planned: bool = False) -> dict[str, Any]:
-    """The executed whole-arm clearance (m) of one run (issue 14): the least
+    """The executed whole-arm clearance (m) of one run: the least
     exact distance between every pair of robots' capsules (and tools), and
     between each robot and each fixed obstacle, over the servo instants of
     the measured joint vectors, by the core's whole-arm swept check (the

@@ -1,4 +1,4 @@
-"""Whole arms, tools and fixed obstacles in a workcell (issue 14).
+"""Whole arms, tools and fixed obstacles in a workcell.
 
 The thesis models each robot by one sphere about the wrist (Section 2.4) and
 lists whole-arm models as future research (Section 7.2). A workcell's

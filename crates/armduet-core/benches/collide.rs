@@ -1,7 +1,7 @@
 //! Collision-geometry timings in the core: the collision map of two
 //! ~200-set-point trajectories (target <= 50 us), detection and the swept
 //! check per sphere pair, and a stationary-robot detour; then whole arms
-//! (issue 14): all capsule pairs of two six-link PUMA 560s including both
+//!: all capsule pairs of two six-link PUMA 560s including both
 //! arms' forward kinematics (target <= 1 us per state pair), the swept check
 //! (<= 2 us per servo interval) and the whole-arm collision map of
 //! 200 x 200 set points (<= 2 ms).

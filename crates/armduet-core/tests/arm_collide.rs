@@ -1,4 +1,4 @@
-//! Whole arms, tools and fixed obstacles (issue 14) against independent
+//! Whole arms, tools and fixed obstacles against independent
 //! brute force: the exact distances against convex minimisation and dense
 //! sampling, the chord deviation bound and the swept check against the
 //! true motion sampled 1,000 times finer than the servo period, and the

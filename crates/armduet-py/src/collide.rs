@@ -1,7 +1,7 @@
 //! Wrist-sphere collision geometry for Python (thesis Sections 2.4-2.5 and
 //! 4.2-4.3): detection on the common time grid, the swept check, chord
 //! deviation bounds, the collision map, and via points around a stationary
-//! robot; and whole arms (issue 14): exact capsule distances on arrays, arm
+//! robot; and whole arms: exact capsule distances on arrays, arm
 //! geometries posed from frames, whole-arm distances to another arm and to
 //! fixed obstacles. Conversions and error mapping only; every algorithm
 //! lives in `armduet_core::collide`.
@@ -559,7 +559,7 @@ pub(crate) fn corner_angle(radius_sum: f64, allowable: f64) -> PyResult<f64> {
     guard(|| core_corner_angle(radius_sum, allowable).map_err(|e| renamed(e, &[])))
 }
 
-// ------------------------------------------------------------------ whole arms (issue 14)
+// ------------------------------------------------------------------ whole arms
 
 /// Reads (3,) or (N, 3) points as (points, batch).
 fn points_or_one(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec<V3>, bool)> {
@@ -816,7 +816,7 @@ fn part_dict<'py>(py: Python<'py>, p: &Part) -> PyResult<Bound<'py, PyDict>> {
     Ok(d)
 }
 
-/// An arm's collision geometry (issue 14): capsules fixed in its link
+/// An arm's collision geometry: capsules fixed in its link
 /// frames (frame 0 = base, i = link i, 6 = hand), an optional tool, or the
 /// thesis's wrist sphere. Build one with `ArmGeometry.puma560()`,
 /// `ArmGeometry.wrist_sphere(radius)` or `ArmGeometry(parts)` with parts
@@ -1207,7 +1207,7 @@ pub(crate) fn part_names(g: &ArmGeometry) -> Vec<String> {
     g.parts().iter().map(|p| kind_name(p.kind)).collect()
 }
 
-/// The whole-arm swept check (issue 14) of arm a on its joint samples
+/// The whole-arm swept check of arm a on its joint samples
 /// against arm b on its own, and against fixed obstacles (dicts as
 /// `arm_obstacle_distance`'s), with `clearance` (m) required.
 ///
@@ -1304,7 +1304,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stationary_detour, m)?)?;
     m.add_function(wrap_pyfunction!(via_count, m)?)?;
     m.add_function(wrap_pyfunction!(corner_angle, m)?)?;
-    // whole arms (issue 14)
+    // whole arms
     m.add_class::<PyArmGeometry>()?;
     m.add_function(wrap_pyfunction!(capsule_distance, m)?)?;
     m.add_function(wrap_pyfunction!(capsule_sphere_distance, m)?)?;

@@ -153,7 +153,7 @@ pub(crate) fn resolve_conflict<'py>(
         }
         let occupancy: Box<dyn Occupancy + Send + Sync> = match (obstacle_centres, windows) {
             (Some(_), None) if geometry.is_some() => {
-                // Whole arms (issue 14): the other robot's geometry on its joint track, fixed obstacles.
+                // Whole arms: the other robot's geometry on its joint track, fixed obstacles.
                 let (Some(g), Some(other_arm), Some(og), Some(oq)) = (geometry, obstacle_arm, obstacle_geometry, obstacle_q)
                 else {
                     return Err(InvalidInputError::new_err(

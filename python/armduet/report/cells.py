@@ -121,7 +121,7 @@ def add_cell(rep: Report, res: Any) -> None:
             f"all before it, move by move"
             + (" (then, refined, each robot resolved again against all the others)" if o.refined else "")
             + f". Makespan {o.makespan:.2f} s"
-            # The whole-arm pair resolver (issue 14) computes no lower bound.
+            # The whole-arm pair resolver computes no lower bound.
             + (
                 f" (no order can finish before {res.lower_bound:.2f} s, every robot's own arrival)."
                 if res.lower_bound is not None

@@ -1,4 +1,4 @@
-"""Conflict resolution on whole arms (issue 14): two robots with one move
+"""Conflict resolution on whole arms: two robots with one move
 each, every alternative of the resolver (delays, Procedure TS, C2, Procedure
 PM, via points around the settled robot) judged in the core on both arms'
 capsules, their tools and the cell's fixed obstacles

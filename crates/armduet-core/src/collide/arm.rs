@@ -1,4 +1,4 @@
-//! Whole-arm geometry (issue 14): a capsule per link in its link frame, an
+//! Whole-arm geometry: a capsule per link in its link frame, an
 //! optional tool or workpiece at the hand, and the thesis's wrist sphere
 //! (Section 2.4) as the special case of one sphere at the hand origin.
 //!

@@ -1,4 +1,4 @@
-//! The whole-arm collision map (issue 14): the thesis's map of Section
+//! The whole-arm collision map: the thesis's map of Section
 //! 4.3.3 (eq. 4.29) with both robots' whole geometry, and the stretches of
 //! a path where an arm meets the cell's fixed obstacles.
 //!

@@ -1,4 +1,4 @@
-//! The whole-arm check between servo instants (issue 14): two arms, or an
+//! The whole-arm check between servo instants: two arms, or an
 //! arm and the cell's fixed obstacles.
 //!
 //! # The bound

@@ -18,7 +18,7 @@
 //! - [`distance`]: the closed forms the others share (point-segment distance,
 //!   line-sphere intersection).
 //!
-//! Whole arms, tools and fixed obstacles (issue 14; the thesis's Section 7.2
+//! Whole arms, tools and fixed obstacles (the thesis's Section 7.2
 //! lists whole-arm models as future research):
 //!
 //! - [`shape`]: spheres, capsules, boxes ([`Cuboid`]) and half-spaces in the

@@ -1,6 +1,6 @@
 //! An arm's geometry posed at a sequence of samples (servo instants, or
 //! points along its path), with a bound on how far every part strays from
-//! its chord between two samples (issue 14).
+//! its chord between two samples.
 //!
 //! # The chord model and its deviation bound
 //!

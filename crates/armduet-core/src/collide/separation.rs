@@ -1,5 +1,5 @@
 //! Exact signed distances between a capsule and a capsule, sphere, box or
-//! half-space, with the closest points (issue 14). A sphere is a capsule of
+//! half-space, with the closest points. A sphere is a capsule of
 //! zero length throughout.
 //!
 //! # Sign convention

@@ -1,5 +1,5 @@
 //! Solid shapes in the world frame for whole-arm collision checking: spheres,
-//! capsules (a segment swept by a ball), boxes and half-spaces (issue 14).
+//! capsules (a segment swept by a ball), boxes and half-spaces.
 //!
 //! Every shape is validated once, at construction: coordinates finite and
 //! within [`super::MAX_COORDINATE`], radii and half extents non-negative, a

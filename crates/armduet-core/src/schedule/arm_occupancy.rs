@@ -1,4 +1,4 @@
-//! Whole-arm occupancy (issue 14): the other robot's whole geometry on its
+//! Whole-arm occupancy: the other robot's whole geometry on its
 //! timed joint trajectory, and fixed obstacles, as the yielding robot must
 //! keep clear of them. Beyond the thesis, which models each robot by its
 //! wrist sphere (Section 2.4) and lists whole-arm models as future research
