@@ -21,7 +21,7 @@
 //!   above the plane, less the radius.
 //! - capsule-box: the segment's distance from the box, found as the minimum
 //!   of a convex piecewise-quadratic function of the segment parameter (see
-//!   [`segment_box`]); when the segment reaches into the box, minus the
+//!   `segment_box`); when the segment reaches into the box, minus the
 //!   segment's penetration depth, the smallest overlap over the separating
 //!   axes of a segment and a box (the box's three face normals and the
 //!   cross products of the segment with the box's edges), less the radius.

@@ -4,10 +4,10 @@
 //!
 //! The perturbation is delta x = (p - p_n, e, v - v_n, Omega - Omega_n)
 //! with e the rotation vector that takes the nominal hand rotation R_n to
-//! the measured R (R = exp([e]x) R_n, world frame). Where Euler angles are
+//! the measured R (R = exp(\[e\]x) R_n, world frame). Where Euler angles are
 //! defined, e = E(Phi_n) delta Phi to first order (eq. 2.12); unlike
 //! delta Phi it stays defined at beta = +-90 deg, where M(Phi) of eq. (5.3)
-//! divides by cos(beta). Differentiating R = exp([e]x) R_n to first order
+//! divides by cos(beta). Differentiating R = exp(\[e\]x) R_n to first order
 //! gives de/dt = delta Omega + Omega_n x e (used by [`super::linearize`]).
 
 use nalgebra::{Matrix3, SVector, Vector3};

@@ -45,7 +45,7 @@ impl RigidBodyModel {
     /// Checks the model's parameters.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the link or drive.
+    /// [`Error::InvalidParameter`](crate::error::Error::InvalidParameter) naming the link or drive.
     pub fn validate(&self) -> Result<()> {
         validate_parts(&self.links, &self.drives, &self.gravity)
     }
@@ -100,9 +100,9 @@ impl RigidBodyModel {
     /// Forward dynamics qddot = D^-1 (tau - h - c - f) (rad/s^2).
     ///
     /// # Errors
-    /// [`Error::Singular`] if D(q) is not positive definite (only possible
+    /// [`Error::Singular`](crate::error::Error::Singular) if D(q) is not positive definite (only possible
     /// for user-supplied parameters without rotor inertia and with massless links);
-    /// [`Error::NonFinite`] when velocities or torques so large that the
+    /// [`Error::NonFinite`](crate::error::Error::NonFinite) when velocities or torques so large that the
     /// Coriolis terms overflow (|qd| near 1e154 rad/s and beyond) give a
     /// non-finite acceleration: no NaN leaves the core.
     pub fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {

@@ -5,10 +5,10 @@
 //!
 //! Method: sequential linear programming on the branch table. For a trial
 //! K, each iteration linearises q(lambda_k) about the current iterate
-//! (q and dq/dlambda from the [`BranchTable`] of the scan, no IK) and the
+//! (q and dq/dlambda from the `BranchTable` of the scan, no IK) and the
 //! torques about the current state, and solves an LP that minimises the
 //! largest bound violation t inside a trust region, with the banded
-//! interior-point solver of [`band_lp`](super::band_lp); the true violation
+//! interior-point solver of `band_lp`; the true violation
 //! is then recomputed on the table. K is feasible once the violation is
 //! <= 0 (with a small margin for the table's error). The smallest feasible K
 //! is searched from a lower estimate, each trial starting from the previous

@@ -130,7 +130,7 @@ pub fn stop(
 /// The search over m (grow by doubling, then bisect) asks at each m whether
 /// every joint's LP is feasible and the points pass `feasible`. Most of
 /// those answers are decided by the bounds alone, without the simplex: a
-/// banded minimax LP per joint (positions as unknowns, [`BandLp`], linear in
+/// banded minimax LP per joint (positions as unknowns, `BandLp`, linear in
 /// m) gives the least relative excess over VB/AB/JB of any stop in m
 /// periods, and an excess clearly above zero means the simplex must find
 /// its LP infeasible; clearly below zero, feasible. Feasibility is monotone
