@@ -113,9 +113,13 @@ def study(cells: int, seed: int) -> int:
 def _speed_cell(rng: np.random.Generator, n: int, moves: int) -> tuple[armduet.workcell.Workcell, dict]:
     """A plannable random cell of ``n`` robots with exactly ``moves`` moves each, and its plans."""
     while True:
-        # Eight robots on one circle need a larger table.
+        # Eight robots on one circle need a larger table: at 1.0 m their
+        # moves no longer meet (the first order is at the lower bound, the
+        # figure would measure no coordination); at 0.8 m the drawn cell has
+        # no solution (a robot's end pose lies on another's path); at 0.85 m
+        # it is solvable, several orders fail and the best waits.
         cell = cellgen.random_cell(
-            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 1.0, move_count=moves
+            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 0.85, move_count=moves
         )
         if not cellgen.apart(cell):
             continue
@@ -139,7 +143,10 @@ def speed(repeats: int) -> int:
             times.append(time.perf_counter() - t0)
         print(
             f"  {n} robots x 4 moves: median {statistics.median(times):.2f} s, best {min(times):.2f} s "
-            f"(target <= {limit:.0f} s); {len(res.orders)} orders, solved {res.solved}"
+            f"(target <= {limit:.0f} s); {len(res.orders)} orders, "
+            f"{sum(o.makespan is None for o in res.orders)} failed, solved {res.solved}, "
+            f"makespan {res.makespan if res.solved else float('nan'):.2f} s (lower bound {res.lower_bound:.2f} s), "
+            f"checked {res.check['passed']}"
         )
     return 0
 

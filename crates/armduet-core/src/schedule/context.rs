@@ -7,7 +7,7 @@ use std::sync::Mutex;
 
 use nalgebra::Vector3;
 
-use super::obstacles::Obstacles;
+use super::obstacles::{next_wait, Obstacles, Scan};
 use super::occupancy::{Assessment, JointMotion, Motion};
 use super::outcome::{Limit, Outcome, Planned, Rejection};
 use super::rules::{Rules, Wait};
@@ -265,8 +265,11 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
     /// None) or after set point `rest_at` — that makes the motion clear, with
     /// its verdict; None and the verdict at the longest wait when none does.
     fn smallest_wait(&self, s: &Sampled, rest_at: Option<usize>) -> Result<(Option<usize>, Assessment)> {
-        let waited = |n: usize| match rest_at {
-            None => (None, self.mover.start_time + n as f64 * self.period),
+        let t = self.period;
+        let start = self.mover.start_time;
+        let last = s.centres.len().max(1) - 1;
+        let full = |n: usize| match rest_at {
+            None => (None, start + n as f64 * t),
             Some(at) => (
                 Some(Sampled {
                     centres: with_rest(&s.centres, at, n),
@@ -277,21 +280,49 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
                     qdd: with_rest(&s.qdd, at, n),
                     jerk: with_rest(&s.jerk, at, n),
                 }),
-                self.mover.start_time,
+                start,
             ),
         };
-        // The scan asks only "clear or not" (stopping at the first obstacle
-        // that is not clear); the full verdict is taken once, at the answer.
-        let mut culprit = 0;
-        for n in 0..=self.max_delay {
-            let (shifted, start) = waited(n);
-            let m = self.motion(shifted.as_ref().unwrap_or(s), start);
-            if self.obstacles.is_clear(&m, &mut culprit)? {
-                return Ok((Some(n), self.obstacles.assess(&m)?.0));
+        // Each wait is judged by the obstacles' quick test at the servo
+        // instants, on the centres alone, and only the waits it cannot reject
+        // get the full check (stopping at the first obstacle that is not
+        // clear); the full verdict is taken once, at the answer.
+        let mut scan = Scan::default();
+        let mut n = 0;
+        while n <= self.max_delay {
+            let (departs, arrives) = match rest_at {
+                None => (start + n as f64 * t, start + (last + n) as f64 * t),
+                Some(at) => (start + (at + n) as f64 * t, start + (last + n) as f64 * t),
+            };
+            let centres = rest_at.map(|at| (with_rest(&s.centres, at, n), with_rest(&s.lengths, at, n)));
+            let (c, l) = centres.as_ref().map_or((&s.centres[..], &s.lengths[..]), |(c, l)| (&c[..], &l[..]));
+            let moved = Motion {
+                centres: c,
+                lengths: l,
+                start: if rest_at.is_some() { start } else { departs },
+                period: t,
+                deviation: s.deviation,
+                from: self.span.from,
+                hold: self.span.hold,
+                joints: None,
+            };
+            match self.obstacles.contact_instant(&moved, &mut scan) {
+                Some(tc) => match next_wait(tc, n, departs, arrives, t) {
+                    Some(next) => n = next,
+                    None => break,
+                },
+                None => {
+                    let (shifted, at) = full(n);
+                    let m = self.motion(shifted.as_ref().unwrap_or(s), at);
+                    if self.obstacles.is_clear(&m, &mut scan.culprit)? {
+                        return Ok((Some(n), self.obstacles.assess(&m)?.0));
+                    }
+                    n += 1;
+                }
             }
         }
-        let (shifted, start) = waited(self.max_delay);
-        Ok((None, self.obstacles.assess(&self.motion(shifted.as_ref().unwrap_or(s), start))?.0))
+        let (shifted, at) = full(self.max_delay);
+        Ok((None, self.obstacles.assess(&self.motion(shifted.as_ref().unwrap_or(s), at))?.0))
     }
 
     /// A planned alternative with its waits, judged against the rules.

@@ -49,7 +49,9 @@ mod windows;
 
 pub use arm_occupancy::{arm_samples, joint_bounds, CellArm, JointSamples, WholeArmOccupancy};
 pub use context::{PlanCache, Span, MAX_WAIT_PERIODS};
-pub use occupancy::{Assessment, AssumedWindows, JointMotion, Motion, MovingRobot, Obstacles, Occupancy, Window};
+pub use occupancy::{
+    next_wait, Assessment, AssumedWindows, JointMotion, Motion, MovingRobot, Obstacles, Occupancy, Scan, Window,
+};
 pub use outcome::{Alternative, Limit, Outcome, Planned, PmLack, PmStep, Rejection};
 pub use path::{detour_geometry, segment_closest, DetourGeometry};
 pub use rules::{Case, Rules, Strategy, Wait};

@@ -84,6 +84,10 @@ impl MovingRobot {
     }
 }
 
+/// How far inside the demanded distance (m) an instant's distance must be
+/// for [`Occupancy::contact_instant`] to call it a contact (see there).
+const CONTACT_TOLERANCE: f64 = 1e-6;
+
 /// `track` sampled at a + k `period`, k = 0 ..= (b - a) / period, when those
 /// instants are its own sample times (or fall where it rests); None when its
 /// grid differs, since resampling would cut corners off its chords.
@@ -136,6 +140,54 @@ impl Occupancy for MovingRobot {
         let first_contact =
             swept.contacts.first().map(|c| c.start).or(if margin < 0.0 { Some(swept.min_distance_time) } else { None });
         Ok(Assessment { clear: margin >= 0.0, margin, first_contact, swept: Some(swept) })
+    }
+
+    fn contact_instant(&self, motion: &Motion<'_>, hint: f64) -> Option<f64> {
+        let period = motion.period;
+        let count_m = motion.centres.len();
+        if count_m == 0 || (self.track.period() - period).abs() > TIME_COINCIDENT * period {
+            return None;
+        }
+        // The instants `assess` judges: the span the motion is clipped to,
+        // else both tracks whole (the union of their sample times, which is
+        // one grid when their phases agree).
+        let mover_end = motion.start + (count_m - 1) as f64 * period;
+        let (from, until) = motion.span().unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+        let a = if from.is_finite() { from } else { motion.start.min(self.track.start()) };
+        let b = if until.is_finite() { until } else { mover_end.max(self.track.end()) };
+        let offset = |start: f64| {
+            let phase = (a - start) / period;
+            ((phase - phase.round()).abs() <= 1e-6).then(|| phase.round() as i64)
+        };
+        let (Some(off_m), Some(off_o)) = (offset(motion.start), offset(self.track.start())) else { return None };
+        if b < a {
+            return None;
+        }
+        let count = ((b - a) / period + 1e-9).floor() as i64 + 1;
+        let obstacle = self.track.positions();
+        let last_m = count_m as i64 - 1;
+        let last_o = obstacle.len() as i64 - 1;
+        // What `assess` demands of the smallest distance, less 1 µm so that a
+        // distance at an instant that rounding or an interpolated sample
+        // (the clipped tracks allow a phase error of 1e-6 of a period, well
+        // under 1 µm at a few m/s) might put on the other side never rejects
+        // a wait the full check would accept.
+        let reach = self.radius_sum() + self.deviation + motion.deviation + self.clearance - CONTACT_TOLERANCE;
+        if reach <= 0.0 {
+            return None;
+        }
+        let reach2 = reach * reach;
+        let touches = |k: i64| {
+            let pm = motion.centres[(k + off_m).clamp(0, last_m) as usize];
+            let po = obstacle[(k + off_o).clamp(0, last_o) as usize];
+            (pm - po).norm_squared() < reach2
+        };
+        let at = |k: i64| a + k as f64 * period;
+        let h = ((hint - a) / period).round();
+        if h.is_finite() && (0.0..count as f64).contains(&h) && touches(h as i64) {
+            return Some(at(h as i64));
+        }
+        (0..count).find(|&k| touches(k)).map(at)
     }
 
     fn path(&self) -> Option<&Polyline> {

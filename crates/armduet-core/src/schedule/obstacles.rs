@@ -9,6 +9,15 @@ use super::occupancy::{Assessment, Motion, Occupancy, Window};
 use crate::collide::Polyline;
 use crate::error::{Error, Result};
 
+/// What a wait search carries from one wait to the next: the obstacle that
+/// was last in the way and, per obstacle, the instant (s) of its last contact.
+#[derive(Debug, Clone, Default)]
+pub struct Scan {
+    /// The obstacle last in the way (index).
+    pub culprit: usize,
+    hints: Vec<f64>,
+}
+
 /// What the yielding robot must keep clear of: one or more [`Occupancy`].
 #[derive(Clone, Copy)]
 pub struct Obstacles<'a> {
@@ -99,8 +108,51 @@ impl<'a> Obstacles<'a> {
         Ok(true)
     }
 
+    /// A servo instant (s) at which `motion` is surely not clear of some
+    /// obstacle ([`Occupancy::contact_instant`]), trying the last culprit and
+    /// its last contact first; None when none was found (then only
+    /// [`Obstacles::is_clear`] decides).
+    pub fn contact_instant(&self, motion: &Motion<'_>, scan: &mut Scan) -> Option<f64> {
+        let n = self.parts.len();
+        scan.hints.resize(n, f64::NAN);
+        for j in 0..n {
+            let i = (scan.culprit + j) % n;
+            if let Some(t) = self.parts[i].contact_instant(motion, scan.hints[i]) {
+                scan.hints[i] = t;
+                scan.culprit = i;
+                return Some(t);
+            }
+        }
+        None
+    }
+
     /// The latest time any obstacle still moves (s): a delay beyond it cannot help.
     pub fn settles_at(&self) -> f64 {
         self.parts.iter().map(|p| p.settles_at()).fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// The next wait (periods) worth trying in a search for the least wait
+/// that makes a motion clear, after the quick test
+/// ([`Obstacles::contact_instant`]) found a contact at instant `t` (s) with
+/// wait `n`; None when no longer wait can be clear. `departs` (s) is when the
+/// motion with wait `n` leaves the point where it waits and `arrives` (s)
+/// when it arrives: a longer wait stretches the rest before the departure
+/// and moves everything after it later, while the judged span starts at the
+/// same time and ends no earlier.
+///
+/// A contact while the robot still rests before leaving stays for every
+/// longer wait; one after its arrival, while it rests at its end, stays for
+/// every wait that arrives no later than `t`. So a search that follows
+/// these answers finds the wait a search of every wait by the full check
+/// finds, without checking the waits it skips.
+pub fn next_wait(t: f64, n: usize, departs: f64, arrives: f64, period: f64) -> Option<usize> {
+    // Instants are on the servo grid: half a period tells them apart.
+    if t <= departs + 0.5 * period {
+        None
+    } else if t >= arrives - 0.5 * period {
+        Some(n + ((t - arrives) / period).round().max(0.0) as usize + 1)
+    } else {
+        Some(n + 1)
     }
 }

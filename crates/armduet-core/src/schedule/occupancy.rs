@@ -15,7 +15,7 @@ use crate::collide::{Polyline, SweptDetection};
 use crate::error::Result;
 
 pub use super::moving::MovingRobot;
-pub use super::obstacles::Obstacles;
+pub use super::obstacles::{next_wait, Obstacles, Scan};
 pub use super::windows::{AssumedWindows, MAX_WINDOW_TIME};
 
 /// A collision window (Fig. 4.9): the box of times [t_start, t_end] (s) and
@@ -129,6 +129,18 @@ pub trait Occupancy: Sync {
     /// # Errors
     /// Invalid geometry.
     fn assess(&self, motion: &Motion<'_>) -> Result<Assessment>;
+
+    /// A quick necessary condition of [`Occupancy::assess`]: a servo instant
+    /// (s) of the judged span at which `motion` is surely not clear (the
+    /// distance there alone is short of what `assess` demands), trying the
+    /// instant `hint` (s) first; None when no such instant was found, which
+    /// says nothing (a motion may collide between instants: only `assess`
+    /// decides). The wait searches skip the full check of every wait this
+    /// rejects. The default finds none.
+    fn contact_instant(&self, motion: &Motion<'_>, hint: f64) -> Option<f64> {
+        let _ = (motion, hint);
+        None
+    }
 
     /// The obstacle's own path (world), for the geometric detour of Section 4.4.2.
     fn path(&self) -> Option<&Polyline>;

@@ -118,15 +118,18 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
                 continue;
             }
             let t = search.evaluate(&full(&seed))?;
-            if done(&search) {
-                break;
-            }
             if best.as_ref().is_none_or(|b| t < b.0) {
                 best = Some((t, seed));
             }
+            if done(&search) {
+                break;
+            }
         }
-        let (mut best_t, mut current) = best.expect("two seeds");
+        let (mut best_t, mut current) = best.expect("the first seed is evaluated");
         'climb: loop {
+            if done(&search) {
+                break;
+            }
             let mut improved: Option<(f64, Vec<usize>)> = None;
             for k in 0..current.len() - 1 {
                 if search.orders.len() >= budget {

@@ -14,7 +14,7 @@ use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, RobotOutcome};
 use crate::error::Result;
 use crate::plan::Trajectory;
-use crate::schedule::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Span, Strategy};
+use crate::schedule::{next_wait, resolve_among, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
 
 /// The robot `index` of `robots` against the `earlier` robots' timelines
 /// (index, timeline), with `clearance` (m) of swept margin, its replans kept in
@@ -251,20 +251,30 @@ fn chunk_delay(
     if most < 0.0 {
         return Ok(None);
     }
-    let mut culprit = 0;
-    for n in 0..=most as usize {
+    // As the resolver's wait search (`Context::smallest_wait`): the quick
+    // test at the servo instants first, the full check only where it finds
+    // no contact.
+    let mut scan = Scan::default();
+    let mut n = 0;
+    while n <= most as usize {
+        let departs = earliest + n as f64 * period;
         let motion = crate::schedule::Motion {
             centres: shape.track.positions(),
             lengths: &lengths,
-            start: earliest + n as f64 * period,
+            start: departs,
             period,
             deviation: shape.deviation,
             from: before.unwrap_or(f64::NEG_INFINITY),
             hold,
             joints: None,
         };
-        if obstacles.is_clear(&motion, &mut culprit)? {
-            return Ok(Some(planned(earliest + n as f64 * period)));
+        match obstacles.contact_instant(&motion, &mut scan) {
+            Some(t) => match next_wait(t, n, departs, departs + span, period) {
+                Some(next) => n = next,
+                None => break,
+            },
+            None if obstacles.is_clear(&motion, &mut scan.culprit)? => return Ok(Some(planned(departs))),
+            None => n += 1,
         }
     }
     Ok(None)
