@@ -66,19 +66,30 @@ def study(cells: int, seed: int) -> int:
         t0 = time.perf_counter()
         res = resolution.resolve(cell, plans)
         took = time.perf_counter() - t0
-        row = {"n": n, "delays_only": delays_only, "solved": res.solved, "time": took, "lb": res.lower_bound}
+        row = {
+            "cell": len(rows),
+            "n": n,
+            "delays_only": delays_only,
+            "solved": res.solved,
+            "time": took,
+            "lb": res.lower_bound,
+        }
         if res.solved:
             assert res.check["passed"], f"cell {len(rows)}: the independent check failed"
             row["ours"] = res.makespan
             for name in ("sequential", "interlocks"):
                 b = res.baselines[name]
                 row[name] = b["makespan"] if b["clear"] else None
-            if delays_only:
-                opt = cellgen.milp_optimum(cell, plans)
-                row["milp"] = opt.makespan
-                if opt.makespan is not None:
-                    chk = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
-                    assert chk["collision_free"], f"cell {len(rows)}: the MILP's schedule collides"
+        else:
+            assert res.orders and all(o.failure is not None and o.failure.reason for o in res.orders), (
+                f"cell {len(rows)}: unsolved without a reason per order"
+            )
+        if delays_only:
+            opt = cellgen.milp_optimum(cell, plans)
+            row["milp"] = opt.makespan
+            if opt.makespan is not None:
+                chk = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
+                assert chk["collision_free"], f"cell {len(rows)}: the MILP's schedule collides"
         rows.append(row)
         if len(rows) % 10 == 0:
             print(
@@ -103,6 +114,18 @@ def study(cells: int, seed: int) -> int:
         print(
             f"  delays only, against the MILP optimum over waits: mean ratio {statistics.mean(gaps):.3f}, "
             f"worst {max(gaps):.3f}, {within} of {len(gaps)} within 5 %"
+        )
+        over = [r for r in solved if r.get("milp") and r["ours"] > 1.05 * r["milp"] + 1e-9]
+        for r in over:
+            print(
+                f"    over 5 %: cell {r['cell']} ({r['n']} robots): ours {r['ours']:.2f} s, "
+                f"optimum {r['milp']:.2f} s (+{100 * (r['ours'] / r['milp'] - 1):.1f} %)"
+            )
+    unsolved_milp = [r for r in rows if r["delays_only"] and not r["solved"] and r.get("milp")]
+    if unsolved_milp:
+        print(
+            f"  delays-only cells unsolved by us that the MILP solves: {len(unsolved_milp)} "
+            f"(cells {', '.join(str(r['cell']) for r in unsolved_milp)})"
         )
     print(
         f"  coordination time per cell: median {statistics.median(r['time'] for r in rows):.2f} s, worst {max(r['time'] for r in rows):.2f} s"

@@ -183,9 +183,16 @@ impl Occupancy for MovingRobot {
             (pm - po).norm_squared() < reach2
         };
         let at = |k: i64| a + k as f64 * period;
+        // The last contact's instant, and the next one: a wait one period
+        // longer meets the obstacle one period later at the same point of
+        // its path, where the obstacle has moved little.
         let h = ((hint - a) / period).round();
-        if h.is_finite() && (0.0..count as f64).contains(&h) && touches(h as i64) {
-            return Some(at(h as i64));
+        if h.is_finite() {
+            for k in [h as i64 + 1, h as i64] {
+                if (0..count).contains(&k) && touches(k) {
+                    return Some(at(k));
+                }
+            }
         }
         (0..count).find(|&k| touches(k)).map(at)
     }

@@ -7,9 +7,11 @@
 //! so far, every swap of two neighbours in the order; the best improving swap
 //! is taken and the search goes on, until no swap improves or
 //! [`CellSettings::max_orders`] orders have been evaluated. Robots that stand
-//! still come first in every order (they cannot yield). Orders that share
-//! their first robots share those robots' resolutions, and an order that
-//! reaches the lower bound (every robot's nominal arrival) ends the search.
+//! still come first in every order (they cannot yield). A robot's resolution
+//! against the same earlier robots with the same timelines is made once and
+//! shared by every order that meets it ([`Search::evaluate`]), and an order
+//! that reaches the lower bound (every robot's nominal arrival) ends the
+//! search.
 //!
 //! When searching, the moves of all robots interleaved first come first
 //! served ([`super::interleave`]) are tried too, and the best schedule is
@@ -93,6 +95,7 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
             .map(|r| (0..=r.moves.iter().map(|m| m.plan).max().unwrap_or(0)).map(|_| PlanCache::default()).collect())
             .collect(),
         memo: HashMap::new(),
+        timelines: vec![Vec::new(); n],
         orders: Vec::new(),
     };
     let full = |m: &[usize]| standing.iter().chain(m.iter()).copied().collect::<Vec<_>>();
@@ -190,31 +193,67 @@ fn permutations(m: usize) -> Vec<Vec<usize>> {
     out
 }
 
+/// A robot resolved against the robots before it, by what it was resolved
+/// against: the robot, and each earlier robot (ascending) with the number of
+/// its timeline among that robot's distinct timelines ([`Search::intern`]).
+type MemoKey = (usize, Vec<(usize, usize)>);
+
 struct Search<'r, 'a> {
     robots: &'r [CellRobot<'a>],
     clearance: f64,
     caches: Vec<Vec<PlanCache>>,
-    memo: HashMap<Vec<usize>, Arc<RobotOutcome>>,
+    /// Robot outcomes by what they were resolved against, with the number of
+    /// the outcome's timeline.
+    memo: HashMap<MemoKey, (Arc<RobotOutcome>, Option<usize>)>,
+    /// Each robot's distinct timelines met so far.
+    timelines: Vec<Vec<Arc<RobotOutcome>>>,
     orders: Vec<OrderOutcome>,
 }
 
 impl Search<'_, '_> {
-    /// Resolves `order` (reusing the outcomes of orders with the same first
-    /// robots) and records it; returns its makespan (inf when it fails).
+    /// The number of `outcome`'s timeline among its robot's distinct
+    /// timelines (a new one is added). Two timelines are the same when the
+    /// robot's track, path and chord bound are: that is all a later robot
+    /// is judged against.
+    fn intern(&mut self, outcome: &Arc<RobotOutcome>) -> Option<usize> {
+        let line = outcome.timeline.as_ref()?;
+        let known = &mut self.timelines[outcome.robot];
+        let same = |o: &Arc<RobotOutcome>| {
+            o.timeline
+                .as_ref()
+                .is_some_and(|t| t.deviation == line.deviation && t.track == line.track && t.path == line.path)
+        };
+        Some(known.iter().position(same).unwrap_or_else(|| {
+            known.push(outcome.clone());
+            known.len() - 1
+        }))
+    }
+
+    /// Resolves `order` and records it; returns its makespan (inf when it
+    /// fails). A robot is resolved against the robots before it in the
+    /// ascending order of their indices, so that its outcome depends on
+    /// which robots came before it and on their timelines only, not on
+    /// their order: an outcome met before (in another order whose earlier
+    /// robots ended with the same timelines, as when two robots that do
+    /// not meet swap places) is reused.
     fn evaluate(&mut self, order: &[usize]) -> Result<f64> {
         let mut outcomes: Vec<Arc<RobotOutcome>> = Vec::with_capacity(order.len());
+        let mut ids: Vec<(usize, usize)> = Vec::with_capacity(order.len());
         let mut failure = None;
-        for pos in 0..order.len() {
-            let key = order[..=pos].to_vec();
-            let outcome = match self.memo.get(&key) {
-                Some(o) => o.clone(),
+        for &r in order {
+            let mut earlier_ids = ids.clone();
+            earlier_ids.sort_unstable();
+            let key = (r, earlier_ids);
+            let (outcome, id) = match self.memo.get(&key) {
+                Some(found) => found.clone(),
                 None => {
-                    let earlier: Vec<(usize, &Timeline)> =
+                    let mut earlier: Vec<(usize, &Timeline)> =
                         outcomes.iter().map(|o| (o.robot, o.timeline.as_ref().expect("solved before"))).collect();
-                    let r = order[pos];
+                    earlier.sort_unstable_by_key(|e| e.0);
                     let o = Arc::new(resolve_task(self.robots, r, &earlier, self.clearance, &self.caches[r])?);
-                    self.memo.insert(key, o.clone());
-                    o
+                    let id = self.intern(&o);
+                    self.memo.insert(key, (o.clone(), id));
+                    (o, id)
                 }
             };
             let failed = outcome.failure.clone();
@@ -223,6 +262,7 @@ impl Search<'_, '_> {
                 failure = failed;
                 break;
             }
+            ids.push((r, id.expect("a solved robot has a timeline")));
         }
         let makespan = failure.is_none().then(|| {
             outcomes.iter().filter_map(|o| o.timeline.as_ref()).map(Timeline::end).fold(f64::NEG_INFINITY, f64::max)
