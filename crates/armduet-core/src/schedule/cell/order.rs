@@ -164,16 +164,43 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
     let solved = search.orders.iter().any(|o| o.makespan.is_some());
     if !at_bound && (!first_only || !solved) {
         // Moves interleaved, first come first served: beside the robot orders
-        // when searching, after them when none could be completed.
+        // when searching, after them when none could be completed. Ties go
+        // by a priority: the preferred order's, and when searching also
+        // those of the INTERLEAVE_ORDERS shortest robot orders (a robot that
+        // goes first in a good order often does best taking its turns first).
         let priority: Vec<usize> = standing.iter().chain(&moving).copied().collect();
-        let shared = interleave(robots, &priority, settings.clearance, &search.caches)?;
-        search.orders.push(shared);
+        let mut priorities = vec![priority];
+        if !first_only {
+            let mut ranked: Vec<(f64, &Vec<usize>)> =
+                search.orders.iter().filter_map(|o| o.makespan.map(|t| (t, &o.order))).collect();
+            ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (_, order) in ranked {
+                if priorities.len() > INTERLEAVE_ORDERS {
+                    break;
+                }
+                if !priorities.contains(order) {
+                    priorities.push(order.clone());
+                }
+            }
+        }
+        for priority in &priorities {
+            let shared = interleave(robots, priority, settings.clearance, &search.caches)?;
+            let reached = shared.makespan.is_some_and(|t| t <= lower_bound + 1e-9);
+            search.orders.push(shared);
+            if reached {
+                break;
+            }
+        }
         if !first_only {
             search.refine(lower_bound, REFINE_ROUNDS)?;
         }
     }
     Ok(search.finish(lower_bound, first_only))
 }
+
+/// Robot orders (the shortest) whose priorities the interleaved schedule
+/// also tries when searching, beside the preferred order's.
+pub const INTERLEAVE_ORDERS: usize = 3;
 
 /// Rounds of [`Search::refine`] after the order search.
 pub const REFINE_ROUNDS: usize = 3;
