@@ -138,11 +138,11 @@ def _speed_cell(rng: np.random.Generator, n: int, moves: int) -> tuple[armduet.w
     while True:
         # Eight robots on one circle need a larger table: at 1.0 m their
         # moves no longer meet (the first order is at the lower bound, the
-        # figure would measure no coordination); at 0.8 m the drawn cell has
-        # no solution (a robot's end pose lies on another's path); at 0.85 m
-        # it is solvable, several orders fail and the best waits.
+        # figure would measure no coordination); at 0.85 m the drawn cell
+        # has no solution (every order fails: an end pose on another's
+        # path); at 0.9 m it is solvable and robots wait for each other.
         cell = cellgen.random_cell(
-            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 0.85, move_count=moves
+            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 0.9, move_count=moves
         )
         if not cellgen.apart(cell):
             continue
@@ -159,13 +159,15 @@ def speed(repeats: int) -> int:
     print(_header() + "; pinned to CPU 0")
     for n, limit in ((4, 1.0), (8, 10.0)):
         cell, plans = _speed_cell(rng, n, 4)
-        times = []
+        times, cpu = [], []
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             res = resolution.resolve(cell, plans)
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
         print(
             f"  {n} robots x 4 moves: median {statistics.median(times):.2f} s, best {min(times):.2f} s "
+            f"(CPU median {statistics.median(cpu):.2f} s) "
             f"(target <= {limit:.0f} s); {len(res.orders)} orders, "
             f"{sum(o.makespan is None for o in res.orders)} failed, solved {res.solved}, "
             f"makespan {res.makespan if res.solved else float('nan'):.2f} s (lower bound {res.lower_bound:.2f} s), "
