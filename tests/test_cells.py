@@ -264,8 +264,9 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
 
 
-# Issue 15's property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the issue's count (about
-# 20 minutes on two loaded cores; `bench/bench_cells.py study` prints the same study's figures).
+# Issue 15's property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the issue's count
+# (`bench/bench_cells.py study` prints the same study's figures: 300 cells in about 5 minutes on two
+# loaded cores; the test adds the independent check of every solved cell).
 STUDY_CASES = int(os.environ.get("ARMDUET_CELL_STUDY_CASES", "4"))
 
 
@@ -302,7 +303,8 @@ def test_random_cells_end_sound_or_typed_beside_the_optimum() -> None:
         if delays_only:
             # The oracle solves, and its schedule is itself collision-free by the swept check. Issue 15's
             # 5 % target holds for the two seeds above but not for every cell: this seed's fourth cell (four
-            # robots) ends at 18.62 s against the optimum's 16.18 s (+15 %); BENCHMARKS.md records it.
+            # robots) ends at 18.58 s against the optimum's 16.18 s (+14.8 %); BENCHMARKS.md records the
+            # 300-cell figures.
             opt = cellgen.milp_optimum(cell, plans)
             assert opt.makespan is not None, opt.message
             assert resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)["collision_free"]

@@ -26,7 +26,9 @@ use crate::verify;
 pub(crate) const CONSTRUCTION_PAD: f64 = 1e-3;
 
 /// The longest wait searched (periods): 20,000, i.e. 200 s at 10 ms. Each
-/// candidate wait is a full swept check, so the search is quadratic in it.
+/// candidate wait is checked at every servo instant of its span (the full
+/// swept check only where that finds no contact), so the search is
+/// quadratic in it.
 pub const MAX_WAIT_PERIODS: usize = 20_000;
 
 /// When the mover is judged: from `from` (s; -inf: it has always stood at

@@ -14,8 +14,9 @@
 //! search.
 //!
 //! When searching, the moves of all robots interleaved first come first
-//! served ([`super::interleave`]) are tried too, and the best schedule is
-//! then refined ([`REFINE_ROUNDS`]). With a given order, the interleaved
+//! served ([`super::interleave`]) are tried too, ties broken by the
+//! preferred order and by each of the [`INTERLEAVE_ORDERS`] shortest robot
+//! orders, and the best schedule is then refined ([`REFINE_ROUNDS`]). With a given order, the interleaved
 //! schedule is the last resort when no robot order can be completed.
 
 use std::collections::HashMap;
