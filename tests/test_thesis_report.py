@@ -19,7 +19,6 @@ import json
 import re
 from pathlib import Path
 
-import numpy as np
 import pytest
 from test_report_browser import CHROMIUM, _need_browser, _pixels
 
@@ -70,8 +69,8 @@ def test_tables_hold_ours_the_thesis_and_the_difference(written: Path) -> None:
     ours, theirs, diff = rows["number of forward search points"]
     s = armduet.plan_line(
         armduet.Puma560(),
-        [-0.14, 0.56, 0.39, *np.radians([0, 90, 90])],
-        [0.0, 0.44, 0.48, *np.radians([30, 60, 60])],
+        armduet.THESIS_START,
+        armduet.THESIS_END,
         period=0.01,
         method="thesis",
         flags=(-1, -1, 1),
@@ -166,8 +165,16 @@ def test_section_6_4_procedure_ts_as_printed(written: Path) -> None:
     # back since its segments join: 2.10 s when measured, where stopping at
     # rest at l_s took 2.34 s (the thesis's 1.97 s); 2.2 s separates the two.
     assert delay < ts < 2.2
-    # Region C's half of conclusion (2): the pure delay beats TS, as printed.
-    assert rows["region C: delay earlier than TS"][0] is True
+    # Conclusion (2) on the arrivals at rest on the final pose: for region C
+    # the pure delay beats TS, for region D TS beats it, as printed (the
+    # thesis's 1.93 s and 2.03 s against its 1.97 s). Measured: 2.20 s and
+    # 2.31 s against TS's 2.23 s, three and eight periods apart.
+    assert rows["region C: delay earlier than TS, arrivals at rest"][0] is True
+    assert rows["region D: delay earlier than TS, arrivals at rest"][0] is False
+    arrive_c = rows["region C: arrival by pure delay, at rest (s)"][0]
+    arrive_d = rows["region D: arrival by pure delay, at rest (s)"][0]
+    ts_rest = rows["arrival by Procedure TS with relaxation (s)"][0]
+    assert arrive_c < ts_rest < arrive_d
     t67 = tables["Table 6.7: time scheduled trajectory location information"]
     points = [r[0] for r in t67["rows"]]
     # C is the DEC-ACC hand-over, one final search point (the second segment's).

@@ -14,8 +14,9 @@ import numpy as np
 import armduet
 from armduet import inputs
 
-#: The thesis start pose of Table 6.1: metres, then Euler angles in degrees.
-THESIS_START = (-0.14, 0.56, 0.39, 0.0, 90.0, 90.0)
+#: The thesis start pose of Table 6.1 as the command line gives poses: metres,
+#: then Euler angles in degrees.
+THESIS_START = (*map(float, armduet.THESIS_START[:3]), *map(float, np.degrees(armduet.THESIS_START[3:])))
 
 #: What argparse should read as a (negative) number rather than an option:
 #: any float literal, with exponent (``-1e-3``, ``-1.4E-1``), and ``-inf``/``-nan``
@@ -113,7 +114,7 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
         help="optimal: fewest periods (default); thesis: Chapter 3's FW/BW/BR/MFW/ESLT",
     )
     p.add_argument(
-        "--limits", metavar="TOML", help="limits file (see README); default: Table 6.2, torque off"
+        "--limits", metavar="TOML", help="limits file (see docs/api.md); default: Table 6.2, torque off"
     )
     p.add_argument("--torque", action="store_true", help="apply the robot's torque envelope (eq. 3.23)")
     p.add_argument(

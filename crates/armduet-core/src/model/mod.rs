@@ -8,15 +8,20 @@
 //! from [`dynamics::ChainModel`] through the default methods of [`robot::Arm`].
 
 pub mod chain;
+pub mod chain_model;
 pub mod dh;
+pub mod dh_dynamics;
 pub mod dynamics;
+pub(crate) mod fixed_rotation;
 pub mod limits;
 pub mod numeric;
 pub mod opw;
 pub mod pose;
 pub mod puma560;
+pub mod puma560_data;
 pub mod registry;
 pub mod robot;
 pub mod serial;
+pub mod trig;
 pub mod ur;
 pub mod urdf;

@@ -20,8 +20,7 @@ use crate::robot::{Arm, Configuration};
 use crate::verify::{self, Checks};
 
 pub(crate) mod band_lp;
-pub mod differences;
-pub mod line;
+pub use crate::path::{differences, line};
 pub(crate) mod lp;
 pub mod optimal;
 pub mod relax;
@@ -761,7 +760,7 @@ fn plan_path_once<A: Arm + ?Sized>(
                     let last_lambda = tp.points.last().map_or(start_lambda, |p| p.0.lambda);
                     lambda = a + last_lambda * (b - a);
                     let k_last = piece_base + tp.points.len();
-                    if tp.eslt && tp.passes.last().is_some_and(|p| p.contains("no progress")) {
+                    if tp.stalled {
                         return Err(Error::Infeasible {
                             detail: format!(
                                 "{what}: Procedure ESLT stalled at lambda = {last_lambda:.6} (k = {k_last}): {}; passes: {}",
@@ -806,11 +805,13 @@ fn plan_path_once<A: Arm + ?Sized>(
                         Relaxation::Printed => {
                             Some(relax::printed(&history, options.period, &options.limits.smoothness))
                         }
-                        Relaxation::Stop => relax::stop(
+                        // `feasible` checks VB/AB/JB, the joint ranges and, when on, the torques.
+                        Relaxation::Stop => relax::stop_with(
                             &history,
                             &sc.q_end,
                             options.period,
                             &options.limits.smoothness,
+                            (!options.limits.torque).then(|| arm.joint_ranges()),
                             &feasible,
                             options.max_periods,
                         ),
