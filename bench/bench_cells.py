@@ -66,19 +66,30 @@ def study(cells: int, seed: int) -> int:
         t0 = time.perf_counter()
         res = resolution.resolve(cell, plans)
         took = time.perf_counter() - t0
-        row = {"n": n, "delays_only": delays_only, "solved": res.solved, "time": took, "lb": res.lower_bound}
+        row = {
+            "cell": len(rows),
+            "n": n,
+            "delays_only": delays_only,
+            "solved": res.solved,
+            "time": took,
+            "lb": res.lower_bound,
+        }
         if res.solved:
             assert res.check["passed"], f"cell {len(rows)}: the independent check failed"
             row["ours"] = res.makespan
             for name in ("sequential", "interlocks"):
                 b = res.baselines[name]
                 row[name] = b["makespan"] if b["clear"] else None
-            if delays_only:
-                opt = cellgen.milp_optimum(cell, plans)
-                row["milp"] = opt.makespan
-                if opt.makespan is not None:
-                    chk = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
-                    assert chk["collision_free"], f"cell {len(rows)}: the MILP's schedule collides"
+        else:
+            assert res.orders and all(o.failure is not None and o.failure.reason for o in res.orders), (
+                f"cell {len(rows)}: unsolved without a reason per order"
+            )
+        if delays_only:
+            opt = cellgen.milp_optimum(cell, plans)
+            row["milp"] = opt.makespan
+            if opt.makespan is not None:
+                chk = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
+                assert chk["collision_free"], f"cell {len(rows)}: the MILP's schedule collides"
         rows.append(row)
         if len(rows) % 10 == 0:
             print(
@@ -104,6 +115,18 @@ def study(cells: int, seed: int) -> int:
             f"  delays only, against the MILP optimum over waits: mean ratio {statistics.mean(gaps):.3f}, "
             f"worst {max(gaps):.3f}, {within} of {len(gaps)} within 5 %"
         )
+        over = [r for r in solved if r.get("milp") and r["ours"] > 1.05 * r["milp"] + 1e-9]
+        for r in over:
+            print(
+                f"    over 5 %: cell {r['cell']} ({r['n']} robots): ours {r['ours']:.2f} s, "
+                f"optimum {r['milp']:.2f} s (+{100 * (r['ours'] / r['milp'] - 1):.1f} %)"
+            )
+    unsolved_milp = [r for r in rows if r["delays_only"] and not r["solved"] and r.get("milp")]
+    if unsolved_milp:
+        print(
+            f"  delays-only cells unsolved by us that the MILP solves: {len(unsolved_milp)} "
+            f"(cells {', '.join(str(r['cell']) for r in unsolved_milp)})"
+        )
     print(
         f"  coordination time per cell: median {statistics.median(r['time'] for r in rows):.2f} s, worst {max(r['time'] for r in rows):.2f} s"
     )
@@ -113,9 +136,13 @@ def study(cells: int, seed: int) -> int:
 def _speed_cell(rng: np.random.Generator, n: int, moves: int) -> tuple[armduet.workcell.Workcell, dict]:
     """A plannable random cell of ``n`` robots with exactly ``moves`` moves each, and its plans."""
     while True:
-        # Eight robots on one circle need a larger table.
+        # Eight robots on one circle need a larger table: at 1.0 m their
+        # moves no longer meet (the first order is at the lower bound, the
+        # figure would measure no coordination); at 0.85 m the drawn cell
+        # has no solution (every order fails: an end pose on another's
+        # path); at 0.9 m it is solvable and robots wait for each other.
         cell = cellgen.random_cell(
-            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 1.0, move_count=moves
+            rng, n, False, period=0.01, radius=0.68 if n <= 4 else 0.9, move_count=moves
         )
         if not cellgen.apart(cell):
             continue
@@ -132,14 +159,19 @@ def speed(repeats: int) -> int:
     print(_header() + "; pinned to CPU 0")
     for n, limit in ((4, 1.0), (8, 10.0)):
         cell, plans = _speed_cell(rng, n, 4)
-        times = []
+        times, cpu = [], []
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             res = resolution.resolve(cell, plans)
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
         print(
             f"  {n} robots x 4 moves: median {statistics.median(times):.2f} s, best {min(times):.2f} s "
-            f"(target <= {limit:.0f} s); {len(res.orders)} orders, solved {res.solved}"
+            f"(CPU median {statistics.median(cpu):.2f} s) "
+            f"(target <= {limit:.0f} s); {len(res.orders)} orders, "
+            f"{sum(o.makespan is None for o in res.orders)} failed, solved {res.solved}, "
+            f"makespan {res.makespan if res.solved else float('nan'):.2f} s (lower bound {res.lower_bound:.2f} s), "
+            f"checked {res.check['passed']}"
         )
     return 0
 
