@@ -1,4 +1,4 @@
-"""Cells of several robots (issue 15), in one process.
+"""Cells of several robots, in one process.
 
     python bench/bench_cells.py study [--cells 300] [--seed 20261215]
     python bench/bench_cells.py speed [--repeats 3]

@@ -3,7 +3,7 @@ and ``bench/bench_cells.py``.
 
 :func:`random_cell` places 3 or 4 PUMA 560s at equal angles around a table,
 each with 2 to 4 connected straight moves over it. :func:`milp_optimum` is
-the optimality check of issue 15: with delays only (every robot may wait
+the optimality check of the cell study: with delays only (every robot may wait
 before each of its moves, nothing else changes), the smallest makespan over
 all waits, as a mixed-integer program over the pairs' collision windows,
 solved by ``scipy.optimize.milp`` (HiGHS). It is independent of the core's

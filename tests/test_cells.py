@@ -1,4 +1,4 @@
-"""Cells of several robots with tasks (issue 15): the built-in three PUMAs
+"""Cells of several robots with tasks: the built-in three PUMAs
 around a table resolved, checked independently of the core, reported and
 executed on MuJoCo; the scenario keys of tasks; delays-only random cells
 against the exact optimum over waits (a MILP solved by scipy)."""
@@ -260,11 +260,11 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
     # The optimum's schedule is itself collision-free by the independent swept check.
     check = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
     assert check["collision_free"]
-    # Issue 15's target: within 5 % of the optimum over waits.
+    # The cell study's target: within 5 % of the optimum over waits.
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
 
 
-# Issue 15's property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the issue's count
+# The cell property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the full study
 # (`bench/bench_cells.py study` prints the same study's figures: 300 cells in about 5 minutes on two
 # loaded cores; the test adds the independent check of every solved cell).
 STUDY_CASES = int(os.environ.get("ARMDUET_CELL_STUDY_CASES", "4"))
@@ -301,7 +301,7 @@ def test_random_cells_end_sound_or_typed_beside_the_optimum() -> None:
         # 1e-9 s: whole periods.
         assert res.makespan >= res.lower_bound - 1e-9
         if delays_only:
-            # The oracle solves, and its schedule is itself collision-free by the swept check. Issue 15's
+            # The oracle solves, and its schedule is itself collision-free by the swept check. The study's
             # 5 % target holds for the two seeds above but not for every cell: this seed's fourth cell (four
             # robots) ends at 18.58 s against the optimum's 16.18 s (+14.8 %); BENCHMARKS.md records the
             # 300-cell figures.

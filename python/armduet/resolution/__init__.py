@@ -14,7 +14,7 @@ admissible arrival of each move wins. The same run gives two baselines
 (one robot at a time; interference zones with interlocks). The result is
 checked once more here, independently (:func:`_check`): every final
 trajectory by the planner's verifier, and every pair by the swept sphere
-check between servo instants. With ``collision = "whole_arm"`` (issue 14)
+check between servo instants. With ``collision = "whole_arm"``
 two robots are resolved on whole arms, tools and fixed obstacles
 (:mod:`armduet.resolution.whole_arm`) and checked the same way.
 

@@ -4,7 +4,7 @@
 //! - [`sequential`]: one robot at a time, each running its whole task after
 //!   the previous one has finished;
 //! - [`interlocks`]: interference zones from the swept volumes' overlaps
-//!   (see [`super::zones`]), and a robot waits at the last set point before a
+//!   (see `zones`), and a robot waits at the last set point before a
 //!   zone while another robot is inside it. A robot enters only when every
 //!   zone of its next set point is free, takes them all at once, and
 //!   releases each when it leaves it. The waits are taken as instant stops

@@ -248,7 +248,7 @@ pub enum ScheduleKind {
     Order,
     /// The best schedule found, each robot resolved again against all the others ([`order`]).
     Refined,
-    /// Moves interleaved first come first served, ties by the order ([`interleave`]).
+    /// Moves interleaved first come first served, ties by the order ([`interleave()`]).
     Interleaved,
 }
 

@@ -9,12 +9,12 @@
 //! [`CellSettings::max_orders`] orders have been evaluated. Robots that stand
 //! still come first in every order (they cannot yield). A robot's resolution
 //! against the same earlier robots with the same timelines is made once and
-//! shared by every order that meets it ([`Search::evaluate`]), and an order
+//! shared by every order that meets it (`Search::evaluate`), and an order
 //! that reaches the lower bound (every robot's nominal arrival) ends the
 //! search.
 //!
 //! When searching, the moves of all robots interleaved first come first
-//! served ([`super::interleave`]) are tried too, ties broken by the
+//! served ([`super::interleave()`]) are tried too, ties broken by the
 //! preferred order and by each of the [`INTERLEAVE_ORDERS`] shortest robot
 //! orders, and the best schedule is then refined ([`REFINE_ROUNDS`]). With a given order, the interleaved
 //! schedule is the last resort when no robot order can be completed.
@@ -203,7 +203,7 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
 /// also tries when searching, beside the preferred order's.
 pub const INTERLEAVE_ORDERS: usize = 3;
 
-/// Rounds of [`Search::refine`] after the order search.
+/// Rounds of `Search::refine` after the order search.
 pub const REFINE_ROUNDS: usize = 3;
 
 /// Permutations of 0..m in lexicographic order (the identity first).
