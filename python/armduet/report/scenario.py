@@ -15,6 +15,17 @@ from armduet.report.sections import add_collision_map, add_torques, add_trajecto
 from armduet.report.thesis_tables import add_thesis_tables
 
 
+def _planned_moves(robot: Any, plans: dict[str, Any]) -> list[tuple[str, Any]]:
+    """A robot's planned moves with their labels, each distinct move once (a
+    repeated cycle runs the same plans); moves that stand still are left out."""
+    trajs = plans[robot.name].trajectories[: len(robot.moves)]
+    return [
+        (robot.name if len(robot.moves) == 1 else f"{robot.name} move {i + 1}", traj)
+        for i, traj in enumerate(trajs)
+        if hasattr(traj, "q")
+    ]
+
+
 def _detection_rows(det: dict[str, Any]) -> list[list[Any]]:
     sw = det["swept"]
     return [
@@ -189,10 +200,8 @@ def scenario_report(
         "time in the style of Figs. 6.1-6.6, and the traveled length against time (Fig. 6.7).",
     )
     for r in cell.robots:
-        # A repeated cycle runs the same plans: each distinct move once.
-        for i, traj in enumerate(plans[r.name].trajectories[: len(r.moves)]):
-            if hasattr(traj, "q"):
-                add_trajectory(rep, traj, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
+        for label, traj in _planned_moves(r, plans):
+            add_trajectory(rep, traj, label)
         bar.update(1, f"figures of {r.name}")
     rep.add_section(
         "Joint torques",
@@ -200,9 +209,8 @@ def scenario_report(
         "torque envelope of eq. (3.23). Torque bounds bind only where a robot's limits enable them.",
     )
     for r in cell.robots:
-        for i, traj in enumerate(plans[r.name].trajectories[: len(r.moves)]):
-            if hasattr(traj, "q"):
-                add_torques(rep, traj, r.model, r.name if len(r.moves) == 1 else f"{r.name} move {i + 1}")
+        for label, traj in _planned_moves(r, plans):
+            add_torques(rep, traj, r.model, label)
     bar.update(1, "torques")
     if thesis_tables:
         add_thesis_tables(rep)

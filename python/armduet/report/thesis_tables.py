@@ -10,6 +10,16 @@ from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
 from armduet.report.sections import add_location_table
 
+#: Columns of the thesis's tables that give a pose (m, deg) or six joint values in one row.
+POSE_OR_JOINT_COLUMNS = [
+    "px or joint 1",
+    "py or joint 2",
+    "pz or joint 3",
+    "alpha or joint 4",
+    "beta or joint 5",
+    "gamma or joint 6",
+]
+
 
 def add_thesis_tables(rep: Report, robot: armduet.Arm | None = None) -> dict[str, Any]:
     """Chapter 6 beside ours: the thesis line (Table 6.1) planned by the
@@ -129,16 +139,7 @@ def add_table_6_4(rep: Report, summary: dict[str, Any], difference: bool = False
             theirs4.append(list(ref4[key]) if ref4 else None)
     rep.add_table(
         "Table 6.4: effects of various break points on the final search point",
-        [
-            "break point",
-            "quantity",
-            "px or joint 1",
-            "py or joint 2",
-            "pz or joint 3",
-            "alpha or joint 4",
-            "beta or joint 5",
-            "gamma or joint 6",
-        ],
+        ["break point", "quantity", *POSE_OR_JOINT_COLUMNS],
         rows4,
         thesis=theirs4,
         key_columns=2,

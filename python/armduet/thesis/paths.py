@@ -11,6 +11,7 @@ import armduet
 from armduet.report import sections
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
+from armduet.report.thesis_tables import POSE_OR_JOINT_COLUMNS
 from armduet.thesis._common import (
     END,
     FLAGS,
@@ -116,16 +117,7 @@ def section_6_2(rep: Report, ctx: dict[str, Any]) -> None:
             theirs5.append(list(t65[name][key]))
     rep.add_table(
         "Table 6.5: break point information from the Procedure ESLT",
-        [
-            "point",
-            "quantity",
-            "px or joint 1",
-            "py or joint 2",
-            "pz or joint 3",
-            "alpha or joint 4",
-            "beta or joint 5",
-            "gamma or joint 6",
-        ],
+        ["point", "quantity", *POSE_OR_JOINT_COLUMNS],
         rows5,
         thesis=theirs5,
         key_columns=2,

@@ -306,8 +306,9 @@ def compute_schedule() -> dict[str, Any]:
         return (final - breaks[-1]) * T if breaks else float("nan")
 
     def speed_at(traj: Any, length: float) -> float:
+        """The hand's speed (m/s, the core's v) at the first set point at or past ``length``."""
         k = int(np.argmax(traj.length >= length))
-        return float((traj.length[k] - traj.length[k - 1]) / T)
+        return float(np.hypot.reduce(traj.v[k]))
 
     lo_d = TV.SECTION_6_4["D"]["length_cm"][0] / 100
     return {

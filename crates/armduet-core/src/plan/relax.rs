@@ -111,6 +111,38 @@ fn stop_joint(x0: f64, v0: f64, a0: f64, target: f64, m: usize, t: f64, vb: f64,
     Some(out)
 }
 
+/// The stop in exactly `m` periods from the state (`v0`, `a0`) at
+/// history[0]: each joint's simplex solution (`stop_joint`), kept when every
+/// point passes `feasible` and the joint checks of [`passes`].
+#[allow(clippy::too_many_arguments)]
+fn stop_in(
+    history: &History,
+    v0: &Joints,
+    a0: &Joints,
+    target: &Joints,
+    m: usize,
+    t: f64,
+    bounds: &SmoothnessBounds,
+    feasible: &dyn Fn(&Joints, &History) -> bool,
+) -> Option<Vec<Joints>> {
+    let mut cols = Vec::with_capacity(6);
+    for i in 0..6 {
+        cols.push(stop_joint(
+            history[0][i],
+            v0[i],
+            a0[i],
+            target[i],
+            m,
+            t,
+            bounds.velocity[i],
+            bounds.acceleration[i],
+            bounds.jerk[i],
+        )?);
+    }
+    let points: Vec<Joints> = (0..m).map(|j| Joints::from_fn(|i, _| cols[i][j])).collect();
+    passes(history, &points, target, feasible).then_some(points)
+}
+
 /// The Stop relaxation: the fewest periods m (>= eq. 3.76's) after which every
 /// joint is exactly at `target` and at rest. `feasible` re-checks each
 /// candidate with the planner's own oracle (the LP works joint by joint).
@@ -162,24 +194,7 @@ pub fn stop_with(
         if let Some((_, r)) = solved.iter().find(|(k, _)| *k == m) {
             return r.clone();
         }
-        let r = (|| {
-            let mut cols = Vec::with_capacity(6);
-            for i in 0..6 {
-                cols.push(stop_joint(
-                    history[0][i],
-                    v0[i],
-                    a0[i],
-                    target[i],
-                    m,
-                    t,
-                    bounds.velocity[i],
-                    bounds.acceleration[i],
-                    bounds.jerk[i],
-                )?);
-            }
-            let points: Vec<Joints> = (0..m).map(|j| Joints::from_fn(|i, _| cols[i][j])).collect();
-            passes(history, &points, target, feasible).then_some(points)
-        })();
+        let r = stop_in(history, &v0, &a0, target, m, t, bounds, feasible);
         solved.push((m, r.clone()));
         r
     };
@@ -571,24 +586,7 @@ mod tests {
         max_periods: usize,
     ) -> Option<Vec<Joints>> {
         let (v0, a0) = state(history, t);
-        let try_m = |m: usize| -> Option<Vec<Joints>> {
-            let mut cols = Vec::with_capacity(6);
-            for i in 0..6 {
-                cols.push(stop_joint(
-                    history[0][i],
-                    v0[i],
-                    a0[i],
-                    target[i],
-                    m,
-                    t,
-                    bounds.velocity[i],
-                    bounds.acceleration[i],
-                    bounds.jerk[i],
-                )?);
-            }
-            let points: Vec<Joints> = (0..m).map(|j| Joints::from_fn(|i, _| cols[i][j])).collect();
-            passes(history, &points, target, feasible).then_some(points)
-        };
+        let try_m = |m: usize| stop_in(history, &v0, &a0, target, m, t, bounds, feasible);
         let lower = periods_eq_3_76(history, t, bounds).max(1);
         let m = search_periods(lower, max_periods, &mut |m| try_m(m).is_some())?;
         try_m(m)
