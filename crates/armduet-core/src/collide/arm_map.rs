@@ -56,14 +56,15 @@
 use nalgebra::Vector3;
 
 use super::arm::may_beat;
+pub use super::arm_path_contacts::*;
 use super::map::CollisionMap;
 use super::motion::{lerp_capsule, lerp_seg, ArmPath, ArmSamples, ArmTrack};
-use super::separation::{capsule_shape_distance, seg_seg_distance, Seg};
-use super::shape::{Capsule, Shape};
+use super::separation::{seg_seg_distance, Seg};
+use super::shape::Capsule;
 use super::{check_length, LENGTH_MERGE};
 use crate::error::Result;
 
-type V3 = Vector3<f64>;
+pub(super) type V3 = Vector3<f64>;
 
 /// Which times a column of the whole-arm map stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -95,21 +96,21 @@ pub struct PathContact {
 
 /// Per path part: prefix sums of its chords, its largest deviation, and a
 /// ball holding it along the whole path (chord model and deviation).
-struct PartSweep {
+pub(super) struct PartSweep {
     prefix: Vec<f64>,
     max_deviation: f64,
-    ball: (V3, f64),
+    pub(super) ball: (V3, f64),
     /// Balls holding the part over each block of [`BLOCK`] cells.
     blocks: Vec<(V3, f64)>,
 }
 
 /// Cells per block of the path, screened together by one ball.
-const BLOCK: usize = 16;
+pub(super) const BLOCK: usize = 16;
 
 /// A ball about the midpoint of the bounding box of the part's ball centres
 /// at samples `range` that holds its capsules there, and therefore the
 /// chord model between them (a ball is convex), grown by `deviation`.
-fn ball_over(s: &ArmSamples, p: usize, range: std::ops::RangeInclusive<usize>, deviation: f64) -> (V3, f64) {
+pub(super) fn ball_over(s: &ArmSamples, p: usize, range: std::ops::RangeInclusive<usize>, deviation: f64) -> (V3, f64) {
     let (mut lo, mut hi) = (V3::repeat(f64::INFINITY), V3::repeat(f64::NEG_INFINITY));
     for l in range.clone() {
         let m = s.at(l)[p].centre();
@@ -122,7 +123,7 @@ fn ball_over(s: &ArmSamples, p: usize, range: std::ops::RangeInclusive<usize>, d
     (centre, radius + deviation)
 }
 
-fn part_sweeps(s: &ArmSamples) -> Vec<PartSweep> {
+pub(super) fn part_sweeps(s: &ArmSamples) -> Vec<PartSweep> {
     let n = s.len();
     (0..s.part_count())
         .map(|p| {
@@ -148,12 +149,12 @@ fn part_sweeps(s: &ArmSamples) -> Vec<PartSweep> {
 }
 
 /// Leaves of possible contact along the path: (s_lo, s_hi, bound).
-type Leaves = Vec<(f64, f64, f64)>;
+pub(super) type Leaves = Vec<(f64, f64, f64)>;
 
 /// Appends a leaf, extending the last one when they meet (a sweep visits
 /// the path in order, so most leaves continue the one before).
 #[inline]
-fn push_leaf(leaves: &mut Leaves, leaf: (f64, f64, f64)) {
+pub(super) fn push_leaf(leaves: &mut Leaves, leaf: (f64, f64, f64)) {
     if let Some(last) = leaves.last_mut() {
         if leaf.0 >= last.0 && leaf.0 - last.1 <= LENGTH_MERGE {
             last.1 = last.1.max(leaf.1);
@@ -168,7 +169,7 @@ fn push_leaf(leaves: &mut Leaves, leaf: (f64, f64, f64)) {
 /// `strict`), prefix non-decreasing and prefix[j] within the target; by
 /// galloping from j, so a short jump costs a few comparisons.
 #[inline]
-fn gallop(prefix: &[f64], j: usize, target: f64, strict: bool) -> usize {
+pub(super) fn gallop(prefix: &[f64], j: usize, target: f64, strict: bool) -> usize {
     let within = |x: f64| if strict { x < target } else { x <= target };
     let n = prefix.len();
     let mut step = 1;
@@ -186,7 +187,7 @@ fn gallop(prefix: &[f64], j: usize, target: f64, strict: bool) -> usize {
 
 /// How a sweep reads a path part: as a capsule (for obstacles) or prepared
 /// for the segment kernel (for another arm).
-trait PathPart: Copy {
+pub(super) trait PathPart: Copy {
     fn at(s: &ArmSamples, l: usize, p: usize) -> Self;
     fn lerp(c0: &Self, c1: &Self, u: f64) -> Self;
 }
@@ -219,7 +220,7 @@ impl PathPart for Seg {
 /// true distance may fall below `clearance`, with their bound. Blocks of
 /// cells whose ball the object's cannot reach are skipped unevaluated.
 #[allow(clippy::too_many_arguments)]
-fn sweep_part<T: PathPart>(
+pub(super) fn sweep_part<T: PathPart>(
     samples: &ArmSamples,
     lengths: &[f64],
     p: usize,
@@ -258,7 +259,7 @@ fn sweep_part<T: PathPart>(
 
 /// [`sweep_part`] over the cells between samples `j0` and `j1`.
 #[allow(clippy::too_many_arguments)]
-fn sweep_cells<T: PathPart>(
+pub(super) fn sweep_cells<T: PathPart>(
     samples: &ArmSamples,
     lengths: &[f64],
     p: usize,
@@ -324,7 +325,7 @@ fn sweep_cells<T: PathPart>(
 
 /// The refinement of [`super::arm_swept`] on a path cell [s0, s1].
 #[allow(clippy::too_many_arguments)]
-fn refine_cell(
+pub(super) fn refine_cell(
     (s0, s1): (f64, f64),
     (u0, u1): (f64, f64),
     (d0, d1): (f64, f64),
@@ -413,62 +414,4 @@ pub fn arm_collision_map(other: &ArmTrack, path: &ArmPath, clearance: f64, time:
         columns.push(leaves.iter().map(|&(lo, hi, _)| (lo, hi)).collect());
     }
     Ok(CollisionMap::from_columns(columns, path.total_length(), clearance))
-}
-
-/// The stretches of `path` where a moving part (frames 1..6) of the arm may
-/// come closer than `clearance` (m, >= 0) to one of the fixed `obstacles`,
-/// conservatively as the map's intervals; per (part, obstacle) pair the
-/// stretches are merged (within [`LENGTH_MERGE`]) and listed by start.
-///
-/// # Errors
-/// As [`arm_collision_map`].
-pub fn path_obstacle_contacts(path: &ArmPath, obstacles: &[Shape], clearance: f64) -> Result<Vec<PathContact>> {
-    check_length("clearance", clearance, false, "m")?;
-    let sp = path.samples();
-    let sweeps = part_sweeps(sp);
-    let lengths = path.lengths();
-    let mut out = Vec::new();
-    let mut leaves: Leaves = Vec::new();
-    for (p, sweep) in sweeps.iter().enumerate() {
-        if sp.part_frames()[p] == 0 {
-            continue;
-        }
-        for (o, obstacle) in obstacles.iter().enumerate() {
-            if let Some((m, r)) = obstacle.bounding_ball() {
-                if !may_beat(&m, r, &sweep.ball.0, sweep.ball.1, clearance) {
-                    continue;
-                }
-            }
-            leaves.clear();
-            let dist = |c: &Capsule| capsule_shape_distance(c, obstacle);
-            sweep_part(sp, lengths, p, sweep, obstacle.bounding_ball(), 0.0, clearance, &dist, &mut leaves);
-            leaves.sort_by(|x, y| x.0.total_cmp(&y.0));
-            let mut merged: Vec<PathContact> = Vec::new();
-            for &(lo, hi, lb) in &leaves {
-                match merged.last_mut() {
-                    Some(last) if lo - last.hi <= LENGTH_MERGE => {
-                        last.hi = last.hi.max(hi);
-                        last.lower_bound = last.lower_bound.min(lb);
-                    }
-                    _ => merged.push(PathContact {
-                        lo,
-                        hi,
-                        part: p,
-                        obstacle: o,
-                        lower_bound: lb,
-                        min_distance: f64::INFINITY,
-                    }),
-                }
-            }
-            for c in &mut merged {
-                // The samples bracketing the stretch.
-                let first = lengths.partition_point(|&s| s < c.lo).saturating_sub(1);
-                let last = lengths.partition_point(|&s| s <= c.hi).min(lengths.len() - 1);
-                c.min_distance = (first..=last).map(|j| dist(&sp.at(j)[p])).fold(f64::INFINITY, f64::min);
-            }
-            out.extend(merged);
-        }
-    }
-    out.sort_by(|x, y| x.lo.total_cmp(&y.lo).then(x.part.cmp(&y.part)).then(x.obstacle.cmp(&y.obstacle)));
-    Ok(out)
 }

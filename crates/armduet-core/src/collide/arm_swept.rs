@@ -50,14 +50,14 @@
 use nalgebra::Vector3;
 
 use super::arm::may_beat;
-use super::motion::{lerp_capsule, lerp_seg, ArmSamples, ArmTrack, Located};
-use super::separation::{capsule_shape_distance, seg_seg_distance, Seg};
-use super::shape::Shape;
+pub use super::arm_swept_obstacles::*;
+use super::motion::{lerp_seg, ArmSamples, ArmTrack, Located};
+use super::separation::{seg_seg_distance, Seg};
 use super::swept::TimeInterval;
 use super::{check_length, TIME_COINCIDENT};
 use crate::error::Result;
 
-type V3 = Vector3<f64>;
+pub(super) type V3 = Vector3<f64>;
 
 /// Most halvings of a sub-interval whose two-instant bound fails: contacts
 /// are located to 1/256 of the sub-interval at least.
@@ -120,7 +120,7 @@ impl ArmSweptDetection {
 
 /// A grid instant: time, and for each arm its sample or (interval, fraction).
 #[derive(Debug, Clone, Copy)]
-struct Instant {
+pub(super) struct Instant {
     time: f64,
     a: Located,
     b: Located,
@@ -129,7 +129,7 @@ struct Instant {
 /// The union of both tracks' sample times (coincident within
 /// [`TIME_COINCIDENT`] of the shorter period merged, the first track's time
 /// kept), as [`super::track::common_grid`].
-fn union_grid(a: &ArmTrack, b: &ArmTrack) -> Vec<Instant> {
+pub(super) fn union_grid(a: &ArmTrack, b: &ArmTrack) -> Vec<Instant> {
     let tol = TIME_COINCIDENT * a.period().min(b.period());
     let (na, nb) = (a.len(), b.len());
     let mut out = Vec::with_capacity(na + nb);
@@ -154,7 +154,7 @@ fn union_grid(a: &ArmTrack, b: &ArmTrack) -> Vec<Instant> {
 }
 
 /// The chord-model parts of `s` at `at` into `out`, with their balls' centres.
-fn place(s: &ArmSamples, at: Located, out: &mut Vec<Seg>, centres: &mut Vec<V3>) {
+pub(super) fn place(s: &ArmSamples, at: Located, out: &mut Vec<Seg>, centres: &mut Vec<V3>) {
     out.clear();
     match at {
         Located::Sample(l) => out.extend_from_slice(s.segs_at(l)),
@@ -168,7 +168,7 @@ fn place(s: &ArmSamples, at: Located, out: &mut Vec<Seg>, centres: &mut Vec<V3>)
 
 /// The own interval an arm is in between grid instants at `from` and `to`
 /// (None while it rests).
-fn interval_between(from: Located, to: Located) -> Option<usize> {
+pub(super) fn interval_between(from: Located, to: Located) -> Option<usize> {
     match (from, to) {
         (Located::Between(l, _), _) => Some(l),
         (Located::Sample(l0), Located::Sample(l1)) if l1 == l0 + 1 => Some(l0),
@@ -179,7 +179,7 @@ fn interval_between(from: Located, to: Located) -> Option<usize> {
 
 /// Largest chord of each part between two placements: the sampled chords
 /// when the sub-interval is a whole servo interval, else measured.
-fn chords(s: &ArmSamples, whole: Option<usize>, c0: &[Seg], c1: &[Seg], out: &mut Vec<f64>) {
+pub(super) fn chords(s: &ArmSamples, whole: Option<usize>, c0: &[Seg], c1: &[Seg], out: &mut Vec<f64>) {
     out.clear();
     match whole {
         Some(l) => out.extend_from_slice(s.chords(l)),
@@ -189,25 +189,25 @@ fn chords(s: &ArmSamples, whole: Option<usize>, c0: &[Seg], c1: &[Seg], out: &mu
 
 /// Whether the sub-interval between grid instants `from` and `to` is the
 /// whole servo interval l of the arm (both instants its own samples).
-fn whole_interval(from: Located, to: Located) -> Option<usize> {
+pub(super) fn whole_interval(from: Located, to: Located) -> Option<usize> {
     match (from, to) {
         (Located::Sample(l0), Located::Sample(l1)) if l1 == l0 + 1 => Some(l0),
         _ => None,
     }
 }
 
-struct Refiner {
-    clearance: f64,
-    lower_bound: f64,
+pub(super) struct Refiner {
+    pub(super) clearance: f64,
+    pub(super) lower_bound: f64,
     /// (t_lo, t_hi, first, second, bound)
-    leaves: Vec<(f64, f64, usize, usize, f64)>,
+    pub(super) leaves: Vec<(f64, f64, usize, usize, f64)>,
 }
 
 impl Refiner {
     /// A pair screened out by its balls: their bound |ma - mb| - ra - rb
     /// (>= the clearance) enters the lower bound when it is the least yet.
     #[inline]
-    fn screened(&mut self, ma: &V3, ra: f64, mb: &V3, rb: f64) {
+    pub(super) fn screened(&mut self, ma: &V3, ra: f64, mb: &V3, rb: f64) {
         if may_beat(ma, ra, mb, rb, self.lower_bound) {
             self.lower_bound = self.lower_bound.min((ma - mb).norm() - ra - rb);
         }
@@ -218,7 +218,7 @@ impl Refiner {
     /// sub-interval and deviation sum `e`; `dist(tau)` is the exact
     /// chord-model distance.
     #[allow(clippy::too_many_arguments)]
-    fn refine(
+    pub(super) fn refine(
         &mut self,
         pair: (usize, usize),
         (t0, t1): (f64, f64),
@@ -265,7 +265,7 @@ impl Refiner {
 
     /// The leaves merged into maximal intervals (within `merge` s), each
     /// named by its pair of least bound.
-    fn contacts(mut self, merge: f64) -> (f64, Vec<SweptContact>) {
+    pub(super) fn contacts(mut self, merge: f64) -> (f64, Vec<SweptContact>) {
         self.leaves.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
         let mut out: Vec<SweptContact> = Vec::new();
         for (lo, hi, i, j, lb) in self.leaves {
@@ -409,84 +409,6 @@ pub fn detect_swept_arms(a: &ArmTrack, b: &ArmTrack, clearance: f64) -> Result<A
     }
     let (lower_bound, contacts) = refiner.contacts(merge);
     // A single instant gives the exact distance; no pair at all gives infinity.
-    let lower_bound = lower_bound.min(min.0);
-    Ok(ArmSweptDetection {
-        clearance,
-        min_distance: min.0,
-        min_distance_time: min.1,
-        closest: min.2,
-        lower_bound,
-        contacts,
-    })
-}
-
-/// Checks an arm against fixed obstacles continuously in time, as
-/// [`detect_swept_arms`] with the obstacles at rest (their chord and
-/// deviation 0). Parts fixed to the base (frame 0) are not checked.
-/// `closest` and the contacts name (part, obstacle).
-///
-/// # Errors
-/// As [`detect_swept_arms`].
-pub fn detect_swept_obstacles(track: &ArmTrack, obstacles: &[Shape], clearance: f64) -> Result<ArmSweptDetection> {
-    check_length("clearance", clearance, false, "m")?;
-    let s = track.samples();
-    let parts = s.part_count();
-    let frames = s.part_frames();
-    let merge = TIME_COINCIDENT * track.period();
-    let mut refiner = Refiner { clearance, lower_bound: f64::INFINITY, leaves: Vec::new() };
-    let mut min = (f64::INFINITY, track.start(), (0, 0));
-    let balls: Vec<Option<(nalgebra::Vector3<f64>, f64)>> = obstacles.iter().map(Shape::bounding_ball).collect();
-    let at_instant = |l: usize, min: &mut (f64, f64, (usize, usize))| {
-        for (p, c) in s.at(l).iter().enumerate() {
-            if frames[p] == 0 {
-                continue;
-            }
-            for (o, obstacle) in obstacles.iter().enumerate() {
-                let d = capsule_shape_distance(c, obstacle);
-                if d < min.0 {
-                    *min = (d, track.sample_time(l), (p, o));
-                }
-            }
-        }
-    };
-    at_instant(0, &mut min);
-    if s.len() == 1 {
-        for (p, c) in s.at(0).iter().enumerate().filter(|(p, _)| frames[*p] != 0) {
-            for (o, obstacle) in obstacles.iter().enumerate() {
-                let d = capsule_shape_distance(c, obstacle);
-                refiner.lower_bound = refiner.lower_bound.min(d);
-                if d < clearance {
-                    refiner.leaves.push((track.start(), track.start(), p, o, d));
-                }
-            }
-        }
-    }
-    for l in 1..s.len() {
-        at_instant(l, &mut min);
-        let (c0s, c1s) = (s.at(l - 1), s.at(l));
-        let (t0, t1) = (track.sample_time(l - 1), track.sample_time(l));
-        for p in 0..parts {
-            if frames[p] == 0 {
-                continue;
-            }
-            let (c0, c1) = (c0s[p], c1s[p]);
-            let (chord, dev) = (s.chord(l - 1, p), s.deviation(l - 1, p));
-            for (o, obstacle) in obstacles.iter().enumerate() {
-                if let Some((m, r)) = balls[o] {
-                    let (mc, rc) = (c0.centre(), c0.bounding_radius() + chord + dev);
-                    if !may_beat(&mc, rc, &m, r, clearance) {
-                        refiner.screened(&mc, rc, &m, r);
-                        continue;
-                    }
-                }
-                let d0 = capsule_shape_distance(&c0, obstacle);
-                let d1 = capsule_shape_distance(&c1, obstacle);
-                let mut dist = |tau: f64| capsule_shape_distance(&lerp_capsule(&c0, &c1, tau), obstacle);
-                refiner.refine((p, o), (t0, t1), (0.0, 1.0), (d0, d1), chord, dev, 0, &mut dist);
-            }
-        }
-    }
-    let (lower_bound, contacts) = refiner.contacts(merge);
     let lower_bound = lower_bound.min(min.0);
     Ok(ArmSweptDetection {
         clearance,

@@ -36,6 +36,7 @@
 use nalgebra::Vector3;
 
 use super::distance::{line_sphere_raw, point_segment};
+pub use super::map_curve::*;
 use super::polyline::Polyline;
 use super::{check_length, check_points, LENGTH_MERGE};
 use crate::error::{Error, Result};
@@ -81,54 +82,8 @@ pub struct CollisionMap {
     regions: Vec<Region>,
 }
 
-/// An instant where robot 2's traveled-length curve lies in a collision interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// Servo instant.
-    pub k: usize,
-    /// Robot 2's traveled length there (m).
-    pub length: f64,
-    /// Index into [`CollisionMap::regions`].
-    pub region: usize,
-    /// Distance (m of length) from the nearer end of the interval; 0 when
-    /// the curve only touches the region's boundary.
-    pub depth: f64,
-}
-
-/// Every contact of a traveled-length curve with the map, in order of k.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct CurveCheck {
-    /// The contacts.
-    pub contacts: Vec<Contact>,
-}
-
-impl CurveCheck {
-    /// True if the curve never touches a region.
-    pub fn is_clear(&self) -> bool {
-        self.contacts.is_empty()
-    }
-
-    /// The first contact (k and length).
-    pub fn first(&self) -> Option<&Contact> {
-        self.contacts.first()
-    }
-
-    /// True if the curve enters a region (depth > 0), not only touches it.
-    pub fn enters(&self) -> bool {
-        self.contacts.iter().any(|c| c.depth > 0.0)
-    }
-
-    /// The regions touched, ascending, each once.
-    pub fn regions(&self) -> Vec<usize> {
-        let mut r: Vec<usize> = self.contacts.iter().map(|c| c.region).collect();
-        r.sort_unstable();
-        r.dedup();
-        r
-    }
-}
-
 #[derive(Debug, Clone, Copy)]
-struct Segment {
+pub(super) struct Segment {
     p0: Vector3<f64>,
     p1: Vector3<f64>,
     d: Vector3<f64>,
@@ -159,13 +114,13 @@ impl Segment {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Piece {
+pub(super) struct Piece {
     seg: usize,
     lo: f64,
     hi: f64,
 }
 
-fn find(parent: &mut [usize], mut x: usize) -> usize {
+pub(super) fn find(parent: &mut [usize], mut x: usize) -> usize {
     let mut root = x;
     while parent[root] != root {
         root = parent[root];
@@ -178,7 +133,7 @@ fn find(parent: &mut [usize], mut x: usize) -> usize {
     root
 }
 
-fn union(parent: &mut [usize], a: usize, b: usize) {
+pub(super) fn union(parent: &mut [usize], a: usize, b: usize) {
     let (ra, rb) = (find(parent, a), find(parent, b));
     // The smaller index becomes the root, so the result does not depend on order.
     if ra < rb {
@@ -439,7 +394,7 @@ impl CollisionMap {
 /// Adds the interval [lo, hi] at servo instant k to the region of its
 /// connected component (`slot`: the component's region index, usize::MAX
 /// until its first interval opens one), and returns the region's index.
-fn grow_region(regions: &mut Vec<Region>, slot: &mut usize, k: usize, lo: f64, hi: f64) -> usize {
+pub(super) fn grow_region(regions: &mut Vec<Region>, slot: &mut usize, k: usize, lo: f64, hi: f64) -> usize {
     if *slot == usize::MAX {
         *slot = regions.len();
         regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });

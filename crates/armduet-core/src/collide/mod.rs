@@ -47,17 +47,23 @@
 //! the closed forms far from overflow, so no NaN or infinity leaves the module.
 
 pub mod arm;
+mod arm_distance;
 pub mod arm_map;
+mod arm_path_contacts;
 pub mod arm_swept;
+mod arm_swept_obstacles;
+mod arm_track;
 pub mod detect;
 pub mod distance;
 mod exact;
 pub mod map;
+mod map_curve;
 pub mod motion;
 pub mod polyline;
 pub mod separation;
 pub mod shape;
 pub mod stationary;
+mod stationary_counts;
 pub mod swept;
 pub mod track;
 

@@ -47,7 +47,8 @@ use std::f64::consts::FRAC_PI_2;
 use nalgebra::Vector3;
 
 use super::distance::line_sphere_raw;
-use super::{check_length, check_point, LENGTH_MERGE, MAX_VIA_POINTS, THROUGH_CENTRE};
+pub use super::stationary_counts::*;
+use super::{check_length, check_point, MAX_VIA_POINTS, THROUGH_CENTRE};
 use crate::error::{Error, Result};
 
 /// A plane n . x = offset (eq. 4.1), n a unit vector.
@@ -129,7 +130,7 @@ pub struct Crossing {
 /// e_l and the unit normal e_p from Q' toward the line, which lies at
 /// signed distance h from Q' and has its closest point F.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Frame {
+pub(super) struct Frame {
     q: Vector3<f64>,
     r: f64,
     e_l: Vector3<f64>,
@@ -162,7 +163,7 @@ impl Frame {
 
 /// Rotation of `v` about the unit axis `n` by `theta`:
 /// v cos + n (n . v)(1 - cos) + (n x v) sin, eqs. (4.13)-(4.14) (R_N v = n x v).
-fn rotate(n: &Vector3<f64>, theta: f64, v: &Vector3<f64>) -> Vector3<f64> {
+pub(super) fn rotate(n: &Vector3<f64>, theta: f64, v: &Vector3<f64>) -> Vector3<f64> {
     let (s, c) = theta.sin_cos();
     v * c + n * (n.dot(v) * (1.0 - c)) + n.cross(v) * s
 }
@@ -172,7 +173,7 @@ fn rotate(n: &Vector3<f64>, theta: f64, v: &Vector3<f64>) -> Vector3<f64> {
 pub struct Detour {
     /// The path to plan as connected straight segments: W, A (or C),
     /// V_1..V_c, B (or D), Z, with coincident consecutive points (closer
-    /// than [`LENGTH_MERGE`]) removed. Just W, Z when the line stays
+    /// than [`LENGTH_MERGE`](super::LENGTH_MERGE)) removed. Just W, Z when the line stays
     /// outside the sphere.
     pub points: Vec<Vector3<f64>>,
     /// Number c of via points V_i (eq. 4.20 or 4.25); 0 without a crossing.
@@ -194,81 +195,6 @@ pub struct Detour {
     pub deviation: f64,
     /// The crossing, `None` when the line stays outside the sphere.
     pub crossing: Option<Crossing>,
-}
-
-/// arccos(R / (R + d)), written to keep its accuracy for d << R.
-fn half_step_angle(radius: f64, deviation: f64) -> f64 {
-    (deviation * (2.0 * radius + deviation)).sqrt().atan2(radius)
-}
-
-/// Via points for Measure (1), eq. (4.20):
-/// c = max(1, ceil((phi / 2) / arccos(R / (R + d1)))).
-///
-/// # Errors
-/// [`Error::InvalidParameter`] for phi outside [0, 2 pi), a radius sum or
-/// deviation that is not positive, or more than [`MAX_VIA_POINTS`].
-pub fn via_count_curve_deviation(phi: f64, radius_sum: f64, allowable: f64) -> Result<usize> {
-    via_count(phi, radius_sum, allowable, "phi")
-}
-
-/// Via points for Measure (2), eq. (4.25):
-/// c = max(1, ceil((phi' / 2) / arccos(R / (R + d2)))), phi' from eq. (4.23).
-///
-/// # Errors
-/// As [`via_count_curve_deviation`].
-pub fn via_count_path_deviation(phi_prime: f64, radius_sum: f64, allowable: f64) -> Result<usize> {
-    via_count(phi_prime, radius_sum, allowable, "phi_prime")
-}
-
-fn via_count(phi: f64, radius_sum: f64, allowable: f64, name: &'static str) -> Result<usize> {
-    check_angle(name, phi)?;
-    check_length("radius_sum", radius_sum, true, "m")?;
-    check_length("allowable", allowable, true, "m")?;
-    let ratio = (phi / 2.0) / half_step_angle(radius_sum, allowable);
-    if ratio > MAX_VIA_POINTS as f64 {
-        return Err(Error::InvalidParameter {
-            name: "allowable".into(),
-            detail: format!(
-                "{allowable:e} m on a radius sum of {radius_sum} m over {phi:.6} rad needs {ratio:.3e} via points; at most {MAX_VIA_POINTS} are supported"
-            ),
-        });
-    }
-    Ok((ratio.ceil() as usize).max(1))
-}
-
-fn check_angle(name: &'static str, phi: f64) -> Result<()> {
-    if !phi.is_finite() {
-        return Err(Error::NonFinite { name, index: 0, value: phi });
-    }
-    if !(0.0..std::f64::consts::TAU).contains(&phi) {
-        return Err(Error::InvalidParameter { name: name.into(), detail: format!("{phi} rad is outside [0, 2 pi)") });
-    }
-    Ok(())
-}
-
-/// The corner angle delta of Measure (2), eq. (4.22):
-/// arccos((R - d2) / R) (pi for d2 >= 2 R).
-///
-/// # Errors
-/// [`Error::InvalidParameter`] for a radius sum or deviation that is not positive.
-pub fn corner_angle(radius_sum: f64, allowable: f64) -> Result<f64> {
-    check_length("radius_sum", radius_sum, true, "m")?;
-    check_length("allowable", allowable, true, "m")?;
-    Ok(corner(radius_sum, allowable))
-}
-
-fn corner(radius: f64, d: f64) -> f64 {
-    if d >= 2.0 * radius {
-        std::f64::consts::PI
-    } else {
-        (d * (2.0 * radius - d)).sqrt().atan2(radius - d)
-    }
-}
-
-fn push_distinct(points: &mut Vec<Vector3<f64>>, p: Vector3<f64>) {
-    if points.last().is_none_or(|q| (p - q).norm() > LENGTH_MERGE) {
-        points.push(p);
-    }
 }
 
 impl StationaryProblem {
