@@ -31,22 +31,18 @@ pub(crate) struct Scan {
 }
 
 /// Whether the smallest singular value of J is at least `threshold`,
-/// deciding cheaply where possible: with the LU factors at hand,
-/// sigma_min >= |det J| / ||J||_F^5 (every other singular value is at most
-/// ||J||_2 <= ||J||_F), and sigma_min = 1 / ||J^-1||_2 >= 1 / ||J^-1||_F.
-/// Only when both bounds fall short is the SVD computed. Returns the
-/// smallest singular value when it was computed and is below the threshold.
-pub(super) fn singular_below(
-    j: &nalgebra::Matrix6<f64>,
-    lu: &nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>,
-    threshold: f64,
-) -> Option<f64> {
-    let det = lu.determinant().abs();
+/// deciding cheaply where possible: with det J at hand (from the
+/// elimination of [`solve_6`]), sigma_min >= |det J| / ||J||_F^5 (every other
+/// singular value is at most ||J||_2 <= ||J||_F), and sigma_min =
+/// 1 / ||J^-1||_2 >= 1 / ||J^-1||_F. Only when both bounds fall short is the
+/// SVD computed. Returns the smallest singular value when it was computed
+/// and is below the threshold.
+pub(super) fn singular_below(j: &nalgebra::Matrix6<f64>, det: f64, threshold: f64) -> Option<f64> {
     let frob = j.norm();
-    if det >= threshold * frob.powi(5) {
+    if det.abs() >= threshold * frob.powi(5) {
         return None;
     }
-    if let Some(inv) = lu.try_inverse() {
+    if let Some(inv) = j.lu().try_inverse() {
         let inv_frob = inv.norm();
         if inv_frob.is_finite() && inv_frob * threshold <= 1.0 {
             return None;
@@ -54,6 +50,57 @@ pub(super) fn singular_below(
     }
     let sigma = j.singular_values().min();
     (sigma < threshold).then_some(sigma)
+}
+
+/// x with J x = b for a 6x6 J, by Gaussian elimination with partial
+/// pivoting on the rows of [J | b] (the algorithm of an LU solve, without
+/// keeping the factors: the scan needs one right-hand side per matrix), and
+/// det J as the signed product of the pivots. None where a pivot is zero or
+/// x is not finite (J singular to working precision).
+pub(super) fn solve_6(j: &nalgebra::Matrix6<f64>, b: &nalgebra::Vector6<f64>) -> (Option<Joints>, f64) {
+    let mut a = [[0.0f64; 7]; 6];
+    for (r, row) in a.iter_mut().enumerate() {
+        for c in 0..6 {
+            row[c] = j[(r, c)];
+        }
+        row[6] = b[r];
+    }
+    let mut det = 1.0;
+    for k in 0..6 {
+        let mut pivot_row = k;
+        let mut largest = a[k][k].abs();
+        for r in k + 1..6 {
+            if a[r][k].abs() > largest {
+                largest = a[r][k].abs();
+                pivot_row = r;
+            }
+        }
+        if largest == 0.0 {
+            return (None, 0.0);
+        }
+        if pivot_row != k {
+            a.swap(pivot_row, k);
+            det = -det;
+        }
+        let pivot = a[k][k];
+        det *= pivot;
+        for r in k + 1..6 {
+            let f = a[r][k] / pivot;
+            for c in k + 1..7 {
+                a[r][c] -= f * a[k][c];
+            }
+        }
+    }
+    let mut x = [0.0; 6];
+    for k in (0..6).rev() {
+        let mut s = a[k][6];
+        for c in k + 1..6 {
+            s -= a[k][c] * x[c];
+        }
+        x[k] = s / a[k][k];
+    }
+    let x = Joints::from(x);
+    (x.iter().all(|v| v.is_finite()).then_some(x), det)
 }
 
 /// Follows the line on `config` from `q_start` at 1/`samples` steps of
@@ -81,12 +128,15 @@ pub(crate) fn scan<A: Arm + ?Sized>(
         detail: format!("at lambda = {lambda:.9}, q = {:?} rad", q.as_slice()),
     };
     let path_error = |lambda: f64, e: Error| Error::Path { lambda, segment, detail: e.to_string() };
-    // dq/dlambda = J^-1 tangent, with the LU factors kept for the singularity test.
+    // dq/dlambda = J^-1 tangent, with det J kept for the singularity test.
+    // J of the arm's general chain (`trig.rs` sines and cosines; equal to
+    // `Arm::jacobian` to rounding, 1e-14, see tests/arms.rs): the scan only
+    // tests the samples and tabulates them, the set points come from IK.
+    let chain = arm.chain_model().chain();
     let slope = |lambda: f64, q: &Joints| {
-        let j = arm.jacobian(q);
-        let lu = j.lu();
-        let dq = lu.solve(&line.tangent(lambda)).filter(|v| v.iter().all(|x| x.is_finite()));
-        (j, lu, dq)
+        let j = chain.jacobian(q);
+        let (dq, det) = solve_6(&j, &line.tangent(lambda));
+        (j, det, dq)
     };
     let (_, _, dq0) = slope(0.0, &q);
     let mut dq_prev = dq0.ok_or_else(|| path_error(0.0, singular(0.0, &q)))?;
@@ -105,9 +155,9 @@ pub(crate) fn scan<A: Arm + ?Sized>(
                 detail: format!("the {config} branch leaves its joint range: {e}"),
             });
         }
-        let (jac, lu, dq) = slope(lambda, &next);
+        let (jac, det, dq) = slope(lambda, &next);
         if singular_values && (j % 4 == 0 || j == samples) {
-            if let Some(sigma) = singular_below(&jac, &lu, SINGULAR_SIGMA) {
+            if let Some(sigma) = singular_below(&jac, det, SINGULAR_SIGMA) {
                 return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
             }
         }
@@ -257,4 +307,35 @@ pub(super) fn choose_start<A: Arm + ?Sized>(
             if others.is_empty() { String::new() } else { format!(" (other branches: {})", others.join("; ")) }
         ),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix6, Vector6};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn solve_6_matches_the_lu_solve_and_determinant() {
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        for _ in 0..1000 {
+            let j = Matrix6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let b = Vector6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let lu = j.lu();
+            let (x, det) = solve_6(&j, &b);
+            let (x, want) = (x.expect("a random matrix is regular"), lu.solve(&b).expect("regular"));
+            // The same elimination in another order of operations: the
+            // residual is rounding, 1e-12 of |x| for these condition numbers
+            // (random 6x6 matrices reach 1e3-1e4).
+            assert!((j * x - b).amax() < 1e-12 * (1.0 + x.amax()), "{}", (j * x - b).amax());
+            assert!((x - want).amax() < 1e-9 * (1.0 + want.amax()));
+            assert!((det - lu.determinant()).abs() <= 1e-12 * lu.determinant().abs().max(1e-3));
+        }
+        // A singular matrix (two equal rows) has no solution and det 0.
+        let mut j = Matrix6::identity();
+        j.set_row(1, &j.row(0).into_owned());
+        let (x, det) = solve_6(&j, &Vector6::repeat(1.0));
+        assert!(x.is_none() && det == 0.0);
+    }
 }
