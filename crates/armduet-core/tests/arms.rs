@@ -46,6 +46,8 @@ fn payload() -> Payload {
 #[test]
 fn puma_general_chain_equals_the_closed_forms() {
     let puma = Puma560::new();
+    // Rotor inertia off, friction on, lunar gravity: read from `model` at each call.
+    let variant = Puma560::with_options(false, true, 1.62);
     let chain = puma.chain_model().chain();
     let load = payload();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -72,6 +74,17 @@ fn puma_general_chain_equals_the_closed_forms() {
         worst[5] = worst[5].max((m_rne - m_crba).abs().max());
         worst[6] = worst[6]
             .max((puma.model.gravity_torques(&q, &load) - puma.chain_model().gravity_torques(&q, &load)).abs().max());
+        // The arm's inverse dynamics (the general recursion with the DH
+        // model's switches) against the DH recursion, rotor inertia and
+        // friction switched both ways.
+        for arm in [&puma, &variant] {
+            let dh = arm.model.inverse_dynamics(&q, &qd, &qdd, &load);
+            worst[4] = worst[4].max((arm.inverse_dynamics(&q, &qd, &qdd, &load) - dh).abs().max());
+            let c = arm.model.coriolis_torques(&q, &qd, &load);
+            worst[4] = worst[4].max((arm.coriolis(&q, &qd, &load) - c).abs().max());
+            let g = arm.model.gravity_torques(&q, &load);
+            worst[6] = worst[6].max((arm.gravity(&q, &load) - g).abs().max());
+        }
     }
     // FK, frames, Jacobians: 1e-14 m. The same products of unit factors and
     // sub-metre lengths in another order: rounding only.

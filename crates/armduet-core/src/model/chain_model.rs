@@ -71,6 +71,9 @@ pub struct ChainModel {
     chain: SerialChain,
     links: [LinkInertia; 6],
     body: [BodyInertia; 6],
+    /// Joint i's origin coincides with joint i-1's (p_i = 0, as at a
+    /// spherical wrist): Newton-Euler skips that link's transport terms.
+    origin_shared: [bool; 6],
     /// Drives 1..6.
     pub drives: [Drive; 6],
     /// Include the reflected rotor inertia G^2 J_m in D(q).
@@ -86,7 +89,8 @@ impl ChainModel {
     /// (see [`SerialChain::link_frames`]), drives and gravity (m/s^2, base frame).
     pub fn new(chain: SerialChain, links: [LinkInertia; 6], drives: [Drive; 6], gravity: Vector3<f64>) -> Self {
         let body = std::array::from_fn(|i| BodyInertia::of(&to_body(&links[i], &chain.link_in_body()[i])));
-        Self { chain, links, body, drives, motor_inertia: true, friction: false, gravity }
+        let origin_shared = std::array::from_fn(|i| chain.joints()[i].position == Vector3::zeros());
+        Self { chain, links, body, origin_shared, drives, motor_inertia: true, friction: false, gravity }
     }
 
     /// The kinematic chain.
@@ -113,35 +117,49 @@ impl ChainModel {
         validate_parts(&self.links, &self.drives, &self.gravity)
     }
 
-    /// The body inertias with `payload` merged into link 6; borrowed when there is none.
-    fn bodies_with<'a>(&'a self, payload: &Payload, merged: &'a mut [BodyInertia; 6]) -> &'a [BodyInertia; 6] {
+    /// Runs `f` on the body inertias with `payload` merged into link 6; on
+    /// the model's own (borrowed, not copied) when there is none.
+    #[inline(always)]
+    fn with_bodies<R>(&self, payload: &Payload, f: impl FnOnce(&[BodyInertia; 6]) -> R) -> R {
         if payload.is_none() {
-            return &self.body;
+            return f(&self.body);
         }
-        *merged = self.body;
+        let mut merged = self.body;
         let load = to_body(&payload.as_link(), self.chain.tip());
         merged[5] = BodyInertia::of(&self.link_in_body_frame(5).combined(&load));
-        merged
+        f(&merged)
+    }
+
+    /// Newton-Euler torques of the links alone, without the drives' terms,
+    /// with `payload` in the hand and the base accelerating by `base_acc`
+    /// (minus gravity, for gravity). The PUMA 560 calls it with the
+    /// switches and gravity of its DH model and adds the drives itself.
+    pub(crate) fn link_torques(
+        &self,
+        q: &Joints,
+        qd: &Joints,
+        qdd: &Joints,
+        payload: &Payload,
+        base_acc: Vector3<f64>,
+    ) -> Joints {
+        self.with_bodies(payload, |body| self.rne(body, q, qd, qdd, base_acc))
     }
 
     /// Inverse dynamics tau(q, qdot, qddot) (N m) with gravity, drives as configured, `payload` in the hand.
     pub fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
-        let mut merged = self.body;
-        let tau = self.rne(self.bodies_with(payload, &mut merged), q, qd, qdd, -self.gravity);
+        let tau = self.link_torques(q, qd, qdd, payload, -self.gravity);
         tau + drive_torques(&self.drives, self.motor_inertia, self.friction, qd, qdd)
     }
 
     /// Gravity torques c(q) (N m).
     pub fn gravity_torques(&self, q: &Joints, payload: &Payload) -> Joints {
         let z = Joints::zeros();
-        let mut merged = self.body;
-        self.rne(self.bodies_with(payload, &mut merged), q, &z, &z, -self.gravity)
+        self.link_torques(q, &z, &z, payload, -self.gravity)
     }
 
     /// Coriolis and centrifugal torques h(q, qdot) (N m), without friction.
     pub fn coriolis_torques(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
-        let mut merged = self.body;
-        self.rne(self.bodies_with(payload, &mut merged), q, qd, &Joints::zeros(), Vector3::zeros())
+        self.link_torques(q, qd, &Joints::zeros(), payload, Vector3::zeros())
     }
 
     /// Friction torques f(qdot) (N m); zero when friction is off.
@@ -155,8 +173,11 @@ impl ChainModel {
     /// acceleration of joint i needs (Featherstone, *Rigid Body Dynamics
     /// Algorithms*, 2008, Sec. 6.2). Rotor inertia on the diagonal when enabled.
     pub fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
-        let mut merged = self.body;
-        let body = self.bodies_with(payload, &mut merged);
+        self.with_bodies(payload, |body| self.crba(body, q))
+    }
+
+    /// The composite-rigid-body recursion of [`ChainModel::mass_matrix`] on `body`.
+    fn crba(&self, body: &[BodyInertia; 6], q: &Joints) -> Matrix6<f64> {
         let (s, c) = self.chain.joint_sin_cos(q);
         // R_i = X_i Rz(theta_i): body frame i in body frame i-1.
         let rot: [Matrix3<f64>; 6] = std::array::from_fn(|i| {
@@ -229,16 +250,27 @@ impl ChainModel {
     /// n = I_o wd + w x (I_o w) + h x a (a the origin's acceleration).
     fn rne(&self, body: &[BodyInertia; 6], q: &Joints, qd: &Joints, qdd: &Joints, base_acc: Vector3<f64>) -> Joints {
         let (s, c) = self.chain.joint_sin_cos(q);
-        let mut w = Vector3::zeros();
-        let mut wd = Vector3::zeros();
-        let mut vd = base_acc;
         let mut force = [Vector3::zeros(); 6];
         let mut moment = [Vector3::zeros(); 6];
-        for i in 0..6 {
+        // Link 1: the base is at rest (w = wd = 0), so w and wd are joint 1's
+        // own rates about z, and of its force and moment only the moment's z
+        // component enters a torque (tau_1; no link before it takes its
+        // force): (I_o wd + w x (I_o w) + h x a).z = I_o,zz qdd_1 + (h x a).z.
+        let mut vd = rz_t(s[0], c[0], &self.chain.fixed_rotation(0).apply_t(&base_acc));
+        let mut w = Vector3::new(0.0, 0.0, qd[0]);
+        let mut wd = Vector3::new(0.0, 0.0, qdd[0]);
+        let h0 = &body[0].first_moment;
+        let moment0_z = body[0].inertia_origin[(2, 2)] * qdd[0] + (h0.x * vd.y - h0.y * vd.x);
+        for i in 1..6 {
             let x = self.chain.fixed_rotation(i);
-            let p = &self.chain.joints()[i].position;
-            // Acceleration of origin i, in frame i-1, then in frame i.
-            let a = vd + wd.cross(p) + w.cross(&w.cross(p));
+            // Acceleration of origin i, in frame i-1, then in frame i
+            // (no transport term where origin i is origin i-1).
+            let a = if self.origin_shared[i] {
+                vd
+            } else {
+                let p = &self.chain.joints()[i].position;
+                vd + wd.cross(p) + w.cross(&w.cross(p))
+            };
             vd = rz_t(s[i], c[i], &x.apply_t(&a));
             let w_in = rz_t(s[i], c[i], &x.apply_t(&w));
             let wd_in = rz_t(s[i], c[i], &x.apply_t(&wd));
@@ -254,14 +286,24 @@ impl ChainModel {
         let mut n = moment[5];
         let mut tau = Joints::zeros();
         tau[5] = n.z;
-        for i in (0..5).rev() {
+        for i in (1..5).rev() {
             let x = self.chain.fixed_rotation(i + 1);
-            let p_next = &self.chain.joints()[i + 1].position;
             let f_next = x.apply(&rz(s[i + 1], c[i + 1], &f));
-            n = moment[i] + x.apply(&rz(s[i + 1], c[i + 1], &n)) + p_next.cross(&f_next);
+            n = moment[i] + x.apply(&rz(s[i + 1], c[i + 1], &n));
+            if !self.origin_shared[i + 1] {
+                n += self.chain.joints()[i + 1].position.cross(&f_next);
+            }
             f = force[i] + f_next;
             tau[i] = n.z;
         }
+        // Joint 1: the z component alone.
+        let x = self.chain.fixed_rotation(1);
+        let mut n_z = moment0_z + x.apply(&rz(s[1], c[1], &n)).z;
+        if !self.origin_shared[1] {
+            let f_next = x.apply(&rz(s[1], c[1], &f));
+            n_z += self.chain.joints()[1].position.cross(&f_next).z;
+        }
+        tau[0] = n_z;
         tau
     }
 }

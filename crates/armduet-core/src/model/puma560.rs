@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::dh::{DhChain, DhLink};
-use crate::dynamics::{ChainModel, Payload, RigidBodyModel};
+use crate::dynamics::{drive_torques, ChainModel, Payload, RigidBodyModel};
 use crate::error::{Error, Result, Unreachable};
 use crate::limits::{JointRanges, Joints, TorqueEnvelope};
 pub use crate::model::puma560_data::{cah94_drives, cah94_links, default_envelope};
@@ -43,10 +43,11 @@ pub fn thesis_chain() -> DhChain {
 /// The PUMA 560 with the thesis's geometry.
 ///
 /// Its closed forms (Appendix B forward kinematics, Appendix D inverse
-/// kinematics) and the DH-specialised Newton-Euler of [`RigidBodyModel`] are
-/// fast paths; the same arm as a general chain ([`Puma560::chain_model`],
-/// built from `model` at construction) gives the composite-rigid-body mass
-/// matrix and is checked against them in the tests.
+/// kinematics) are fast paths; the same arm as a general chain
+/// ([`Puma560::chain_model`], built from `model` at construction) gives the
+/// Newton-Euler torques and the composite-rigid-body mass matrix, with the
+/// switches, drives and gravity of `model`; the DH Newton-Euler of
+/// [`RigidBodyModel`] checks them in the tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Puma560 {
     /// Dynamics (chain, links, drives, gravity).
@@ -358,7 +359,13 @@ impl Arm for Puma560 {
     }
 
     fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
-        self.model.inverse_dynamics(q, qd, qdd, payload)
+        // The general chain's Newton-Euler (body frames, first moments, no
+        // transport terms at the wrist's shared origins) is faster than the
+        // DH recursion of `model`, which stays as its check; the switches,
+        // drives and gravity are read from `model` at every call.
+        let m = &self.model;
+        self.general.link_torques(q, qd, qdd, payload, -m.gravity)
+            + drive_torques(&m.drives, m.motor_inertia, m.friction, qd, qdd)
     }
 
     fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
@@ -375,15 +382,16 @@ impl Arm for Puma560 {
     }
 
     fn gravity(&self, q: &Joints, payload: &Payload) -> Joints {
-        self.model.gravity_torques(q, payload)
+        let zero = Joints::zeros();
+        self.general.link_torques(q, &zero, &zero, payload, -self.model.gravity)
     }
 
     fn coriolis(&self, q: &Joints, qd: &Joints, payload: &Payload) -> Joints {
-        self.model.coriolis_torques(q, qd, payload)
+        self.general.link_torques(q, qd, &Joints::zeros(), payload, Vector3::zeros())
     }
 
     fn forward_dynamics(&self, q: &Joints, qd: &Joints, tau: &Joints, payload: &Payload) -> Result<Joints> {
-        let bias = self.model.inverse_dynamics(q, qd, &Joints::zeros(), payload);
+        let bias = self.inverse_dynamics(q, qd, &Joints::zeros(), payload);
         super::dynamics::solve_forward(q, &self.mass_matrix(q, payload), &bias, tau)
     }
 }
