@@ -57,6 +57,8 @@ pub(super) fn singular_below(j: &nalgebra::Matrix6<f64>, det: f64, threshold: f6
 /// keeping the factors: the scan needs one right-hand side per matrix), and
 /// det J as the signed product of the pivots. None where a pivot is zero or
 /// x is not finite (J singular to working precision).
+// Row and column indices read as the elimination's; iterators would hide them.
+#[allow(clippy::needless_range_loop)]
 pub(super) fn solve_6(j: &nalgebra::Matrix6<f64>, b: &nalgebra::Vector6<f64>) -> (Option<Joints>, f64) {
     let mut a = [[0.0f64; 7]; 6];
     for (r, row) in a.iter_mut().enumerate() {
