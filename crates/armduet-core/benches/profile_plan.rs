@@ -22,6 +22,22 @@ fn main() {
             tr.summary.compute_time * 1e3,
             tr.len()
         );
+        // The work that sets the "thesis" floor: the search points of FW and
+        // BW, one MFW pass per candidate break point of Procedure BR (each
+        // ~15 exact IK calls a point), and the relaxation's periods (the six
+        // final simplex LPs have m + 2 variables).
+        for r in &tr.summary.thesis {
+            let mfw_points: usize = r.candidates.iter().map(|c| c.k - c.break_point).sum();
+            println!(
+                "  thesis: FW {} / BW {:?} search points, ESLT {}, {} MFW passes of {} points, {} relaxation periods",
+                r.forward_points,
+                r.backward_points,
+                r.eslt,
+                r.candidates.len(),
+                mfw_points,
+                r.relaxation_used
+            );
+        }
         for st in &tr.summary.optimal {
             println!("  optimal: {} LP solves, K tried {:?}", st.lp_solves, st.tried);
         }

@@ -60,6 +60,13 @@ pub(crate) enum BandOutcome {
         /// Interior-point iterations used.
         iterations: usize,
     },
+    /// A point (in `x`) whose t, computed from the rows themselves, is below
+    /// [`BandLp::witness_below`]: an upper bound on the minimum, found
+    /// before convergence.
+    Witness {
+        /// Interior-point iterations used.
+        iterations: usize,
+    },
     /// No convergence within the iteration limit, or a numerical breakdown.
     Failed(&'static str),
 }
@@ -81,6 +88,11 @@ pub(crate) struct BandLp {
     pub(crate) x: Vec<f64>,
     /// The solution t after [`BandLp::solve`].
     pub(crate) t: f64,
+    /// Stop as soon as an iterate is a point of the problem (every row and
+    /// box met, not just to the tolerances) whose least t is below this:
+    /// for callers that only ask whether the minimum is below a threshold.
+    /// `None` (the default, and after [`BandLp::reset`]): solve to optimality.
+    pub(crate) witness_below: Option<f64>,
     work: Work,
 }
 
@@ -152,6 +164,7 @@ impl BandLp {
         resize(&mut self.lo, n);
         resize(&mut self.hi, n);
         self.t_lo = t_lo;
+        self.witness_below = None;
     }
 
     /// Solves; on success the point is in `self.x`, `self.t`. `x0` (length n,
@@ -206,6 +219,13 @@ impl BandLp {
         let total = (m + 2 * n + 1) as f64;
         let scale_b = rows.iter().map(|r| r.b.abs()).fold(1.0, f64::max);
         for iteration in 0..MAX_ITERATIONS {
+            if let Some(threshold) = self.witness_below {
+                let witness = least_t_at(rows, lo, hi, self.t_lo, x);
+                if witness < threshold {
+                    self.t = witness;
+                    return BandOutcome::Witness { iterations: iteration };
+                }
+            }
             // Residuals, complementarity and the normal matrix N = G^T W G, in one pass over the rows.
             let rpt = -t + st + self.t_lo;
             let mut gap = st * zt;
@@ -383,6 +403,25 @@ impl BandLp {
         self.t = t;
         BandOutcome::Failed("no convergence within the iteration limit")
     }
+}
+
+/// The least t of the point `x` (first `lo.len()` entries) in the problem:
+/// the largest row excess over its t coefficient, at least `t_lo`;
+/// infinite when x leaves a box or misses a row without t.
+fn least_t_at(rows: &[BandRow], lo: &[f64], hi: &[f64], t_lo: f64, x: &[f64]) -> f64 {
+    if (0..lo.len()).any(|j| !(x[j] >= lo[j] && x[j] <= hi[j])) {
+        return f64::INFINITY;
+    }
+    let mut t = t_lo;
+    for r in rows {
+        let excess = dot4(&r.a, x, r.col) - r.b;
+        if r.t_coef < 0.0 {
+            t = t.max(excess / -r.t_coef);
+        } else if !(excess <= 0.0) || r.t_coef > 0.0 {
+            return f64::INFINITY; // a row without t violated (none has t > 0 in the planner)
+        }
+    }
+    t
 }
 
 #[inline]

@@ -61,3 +61,79 @@ fn matches_the_general_solver_on_random_banded_minimax_problems() {
         }
     }
 }
+
+/// A random minimax problem of the planner's shape (rows of up to four
+/// consecutive x, most with t), without the general solver's copy.
+fn random_band_problem(rng: &mut ChaCha8Rng) -> BandLp {
+    let n = rng.random_range(1..60);
+    let mut band = BandLp::default();
+    band.reset(n, -1.0);
+    for j in 0..n {
+        band.lo[j] = -rng.random_range(0.01..1.0);
+        band.hi[j] = rng.random_range(0.01..1.0);
+    }
+    for _ in 0..rng.random_range(n..4 * n + 4) {
+        let col = rng.random_range(0..n);
+        let len = rng.random_range(1..=4).min(n - col);
+        let mut a = [0.0; 4];
+        for v in a.iter_mut().take(len) {
+            *v = rng.random_range(-30.0..30.0);
+        }
+        let with_t = rng.random_bool(0.8);
+        let b = rng.random_range(-2.0..2.0);
+        band.rows.push(BandRow {
+            col,
+            len,
+            a,
+            t_coef: if with_t { -1.0 } else { 0.0 },
+            b: if with_t { b } else { b.abs() },
+        });
+    }
+    band
+}
+
+/// The early stop of `witness_below`: a witness is a point of the problem
+/// (boxes and rows met exactly, not to the solver's tolerance) whose t is
+/// below the threshold and not below the optimum; with the threshold
+/// under the optimum no witness can exist, and the full solve's answer comes back.
+#[test]
+fn a_witness_is_a_point_below_the_threshold_and_never_below_the_optimum() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut witnesses = 0;
+    for case in 0..60 {
+        let mut band = random_band_problem(&mut rng);
+        let x0 = vec![0.0; band.n];
+        let BandOutcome::Optimal { .. } = band.solve(&x0) else { continue };
+        let optimum = band.t;
+        let full_x = band.x.clone();
+        for (offset, expect_witness_possible) in [(0.05, true), (-0.05, false)] {
+            band.witness_below = Some(optimum + offset);
+            match band.solve(&x0) {
+                BandOutcome::Witness { .. } => {
+                    assert!(expect_witness_possible, "case {case}: a witness below the optimum {optimum}");
+                    witnesses += 1;
+                    // 1e-7: the optimum itself is known to the solver's 1e-8 relative tolerance.
+                    assert!(band.t >= optimum - 1e-7 && band.t < optimum + offset, "case {case}: t {}", band.t);
+                    for j in 0..band.n {
+                        assert!(band.x[j] >= band.lo[j] && band.x[j] <= band.hi[j], "case {case}: box {j}");
+                    }
+                    for r in &band.rows {
+                        // Exactly, up to the rounding of one four-term dot product.
+                        assert!(
+                            r.value(&band.x, band.t) <= r.b + 1e-12 * (1.0 + r.b.abs()),
+                            "case {case}: row violated"
+                        );
+                    }
+                }
+                BandOutcome::Optimal { .. } => {
+                    // The same iterates as without a threshold until it would have stopped.
+                    assert_eq!(band.t, optimum, "case {case}");
+                    assert_eq!(band.x, full_x, "case {case}");
+                }
+                BandOutcome::Failed(e) => panic!("case {case}: {e}"),
+            }
+        }
+    }
+    // The comparison is about early stops: most problems give one.
+    assert!(witnesses >= 20, "only {witnesses} witnesses in 60 problems");
+}

@@ -19,6 +19,11 @@ const STENCILS: [[f64; 4]; 3] = [[1.0, -1.0, 0.0, 0.0], [1.0, -2.0, 1.0, 0.0], [
 /// unambiguous; nearer answers go to the simplex.
 const DECIDED: f64 = 1e-5;
 
+/// How far below -DECIDED a witness of [`BandLp::witness_below`] must be,
+/// so that the full solve, accurate to ~1e-8, would also have answered
+/// "feasible" (the answers stay those of the solve to optimality).
+const WITNESS_ROOM: f64 = 1e-6;
+
 /// One joint's answer at one m.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Verdict {
@@ -214,9 +219,14 @@ impl<'a> StopOracle<'a> {
             t_lo
         } else {
             self.lp.t_lo = t_lo;
+            // A "feasible" answer needs no optimum: an iterate that meets
+            // every row with an excess below -DECIDED - WITNESS_ROOM is a
+            // stop in m periods within the bounds, and the minimum (which
+            // the full solve would return to ~1e-8) is below it.
+            self.lp.witness_below = Some(-DECIDED - WITNESS_ROOM);
             let start = vec![0.0; n];
             match self.lp.solve(&start) {
-                BandOutcome::Optimal { .. } => self.lp.t,
+                BandOutcome::Optimal { .. } | BandOutcome::Witness { .. } => self.lp.t,
                 BandOutcome::Failed(_) => return Verdict::Undecided,
             }
         };
