@@ -8,7 +8,7 @@
 //! limit or when the bracket is narrower than delta2 times the initial estimate.
 //!
 //! The passes are in `pass.rs`, Procedure BR in `break_point.rs`; this file
-//! holds their types and the whole procedure ([`plan_from`]).
+//! holds their types and the whole procedure (`plan_from`).
 
 mod break_point;
 mod pass;
