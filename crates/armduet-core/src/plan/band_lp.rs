@@ -21,6 +21,10 @@
 // algebra (rows and their four consecutive columns).
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+mod cholesky;
+
+use cholesky::{factor_band, solve_band};
+
 /// One inequality row: `sum_{i < len} a[i] x[col + i] + t_coef t <= b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BandRow {
@@ -56,6 +60,13 @@ pub(crate) enum BandOutcome {
         /// Interior-point iterations used.
         iterations: usize,
     },
+    /// A point (in `x`) whose t, computed from the rows themselves, is below
+    /// [`BandLp::witness_below`]: an upper bound on the minimum, found
+    /// before convergence.
+    Witness {
+        /// Interior-point iterations used.
+        iterations: usize,
+    },
     /// No convergence within the iteration limit, or a numerical breakdown.
     Failed(&'static str),
 }
@@ -77,6 +88,11 @@ pub(crate) struct BandLp {
     pub(crate) x: Vec<f64>,
     /// The solution t after [`BandLp::solve`].
     pub(crate) t: f64,
+    /// Stop as soon as an iterate is a point of the problem (every row and
+    /// box met, not just to the tolerances) whose least t is below this:
+    /// for callers that only ask whether the minimum is below a threshold.
+    /// `None` (the default, and after [`BandLp::reset`]): solve to optimality.
+    pub(crate) witness_below: Option<f64>,
     work: Work,
 }
 
@@ -148,6 +164,7 @@ impl BandLp {
         resize(&mut self.lo, n);
         resize(&mut self.hi, n);
         self.t_lo = t_lo;
+        self.witness_below = None;
     }
 
     /// Solves; on success the point is in `self.x`, `self.t`. `x0` (length n,
@@ -202,6 +219,13 @@ impl BandLp {
         let total = (m + 2 * n + 1) as f64;
         let scale_b = rows.iter().map(|r| r.b.abs()).fold(1.0, f64::max);
         for iteration in 0..MAX_ITERATIONS {
+            if let Some(threshold) = self.witness_below {
+                let witness = least_t_at(rows, lo, hi, self.t_lo, x);
+                if witness < threshold {
+                    self.t = witness;
+                    return BandOutcome::Witness { iterations: iteration };
+                }
+            }
             // Residuals, complementarity and the normal matrix N = G^T W G, in one pass over the rows.
             let rpt = -t + st + self.t_lo;
             let mut gap = st * zt;
@@ -381,59 +405,29 @@ impl BandLp {
     }
 }
 
+/// The least t of the point `x` (first `lo.len()` entries) in the problem:
+/// the largest row excess over its t coefficient, at least `t_lo`;
+/// infinite when x leaves a box or misses a row without t.
+fn least_t_at(rows: &[BandRow], lo: &[f64], hi: &[f64], t_lo: f64, x: &[f64]) -> f64 {
+    if (0..lo.len()).any(|j| !(x[j] >= lo[j] && x[j] <= hi[j])) {
+        return f64::INFINITY;
+    }
+    let mut t = t_lo;
+    for r in rows {
+        let excess = dot4(&r.a, x, r.col) - r.b;
+        if r.t_coef < 0.0 {
+            t = t.max(excess / -r.t_coef);
+        } else if !(excess <= 0.0) || r.t_coef > 0.0 {
+            return f64::INFINITY; // a row without t violated (none has t > 0 in the planner)
+        }
+    }
+    t
+}
+
 #[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// In-place Cholesky N = L L^T of a symmetric positive definite band matrix
-/// (half-bandwidth 3): on return band[j][k] holds L[j][j-k] for k > 0 and
-/// band[j][0] holds 1 / L[j][j]. A tiny
-/// relative regularisation guards pivots lost to rounding.
-pub(crate) fn factor_band(band: &mut [[f64; 4]]) -> bool {
-    let n = band.len();
-    for j in 0..n {
-        for k in (1..=3.min(j)).rev() {
-            let i = j - k;
-            // L[j][i] = (N[j][i] - sum_{p} L[j][p] L[i][p]) / L[i][i], p from max(0, j-3) to i-1.
-            let mut sum = band[j][k];
-            for p in (j.saturating_sub(3))..i {
-                sum -= band[j][j - p] * band[i][i - p];
-            }
-            band[j][k] = sum * band[i][0];
-        }
-        let mut d = band[j][0] * (1.0 + 1e-14);
-        for p in (j.saturating_sub(3))..j {
-            d -= band[j][j - p] * band[j][j - p];
-        }
-        if !(d > 0.0) || !d.is_finite() {
-            return false;
-        }
-        band[j][0] = 1.0 / d.sqrt();
-    }
-    true
-}
-
-/// Solves L L^T v = b in place with the factor of [`factor_band`] (which
-/// keeps 1 / L[j][j] on the diagonal).
-pub(crate) fn solve_band(band: &[[f64; 4]], v: &mut [f64]) {
-    let n = band.len();
-    for j in 0..n {
-        let mut sum = v[j];
-        for p in (j.saturating_sub(3))..j {
-            sum -= band[j][j - p] * v[p];
-        }
-        v[j] = sum * band[j][0];
-    }
-    for j in (0..n).rev() {
-        let mut sum = v[j];
-        for p in (j + 1)..(j + 4).min(n) {
-            sum -= band[p][p - j] * v[p];
-        }
-        v[j] = sum * band[j][0];
-    }
-}
-
 #[cfg(test)]
-#[path = "band_lp_tests.rs"]
 mod tests;
