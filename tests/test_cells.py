@@ -264,6 +264,35 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
 
 
+# Cell 156 of the 300-cell study (`bench/bench_cells.py study`, seed 20261215), drawn alone from the
+# generator's state just before it: three robots, delays only. The optimum over waits has every robot give a
+# little (the robot with the longest task first, waiting before a later move); the robot orders and the
+# interleaved schedules end at 14.76 s against the optimum's 13.44 s (+9.8 %), the improvement of the waits
+# (crates/armduet-core/src/schedule/cell/improve.rs) at 14.04 s (+4.5 %).
+STUDY_CELL_156 = {
+    "bit_generator": "PCG64",
+    "state": {"state": 61082911640429858273783106710011118180, "inc": 52438131650696570866968121996265743549},
+    "has_uint32": 0,
+    "uinteger": 3459880775,
+}
+
+
+def test_improved_waits_bring_a_study_cell_within_5_percent() -> None:
+    rng = np.random.default_rng()
+    rng.bit_generator.state = STUDY_CELL_156
+    cell = cellgen.random_cell(rng, 3, True, name="cell 156")
+    plans = cell.plan_all()
+    res = resolution.resolve(cell, plans)
+    assert res.solved and res.check["passed"], res.check
+    assert _independent_check(res) > 0.0
+    # The kept schedule is the improved one (the orders and interleaved schedules end at 14.76 s).
+    assert res.order.kind == "refined"
+    opt = cellgen.milp_optimum(cell, plans)
+    assert opt.makespan is not None, opt.message
+    # The study's target, 5 % of the optimum (1e-9 s: whole periods).
+    assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
+
+
 # The cell property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the full study
 # (`bench/bench_cells.py study` prints the same study's figures: 300 cells in about 5 minutes on two
 # loaded cores; the test adds the independent check of every solved cell).
@@ -302,9 +331,9 @@ def test_random_cells_end_sound_or_typed_beside_the_optimum() -> None:
         assert res.makespan >= res.lower_bound - 1e-9
         if delays_only:
             # The oracle solves, and its schedule is itself collision-free by the swept check. The study's
-            # 5 % target holds for the two seeds above but not for every cell: this seed's fourth cell (four
-            # robots) ends at 18.58 s against the optimum's 16.18 s (+14.8 %); BENCHMARKS.md records the
-            # 300-cell figures.
+            # 5 % target is asserted for the seeds above and cell 156 of the study; this seed's fourth cell
+            # (four robots) ends at 16.28 s against the optimum's 16.18 s (18.58 s before the waits were
+            # improved); BENCHMARKS.md records the 300-cell figures.
             opt = cellgen.milp_optimum(cell, plans)
             assert opt.makespan is not None, opt.message
             assert resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)["collision_free"]

@@ -16,8 +16,10 @@
 //! ([`baseline`]): one robot at a time, and interference zones with interlocks.
 
 pub mod baseline;
+pub mod improve;
 pub mod interleave;
 pub mod order;
+mod retime;
 pub mod task;
 pub mod timeline;
 mod zones;
@@ -246,7 +248,8 @@ pub struct OrderOutcome {
 pub enum ScheduleKind {
     /// Robot after robot in the order, each against all before it.
     Order,
-    /// The best schedule found, each robot resolved again against all the others ([`order`]).
+    /// The best schedule found, each robot resolved again against all the
+    /// others ([`order`]), or with its waits improved ([`improve`]).
     Refined,
     /// Moves interleaved first come first served, ties by the order ([`interleave()`]).
     Interleaved,

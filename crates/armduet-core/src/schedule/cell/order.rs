@@ -194,6 +194,7 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
         }
         if !first_only {
             search.refine(lower_bound, REFINE_ROUNDS)?;
+            search.improve(lower_bound)?;
         }
     }
     Ok(search.finish(lower_bound, first_only))
@@ -207,7 +208,7 @@ pub const INTERLEAVE_ORDERS: usize = 3;
 pub const REFINE_ROUNDS: usize = 3;
 
 /// Permutations of 0..m in lexicographic order (the identity first).
-fn permutations(m: usize) -> Vec<Vec<usize>> {
+pub(crate) fn permutations(m: usize) -> Vec<Vec<usize>> {
     let mut out = vec![(0..m).collect::<Vec<_>>()];
     loop {
         let mut p = out.last().expect("one").clone();
@@ -225,6 +226,10 @@ fn permutations(m: usize) -> Vec<Vec<usize>> {
 /// against: the robot, and each earlier robot (ascending) with the number of
 /// its timeline among that robot's distinct timelines ([`Search::intern`]).
 type MemoKey = (usize, Vec<(usize, usize)>);
+
+// The refinement and the improvement of the best schedule (`Search::refine`, `Search::improve`).
+#[path = "refine.rs"]
+mod refine;
 
 struct Search<'r, 'a> {
     robots: &'r [CellRobot<'a>],
@@ -303,66 +308,6 @@ impl Search<'_, '_> {
             kind: ScheduleKind::Order,
         });
         Ok(makespan.unwrap_or(f64::INFINITY))
-    }
-
-    /// From the best order found: every robot in turn resolved again against
-    /// all the others (not only those before it), the others as they are; a
-    /// new schedule is kept when the robot arrives earlier and the makespan
-    /// does not grow (so the sum of the arrivals falls, and the rounds end). Each kept schedule is clear of every robot,
-    /// so the result is as safe as an order's; it is recorded as one more
-    /// order outcome (the same order) when it shortens the makespan.
-    fn refine(&mut self, lower_bound: f64, rounds: usize) -> Result<()> {
-        let Some((k, mut best)) = self.orders.iter().enumerate().filter_map(|(i, o)| o.makespan.map(|t| (i, t))).fold(
-            None,
-            |b: Option<(usize, f64)>, (i, t)| if b.is_some_and(|b| b.1 <= t + 1e-9) { b } else { Some((i, t)) },
-        ) else {
-            return Ok(());
-        };
-        let order = self.orders[k].order.clone();
-        let start = best;
-        let mut outcomes = self.orders[k].robots.clone();
-        let end = |o: &RobotOutcome| o.timeline.as_ref().map_or(f64::NEG_INFINITY, Timeline::end);
-        for _ in 0..rounds {
-            let mut improved = false;
-            for pos in 0..outcomes.len() {
-                if best <= lower_bound + 1e-9 {
-                    break;
-                }
-                let r = outcomes[pos].robot;
-                if self.robots[r].moves.is_empty() {
-                    continue;
-                }
-                let others: Vec<(usize, &Timeline)> = outcomes
-                    .iter()
-                    .filter(|o| o.robot != r)
-                    .map(|o| (o.robot, o.timeline.as_ref().expect("a solved order")))
-                    .collect();
-                let again = resolve_task(self.robots, r, &others, self.clearance, &self.caches[r])?;
-                if again.failure.is_some() {
-                    continue;
-                }
-                let (old, new) = (end(&outcomes[pos]), end(&again));
-                let makespan = others.iter().map(|o| o.1.end()).fold(new, f64::max);
-                if makespan <= best + 1e-9 && new < old - 1e-9 {
-                    best = makespan;
-                    outcomes[pos] = Arc::new(again);
-                    improved = true;
-                }
-            }
-            if !improved {
-                break;
-            }
-        }
-        if best < start - 1e-9 {
-            self.orders.push(OrderOutcome {
-                order,
-                robots: outcomes,
-                makespan: Some(best),
-                failure: None,
-                kind: ScheduleKind::Refined,
-            });
-        }
-        Ok(())
     }
 
     fn finish(self, lower_bound: f64, first_only: bool) -> CellResolution {
