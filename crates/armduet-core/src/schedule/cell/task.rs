@@ -273,7 +273,38 @@ fn chunk_delay(
                 Some(next) => n = next,
                 None => break,
             },
-            None if obstacles.is_clear(&motion, &mut scan.culprit)? => return Ok(Some(planned(departs))),
+            None if obstacles.is_clear(&motion, &mut scan.culprit)? => {
+                let wait = departs - earliest;
+                let plan = planned(departs);
+                // The checked motion is the shape shifted by the wait. When a
+                // later move's earliest start binds, `planned(departs)` would
+                // start it before its shifted time (the gap to its earliest
+                // start shrinks), which is not what was checked: then the
+                // shifted shape itself is the answer (every move later by the
+                // wait, each still after its earliest start).
+                let rigid = plan.iter().zip(&shape.moves).all(|(p, s)| (p.start - s.start - wait).abs() < 0.5 * period);
+                if rigid {
+                    return Ok(Some(plan));
+                }
+                let mut out: Vec<TimedMove> = Vec::with_capacity(shape.moves.len());
+                for (k, s) in shape.moves.iter().enumerate() {
+                    let i = *moves.start() + k;
+                    let could = match out.last() {
+                        None => earliest,
+                        Some(p) => {
+                            let e = p.arrival + robot.moves[i - 1].dwell;
+                            robot.moves[i].earliest_start.map_or(e, |x| x.max(e))
+                        }
+                    };
+                    out.push(TimedMove {
+                        start: s.start + wait,
+                        arrival: s.arrival + wait,
+                        earliest: could,
+                        ..s.clone()
+                    });
+                }
+                return Ok(Some(out));
+            }
             None => n += 1,
         }
     }
