@@ -22,7 +22,7 @@ use std::time::Instant;
 use armduet_core::collide::stationary::{Measure, StationaryProblem};
 use armduet_core::collide::{
     arm_arm_distance, arm_collision_map, capsule_capsule, detect, detect_swept, detect_swept_arms, ArmGeometry,
-    ArmPath, ArmSamples, ArmTrack, CollisionMap, MapTime, Polyline, PosedArm, Track,
+    ArmPair, ArmPath, ArmPoser, ArmSamples, ArmTrack, CollisionMap, MapTime, Polyline, PosedArm, Track,
 };
 use armduet_core::pose::Pose;
 use armduet_core::puma560::thesis_chain;
@@ -259,6 +259,37 @@ fn whole_arms(passes: usize) {
                 acc += arm_arm_distance(&pa, &pb).separation.distance;
             }
             acc
+        }),
+    );
+    // The fused path: both arms posed from q into reusable storage.
+    let mut pair = ArmPair::new(
+        ArmPoser::dh(&geometry, &chain, &base_a).unwrap(),
+        ArmPoser::dh(&geometry, &chain, &base_b).unwrap(),
+    );
+    assert!(pair.arms()[0].is_fused() && pair.arms()[1].is_fused());
+    report(
+        "ArmPair::distance: fused FK + pose + distance (per state pair)",
+        "ns",
+        n,
+        time(passes / 10, || {
+            let mut acc = 0.0;
+            for (qa, qb) in black_box(&states) {
+                acc += pair.distance(qa, qb).unwrap().separation.distance;
+            }
+            acc
+        }),
+    );
+    report(
+        "fused FK + pose of both arms, no distance (per state pair)",
+        "ns",
+        n,
+        time(passes / 10, || {
+            let [poser_a, poser_b] = pair.arms();
+            for (qa, qb) in black_box(&states) {
+                poser_a.pose_into(qa, &mut pa).unwrap();
+                poser_b.pose_into(qb, &mut pb).unwrap();
+            }
+            pa.capsules()[0].a().x + pb.capsules()[0].a().x
         }),
     );
     report(

@@ -273,6 +273,12 @@ impl ArmGeometry {
     /// reaches the posed parts, which are checked (and named).
     pub fn pose_into(&self, base: &Pose, frames: &[Pose; FRAME_COUNT], out: &mut PosedArm) -> Result<()> {
         self.pose_unchecked(base, frames, out);
+        self.check_posed(out)
+    }
+
+    /// Every posed coordinate finite and within [`super::MAX_COORDINATE`],
+    /// or an error naming the first part beyond and its frame.
+    pub(crate) fn check_posed(&self, out: &PosedArm) -> Result<()> {
         // Branch-free test of all six coordinates (NaN fails every comparison).
         let within = |p: &V3| {
             const M: f64 = super::MAX_COORDINATE;
@@ -300,9 +306,10 @@ impl ArmGeometry {
         Ok(())
     }
 
-    /// Posing without the checks (inputs validated by the caller).
+    /// The kinds and frames of `out` set to this geometry's (kept when
+    /// they are already), its capsules, segments and balls emptied.
     #[inline]
-    pub(crate) fn pose_unchecked(&self, base: &Pose, frames: &[Pose; FRAME_COUNT], out: &mut PosedArm) {
+    fn prepare(&self, out: &mut PosedArm) {
         // What the parts are depends on the geometry only.
         if out.kinds.len() != self.parts.len()
             || out.kinds.iter().zip(&out.frames).zip(&self.parts).any(|((k, f), p)| *k != p.kind || *f != p.frame)
@@ -315,6 +322,28 @@ impl ArmGeometry {
         out.capsules.clear();
         out.segs.clear();
         out.balls.clear();
+    }
+
+    /// Posing from frames already in the world, each as its rotation's
+    /// columns and its origin (no checks): one matrix-vector product per
+    /// part end. [`super::arm_pose`]'s fused path ends here.
+    #[inline]
+    pub(crate) fn pose_world_unchecked(&self, frames: &[([V3; 3], V3); FRAME_COUNT], out: &mut PosedArm) {
+        self.prepare(out);
+        for (p, &reach) in self.parts.iter().zip(&self.ball_radii) {
+            let ([x, y, z], o) = &frames[p.frame];
+            let a = o + x * p.a.x + y * p.a.y + z * p.a.z;
+            let b = o + x * p.b.x + y * p.b.y + z * p.b.z;
+            out.capsules.push(Capsule { a, b, radius: p.radius });
+            out.segs.push(Seg::new(&a, &b, p.radius));
+            out.balls.push(((a + b) * 0.5, reach));
+        }
+    }
+
+    /// Posing without the checks (inputs validated by the caller).
+    #[inline]
+    pub(crate) fn pose_unchecked(&self, base: &Pose, frames: &[Pose; FRAME_COUNT], out: &mut PosedArm) {
+        self.prepare(out);
         // Part ends go through their frame and then the base: two
         // matrix-vector products each, cheaper than composing the frames
         // with the base, and one when the base is the world frame.

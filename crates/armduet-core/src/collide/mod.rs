@@ -50,6 +50,7 @@ pub mod arm;
 mod arm_distance;
 pub mod arm_map;
 mod arm_path_contacts;
+pub mod arm_pose;
 pub mod arm_swept;
 mod arm_swept_obstacles;
 mod arm_track;
@@ -72,6 +73,7 @@ pub use arm::{
     Tool,
 };
 pub use arm_map::{arm_collision_map, path_obstacle_contacts, MapTime, PathContact};
+pub use arm_pose::{ArmPair, ArmPoser};
 pub use arm_swept::{detect_swept_arms, detect_swept_obstacles, ArmSweptDetection, SweptContact};
 pub use detect::{detect, Detection};
 pub use distance::{line_sphere, point_segment_distance};
