@@ -324,20 +324,41 @@ impl ArmGeometry {
         out.balls.clear();
     }
 
+    /// `out` made to hold this geometry: [`ArmGeometry::prepare`], then
+    /// its capsules, segments and balls sized to the parts (their values
+    /// are overwritten by [`ArmGeometry::pose_world_unchecked`]).
+    pub(crate) fn prepare_sized(&self, out: &mut PosedArm) {
+        self.prepare(out);
+        let n = self.parts.len();
+        let zero = V3::zeros();
+        out.capsules.resize(n, Capsule { a: zero, b: zero, radius: 0.0 });
+        out.segs.resize(n, Seg::new(&zero, &zero, 0.0));
+        out.balls.resize(n, (zero, 0.0));
+    }
+
     /// Posing from frames already in the world, each as its rotation's
-    /// columns and its origin (no checks): one matrix-vector product per
-    /// part end. [`super::arm_pose`]'s fused path ends here.
+    /// columns and its origin (no checks), into `out` prepared by
+    /// [`ArmGeometry::prepare_sized`] for this geometry: one
+    /// matrix-vector product per part end, written in place.
+    /// [`super::arm_pose`]'s fused path ends here.
     #[inline]
     pub(crate) fn pose_world_unchecked(&self, frames: &[([V3; 3], V3); FRAME_COUNT], out: &mut PosedArm) {
-        self.prepare(out);
-        for (p, &reach) in self.parts.iter().zip(&self.ball_radii) {
+        debug_assert!(out.capsules.len() == self.parts.len() && out.kinds.len() == self.parts.len());
+        let slots = out.capsules.iter_mut().zip(out.segs.iter_mut()).zip(out.balls.iter_mut());
+        for ((p, &reach), ((capsule, seg), ball)) in self.parts.iter().zip(&self.ball_radii).zip(slots) {
             let ([x, y, z], o) = &frames[p.frame];
             let a = o + x * p.a.x + y * p.a.y + z * p.a.z;
             let b = o + x * p.b.x + y * p.b.y + z * p.b.z;
-            out.capsules.push(Capsule { a, b, radius: p.radius });
-            out.segs.push(Seg::new(&a, &b, p.radius));
-            out.balls.push(((a + b) * 0.5, reach));
+            *capsule = Capsule { a, b, radius: p.radius };
+            *seg = Seg::new(&a, &b, p.radius);
+            *ball = ((a + b) * 0.5, reach);
         }
+    }
+
+    /// The largest distance (m) of a part's end from the origin of its
+    /// frame, over all parts.
+    pub(crate) fn part_reach(&self) -> f64 {
+        self.parts.iter().map(|p| p.a.norm().max(p.b.norm())).fold(0.0, f64::max)
     }
 
     /// Posing without the checks (inputs validated by the caller).

@@ -75,6 +75,10 @@ pub struct ArmPoser {
     geometry: ArmGeometry,
     base: Pose,
     kinematics: Kinematics,
+    /// Whether the fused path's output must be range-checked (see
+    /// [`ArmPoser::dh`]): false when no finite q can place a part beyond
+    /// half of [`super::MAX_COORDINATE`].
+    check_fused: bool,
 }
 
 fn check_base(base: &Pose) -> Result<()> {
@@ -96,11 +100,16 @@ impl ArmPoser {
     pub fn dh(geometry: &ArmGeometry, chain: &DhChain, base: &Pose) -> Result<Self> {
         use std::f64::consts::FRAC_PI_2;
         check_base(base)?;
-        let right = |alpha: f64| match alpha {
-            a if a == 0.0 => Some(Twist::Zero),
-            a if a == FRAC_PI_2 => Some(Twist::Plus),
-            a if a == -FRAC_PI_2 => Some(Twist::Minus),
-            _ => None,
+        let right = |alpha: f64| {
+            if alpha == 0.0 {
+                Some(Twist::Zero)
+            } else if alpha == FRAC_PI_2 {
+                Some(Twist::Plus)
+            } else if alpha == -FRAC_PI_2 {
+                Some(Twist::Minus)
+            } else {
+                None
+            }
         };
         let links: Option<Vec<RightLink>> = chain
             .links
@@ -111,7 +120,17 @@ impl ArmPoser {
             Some(v) => Kinematics::Fused([v[0], v[1], v[2], v[3], v[4], v[5]]),
             None => Kinematics::Dh(*chain),
         };
-        Ok(Self { geometry: geometry.clone(), base: *base, kinematics })
+        // Every coordinate of a fused pose is within |base| + sum(|a_i| +
+        // |d_i|) + the parts' reach of the origin: each step moves the origin
+        // by a u + d z, whose columns are unit vectors (the base's columns
+        // turned by c, s with c^2 + s^2 = 1, each to a few ulp), and a part
+        // end is its frame's origin plus a rotated point. A finite q gives
+        // finite sines and cosines, so with that bound under half the
+        // limit (the rest covers rounding a billion times over) the range
+        // check of the output cannot fail and is skipped.
+        let reach: f64 = chain.links.iter().map(|l| l.a.abs() + l.d.abs()).sum::<f64>() + geometry.part_reach();
+        let check_fused = base.position.norm() + reach > 0.5 * super::MAX_COORDINATE;
+        Ok(Self { geometry: geometry.clone(), base: *base, kinematics, check_fused })
     }
 
     /// A general serial chain (its [`SerialChain::link_frames`]) carrying
@@ -121,7 +140,12 @@ impl ArmPoser {
     /// As [`ArmPoser::dh`].
     pub fn serial(geometry: &ArmGeometry, chain: &SerialChain, base: &Pose) -> Result<Self> {
         check_base(base)?;
-        Ok(Self { geometry: geometry.clone(), base: *base, kinematics: Kinematics::Serial(Box::new(*chain)) })
+        Ok(Self {
+            geometry: geometry.clone(),
+            base: *base,
+            kinematics: Kinematics::Serial(Box::new(*chain)),
+            check_fused: true,
+        })
     }
 
     /// Whether the fused path is used.
@@ -147,12 +171,26 @@ impl ArmPoser {
     /// angle that is not finite; as [`ArmGeometry::pose_into`] for a part
     /// placed beyond [`super::MAX_COORDINATE`].
     pub fn pose_into(&self, q: &Joints, out: &mut PosedArm) -> Result<()> {
+        self.pose_in_place(q, out, false)
+    }
+
+    /// [`ArmPoser::pose_into`]; `prepared` says that `out` already holds
+    /// this geometry's parts (as after a call on the same `out`), which
+    /// skips comparing its kinds and frames.
+    #[inline]
+    fn pose_in_place(&self, q: &Joints, out: &mut PosedArm, prepared: bool) -> Result<()> {
         ensure_finite("q", q.as_slice())?;
         match &self.kinematics {
             Kinematics::Fused(links) => {
                 let frames = fused_frames(links, &self.base, q);
+                if !prepared {
+                    self.geometry.prepare_sized(out);
+                }
                 self.geometry.pose_world_unchecked(&frames, out);
-                self.geometry.check_posed(out)
+                if self.check_fused {
+                    self.geometry.check_posed(out)?;
+                }
+                Ok(())
             }
             Kinematics::Dh(chain) => self.geometry.pose_into(&self.base, &chain.frames(q), out),
             Kinematics::Serial(chain) => self.geometry.pose_into(&self.base, &chain.link_frames(q), out),
@@ -200,12 +238,14 @@ fn fused_frames(links: &[RightLink; 6], base: &Pose, q: &Joints) -> [([V3; 3], V
 pub struct ArmPair {
     arms: [ArmPoser; 2],
     posed: [PosedArm; 2],
+    /// Whether `posed` holds the arms' parts (after a first pose).
+    prepared: bool,
 }
 
 impl ArmPair {
     /// The pair (a, b); distances report a's part first.
     pub fn new(a: ArmPoser, b: ArmPoser) -> Self {
-        Self { arms: [a, b], posed: [PosedArm::default(), PosedArm::default()] }
+        Self { arms: [a, b], posed: [PosedArm::default(), PosedArm::default()], prepared: false }
     }
 
     /// The two posers.
@@ -220,8 +260,9 @@ impl ArmPair {
     /// As [`ArmPoser::pose_into`].
     pub fn distance(&mut self, qa: &Joints, qb: &Joints) -> Result<ArmSeparation> {
         let [pa, pb] = &mut self.posed;
-        self.arms[0].pose_into(qa, pa)?;
-        self.arms[1].pose_into(qb, pb)?;
+        self.arms[0].pose_in_place(qa, pa, self.prepared)?;
+        self.arms[1].pose_in_place(qb, pb, self.prepared)?;
+        self.prepared = true;
         Ok(arm_arm_distance(pa, pb))
     }
 
