@@ -27,7 +27,7 @@
 //! whose samples are all within E of contact (reported whole). Measured on
 //! a crossing of two PUMAs at the thesis's speeds: 1.8 % more traveled
 //! length than the sampled collision set, about 3 mm per boundary
-//! (`tests/arm_collide.rs`).
+//! (`tests/arm_map.rs`).
 //!
 //! With [`MapTime::Cells`], column k covers robot 1's whole *time cell*
 //! [t_k - T/2, t_k + T/2] (clipped to its span; it rests outside): each of
