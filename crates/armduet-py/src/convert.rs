@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::errors::{IntoPyResult, InvalidInputError};
 
@@ -169,5 +170,41 @@ pub(crate) fn poses(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<(Vec
 pub(crate) fn pose_to_vec(p: &Pose, out: &mut Vec<f64>) {
     for row in p.to_homogeneous() {
         out.extend_from_slice(&row);
+    }
+}
+
+/// A row of mixed values (a tuple) handed to Python as a list, so that JSON
+/// and equality with lists see what the hand-built lists gave before:
+/// `[k, lo, hi, region]` keeps its integers as integers.
+pub(crate) struct ListRow<T>(pub(crate) T);
+
+impl<'py, T> IntoPyObject<'py> for ListRow<T>
+where
+    T: IntoPyObject<'py, Target = PyTuple, Output = Bound<'py, PyTuple>>,
+    T::Error: Into<PyErr>,
+{
+    type Target = PyList;
+    type Output = Bound<'py, PyList>;
+    type Error = PyErr;
+
+    fn into_pyobject(self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        Ok(self.0.into_pyobject(py).map_err(Into::into)?.to_list())
+    }
+}
+
+/// Values keyed by name, handed to Python as a dict in the given order.
+pub(crate) struct NamedValues(pub(crate) Vec<(String, f64)>);
+
+impl<'py> IntoPyObject<'py> for NamedValues {
+    type Target = PyDict;
+    type Output = Bound<'py, PyDict>;
+    type Error = PyErr;
+
+    fn into_pyobject(self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, value) in self.0 {
+            d.set_item(name, value)?;
+        }
+        Ok(d)
     }
 }

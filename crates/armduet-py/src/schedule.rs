@@ -11,7 +11,6 @@ use armduet_core::schedule::{
 };
 use nalgebra::Vector3;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
 
 use crate::collide::{base_pose, joint_arrays, obstacle_list, points, PyArmGeometry};
 use crate::convert::{mat3, vec3};
@@ -23,68 +22,151 @@ fn v3(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-pub(crate) fn window_dict<'py>(py: Python<'py>, w: &Window) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("t_start", w.t_start)?;
-    d.set_item("t_end", w.t_end)?;
-    d.set_item("length_start", w.length_start)?;
-    d.set_item("length_end", w.length_end)?;
-    Ok(d)
+/// A collision window (s, m along the path).
+#[derive(IntoPyObject)]
+pub(crate) struct WindowOut {
+    t_start: f64,
+    t_end: f64,
+    length_start: f64,
+    length_end: f64,
 }
 
-pub(crate) fn geometry_dict<'py>(py: Python<'py>, g: &DetourGeometry) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("k1", v3(&g.k1))?;
-    d.set_item("k2", v3(&g.k2))?;
-    d.set_item("direction", v3(&g.direction))?;
-    d.set_item("d1", g.d1)?;
-    d.set_item("d2", g.d2)?;
-    d.set_item("c2", v3(&g.c2))?;
-    d.set_item("c2_bar", v3(&g.c2_bar))?;
-    d.set_item("lambda_bar", g.lambda_bar)?;
-    d.set_item("d_act", g.d_act)?;
-    Ok(d)
+impl From<&Window> for WindowOut {
+    fn from(w: &Window) -> Self {
+        Self { t_start: w.t_start, t_end: w.t_end, length_start: w.length_start, length_end: w.length_end }
+    }
 }
 
-/// One alternative; its trajectory only when `options` are given (the plan's options, kept with it).
-pub(crate) fn candidate_dict<'py>(
-    py: Python<'py>,
-    c: &Alternative,
-    options: Option<&armduet_core::plan::PlanOptions>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("strategy", c.strategy.name())?;
-    match &c.outcome {
-        Outcome::Rejected(e) => {
-            d.set_item("ok", false)?;
-            d.set_item("error", e.to_string())?;
-        }
-        Outcome::Planned(p) => {
-            d.set_item("ok", true)?;
-            if let Some(options) = options {
-                d.set_item(
-                    "trajectory",
-                    Py::new(py, PyTrajectory { inner: p.trajectory.clone(), options: options.clone() })?,
-                )?;
-            }
-            d.set_item("start_time", p.start_time)?;
-            d.set_item("start_delay", p.start_delay)?;
-            d.set_item("wait", p.wait.map(|w| w.0))?;
-            d.set_item("wait_length", p.wait.map(|w| w.1))?;
-            d.set_item("arrival", p.arrival)?;
-            d.set_item("via", p.via.map(|v| v3(&v.0)))?;
-            d.set_item("deviation", p.via.map_or(0.0, |v| v.1))?;
-            d.set_item("clear", p.assessment.clear)?;
-            // Infinite when no instant falls in any window's time span: None, not inf, in the dict (and JSON).
-            d.set_item("margin", p.assessment.margin.is_finite().then_some(p.assessment.margin))?;
-            d.set_item("first_contact", p.assessment.first_contact)?;
-            d.set_item("min_distance", p.assessment.swept.as_ref().map(|s| s.min_distance))?;
-            d.set_item("verified", p.trajectory.summary.verification.passed())?;
-            d.set_item("admissible", p.admissible())?;
-            d.set_item("inadmissible", p.inadmissible())?;
+/// The C2 construction of Section 4.4.2 (m, world).
+#[derive(IntoPyObject)]
+pub(crate) struct GeometryOut {
+    k1: [f64; 3],
+    k2: [f64; 3],
+    direction: [f64; 3],
+    d1: f64,
+    d2: f64,
+    c2: [f64; 3],
+    c2_bar: [f64; 3],
+    lambda_bar: f64,
+    d_act: f64,
+}
+
+impl From<&DetourGeometry> for GeometryOut {
+    fn from(g: &DetourGeometry) -> Self {
+        Self {
+            k1: v3(&g.k1),
+            k2: v3(&g.k2),
+            direction: v3(&g.direction),
+            d1: g.d1,
+            d2: g.d2,
+            c2: v3(&g.c2),
+            c2_bar: v3(&g.c2_bar),
+            lambda_bar: g.lambda_bar,
+            d_act: g.d_act,
         }
     }
-    Ok(d)
+}
+
+/// A planned alternative: its timing, corner, collision verdict and whether
+/// the rules admit it; `trajectory` None when the plan's options are not
+/// kept with it (a cell's orders other than the kept one).
+#[derive(IntoPyObject)]
+pub(crate) struct PlannedOut {
+    strategy: String,
+    ok: bool,
+    trajectory: Option<Py<PyTrajectory>>,
+    start_time: f64,
+    start_delay: f64,
+    wait: Option<f64>,
+    wait_length: Option<f64>,
+    arrival: f64,
+    via: Option<[f64; 3]>,
+    deviation: f64,
+    clear: bool,
+    /// None, not inf, when no instant falls in any window's time span (so JSON stays valid).
+    margin: Option<f64>,
+    first_contact: Option<f64>,
+    min_distance: Option<f64>,
+    verified: bool,
+    admissible: bool,
+    inadmissible: Option<String>,
+}
+
+/// One alternative of a resolution: planned, or why not (`error`, the
+/// rejection's message; `ok` False).
+#[derive(IntoPyObject)]
+pub(crate) enum CandidateOut {
+    Rejected { strategy: String, ok: bool, error: String },
+    Planned(PlannedOut),
+}
+
+impl CandidateOut {
+    /// One alternative; its trajectory only when `options` are given (the plan's options, kept with it).
+    pub(crate) fn new(
+        py: Python<'_>,
+        c: &Alternative,
+        options: Option<&armduet_core::plan::PlanOptions>,
+    ) -> PyResult<Self> {
+        let strategy = c.strategy.name();
+        Ok(match &c.outcome {
+            Outcome::Rejected(e) => Self::Rejected { strategy, ok: false, error: e.to_string() },
+            Outcome::Planned(p) => Self::Planned(PlannedOut {
+                strategy,
+                ok: true,
+                trajectory: options
+                    .map(|o| Py::new(py, PyTrajectory { inner: p.trajectory.clone(), options: o.clone() }))
+                    .transpose()?,
+                start_time: p.start_time,
+                start_delay: p.start_delay,
+                wait: p.wait.map(|w| w.0),
+                wait_length: p.wait.map(|w| w.1),
+                arrival: p.arrival,
+                via: p.via.map(|v| v3(&v.0)),
+                deviation: p.via.map_or(0.0, |v| v.1),
+                clear: p.assessment.clear,
+                margin: p.assessment.margin.is_finite().then_some(p.assessment.margin),
+                first_contact: p.assessment.first_contact,
+                min_distance: p.assessment.swept.as_ref().map(|s| s.min_distance),
+                verified: p.trajectory.summary.verification.passed(),
+                admissible: p.admissible(),
+                inadmissible: p.inadmissible(),
+            }),
+        })
+    }
+}
+
+/// A resolution: case, conflict, first window and its OM1 delay, the
+/// choice and why nothing was chosen, the C2 construction, every candidate.
+#[derive(IntoPyObject)]
+pub(crate) struct ResolutionOut {
+    pub(crate) case: u8,
+    pub(crate) conflict: bool,
+    pub(crate) window: Option<WindowOut>,
+    pub(crate) window_delay: Option<f64>,
+    pub(crate) chosen: Option<usize>,
+    pub(crate) reason: Option<String>,
+    pub(crate) geometry: Option<GeometryOut>,
+    pub(crate) candidates: Vec<CandidateOut>,
+}
+
+impl ResolutionOut {
+    /// The resolution, with trajectories when `options` are given.
+    pub(crate) fn new(
+        py: Python<'_>,
+        res: &schedule::Resolution,
+        options: Option<&armduet_core::plan::PlanOptions>,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            case: res.case.number(),
+            conflict: res.conflict,
+            window: res.window.as_ref().map(WindowOut::from),
+            window_delay: res.window_delay,
+            chosen: res.chosen,
+            reason: res.reason(),
+            geometry: res.geometry.as_ref().map(GeometryOut::from),
+            candidates: res.candidates.iter().map(|c| CandidateOut::new(py, c, options)).collect::<PyResult<_>>()?,
+        })
+    }
 }
 
 /// Resolves the conflict of one yielding robot (its model `robot`, its
@@ -142,7 +224,7 @@ pub(crate) fn resolve_conflict<'py>(
     obstacle_qdd: Option<&Bound<'py, PyAny>>,
     obstacle_jerk: Option<&Bound<'py, PyAny>>,
     fixed_obstacles: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<ResolutionOut> {
     guard(|| {
         let position = vec3("base_position", base_position)?;
         let rotation = mat3("base_rotation", base_rotation)?;
@@ -245,30 +327,6 @@ pub(crate) fn resolve_conflict<'py>(
                 schedule::resolve(&mover, occupancy.as_ref(), &rules)
             })
             .py()?;
-        resolution_dict(py, &res, Some(&options))
+        ResolutionOut::new(py, &res, Some(&options))
     })
-}
-
-/// A resolution: case, conflict, first window and its OM1 delay, every
-/// candidate (with trajectories when `options` are given), the choice and why
-/// nothing was chosen, the C2 construction.
-pub(crate) fn resolution_dict<'py>(
-    py: Python<'py>,
-    res: &schedule::Resolution,
-    options: Option<&armduet_core::plan::PlanOptions>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("case", res.case.number())?;
-    d.set_item("conflict", res.conflict)?;
-    d.set_item("window", res.window.as_ref().map(|w| window_dict(py, w)).transpose()?)?;
-    d.set_item("window_delay", res.window_delay)?;
-    d.set_item("chosen", res.chosen)?;
-    d.set_item("reason", res.reason())?;
-    d.set_item("geometry", res.geometry.as_ref().map(|g| geometry_dict(py, g)).transpose()?)?;
-    let list = PyList::empty(py);
-    for c in &res.candidates {
-        list.append(candidate_dict(py, c, options)?)?;
-    }
-    d.set_item("candidates", list)?;
-    Ok(d)
 }

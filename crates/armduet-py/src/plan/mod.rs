@@ -8,14 +8,14 @@ use armduet_core::prelude::*;
 use armduet_core::verify::{self, Checks};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::convert::rows;
 use crate::errors::{guard, IntoPyResult, InvalidInputError};
 use crate::robot::{PyArm, PyPayload};
 
+mod summary;
 mod trajectory;
-use trajectory::report_dict;
+use summary::ReportOut;
 pub(crate) use trajectory::PyTrajectory;
 
 fn joints6(name: &'static str, obj: &Bound<'_, PyAny>) -> PyResult<Joints> {
@@ -199,7 +199,7 @@ pub(crate) fn verify_trajectory<'py>(
     rest_after: bool,
     hand_speed: Option<f64>,
     hand_angular_speed: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<ReportOut> {
     guard(|| {
         if !(period > 0.0 && period.is_finite()) {
             return Err(InvalidInputError::new_err(format!("period must be positive, got {period}")));
@@ -236,7 +236,7 @@ pub(crate) fn verify_trajectory<'py>(
         }
         let arm = robot.shared();
         let report = py.detach(move || verify::verify(&arm, &qs, &checks));
-        report_dict(py, &report, torque)
+        Ok(ReportOut::new(&report, torque))
     })
 }
 

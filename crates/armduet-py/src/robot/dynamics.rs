@@ -2,6 +2,22 @@
 
 use super::*;
 
+/// What `Arm.torque_envelope` returns: (6,) arrays.
+#[derive(IntoPyObject)]
+pub(crate) struct EnvelopeOut<'py> {
+    peak: Bound<'py, PyArray1<f64>>,
+    stall: Bound<'py, PyArray1<f64>>,
+    no_load_speed: Bound<'py, PyArray1<f64>>,
+}
+
+/// What `Arm.smoothness_limits` returns: (6,) arrays.
+#[derive(IntoPyObject)]
+pub(crate) struct SmoothnessOut<'py> {
+    velocity: Bound<'py, PyArray1<f64>>,
+    acceleration: Bound<'py, PyArray1<f64>>,
+    jerk: Bound<'py, PyArray1<f64>>,
+}
+
 #[pymethods]
 impl PyArm {
     /// Inverse dynamics tau (N m) by Newton-Euler: (6,) or (N, 6).
@@ -178,25 +194,25 @@ impl PyArm {
 
     /// Torque envelope as a dict of (6,) arrays: peak, stall (N m), no_load_speed (rad/s).
     #[getter]
-    fn torque_envelope<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
+    fn torque_envelope<'py>(&self, py: Python<'py>) -> EnvelopeOut<'py> {
         let e = self.arm().torque_envelope();
-        d.set_item("peak", e.peak.as_slice().to_vec().into_pyarray(py))?;
-        d.set_item("stall", e.stall.as_slice().to_vec().into_pyarray(py))?;
-        d.set_item("no_load_speed", e.no_load_speed.as_slice().to_vec().into_pyarray(py))?;
-        Ok(d)
+        EnvelopeOut {
+            peak: e.peak.as_slice().to_vec().into_pyarray(py),
+            stall: e.stall.as_slice().to_vec().into_pyarray(py),
+            no_load_speed: e.no_load_speed.as_slice().to_vec().into_pyarray(py),
+        }
     }
 
     /// The data's smoothness bounds as a dict of (6,) arrays (rad/s, rad/s^2,
     /// rad/s^3: velocity, acceleration, jerk), or None (the PUMA's are the
     /// thesis's Table 6.2, given by ``Limits.table_6_2()``).
     #[getter]
-    fn smoothness_limits<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(b) = self.arm().smoothness_limits() else { return Ok(None) };
-        let d = PyDict::new(py);
-        d.set_item("velocity", b.velocity.as_slice().to_vec().into_pyarray(py))?;
-        d.set_item("acceleration", b.acceleration.as_slice().to_vec().into_pyarray(py))?;
-        d.set_item("jerk", b.jerk.as_slice().to_vec().into_pyarray(py))?;
-        Ok(Some(d))
+    fn smoothness_limits<'py>(&self, py: Python<'py>) -> Option<SmoothnessOut<'py>> {
+        let b = self.arm().smoothness_limits()?;
+        Some(SmoothnessOut {
+            velocity: b.velocity.as_slice().to_vec().into_pyarray(py),
+            acceleration: b.acceleration.as_slice().to_vec().into_pyarray(py),
+            jerk: b.jerk.as_slice().to_vec().into_pyarray(py),
+        })
     }
 }

@@ -13,7 +13,7 @@ use armduet_core::serial::ArmInfo;
 use nalgebra::{Matrix3, Vector3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn};
 use pyo3::prelude::*;
-use pyo3::types::{PyAny, PyDict};
+use pyo3::types::PyAny;
 
 use crate::convert::{finite_output, mat3, output, pose_to_vec, poses, rows, same_layout, vec3, Rows};
 use crate::errors::{guard, to_py, IntoPyResult, InvalidInputError};

@@ -2,6 +2,31 @@
 
 use super::*;
 
+/// One collision capsule of the arm's data (link, a, b in the link frame, m).
+#[derive(IntoPyObject)]
+pub(crate) struct CapsuleOut {
+    link: usize,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    radius: f64,
+}
+
+/// What `Arm.describe` returns.
+#[derive(IntoPyObject)]
+pub(crate) struct ArmDescription {
+    name: String,
+    key: String,
+    family: &'static str,
+    sources: Vec<String>,
+    notes: Vec<String>,
+    joint_names: Vec<String>,
+    link_names: Vec<String>,
+    tip_link: String,
+    missing_inertials: Vec<String>,
+    inertia_estimated: bool,
+    capsules: Vec<CapsuleOut>,
+}
+
 #[pymethods]
 impl PyArm {
     /// Standard DH table of the chain, shape (6, 4): columns a (m), alpha
@@ -192,11 +217,7 @@ impl PyArm {
     /// joint and link names, links without inertial, whether the inertias
     /// are estimates, and collision capsules (link, a, b in the link frame
     /// (m), radius (m)).
-    fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("name", self.name())?;
-        d.set_item("key", self.key())?;
-        d.set_item("family", self.family())?;
+    fn describe(&self) -> ArmDescription {
         let puma = ArmInfo {
             key: "puma560".into(),
             sources: vec![
@@ -215,24 +236,28 @@ impl PyArm {
             ..ArmInfo::default()
         };
         let info = self.info().unwrap_or(&puma);
-        d.set_item("sources", info.sources.clone())?;
-        d.set_item("notes", info.notes.clone())?;
-        d.set_item("joint_names", info.joint_names.clone())?;
-        d.set_item("link_names", info.link_names.clone())?;
-        d.set_item("tip_link", info.tip_link.clone())?;
-        d.set_item("missing_inertials", info.missing_inertials.clone())?;
-        d.set_item("inertia_estimated", info.inertia_estimated)?;
-        let caps = pyo3::types::PyList::empty(py);
-        for c in &info.capsules {
-            let cd = PyDict::new(py);
-            cd.set_item("link", c.link)?;
-            cd.set_item("a", c.a.as_slice().to_vec())?;
-            cd.set_item("b", c.b.as_slice().to_vec())?;
-            cd.set_item("radius", c.radius)?;
-            caps.append(cd)?;
+        ArmDescription {
+            name: self.name(),
+            key: self.key(),
+            family: self.family(),
+            sources: info.sources.clone(),
+            notes: info.notes.clone(),
+            joint_names: info.joint_names.clone(),
+            link_names: info.link_names.clone(),
+            tip_link: info.tip_link.clone(),
+            missing_inertials: info.missing_inertials.clone(),
+            inertia_estimated: info.inertia_estimated,
+            capsules: info
+                .capsules
+                .iter()
+                .map(|c| CapsuleOut {
+                    link: c.link,
+                    a: c.a.as_slice().to_vec(),
+                    b: c.b.as_slice().to_vec(),
+                    radius: c.radius,
+                })
+                .collect(),
         }
-        d.set_item("capsules", caps)?;
-        Ok(d)
     }
 
     /// The arm as URDF text (canonical frames, body-frame inertials, rotor inertia left out).
