@@ -3,15 +3,44 @@
 SI units and radians throughout: m, rad, s, kg, N m. Joint arguments take
 one state of shape (6,) or a batch of shape (N, 6); results follow the
 input's shape. tests/test_stubs.py checks that these names match the
-runtime module exactly and runs mypy's stubtest on the signatures.
+runtime module exactly and runs mypy's stubtest on the signatures. The
+dicts the extension returns and reads are TypedDicts in armduet.core_types.
 """
 
 import os
 from collections.abc import Sequence
-from typing import Any, TypeAlias, final
+from typing import TypeAlias, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from armduet.core_types import (
+    ArmDescription,
+    ArmObstacleDistance,
+    ArmPairDistance,
+    BaselineGain,
+    CellResolution,
+    CellRobotSpec,
+    ConflictResolution,
+    Crossing,
+    CurveCheck,
+    Detour,
+    MapData,
+    MapRegion,
+    ObstacleSpec,
+    OperationCounts,
+    Part,
+    PartSpec,
+    PosedParts,
+    Separation,
+    SmoothnessLimits,
+    SphereDetection,
+    Summary,
+    SweptDetection,
+    SweptWholeArm,
+    TorqueEnvelope,
+    VerifierReport,
+)
 
 __version__: str
 __all__ = [
@@ -283,15 +312,15 @@ class Arm:
         """(tau_min, tau_max) (N m) at (q, qd), eq. (3.23)."""
     def set_torque_envelope(self, peak: ArrayLike, stall: ArrayLike, no_load_speed: ArrayLike) -> None:
         """Replaces the envelope: peak tau_I, stall tau_0 (N m), no-load speed (rad/s), each (6,)."""
-    def describe(self) -> dict[str, Any]:
+    def describe(self) -> ArmDescription:
         """Sources, notes, names, links without inertial, estimates, collision capsules."""
     def to_urdf(self, name: str | None = None) -> str:
         """The arm as URDF text (canonical frames)."""
     @property
-    def torque_envelope(self) -> dict[str, _F]:
+    def torque_envelope(self) -> TorqueEnvelope:
         """peak, stall (N m) and no_load_speed (rad/s), each (6,)."""
     @property
-    def smoothness_limits(self) -> dict[str, _F] | None:
+    def smoothness_limits(self) -> SmoothnessLimits | None:
         """velocity, acceleration, jerk bounds (rad/s, rad/s^2, rad/s^3) of the arm's data, or None."""
     @property
     def dh(self) -> _F:
@@ -367,7 +396,7 @@ class Trajectory:
     """A planned trajectory: one row per servo instant k = 0 .. N-1."""
 
     def __len__(self) -> int: ...
-    def summary(self) -> dict[str, Any]:
+    def summary(self) -> Summary:
         """Duration, break points, the Table 6.3/6.4 quantities, bound use, verification, compute time."""
     @property
     def period(self) -> float:
@@ -474,7 +503,7 @@ def verify_trajectory(
     rest_after: bool = True,
     hand_speed: float | None = None,
     hand_angular_speed: float | None = None,
-) -> dict[str, Any]:
+) -> VerifierReport:
     """The independent verifier on q (N, 6) rad; returns passed, violations, deviations and bound use."""
 
 def table_6_2() -> tuple[list[float], list[float], list[float]]:
@@ -506,7 +535,7 @@ class CollisionMap:
     def intervals(self) -> _F:
         """(n, 4) rows [k, lo m, hi m, region]."""
     @property
-    def regions(self) -> list[dict[str, Any]]:
+    def regions(self) -> list[MapRegion]:
         """k_start, k_end, length_start, length_end (m), intervals (count) per region."""
     @property
     def windows(self) -> _F:
@@ -520,9 +549,9 @@ class CollisionMap:
     @property
     def steps(self) -> int:
         """Number of servo instants K + 1."""
-    def check_curve(self, lengths: ArrayLike) -> dict[str, Any]:
+    def check_curve(self, lengths: ArrayLike) -> CurveCheck:
         """Robot 2's traveled-length curve (m, (K+1,)) against the map: touches, enters, first contact, contacts."""
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> MapData:
         """The map as JSON-ready data (m, instants)."""
 
 def detect_spheres(
@@ -534,7 +563,7 @@ def detect_spheres(
     start_b: float,
     radius_a: float,
     radius_b: float,
-) -> dict[str, Any]:
+) -> SphereDetection:
     """Wrist-sphere distances (m) at every instant (s) of the two tracks' common grid; collisions, margins."""
 
 def detect_swept(
@@ -548,7 +577,7 @@ def detect_swept(
     radius_b: float,
     deviation_a: float = 0.0,
     deviation_b: float = 0.0,
-) -> dict[str, Any]:
+) -> SweptDetection:
     """The continuous check between instants with chord-deviation allowances (m)."""
 
 def chord_deviation(period: float, max_accel: float) -> float:
@@ -562,7 +591,7 @@ def collision_map(centres: ArrayLike, path_vertices: ArrayLike, radius_sum: floa
 
 def stationary_crossing(
     start: ArrayLike, end: ArrayLike, centre: ArrayLike, radius_sum: float, side: ArrayLike | None = None
-) -> dict[str, Any] | None:
+) -> Crossing | None:
     """Where a line (m) crosses the pseudo-sphere (m) about a resting centre, eqs. (4.5)-(4.11); None if it misses."""
 
 def stationary_detour(
@@ -573,7 +602,7 @@ def stationary_detour(
     measure: str,
     allowable: float,
     side: ArrayLike | None = None,
-) -> dict[str, Any]:
+) -> Detour:
     """Via points (m) around a resting sphere by Measure (1) "curve" or (2) "path" within ``allowable`` (m)."""
 
 def via_count(measure: str, phi: float, radius_sum: float, allowable: float) -> int:
@@ -586,36 +615,36 @@ def corner_angle(radius_sum: float, allowable: float) -> float:
 
 def capsule_distance(
     a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, b0: ArrayLike, b1: ArrayLike, radius_b: ArrayLike
-) -> dict[str, Any]:
+) -> Separation:
     """Exact signed distance (m) of capsules a0-a1 and b0-b1 ((3,) or (N, 3); radii scalar or (N,)): distance,
     point_a, point_b, normal (from b towards a); negative = minus the penetration depth. a0 = a1 is a sphere."""
 
 def capsule_sphere_distance(
     a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, centre: ArrayLike, radius_b: ArrayLike
-) -> dict[str, Any]:
+) -> Separation:
     """Exact signed distance (m) of capsules and spheres, as capsule_distance."""
 
 def capsule_box_distance(
     a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, box_pose: ArrayLike, half_extents: ArrayLike
-) -> dict[str, Any]:
+) -> Separation:
     """Exact signed distance (m) of capsules and boxes (pose (4, 4) or (N, 4, 4), half extents m)."""
 
 def capsule_half_space_distance(
     a0: ArrayLike, a1: ArrayLike, radius_a: ArrayLike, normal: ArrayLike, offset: ArrayLike
-) -> dict[str, Any]:
+) -> Separation:
     """Exact signed distance (m) of capsules and half-spaces {x : normal . x <= offset}."""
 
 @final
 class ArmGeometry:
     """An arm's collision capsules in its link frames (0 = base .. 6 = hand), a tool, or the wrist sphere."""
 
-    def __new__(cls, parts: list[dict[str, Any]]) -> ArmGeometry: ...
+    def __new__(cls, parts: Sequence[PartSpec | Part]) -> ArmGeometry: ...
     def __len__(self) -> int: ...
     @staticmethod
     def puma560() -> ArmGeometry:
         """The PUMA 560's six link capsules (Appendix A frames; fitted to the toolbox meshes, 5 mm margin)."""
     @staticmethod
-    def puma560_pedestal() -> dict[str, Any]:
+    def puma560_pedestal() -> Part:
         """The PUMA 560's base column as a part dict on frame 0."""
     @staticmethod
     def wrist_sphere(radius: float) -> ArmGeometry:
@@ -624,12 +653,12 @@ class ArmGeometry:
         """This geometry with a tool capsule a-b (m, hand frame)."""
     def with_tool_sphere(self, centre: ArrayLike, radius: float) -> ArmGeometry:
         """This geometry with a tool sphere (m, hand frame)."""
-    def with_part(self, part: dict[str, Any]) -> ArmGeometry:
+    def with_part(self, part: PartSpec | Part) -> ArmGeometry:
         """This geometry with one more part {frame, a, b, radius, kind}."""
     @property
-    def parts(self) -> list[dict[str, Any]]:
+    def parts(self) -> list[Part]:
         """The parts {kind, frame, a, b, radius}, in the order distances report."""
-    def pose(self, frames: ArrayLike, base: ArrayLike | None = None) -> dict[str, Any]:
+    def pose(self, frames: ArrayLike, base: ArrayLike | None = None) -> PosedParts:
         """The parts in the world from frames (7, 4, 4) or (N, 7, 4, 4) and base (4, 4): a, b, radius, kind."""
 
 def arm_distance(
@@ -639,12 +668,12 @@ def arm_distance(
     frames_b: ArrayLike,
     base_a: ArrayLike | None = None,
     base_b: ArrayLike | None = None,
-) -> dict[str, Any]:
+) -> ArmPairDistance:
     """Exact whole-arm distance (m) over all part pairs: distance, part_a, part_b, point_a, point_b, normal."""
 
 def arm_obstacle_distance(
-    geometry: ArmGeometry, frames: ArrayLike, obstacles: list[dict[str, Any]], base: ArrayLike | None = None
-) -> dict[str, Any]:
+    geometry: ArmGeometry, frames: ArrayLike, obstacles: Sequence[ObstacleSpec], base: ArrayLike | None = None
+) -> ArmObstacleDistance:
     """Exact distance (m) from an arm's moving parts to fixed obstacles: distance, part, obstacle, points, normal."""
 
 def detect_swept_whole_arm(
@@ -666,9 +695,9 @@ def detect_swept_whole_arm(
     qd_b: ArrayLike | None = None,
     qdd_b: ArrayLike | None = None,
     jerk_b: ArrayLike | None = None,
-    obstacles: list[dict[str, Any]] | None = None,
+    obstacles: Sequence[ObstacleSpec] | None = None,
     clearance: float = 0.0,
-) -> dict[str, Any]:
+) -> SweptWholeArm:
     """Whole-arm swept check of joint trajectories (N, 6) against another arm and fixed obstacles:
     {"pair", "obstacles"}, each with collides, min_distance, min_distance_time, closest(_names), lower_bound, contacts."""
 
@@ -703,21 +732,21 @@ def resolve_conflict(
     obstacle_qd: ArrayLike | None = None,
     obstacle_qdd: ArrayLike | None = None,
     obstacle_jerk: ArrayLike | None = None,
-    fixed_obstacles: list[dict[str, Any]] | None = None,
-) -> dict[str, Any]:
+    fixed_obstacles: Sequence[ObstacleSpec] | None = None,
+) -> ConflictResolution:
     """Section 4.4 for one yielding robot against another robot's track (world, m, s) or assumed windows
     (t_start, t_end, length_start, length_end in s and m); every alternative planned, swept-checked and
     verified; "no solution" is an answer (chosen None, reason), not an exception."""
 
 def resolve_cell(
-    robots: list[dict[str, Any]],
+    robots: list[CellRobotSpec],
     *,
     order: list[int],
     search: str = "first_solved",
     clearance: float = 1e-3,
     max_orders: int = 32,
     baselines: bool = True,
-) -> dict[str, Any]:
+) -> CellResolution:
     """Coordinates the robots of a cell (2 to 8, each with a task of moves): each robot of an order resolved
     against all before it, move by move; orders from ``order`` (robot indices) by ``search`` ("first_solved"
     or "best"); with ``baselines``, also one robot at a time and interference zones with interlocks. "No
@@ -789,7 +818,7 @@ def control_reference(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Set-point q, qd, qdd (N, 6) for a planned q (N, 6) rad at period T (s), by central differences."""
 
-def control_operation_counts() -> dict[str, Any]:
+def control_operation_counts() -> OperationCounts:
     """Multiplications and additions per stage of one control cycle, ours beside Table 5.1's."""
 
 def tune_baseline_gain(
@@ -800,6 +829,6 @@ def tune_baseline_gain(
     *,
     q0: ArrayLike | None = None,
     zeta: float = 1.0,
-) -> dict[str, Any]:
+) -> BaselineGain:
     """The pd or computed_torque bandwidth whose nominal closed loop decays fastest at period T (s):
     {kind, period_s, zeta, omega, spectral_radius, stability_limit, scan (N, 2)}."""
