@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 
 import armduet
 from armduet import _core
+from armduet.core_types import ObstacleSpec, SweptWholeArm
 
 if TYPE_CHECKING:
     from armduet.workcell import Robot, TimedPlan
@@ -93,7 +94,7 @@ class Obstacle:
     kind: str
     params: dict[str, Any] = field(default_factory=dict)
 
-    def to_core(self) -> dict[str, Any]:
+    def to_core(self) -> ObstacleSpec:
         """The dict :func:`armduet._core.arm_obstacle_distance` and the swept checks read."""
         p = self.params
         if self.kind == "box":
@@ -167,7 +168,7 @@ def whole_arm_check(
     b: TimedPlan | None,
     obstacles: list[Obstacle] | None = None,
     clearance: float = 0.0,
-) -> dict[str, Any]:
+) -> SweptWholeArm:
     """The core's whole-arm swept check of plan ``a`` against plan ``b`` (if
     any) and against the fixed ``obstacles``, with ``clearance`` (m)
     required: every pair of capsules at every instant of the common grid and

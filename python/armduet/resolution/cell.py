@@ -12,6 +12,14 @@ from typing import Any
 import numpy as np
 
 from armduet import _core
+from armduet.core_types import (
+    CellFailure,
+    CellResolution,
+    CellRobotSpec,
+    ConflictResolution,
+    MoveResolution,
+    Timeline,
+)
 from armduet.resolution.model import Alternative, Attempt, Failure, Order
 from armduet.trajectory import Trajectory
 from armduet.workcell import Move, StandStill, TimedPlan, Workcell
@@ -32,7 +40,7 @@ def preferred_order(cell: Workcell, names: list[str]) -> tuple[list[str], str]:
     return [n for n in ranked if n != mode] + [mode], "first_solved"
 
 
-def core_robots(cell: Workcell, plans: dict[str, TimedPlan]) -> list[dict[str, Any]]:
+def core_robots(cell: Workcell, plans: dict[str, TimedPlan]) -> list[CellRobotSpec]:
     """One dict per robot for the core: pose, sphere, rules and every move
     that moves (with its dwell and, when a scenario fixes it, its earliest start)."""
     settings = cell.resolve
@@ -81,7 +89,7 @@ def core_robots(cell: Workcell, plans: dict[str, TimedPlan]) -> list[dict[str, A
     return out
 
 
-def alternatives(raw: dict[str, Any], like: Trajectory | None) -> list[Alternative]:
+def alternatives(raw: ConflictResolution | MoveResolution, like: Trajectory | None) -> list[Alternative]:
     """The candidates of a core resolution, trajectories wrapped like ``like``."""
     out = []
     for c in raw["candidates"]:
@@ -107,7 +115,9 @@ def _wrap(native: Any, like: Trajectory) -> Trajectory:
     )
 
 
-def attempt(raw: dict[str, Any], yielding: str, keeping: str | None, like: Trajectory | None) -> Attempt:
+def attempt(
+    raw: ConflictResolution | MoveResolution, yielding: str, keeping: str | None, like: Trajectory | None
+) -> Attempt:
     """An attempt from a core resolution of ``yielding``'s move."""
     return Attempt(
         yielding,
@@ -125,7 +135,7 @@ def attempt(raw: dict[str, Any], yielding: str, keeping: str | None, like: Traje
     )
 
 
-def _failure(raw: dict[str, Any] | None) -> Failure | None:
+def _failure(raw: CellFailure | None) -> Failure | None:
     if raw is None:
         return None
     return Failure(raw["robot"], raw["move"], raw["blocking"], raw["settled"], raw["kind"], raw["reason"])
@@ -135,7 +145,7 @@ def _moving_indices(plan: TimedPlan) -> list[int]:
     return [i for i, t in enumerate(plan.trajectories) if not isinstance(t, StandStill)]
 
 
-def resolved_plan(plan: TimedPlan, timeline: dict[str, Any]) -> TimedPlan:
+def resolved_plan(plan: TimedPlan, timeline: Timeline) -> TimedPlan:
     """The timed plan of a robot's resolved timeline: each moving move's new
     trajectory and start, its move's corners as the new path."""
     idx = _moving_indices(plan)
@@ -153,7 +163,7 @@ def resolved_plan(plan: TimedPlan, timeline: dict[str, Any]) -> TimedPlan:
     return TimedPlan(plan.robot, trajs, starts, plan.period, moves=moves)
 
 
-def orders(raw: dict[str, Any], plans: dict[str, TimedPlan]) -> list[Order]:
+def orders(raw: CellResolution, plans: dict[str, TimedPlan]) -> list[Order]:
     """Every order of the core's answer, with attempts; the kept (or first)
     order also with its timed plans."""
     shown = raw["kept"] if raw["kept"] is not None else 0
@@ -198,7 +208,7 @@ def orders(raw: dict[str, Any], plans: dict[str, TimedPlan]) -> list[Order]:
     return out
 
 
-def coordinate(cell: Workcell, plans: dict[str, TimedPlan], baselines: bool = True) -> dict[str, Any]:
+def coordinate(cell: Workcell, plans: dict[str, TimedPlan], baselines: bool = True) -> CellResolution:
     """The core's answer for the cell's robots (see :func:`armduet._core.resolve_cell`)."""
     names = [r.name for r in cell.robots]
     order, search = preferred_order(cell, names)
