@@ -1,4 +1,4 @@
-"""Runs the fuzz harness (tests/test_fuzz_hostile.py) in tally mode and prints
+"""Runs the fuzz harness (tests/test_fuzz_*.py) in tally mode and prints
 the table of RELIABILITY.md: cases per family and outcome.
 
     python bench/reliability.py                      # the CI sizes (about 2,700 cases)
@@ -71,7 +71,7 @@ def main() -> int:
             "-q",
             "-p",
             "no:cacheprovider",
-            str(ROOT / "tests" / "test_fuzz_hostile.py"),
+            *sorted(str(p) for p in (ROOT / "tests").glob("test_fuzz_*.py")),
         ]
         if args.k:
             cmd += ["-k", args.k]

@@ -43,3 +43,27 @@ def resolved_scenario():
         return cache[name]
 
     return get
+
+
+# The fuzz harness (tests/test_fuzz_*.py): one sandboxed worker per test module,
+# and a valid trajectory CSV and sidecar to damage.
+
+
+@pytest.fixture(scope="module")
+def sandbox(tmp_path_factory: pytest.TempPathFactory):
+    from fuzz_harness import Sandbox
+
+    box = Sandbox(tmp_path_factory.mktemp("fuzz"))
+    yield box
+    box.close()
+
+
+@pytest.fixture(scope="module")
+def trajectory_files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, bytes]:
+    """A valid trajectory CSV and sidecar (the 2 cm line), to damage."""
+    from fuzz_blocks import SHORT_END, START
+
+    folder = tmp_path_factory.mktemp("traj")
+    traj = armduet.plan_line(armduet.Puma560(), START, SHORT_END)
+    traj.to_csv(folder / "t.csv")
+    return {"csv": (folder / "t.csv").read_bytes(), "json": (folder / "t.csv.json").read_bytes()}

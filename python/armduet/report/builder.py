@@ -12,50 +12,18 @@ written as PNG and SVG beside it.
 
 from __future__ import annotations
 
-import base64
 import datetime as _dt
 import html
 import json
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import armduet
 from armduet.report.figures import FigurePool, render_figure
-from armduet.report.markup import asset, difference, flush_figures, format_value, paragraphs, slug
+from armduet.report.markup import asset, difference, flush_figures, paragraphs, slug
+from armduet.report.parts import FigureItem, ReportSection, TableItem, figure_html, scene_html, table_html
 from armduet.report.scene import Scene
-
-
-@dataclass
-class _Figure:
-    name: str
-    caption: str
-    svg: bytes | None
-    png: bytes | None
-    #: For a figure rendered by a :class:`FigurePool`: returns (svg, png) when done.
-    pending: Callable[[], tuple[bytes, bytes]] | None = None
-
-
-@dataclass
-class _Table:
-    title: str
-    columns: list[str]
-    rows: list[list[Any]]
-    thesis: list[list[Any] | None] | None
-    key_columns: int
-    formats: list[str | None] | None
-    note: str
-    anchor: str
-    difference: bool = False
-
-
-@dataclass
-class _Section:
-    title: str
-    text: str
-    anchor: str
-    items: list[Any] = field(default_factory=list)
 
 
 class Report:
@@ -68,7 +36,7 @@ class Report:
     def __init__(self, title: str, subtitle: str = "") -> None:
         self.title = title
         self.subtitle = subtitle
-        self._sections: list[_Section] = []
+        self._sections: list[ReportSection] = []
         self._scene: Scene | None = None
         self._names: set[str] = set()
 
@@ -80,7 +48,7 @@ class Report:
         self._names.add(name)
         return name
 
-    def _current(self) -> _Section:
+    def _current(self) -> ReportSection:
         if not self._sections:
             self.add_section(self.title, "")
         return self._sections[-1]
@@ -88,7 +56,7 @@ class Report:
     def add_section(self, title: str, text: str = "") -> Report:
         """Starts a section: a heading and plain text (blank lines separate
         paragraphs; lines starting "- " form a list; `code` in backticks)."""
-        self._sections.append(_Section(title, text, self._unique("sec_" + title)))
+        self._sections.append(ReportSection(title, text, self._unique("sec_" + title)))
         return self
 
     def add_text(self, text: str) -> Report:
@@ -137,7 +105,7 @@ class Report:
                 )
             if pool is not None:
                 self._current().items.append(
-                    _Figure(
+                    FigureItem(
                         self._unique(name or caption),
                         caption,
                         None,
@@ -148,7 +116,7 @@ class Report:
                 return self
             svg, png = render_figure(fig_or_path, tight, dpi)
             stem = caption
-        self._current().items.append(_Figure(self._unique(name or stem), caption, svg, png))
+        self._current().items.append(FigureItem(self._unique(name or stem), caption, svg, png))
         return self
 
     def add_figure_job(
@@ -165,7 +133,7 @@ class Report:
         """As :meth:`add_figure` for the figure ``factory(*args)``, built
         (and rendered) in ``pool``'s workers when given, else here."""
         done = (pool or FigurePool(0)).submit_built(factory, args, tight, dpi)
-        self._current().items.append(_Figure(self._unique(name or caption), caption, None, None, done))
+        self._current().items.append(FigureItem(self._unique(name or caption), caption, None, None, done))
         return self
 
     def add_table(
@@ -207,7 +175,7 @@ class Report:
                 f"add_table {title!r}: {len(formats)} formats for {len(columns)} columns"
             )
         self._current().items.append(
-            _Table(
+            TableItem(
                 title,
                 list(columns),
                 [list(r) for r in rows],
@@ -231,91 +199,12 @@ class Report:
         return self
 
     # ------------------------------------------------------------------ output
-    def _figure_html(self, f: _Figure) -> str:
-        if f.svg is not None:
-            src = "data:image/svg+xml;base64," + base64.b64encode(f.svg).decode()
-        else:
-            src = "data:image/png;base64," + base64.b64encode(f.png or b"").decode()
-        links = "".join(
-            f'<a href="figures/{f.name}.{ext}">{ext.upper()}</a>'
-            for ext, data in (("png", f.png), ("svg", f.svg))
-            if data is not None
-        )
-        return (
-            f'<figure id="fig_{f.name}"><img alt="{html.escape(f.caption)}" src="{src}">'
-            f"<figcaption>{html.escape(f.caption)}{links}</figcaption></figure>"
-        )
-
-    def _table_html(self, t: _Table) -> str:
-        fmt = t.formats or [None] * len(t.columns)
-        head1, head2 = [], []
-        for j, c in enumerate(t.columns):
-            if t.thesis is not None and j >= t.key_columns:
-                span = 3 if t.difference else 2
-                head1.append(f'<th colspan="{span}">{html.escape(c)}</th>')
-                head2.append(
-                    '<th>ours</th><th class="thesis">thesis</th>'
-                    + ('<th class="diff">ours &minus; thesis</th>' if t.difference else "")
-                )
-            else:
-                span = ' rowspan="2"' if t.thesis is not None else ""
-                head1.append(f"<th{span}>{html.escape(c)}</th>")
-        body = []
-        for i, r in enumerate(t.rows):
-            cells = []
-            th = t.thesis[i] if t.thesis is not None else None
-            for j, v in enumerate(r):
-                cls = ' class="key"' if j < t.key_columns else ""
-                cells.append(f"<td{cls}>{html.escape(format_value(v, fmt[j]))}</td>")
-                if t.thesis is not None and j >= t.key_columns:
-                    tv = th[j - t.key_columns] if th is not None else None
-                    cells.append(
-                        f'<td class="thesis">{html.escape(format_value(tv, fmt[j]) if not isinstance(tv, str) else tv)}</td>'
-                    )
-                    if t.difference:
-                        d = difference(v, tv)
-                        cells.append(f'<td class="diff">{html.escape(format_value(d, fmt[j]))}</td>')
-            body.append("<tr>" + "".join(cells) + "</tr>")
-        heads = "<tr>" + "".join(head1) + "</tr>" + ("<tr>" + "".join(head2) + "</tr>" if head2 else "")
-        note = f'<p class="note">{html.escape(t.note)}</p>' if t.note else ""
-        return (
-            f'<h3 id="{t.anchor}">{html.escape(t.title)}</h3><div class="table-wrap"><table>'
-            f"<thead>{heads}</thead><tbody>{''.join(body)}</tbody></table></div>{note}"
-        )
-
-    def _scene_html(self) -> str:
-        names = self._scene.robots if self._scene else []
-        # One colour per robot, up to the eight of a cell (as in viewer.js).
-        colors = ["#2b6cb0", "#c05621", "#2f855a", "#6b46c1", "#b7791f", "#00838f", "#b83280", "#4a5568"]
-        legend = "".join(
-            f'<span style="color:{colors[i % len(colors)]}">&#9679; {html.escape(r["name"])}</span>'
-            for i, r in enumerate(names)
-        )
-        return (
-            '<div id="armduet-view"><canvas id="armduet-canvas" tabindex="0" '
-            'aria-label="3D view of the workcell"></canvas>'
-            '<div class="armduet-controls">'
-            '<button id="armduet-play" type="button">Play</button>'
-            '<div class="armduet-track"><input id="armduet-slider" type="range" min="0" max="0" step="1" value="0" '
-            'aria-label="time"><div id="armduet-ticks"></div></div>'
-            '<span id="armduet-time"></span><span id="armduet-status"></span>'
-            '<label>speed <select id="armduet-speed"><option value="0.25">0.25x</option><option value="0.5">0.5x</option>'
-            '<option value="1" selected>1x</option><option value="2">2x</option></select></label>'
-            '<label>run <select id="armduet-run"></select></label></div>'
-            f'<p class="note legend">{legend}<span style="color:#e53e3e">&#9679; colliding wrist spheres '
-            "(red marks on the slider: colliding instants)</span></p>"
-            '<p class="note">Drag to orbit, wheel to zoom, double-click to reset the view; space plays or '
-            "pauses and the arrow keys step when the view has focus. Links are drawn between the DH frame "
-            "origins (and the points after each d offset); the sphere is the wrist sphere about the hand-frame "
-            "origin; the dashed lines are the tasks' straight-line paths; grey columns stand for the pedestals "
-            "down to a floor drawn just below the lowest point.</p></div>"
-        )
 
     def _resolve(self) -> None:
         """Waits for the figures a :class:`FigurePool` is rendering."""
         for s in self._sections:
             for f in s.items:
-                if isinstance(f, _Figure) and f.pending is not None:
+                if isinstance(f, FigureItem) and f.pending is not None:
                     f.svg, f.png = f.pending()
                     f.pending = None
 
@@ -329,16 +218,16 @@ class Report:
             inner = [f'<h2 id="{s.anchor}">{html.escape(s.title)}</h2>', paragraphs(s.text)]
             figs: list[str] = []
             for item in s.items:
-                if isinstance(item, _Figure):
-                    figs.append(self._figure_html(item))
+                if isinstance(item, FigureItem):
+                    figs.append(figure_html(item))
                     continue
                 flush_figures(inner, figs)
-                if isinstance(item, _Table):
-                    inner.append(self._table_html(item))
+                if isinstance(item, TableItem):
+                    inner.append(table_html(item))
                 elif item[0] == "text":
                     inner.append(paragraphs(item[1]))
                 elif item[0] == "scene":
-                    inner.append(self._scene_html())
+                    inner.append(scene_html(self._scene))
             flush_figures(inner, figs)
             parts.append("<section>" + "\n".join(inner) + "</section>")
         scene_js = ""
@@ -368,7 +257,7 @@ class Report:
         out = []
         for s in self._sections:
             for t in s.items:
-                if not isinstance(t, _Table):
+                if not isinstance(t, TableItem):
                     continue
                 d: dict[str, Any] = {
                     "title": t.title,
@@ -394,7 +283,7 @@ class Report:
         figdir = path.parent / "figures"
         for s in self._sections:
             for f in s.items:
-                if isinstance(f, _Figure):
+                if isinstance(f, FigureItem):
                     figdir.mkdir(exist_ok=True)
                     if f.svg is not None:
                         (figdir / f"{f.name}.svg").write_bytes(f.svg)
