@@ -36,7 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 import cellgen
 
 import armduet
-from armduet import resolution
+from armduet import resolve
 
 
 def _header() -> str:
@@ -64,7 +64,7 @@ def study(cells: int, seed: int) -> int:
         except armduet.Error:
             continue
         t0 = time.perf_counter()
-        res = resolution.resolve(cell, plans)
+        res = resolve.resolve(cell, plans)
         took = time.perf_counter() - t0
         row = {
             "cell": len(rows),
@@ -88,7 +88,7 @@ def study(cells: int, seed: int) -> int:
             opt = cellgen.milp_optimum(cell, plans)
             row["milp"] = opt.makespan
             if opt.makespan is not None:
-                chk = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
+                chk = resolve.final_check(cell, cellgen.plans_at(plans, opt.starts), False)
                 assert chk["collision_free"], f"cell {len(rows)}: the MILP's schedule collides"
         rows.append(row)
         if len(rows) % 10 == 0:
@@ -162,7 +162,7 @@ def speed(repeats: int) -> int:
         times, cpu = [], []
         for _ in range(repeats):
             t0, c0 = time.perf_counter(), time.process_time()
-            res = resolution.resolve(cell, plans)
+            res = resolve.resolve(cell, plans)
             times.append(time.perf_counter() - t0)
             cpu.append(time.process_time() - c0)
         print(

@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Any
 
 import armduet
-from armduet import resolution, workcell
+from armduet import resolve, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
@@ -79,9 +79,9 @@ def main() -> int:
             lambda: (workcell.detect(plans[a], plans[b]), workcell.collision_map(plans[a], plans[b])),
             args.repeats,
         )
-        res_t = timed(lambda: resolution.resolve(cell, plans), args.repeats)
+        res_t = timed(lambda: resolve.resolve(cell, plans), args.repeats)
         res = res_t[2]
-        check_t = timed(lambda: resolution._check(cell, res.final, False), args.repeats)
+        check_t = timed(lambda: resolve.final_check(cell, res.final, False), args.repeats)
         med = plan_t[0] + map_t[0] + res_t[0] + check_t[0]
         best = plan_t[1] + map_t[1] + res_t[1] + check_t[1]
         d = res.decision

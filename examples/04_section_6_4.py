@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armduet import plots, resolution, workcell
+from armduet import plots, resolve, workcell
 
 THESIS = {"k_1": 0.60, "delay": 0.14, "delay_arrival": 1.80, "ts_arrival": 1.97, "original": 1.66}
 
@@ -29,7 +29,7 @@ def relaxation_periods(traj) -> int:
 def main() -> int:
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("section_6_4_out")
     cell = workcell.load_scenario(workcell.builtin_scenarios()["section_6_4"])
-    res = resolution.resolve(cell)
+    res = resolve.resolve(cell)
     d = res.decision
     orig = res.original["robot2"].trajectories[0]
     by = {a.strategy: a for a in d.alternatives}
@@ -94,7 +94,7 @@ def main() -> int:
         sub = workcell.Workcell(
             cell.robots, cell.period, cell.name, workcell.ResolveSettings(windows=[box], max_segments=1)
         )
-        alt = {a.strategy: a for a in resolution.resolve(sub, res.original).decision.alternatives}[
+        alt = {a.strategy: a for a in resolve.resolve(sub, res.original).decision.alternatives}[
             "delay_at_start"
         ]
         better = "delay" if alt.arrival < ts.arrival else "speed reduction"

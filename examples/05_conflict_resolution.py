@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from armduet import resolution, workcell
+from armduet import resolve, workcell
 
 
 def show(name: str, out: Path) -> bool:
@@ -24,7 +24,7 @@ def show(name: str, out: Path) -> bool:
         f"collide {det['first_collision_time']:.2f}-{det['last_collision_time']:.2f} s, "
         f"minimum margin {det['min_margin'] * 1e3:.0f} mm"
     )
-    res = resolution.resolve(cell, plans)
+    res = resolve.resolve(cell, plans)
     d = res.decision
     w = d.window
     print(

@@ -12,7 +12,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from armduet import resolution, scenario
+from armduet import resolve, scenario
 
 
 def main() -> int:
@@ -21,7 +21,7 @@ def main() -> int:
     for r in cell.robots:
         r.cycles = 1  # one pick-and-place cycle each: four moves, two dwells
     plans = cell.plan_all()  # each distinct move planned once and verified
-    res = resolution.resolve(cell, plans)
+    res = resolve.resolve(cell, plans)
     print(
         f"== {cell.name}: {len(cell.robots)} robots, {sum(len(p.trajectories) for p in plans.values())} moves"
     )

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from armduet.limits import Limits
-from armduet.workcell import Move, ResolveSettings, Robot, StandStill, TimedPlan, Workcell, _chord_deviation
+from armduet.workcell import Move, ResolveSettings, Robot, StandStill, TimedPlan, Workcell, chord_deviation
 
 #: Orientation of every pose (deg): the hand along the base's y axis, as in the built-in scenarios.
 EULER = np.radians([0.0, 90.0, 90.0])
@@ -147,7 +147,7 @@ def _robots(plans: dict[str, TimedPlan]) -> list[_Robot]:
                 [round(m.dwell / plan.period) for m in moves],
                 round(plan.start / plan.period),
                 plan.robot.sphere_radius,
-                _chord_deviation(plan.period, np.vstack([t.vdot for t in trajs])),
+                chord_deviation(plan.period, np.vstack([t.vdot for t in trajs])),
             )
         )
     return out

@@ -30,7 +30,7 @@ def random_states(robot: armduet.Arm) -> dict[str, np.ndarray]:
 def resolved_scenario():
     """Plans and resolves a built-in scenario once per session (conflict
     resolution replans many times; several test modules look at the same result)."""
-    from armduet import resolution, workcell
+    from armduet import resolve, workcell
 
     cache: dict = {}
 
@@ -39,7 +39,7 @@ def resolved_scenario():
             cell = workcell.load_scenario(workcell.builtin_scenarios()[name])
             # As `armduet plan`: robots that may change their path go around fixed obstacles.
             plans = cell.plan_all(avoid_obstacles=True)
-            cache[name] = (cell, plans, resolution.resolve(cell, plans))
+            cache[name] = (cell, plans, resolve.resolve(cell, plans))
         return cache[name]
 
     return get

@@ -43,7 +43,7 @@ import numpy as np
 
 import armduet
 import armduet.cli
-from armduet import scenario as _scenario
+from armduet import scenario as scenario_reader
 
 #: Temporary and staging files that must never be left behind.
 _LEFTOVER = re.compile(r"(\.tmp$|^\.armduet-stage-|MUJOCO_LOG\.TXT$)")
@@ -65,13 +65,13 @@ TARGETS = {
     "pose_from_euler": armduet.pose_from_euler,
     "pose_from_euler_deg": armduet.pose_from_euler_deg,
     "euler_deg": armduet.euler_deg,
-    "load_scenario": _scenario.load_scenario,
-    "scenario_from_mapping": _scenario.scenario_from_mapping,
+    "load_scenario": scenario_reader.load_scenario,
+    "scenario_from_mapping": scenario_reader.scenario_from_mapping,
     "inverse_dynamics": lambda *a, **k: _robot().inverse_dynamics(*a, **k),
     "plan_line_to_csv": lambda path, *a, **k: armduet.plan_line(_robot(), *a, **k).to_csv(path),
     "plan_scenario_and_write": lambda path, out: (
-        __import__("armduet.resolution")
-        .resolution.resolve(_scenario.load_scenario(path))
+        __import__("armduet.resolve")
+        .resolve.resolve(scenario_reader.load_scenario(path))
         .write(out, plots=False)
     ),
 }

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import armduet
-from armduet import resolution, scenario, workcell
+from armduet import resolve, scenario, workcell
 from armduet.errors import ScenarioError
 
 # 1e-9 m: the verifier's path tolerance; set points are on their lines to ~1e-16 m.
@@ -26,7 +26,7 @@ SUBSTEPS = 10
 
 
 @pytest.fixture(scope="module")
-def table(resolved_scenario) -> tuple[workcell.Workcell, resolution.Resolution]:
+def table(resolved_scenario) -> tuple[workcell.Workcell, resolve.Resolution]:
     cell, _, res = resolved_scenario("three_pumas_table")
     return cell, res
 
@@ -51,7 +51,7 @@ def _joints_on_grid(plan: workcell.TimedPlan, t0: float, n: int) -> np.ndarray:
     return q
 
 
-def _independent_check(res: resolution.Resolution) -> float:
+def _independent_check(res: resolve.Resolution) -> float:
     """Every final trajectory verified from q; every move in order with its
     dwell; every pair's sphere centres from FK of the joint vectors at every
     servo instant and at SUBSTEPS sub-steps between (joints interpolated
@@ -185,7 +185,7 @@ def test_simulate_runs_all_arms_with_per_pair_clearances(table) -> None:
 
 
 @pytest.fixture(scope="module")
-def conveyor(resolved_scenario) -> tuple[workcell.Workcell, resolution.Resolution]:
+def conveyor(resolved_scenario) -> tuple[workcell.Workcell, resolve.Resolution]:
     cell, _, res = resolved_scenario("four_arms_conveyor")
     return cell, res
 
@@ -252,13 +252,13 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
             plans = cell.plan_all()
         except armduet.Error:
             continue
-        res = resolution.resolve(cell, plans, baselines=False)
+        res = resolve.resolve(cell, plans, baselines=False)
         if res.solved and any(a.conflict for a in res.attempts):
             break
     opt = cellgen.milp_optimum(cell, plans)
     assert opt.makespan is not None, opt.message
     # The optimum's schedule is itself collision-free by the independent swept check.
-    check = resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)
+    check = resolve.final_check(cell, cellgen.plans_at(plans, opt.starts), False)
     assert check["collision_free"]
     # The cell study's target: within 5 % of the optimum over waits.
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
@@ -290,7 +290,7 @@ def test_random_cells_end_sound_or_typed_beside_the_optimum() -> None:
         except armduet.Error:
             continue
         done += 1
-        res = resolution.resolve(cell, plans)
+        res = resolve.resolve(cell, plans)
         if not res.solved:
             assert res.orders and all(o.failure is not None and o.failure.reason for o in res.orders)
             assert res.reason
@@ -307,5 +307,5 @@ def test_random_cells_end_sound_or_typed_beside_the_optimum() -> None:
             # 300-cell figures.
             opt = cellgen.milp_optimum(cell, plans)
             assert opt.makespan is not None, opt.message
-            assert resolution._check(cell, cellgen.plans_at(plans, opt.starts), False)["collision_free"]
+            assert resolve.final_check(cell, cellgen.plans_at(plans, opt.starts), False)["collision_free"]
     assert solved > 0

@@ -139,13 +139,13 @@ def test_family3_names_that_would_write_the_same_files(tmp_path: Path) -> None:
 
 
 def test_family3_a_safe_name_writes_inside_out_only(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from armduet import resolution
+    from armduet import resolve
 
     monkeypatch.chdir(tmp_path)
     cell = scenario.scenario_from_mapping(__import__("tomllib").loads(cheap_scenario("arm-1.a", "arm-2.b")))
     # A workcell built in Python bypasses the loader: the writer checks the names again.
     cell.robots[1].name = "../escaped"
-    res = resolution.resolve(cell)
+    res = resolve.resolve(cell)
     with pytest.raises(armduet.OutputError, match="robot name"):
         res.write(tmp_path / "o", plots=False)
     assert not (tmp_path / "escaped.csv").exists() and not (tmp_path / "o").exists()

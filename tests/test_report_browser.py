@@ -27,7 +27,7 @@ CHROMIUM = os.environ.get("ARMDUET_CHROMIUM") or shutil.which("chromium") or "/u
 IN_CI = os.environ.get("CI", "").lower() == "true"
 
 
-def _need_browser() -> None:
+def need_browser() -> None:
     reason = None
     if not Path(CHROMIUM).exists():
         reason = f"no Chromium at {CHROMIUM} (Debian: apt-get install chromium)"
@@ -42,7 +42,7 @@ def _need_browser() -> None:
         pytest.skip(reason)
 
 
-def _pixels(png: bytes) -> np.ndarray:
+def browser_pixels(png: bytes) -> np.ndarray:
     import matplotlib.image as mpimg
 
     return mpimg.imread(io.BytesIO(png), format="png")[..., :3]
@@ -60,7 +60,7 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path, tmp_path: Path) -> None:
-    _need_browser()
+    need_browser()
     from playwright.sync_api import sync_playwright
 
     errors: list[str] = []
@@ -128,7 +128,7 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
     outside = [u for u in requests if not (u.startswith("data:") or u == report.as_uri())]
     assert not outside, f"the report fetched {outside}"
 
-    start, collision = _pixels(shots["start"]), _pixels(shots["collision"])
+    start, collision = browser_pixels(shots["start"]), browser_pixels(shots["collision"])
     # A blank canvas has spread 0; the drawn view (grid, arms, spheres on a
     # light background) spreads far more than 0.01 (measured ~0.1).
     assert float(start.std()) > 0.01, start.std()
@@ -141,7 +141,7 @@ def test_report_opens_without_errors_and_the_slider_moves_the_arms(report: Path,
         return int(((img[..., 0] > 0.75) & (img[..., 1] < 0.45) & (img[..., 2] < 0.45)).sum())
 
     assert red(collision) > red(start) + 1000, (red(collision), red(start))
-    assert (np.abs(_pixels(home) - _pixels(moved)).max(axis=2) > 0.1).sum() > 2000
+    assert (np.abs(browser_pixels(home) - browser_pixels(moved)).max(axis=2) > 0.1).sum() > 2000
     assert ticks == 1  # one colliding interval, 0.74-1.61 s
     assert playing["playing"] is True
 
@@ -150,7 +150,7 @@ def test_whole_arm_report_draws_red_capsules_where_the_arms_overlap(tmp_path: Pa
     """The 3D view of a whole-arm cell draws every capsule and turns
     red the links that overlap (whole_arm_reach_over's original plan at its
     deepest overlap, 1.34 s), none at t = 0; no page errors."""
-    _need_browser()
+    need_browser()
     from playwright.sync_api import sync_playwright
 
     from armduet import workcell
@@ -178,10 +178,10 @@ def test_whole_arm_report_draws_red_capsules_where_the_arms_overlap(tmp_path: Pa
             canvas.scroll_into_view_if_needed()
             page.evaluate("window.armduetView.setRun(0)")
             page.evaluate("window.armduetView.setTime(0)")
-            start = _pixels(canvas.screenshot())
+            start = browser_pixels(canvas.screenshot())
             page.evaluate("window.armduetView.setTime(1.34)")
             assert page.evaluate("window.armduetView.state().colliding") is True
-            overlap = _pixels(canvas.screenshot())
+            overlap = browser_pixels(canvas.screenshot())
         finally:
             ctx.close()
     assert not errors, errors

@@ -20,7 +20,7 @@ import re
 from pathlib import Path
 
 import pytest
-from test_report_browser import CHROMIUM, _need_browser, _pixels
+from test_report_browser import CHROMIUM, browser_pixels, need_browser
 
 import armduet
 from armduet.report import thesis_values
@@ -102,7 +102,7 @@ def test_the_control_cases_meet_the_targets_against_the_tuned_baseline(written: 
 
 
 def test_the_page_in_a_browser_offline(written: Path, tmp_path: Path) -> None:
-    _need_browser()
+    need_browser()
     from playwright.sync_api import sync_playwright
 
     errors: list[str] = []
@@ -146,7 +146,7 @@ def test_the_page_in_a_browser_offline(written: Path, tmp_path: Path) -> None:
     assert not [u for u in requests if not (u.startswith("data:") or u == written.as_uri())], requests
     assert not missing, missing
     assert len(decoded) >= len(FIGURES) and all(w and w > 100 for _, w in decoded), decoded
-    img = _pixels(shot)
+    img = browser_pixels(shot)
     # A drawn figure: curves, markers and text on white; a blank one has spread 0
     # (measured ~0.15 for Figure 6.4), and dark pixels (lines, text) cover > 1 %.
     assert float(img.std()) > 0.05, img.std()

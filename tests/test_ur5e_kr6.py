@@ -88,9 +88,9 @@ def test_ur5e_kr6_report_draws_both_arms(tmp_path) -> None:
 
 def test_ur5e_kr6_report_in_the_browser(tmp_path) -> None:
     """The 3D view of the two-model cell: both arms drawn, each in its colour."""
-    from test_report_browser import CHROMIUM, _need_browser, _pixels
+    from test_report_browser import CHROMIUM, browser_pixels, need_browser
 
-    _need_browser()
+    need_browser()
     from playwright.sync_api import sync_playwright
 
     from armduet import scenario
@@ -118,7 +118,7 @@ def test_ur5e_kr6_report_in_the_browser(tmp_path) -> None:
         finally:
             browser.close()
     assert not errors, errors
-    img = _pixels(png)
+    img = browser_pixels(png)
     # Both robots' colours (viewer.js COLORS[0], COLORS[1]) cover many pixels.
     for rgb in VIEW_COLORS:
         near = (np.abs(img - np.array(rgb) / 255.0).max(axis=2) < 0.08).sum()

@@ -15,7 +15,7 @@ import copy
 import numpy as np
 import pytest
 
-from armduet import geometry, resolution, scenario
+from armduet import geometry, resolve, scenario
 from armduet.errors import ObstacleError
 from armduet.readers import read_toml
 
@@ -138,7 +138,7 @@ def independent_clearances(cell, plans, substeps: int = 10) -> dict[str, float]:
 @pytest.fixture(scope="module")
 def table_fixture():
     cell = scenario.load_scenario(scenario.scenario_path("table_fixture"))
-    return cell, resolution.resolve(cell).require()
+    return cell, resolve.resolve(cell).require()
 
 
 def test_table_fixture_is_whole_arm_with_obstacles(table_fixture):
@@ -192,7 +192,7 @@ def test_table_fixture_resolved_plans_clear_independently(table_fixture):
 @pytest.fixture(scope="module")
 def reach_over():
     cell = scenario.load_scenario(scenario.scenario_path("whole_arm_reach_over"))
-    return cell, resolution.resolve(cell)
+    return cell, resolve.resolve(cell)
 
 
 def hand_centres(robot, plan, times: np.ndarray) -> np.ndarray:
@@ -234,7 +234,7 @@ def test_reach_over_only_the_whole_arm_model_sees_the_conflict(reach_over):
     data["scenario"]["collision"] = "wrist_sphere"
     spheres = scenario.scenario_from_mapping(data, "reach over, wrist spheres")
     assert spheres.collision == "wrist_sphere"
-    sres = resolution.resolve(spheres, baselines=False)
+    sres = resolve.resolve(spheres, baselines=False)
     assert not any(a.conflict for a in sres.attempts)
     assert not sres.check["pairs"][0]["swept_collides"]
 
@@ -312,7 +312,7 @@ def test_whole_arm_cell_beyond_two_robots_is_refused():
     data["scenario"]["collision"] = "whole_arm"
     cell = scenario.scenario_from_mapping(data, "three")
     with pytest.raises(scenario.ScenarioError, match=r"resolves two robots with one move each \(3 robots\)"):
-        resolution.resolve(cell)
+        resolve.resolve(cell)
 
 
 def test_reach_over_scene_draws_capsules_and_marks_the_overlapping_links(reach_over):

@@ -803,3 +803,36 @@ def tune_baseline_gain(
 ) -> dict[str, Any]:
     """The pd or computed_torque bandwidth whose nominal closed loop decays fastest at period T (s):
     {kind, period_s, zeta, omega, spectral_radius, stability_limit, scan (N, 2)}."""
+
+# ----------------------------------------------------------------------------- numerics (numerics.rs)
+
+def path_lengths(vertices: ArrayLike) -> NDArray[np.float64]:
+    """Cumulative traveled length (m) at each vertex of a polyline (V, 3) (m); 0 at the first."""
+
+def points_at_lengths(
+    vertices: ArrayLike, lengths: Sequence[float] | NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Points (m) at traveled lengths (m, clamped to the path) of a polyline (V, 3), flattened (3 L,)."""
+
+def resample_lengths(
+    lengths: Sequence[float] | NDArray[np.float64],
+    period: float,
+    start: float,
+    grid_period: float,
+    grid_start: float,
+    count: int,
+) -> NDArray[np.float64]:
+    """A traveled-length curve (m, at start + i period) on the grid grid_start + k grid_period:
+    linear between samples, at rest outside them; (count,)."""
+
+def chord_deviation_of_accelerations(period: float, accelerations: ArrayLike) -> float:
+    """Chord-deviation bound (m) from sampled hand accelerations (N, 3) and their largest
+    finite-difference jerk."""
+
+def tracking_errors(
+    arm: Arm, q: ArrayLike, q_ref: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Hand position (m) and orientation (rad) errors of executed q (N, 6) against planned q_ref (N, 6)."""
+
+def jacobian_condition(jacobian: ArrayLike) -> float:
+    """2-norm condition number of a (6, 6) Jacobian (infinite at a singularity)."""

@@ -38,6 +38,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from armduet import _core
 from armduet._core import (
     CollisionMap,
     chord_deviation,
@@ -70,28 +71,27 @@ __all__ = [
 ]
 
 
-def path_lengths(vertices: ArrayLike) -> NDArray[np.float64]:
-    """Cumulative traveled length (m) at each vertex of a polyline ``(V, 3)``
-    (m): the length coordinate of :class:`CollisionMap`, 0 at the first vertex."""
+def _vertices(vertices: ArrayLike) -> NDArray[np.float64]:
     v = np.asarray(vertices, dtype=np.float64)
     if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0:
         from armduet._core import InvalidInputError
 
         raise InvalidInputError(f"vertices has shape {list(v.shape)}; expected (V, 3) with V >= 1")
-    seg = np.linalg.norm(np.diff(v, axis=0), axis=1)
-    return np.concatenate([[0.0], np.cumsum(seg)])
+    return v
+
+
+def path_lengths(vertices: ArrayLike) -> NDArray[np.float64]:
+    """Cumulative traveled length (m) at each vertex of a polyline ``(V, 3)``
+    (m): the length coordinate of :class:`CollisionMap`, 0 at the first vertex
+    (the core's ``Polyline``)."""
+    return np.asarray(_core.path_lengths(_vertices(vertices)))
 
 
 def point_at_length(vertices: ArrayLike, lengths: ArrayLike) -> NDArray[np.float64]:
     """Points (m) at traveled lengths ``lengths`` (m, clamped to the path) of
     the polyline ``vertices`` ``(V, 3)``; shape ``lengths.shape + (3,)``.
-    Converts a map interval's ``lo``/``hi`` back to positions."""
-    v = np.asarray(vertices, dtype=np.float64)
-    cum = path_lengths(v)
-    s = np.clip(np.asarray(lengths, dtype=np.float64), 0.0, cum[-1])
-    if len(v) == 1:
-        return np.broadcast_to(v[0], s.shape + (3,)).copy()
-    j = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(v) - 2)
-    seg = cum[j + 1] - cum[j]
-    lam = np.divide(s - cum[j], seg, out=np.zeros_like(s), where=seg > 0)
-    return v[j] + (v[j + 1] - v[j]) * lam[..., None]
+    Converts a map interval's ``lo``/``hi`` back to positions (the core's
+    ``Polyline::point_at``)."""
+    s = np.asarray(lengths, dtype=np.float64)
+    flat = np.asarray(_core.points_at_lengths(_vertices(vertices), s.ravel()))
+    return flat.reshape(s.shape + (3,))

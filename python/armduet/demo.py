@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 import armduet
+from armduet import _core
 
 
 def _model(robot: armduet.Arm, pose_m_deg: Sequence[float], payload_kg: float) -> None:
@@ -45,7 +46,7 @@ def _model(robot: armduet.Arm, pose_m_deg: Sequence[float], payload_kg: float) -
         + "  (gravity torques, N m)"
     )
     for s in solutions:
-        cond = np.linalg.cond(robot.jacobian(s.q))
+        cond = _core.jacobian_condition(robot.jacobian(s.q))
         c = robot.gravity(s.q, payload=payload)
         c = np.where(np.abs(c) < 5e-4, 0.0, c)  # print no "-0.000"
         print(
@@ -77,7 +78,7 @@ def _lines(robot: armduet.Arm, start: Sequence[float], out: Path) -> None:
 
 
 def _two_robots(out: Path) -> tuple[Any, Any]:
-    from armduet import outputs, plots, resolution, scenario, workcell
+    from armduet import outputs, plots, resolve, scenario, workcell
 
     cell = scenario.load_scenario(scenario.scenario_path("two_pumas_table"))
     plans = cell.plan_all()
@@ -117,7 +118,7 @@ def _two_robots(out: Path) -> tuple[Any, Any]:
         name="map",
         title="Collision map: robot1 against the path of robot2",
     )
-    res = resolution.resolve(cell, plans)
+    res = resolve.resolve(cell, plans)
     res.write(out / "plan")
     print("   " + res.account().replace("\n", "\n   "))
     return cell, res

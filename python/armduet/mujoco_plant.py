@@ -191,6 +191,9 @@ def arm_mjcf(robot: armduet.Arm, spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX
             inertial = f'pos="{_fmt(com)}" mass="{{mass}}" diaginertia="{_fmt(diag)}" quat="{_fmt(_quat(a[:3, :3]))}"'
         else:
             t = body_inertias[i]
+            # MuJoCo-side input validation, not a model computation: MuJoCo refuses a body whose
+            # principal moments break the triangle inequality, which the core deliberately does
+            # not require (Newton-Euler does not need it; LinkInertia::validate).
             if not _triangle_ok(np.linalg.eigvalsh(t)):
                 raise armduet.ParameterError(
                     f"{robot.key}: link {i + 1} inertia violates the triangle inequality; MuJoCo refuses such a body"

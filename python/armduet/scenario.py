@@ -74,6 +74,7 @@ Scenario file (TOML)::
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -273,7 +274,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 )
             )
         for j in range(1, len(moves)):
-            gap = float(np.linalg.norm(moves[j].start[:3] - moves[j - 1].end[:3]))
+            gap = math.dist(moves[j].start[:3], moves[j - 1].end[:3])
             if gap > 1e-9:
                 raise ScenarioError(
                     f"{where}.move[{j}].start: must equal the previous move's end (they are {gap:.6f} m apart)"
@@ -282,7 +283,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
         if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= 100:
             raise ScenarioError(f"{where}.cycles: must be an integer from 1 to 100, got {cycles!r}")
         if cycles > 1:
-            gap = float(np.linalg.norm(moves[0].start - moves[-1].end))
+            gap = math.dist(moves[0].start, moves[-1].end)
             if gap > 1e-9:
                 raise ScenarioError(
                     f"{where}.cycles: a repeated task must end where it starts; the last move ends "

@@ -4,6 +4,7 @@ schema is :mod:`armduet.scenario`'s docstring)."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -119,7 +120,7 @@ def read_obstacles(raw: Any, source: str) -> list[Obstacle]:
         else:
             check_keys(o, {"name", "type", "normal", "offset"}, where)
             normal = read_vector(need_key(o, "normal", where), 3, f"{where}.normal")
-            norm = float(np.linalg.norm(normal))
+            norm = math.hypot(*normal)
             if norm < 1e-9:
                 raise ScenarioError(f"{where}.normal: must not be zero, got {normal.tolist()}")
             params = {

@@ -9,6 +9,7 @@ mod collide;
 mod control;
 mod convert;
 mod errors;
+mod numerics;
 mod plan;
 mod pose;
 mod robot;
@@ -19,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     collide::register(m)?;
+    numerics::register(m)?;
     m.add_class::<robot::PyArm>()?;
     m.add_function(wrap_pyfunction!(robot::arm_names, m)?)?;
     m.add_class::<robot::PyPayload>()?;

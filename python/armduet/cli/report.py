@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace, out: Any) -> tuple[str, Any, float]:
-    from armduet import resolution, scenario, workcell
+    from armduet import resolve, scenario, workcell
     from armduet.cli.common import moving_and_other
     from armduet.report import cells, sections, write_scenario_report
 
@@ -57,7 +57,7 @@ def _run(args: argparse.Namespace, out: Any) -> tuple[str, Any, float]:
     moving = [
         n for n, p in plans.items() if not all(isinstance(t, workcell.StandStill) for t in p.trajectories)
     ]
-    res = resolution.resolve(cell, plans) if (cell.resolve.windows or (len(plans) >= 2 and moving)) else None
+    res = resolve.resolve(cell, plans) if (cell.resolve.windows or (len(plans) >= 2 and moving)) else None
     d = res.decision if res is not None else None
 
     def extend(rep: Any) -> None:

@@ -1,4 +1,5 @@
-"""``armduet plan`` (alias ``resolve``): plan a scenario's robots and resolve their conflict."""
+"""``armduet plan`` (alias ``resolve``): plan and resolve a scenario (plan its robots, resolve their
+conflicts: the resolve stage, :mod:`armduet.resolve`)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ def add(sub: Any) -> None:
     pl = sub.add_parser(
         "plan",
         aliases=["resolve"],
-        help="plan the robots of a scenario, resolve their conflict, verify, write the result",
+        help="plan and resolve a scenario: plan its robots, resolve their conflicts, verify, write the result",
         description=(
             "Plans every robot of SCENARIO.toml (or a built-in scenario by name), detects the wrist-sphere "
             "conflicts, and resolves them (Section 4.4): the robots go in an order (by priority, searched "
@@ -35,13 +36,13 @@ def add(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from armduet import outputs, resolution, scenario
+    from armduet import outputs, resolve, scenario
 
     # Staged, and moved into --out only when everything was written (armduet.outputs).
     with outputs.transaction() as tx:
         out = tx.folder(args.out, "--out folder")
         cell = scenario.load_scenario(scenario.scenario_path(args.scenario))
-        res = resolution.resolve(cell)
+        res = resolve.resolve(cell)
         written = res.write(out, plots=not args.no_plots)
     for name, plan in res.original.items():
         print(f"{cell.name}: {name} planned {plan.start:.2f}-{plan.end:.2f} s")

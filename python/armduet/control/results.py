@@ -3,6 +3,7 @@ against the adaptive controller, and the CSV, JSON and figures written."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -128,7 +129,7 @@ def write_outputs(
         rows = []
         for r in s.robots:
             for k in range(len(r.t)):
-                pe = "" if r.prediction_error is None else f"{np.linalg.norm(r.prediction_error[k]):.9g}"
+                pe = "" if r.prediction_error is None else f"{math.hypot(*r.prediction_error[k]):.9g}"
                 e = [""] * 12 if r.bias is None else [f"{v:.9g}" for v in r.bias[k]]
                 rows.append(
                     [

@@ -34,14 +34,15 @@ def run_scenario(
     options: dict[str, Any] | None = None,
 ) -> tuple[list[ArmPlan], list[Simulation], dict[str, Any]]:
     """Plans a scenario, coordinates its robots when their plans collide
-    (:func:`armduet.resolution.resolve`, when ``resolve``; two to eight robots),
+    (:func:`armduet.resolve.resolve`, when ``resolve``; two to eight robots),
     and simulates the resulting plans once per controller kind, every robot at
     once. ``delays`` (s by robot name) shift robots' starts further, after
     resolution.
 
     Raises :class:`armduet.ConflictError` when the plans collide and no
     resolution exists under the scenario's rules."""
-    from armduet import resolution, scenario
+    from armduet import resolve as resolve_stage
+    from armduet import scenario
 
     cell = scenario.load_scenario(scenario.scenario_path(path))
     # As `armduet plan`: a robot that may change its path goes around fixed obstacles.
@@ -50,7 +51,7 @@ def run_scenario(
     # A robot standing still is an obstacle the others are resolved around (Section 4.2).
     moving = [n for n, p in timed.items() if any(hasattr(t, "q") for t in p.trajectories)]
     if resolve and ((len(timed) >= 2 and moving) or cell.resolve.windows):
-        res = resolution.resolve(cell, timed, baselines=False)
+        res = resolve_stage.resolve(cell, timed, baselines=False)
         if any(a.conflict for a in res.attempts):
             res.require()
             d = res.decision
@@ -184,7 +185,9 @@ def link_tracking_error(cell: Any, sim: Simulation) -> dict[str, float]:
         executed = geometry.pose(robot.model.link_frames(run.q, check_range=False), base)
         planned = geometry.pose(robot.model.link_frames(run.q_n, check_range=False), base)
         err = max(
-            float(np.max(np.linalg.norm(np.asarray(executed[k]) - np.asarray(planned[k]), axis=-1)))
+            # The largest distance between an executed and a planned end point: sqrt of the
+            # largest squared distance (sqrt is monotone, so the same number as the largest norm).
+            float(np.sqrt(np.max(np.sum((np.asarray(executed[k]) - np.asarray(planned[k])) ** 2, axis=-1))))
             for k in ("a", "b")
         )
         out[run.name] = err

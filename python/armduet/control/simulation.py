@@ -225,7 +225,7 @@ def simulate(
                 if g0[i] is None:
                     g0[i] = g.copy()
                 rec_e[i, k] = e
-                rec_g[i, k] = np.linalg.norm(g - g0[i]) / np.linalg.norm(g0[i])
+                rec_g[i, k] = math.hypot(*(g - g0[i]).ravel()) / math.hypot(*g0[i].ravel())
             taus.append(tau)
         plant.step(taus, period)
     runs = []
@@ -233,9 +233,8 @@ def simulate(
     for i, p in enumerate(plans):
         pose = robots[i].fk(rec_q[i], check_range=False)
         pose_n = robots[i].fk(qs[i], check_range=False)
-        perr = np.linalg.norm(pose[:, :3, 3] - pose_n[:, :3, 3], axis=1)
-        rel = np.einsum("nij,nkj->nik", pose[:, :3, :3], pose_n[:, :3, :3])
-        oerr = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
+        # The hand's position and orientation errors, as the core's closed loop records them.
+        perr, oerr = (np.asarray(e) for e in _core.tracking_errors(robots[i], rec_q[i], qs[i]))
         rot = _yaw(p.base_yaw)
         runs.append(
             RobotRun(

@@ -12,7 +12,7 @@ written as PNG and SVG beside it.
 
 from __future__ import annotations
 
-import datetime as _dt
+import datetime
 import html
 import json
 from collections.abc import Callable
@@ -211,7 +211,7 @@ class Report:
     def html(self) -> str:
         """The whole page as a string."""
         self._resolve()
-        now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+        now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
         toc = "".join(f'<a href="#{s.anchor}">{html.escape(s.title)}</a>' for s in self._sections)
         parts = []
         for s in self._sections:

@@ -178,7 +178,7 @@ def add_cell(rep: Report, res: Any) -> None:
         rows,
         formats=[None, ".2f", ".1f", ".2f"],
     )
-    from armduet.resolution import files
+    from armduet.resolve import files
 
     for a, b in res.pairs():
         for label, m in files.pair_maps(res, a, b).items():

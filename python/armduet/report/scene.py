@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import armduet
+from armduet import collision
 
 #: Most frames kept in the view; longer grids are decimated (colliding
 #: instants and the ends are always kept) so the report stays small.
@@ -55,7 +56,7 @@ def _plan_joints(plan: Any) -> NDArray[np.float64]:
         sol = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)[0]
         return np.asarray(sol.q)[None, :]
 
-    return plan._joined("q_scene", per_move)
+    return plan.joined("q_scene", per_move)
 
 
 @dataclass
@@ -188,7 +189,12 @@ def run_from_plans(
         )
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            d = np.linalg.norm(centres[a] - centres[b], axis=1)
+            # Both rows share one grid, so the core's common grid is that grid.
+            d = np.asarray(
+                collision.detect_spheres(
+                    centres[a], period, 0.0, centres[b], period, 0.0, radii[a], radii[b]
+                )["distances"]
+            )
             colliding |= d < radii[a] + radii[b]
             distance = np.minimum(distance, d)
     keep = _decimate(n, colliding, max_frames)

@@ -239,7 +239,7 @@ def add_location_table(
 
 
 def add_resolution(rep: Report, res: Any) -> None:
-    """The conflict-resolution section of an :class:`armduet.resolution.Resolution`:
+    """The conflict-resolution section of an :class:`armduet.resolve.Resolution`:
     who yields and why, every alternative tried (arrival, delay, deviation,
     swept margin, admissible or why not), and, for a scenario with assumed
     windows (Section 6.4), the time-scheduled trajectory in the layout of

@@ -29,8 +29,8 @@ from typing import Any
 from armduet.progress import Progress
 from armduet.report.builder import Report
 from armduet.report.figures import FigurePool
-from armduet.thesis import _common
-from armduet.thesis._common import CORNER_END, END, START, attempt, plan_line
+from armduet.thesis import common
+from armduet.thesis.common import CORNER_END, END, START, attempt, plan_line
 from armduet.thesis.control import section_5_5, section_control
 from armduet.thesis.paths import compute_eslt, section_6_2, section_6_3
 from armduet.thesis.planning import section_6_1_1, section_6_1_2
@@ -100,11 +100,11 @@ def thesis_report(quiet: bool | None = None) -> Report:
     the core computes and the next figures are built; :meth:`Report.write`
     waits for them."""
     pool = FigurePool()
-    _common.POOL = pool
+    common.POOL = pool
     try:
         return _thesis_report(quiet)
     finally:
-        _common.POOL = None
+        common.POOL = None
         # Waits for the figures submitted (their results stay with the report).
         pool.close()
 

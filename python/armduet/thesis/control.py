@@ -8,7 +8,7 @@ from typing import Any
 import armduet
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
-from armduet.thesis._common import why_ours_differ
+from armduet.thesis.common import why_ours_differ
 
 
 def section_5_5(rep: Report) -> None:

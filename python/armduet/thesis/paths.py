@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any
 
@@ -12,7 +13,7 @@ from armduet.report import sections
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
 from armduet.report.thesis_tables import POSE_OR_JOINT_COLUMNS
-from armduet.thesis._common import (
+from armduet.thesis.common import (
     END,
     FLAGS,
     START,
@@ -32,7 +33,7 @@ def _line_distance(point: np.ndarray, a: np.ndarray, f: np.ndarray) -> tuple[flo
     the line (mm), largest Euler-angle difference from a + s (f - a) (deg))."""
     d = f[:3] - a[:3]
     s = float(np.dot(point[:3] - a[:3], d) / np.dot(d, d))
-    pos = float(np.linalg.norm(point[:3] - (a[:3] + s * d))) * 1e3
+    pos = math.dist(point[:3], a[:3] + s * d) * 1e3
     ang = float(np.max(np.abs(point[3:] - (a[3:] + s * (f[3:] - a[3:])))))
     return s, pos, ang
 
@@ -195,9 +196,9 @@ def _branch_check() -> list[dict[str, Any]]:
             v = np.array(TV.TABLE_6_5[n]["qd"])
             for x in here:
                 for y in there:
-                    if np.linalg.norm(x.q - y.q) < 1e-3:
+                    if math.dist(x.q, y.q) < 1e-3:
                         d = (y.q - x.q) / 1e-6
-                        c = float(abs(d @ v) / np.linalg.norm(d) / np.linalg.norm(v))
+                        c = float(abs(d @ v) / math.hypot(*d) / math.hypot(*v))
                         best = c if best is None else max(best, c)
             cos.append(best)
         out.append({"label": f"({flags[0]:+d}, {flags[1]:+d}, {flags[2]:+d})", "flags": flags, "cos": cos})

@@ -9,7 +9,7 @@ import numpy as np
 from armduet.report import thesis_tables
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
-from armduet.thesis._common import (
+from armduet.thesis.common import (
     BOUNDS,
     PERIOD_COLORS,
     add_numbered_figure,

@@ -9,7 +9,7 @@ import numpy as np
 from armduet.report import sections
 from armduet.report import thesis_values as TV
 from armduet.report.builder import Report
-from armduet.thesis._common import add_numbered_figure, joint_set, path_figure, pyplot, why_ours_differ
+from armduet.thesis.common import add_numbered_figure, joint_set, path_figure, pyplot, why_ours_differ
 
 
 def section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
@@ -234,10 +234,10 @@ def section_6_4(rep: Report, ctx: dict[str, Any]) -> None:
 # ------------------------------------------------------------------ computing
 def compute_schedule() -> dict[str, Any]:
     """Section 6.4: the built-in scenario resolved, regions C and D of conclusion (2)."""
-    from armduet import resolution, workcell
+    from armduet import resolve, workcell
 
     cell = workcell.load_scenario(workcell.builtin_scenarios()["section_6_4"])
-    res = resolution.resolve(cell)
+    res = resolve.resolve(cell)
     d = res.decision
     orig = res.original["robot2"].trajectories[0]
     by = {a.strategy: a for a in d.alternatives}
@@ -276,7 +276,7 @@ def compute_schedule() -> dict[str, Any]:
         sub = workcell.Workcell(
             cell.robots, cell.period, cell.name, workcell.ResolveSettings(windows=[bx], max_segments=1)
         )
-        alt = {a.strategy: a for a in resolution.resolve(sub, res.original).decision.alternatives}[
+        alt = {a.strategy: a for a in resolve.resolve(sub, res.original).decision.alternatives}[
             "delay_at_start"
         ]
         bare = alt.arrival - relax(alt.trajectory) * T

@@ -26,9 +26,6 @@ from armduet.workcell.settings import ResolveSettings
 from armduet.workcell.stationary import avoid_stationary, detour_poses
 from armduet.workcell.timed_plan import TimedPlan
 
-# The old private name, for callers written before the split.
-_chord_deviation = chord_deviation
-
 __all__ = [
     "Move",
     "ObstacleError",

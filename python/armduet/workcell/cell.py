@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -96,7 +97,7 @@ class Workcell(ObstacleAvoidance):
                 ):
                     ca = a.to_world(pa[:3])[0]
                     cb = b.to_world(pb[:3])[0]
-                    d = float(np.linalg.norm(ca - cb))
+                    d = math.dist(ca, cb)
                     if d < a.sphere_radius + b.sphere_radius:
                         raise ScenarioError(
                             f"wrist spheres of {a.name!r} and {b.name!r} overlap at their {label} poses: centres "

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from armduet import collision
+from armduet import _core, collision
 from armduet.workcell.timed_plan import TimedPlan
 
 if TYPE_CHECKING:
@@ -17,10 +17,9 @@ if TYPE_CHECKING:
 
 def chord_deviation(period: float, hand_acceleration: NDArray[np.float64]) -> float:
     """Bound (m) on the hand's distance from the chord between servo instants,
-    from its accelerations and their largest finite-difference jerk."""
-    acc = np.atleast_2d(hand_acceleration)
-    jerk = np.diff(acc, axis=0) / period if len(acc) > 1 else np.zeros((1, 3))
-    return collision.chord_deviation_from_samples(period, acc, float(np.max(np.linalg.norm(jerk, axis=1))))
+    from its accelerations (N, 3) and their largest finite-difference jerk (the
+    core's, as conflict resolution bounds a planned hand)."""
+    return _core.chord_deviation_of_accelerations(period, np.atleast_2d(hand_acceleration))
 
 
 def detect(a: TimedPlan, b: TimedPlan) -> dict[str, Any]:
@@ -61,10 +60,16 @@ def collision_map(moving: TimedPlan, other: TimedPlan) -> collision.CollisionMap
 
 def curve_on_grid(moving: TimedPlan, other: TimedPlan) -> NDArray[np.float64]:
     """``other``'s traveled length at each servo instant of ``moving`` (resting before and after its own span)."""
-    lengths = other.traveled_length()
-    times = moving.start + np.arange(len(moving.centres())) * moving.period
-    own = other.start + np.arange(len(lengths)) * other.period
-    return np.interp(times, own, lengths)
+    return np.asarray(
+        _core.resample_lengths(
+            other.traveled_length(),
+            other.period,
+            other.start,
+            moving.period,
+            moving.start,
+            len(moving.centres()),
+        )
+    )
 
 
 def map_report(cell: Workcell, moving: str, other: str) -> dict[str, Any]:

@@ -19,7 +19,14 @@ def detour_poses(
 ) -> list[NDArray[np.float64]]:
     """Full poses for a detour's corner points: positions from ``points``, Euler
     angles interpolated from ``start`` to ``end`` by the fraction of the
-    detour's length travelled (so the orientation still arrives with the position)."""
+    detour's length travelled (so the orientation still arrives with the position).
+
+    Conflict resolution's detour around a settled robot (the core's
+    ``schedule/settled.rs``) takes instead the orientation of the line at each
+    point's projection on it (``path::projection_fraction``). Using that rule
+    here changes Section 4.2's traveling times (``examples/02_stationary_robot.py``
+    at 5 mm: 4.81 -> 4.99 s by Measure (1), 4.36 -> 4.49 s by Measure (2)), so
+    the two rules stay until that change of result is accepted."""
     pts = np.asarray(points, dtype=float)
     seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     frac = np.concatenate([[0.0], np.cumsum(seg)]) / max(seg.sum(), 1e-300)

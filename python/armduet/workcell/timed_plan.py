@@ -3,12 +3,14 @@ joint rows, world-frame sphere centres and traveled length of every sample."""
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from armduet import _core
 from armduet.workcell.robot import Move, Robot, StandStill
 
 
@@ -33,7 +35,7 @@ class TimedPlan:
         if self.moves is None:
             self.moves = self.robot.task()
 
-    def _joined(self, name: str, per_move: Any) -> NDArray[np.float64]:
+    def joined(self, name: str, per_move: Any) -> NDArray[np.float64]:
         """Per-move sample arrays joined on the task's servo grid (k = 0 .. N-1):
         a move's first sample is the previous move's last, and the robot rests
         (the last value repeats) while it waits for a move's start time."""
@@ -55,7 +57,7 @@ class TimedPlan:
         instants of :meth:`centres` (rad, rad/s, rad/s^2, rad/s^3), at rest
         between moves."""
         return tuple(
-            self._joined(
+            self.joined(
                 name,
                 lambda _, traj, name=name: (
                     traj.joint_rows(name) if isinstance(traj, StandStill) else np.asarray(getattr(traj, name))
@@ -67,7 +69,7 @@ class TimedPlan:
     def centres(self) -> NDArray[np.float64]:
         """World-frame sphere centres at k = 0 .. N-1 of the whole task, at rest
         between moves; sample i is at time start + i T."""
-        return self._joined("centres", lambda _, traj: self.robot.to_world(traj.p))
+        return self.joined("centres", lambda _, traj: self.robot.to_world(traj.p))
 
     @property
     def start(self) -> float:
@@ -89,7 +91,7 @@ class TimedPlan:
         verts = []
         for p in corners:
             w = self.robot.to_world(p[:3])[0]
-            if not verts or np.linalg.norm(w - verts[-1]) > 0:
+            if not verts or not np.array_equal(w, verts[-1]):
                 verts.append(w)
         return np.array(verts)
 
@@ -98,8 +100,7 @@ class TimedPlan:
         :meth:`centres`: each trajectory's own traveled length (computed by the
         planner), offset by the lengths of the moves before it."""
         move_lengths = [
-            float(np.sum(np.linalg.norm(np.diff([p[:3] for p in m.poses()], axis=0), axis=1)))
-            for m in self.moves
+            float(_core.path_lengths(np.array([p[:3] for p in m.poses()]))[-1]) for m in self.moves
         ]
-        offsets = np.concatenate([[0.0], np.cumsum(move_lengths)])
-        return self._joined("length", lambda i, traj: offsets[i] + np.asarray(traj.length))
+        offsets = list(itertools.accumulate(move_lengths, initial=0.0))
+        return self.joined("length", lambda i, traj: offsets[i] + np.asarray(traj.length))

@@ -84,7 +84,10 @@ pub use separation::{
 };
 pub use shape::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
 pub use stationary::{Crossing, Detour, Measure, Plane, StationaryProblem};
-pub use swept::{chord_deviation, chord_deviation_from_samples, detect_swept, SweptDetection, TimeInterval};
+pub use swept::{
+    chord_deviation, chord_deviation_from_samples, chord_deviation_of_accelerations, detect_swept, SweptDetection,
+    TimeInterval,
+};
 pub use track::{common_grid, resample_lengths, GridInstant, Track};
 
 use nalgebra::Vector3;

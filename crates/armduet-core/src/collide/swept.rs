@@ -170,3 +170,16 @@ pub fn chord_deviation_from_samples(period: f64, accelerations: &[Vector3<f64>],
     };
     Ok(period * period / 8.0 * sup)
 }
+
+/// [`chord_deviation_from_samples`] with the jerk bound taken from the samples
+/// themselves: the largest finite-difference jerk |a_i+1 - a_i| / T between
+/// consecutive accelerations (m/s^2, one per servo instant; 0 for a single
+/// sample). The bound the conflict resolution and the Python layer use for a
+/// planned trajectory's hand.
+///
+/// # Errors
+/// As [`chord_deviation_from_samples`].
+pub fn chord_deviation_of_accelerations(period: f64, accelerations: &[Vector3<f64>]) -> Result<f64> {
+    let jerk = accelerations.windows(2).map(|w| (w[1] - w[0]).norm() / period).fold(0.0, f64::max);
+    chord_deviation_from_samples(period, accelerations, jerk)
+}

@@ -27,6 +27,7 @@ pub mod ops;
 pub mod plant;
 pub mod rls;
 pub mod state;
+pub mod tracking;
 pub mod tuning;
 
 use crate::error::{ensure_finite, Error, Result};
@@ -38,6 +39,7 @@ pub use adaptive_options::{AdaptiveOptions, GainModel};
 pub use baselines::{ComputedTorque, Feedforward, JointPd};
 pub use plant::{reference_from_positions, run_closed_loop, PayloadChange, Rk4Plant, RunRecord};
 pub use state::{CartesianState, STATE_DIM};
+pub use tracking::{tracking_error, tracking_errors};
 pub use tuning::{tune_baseline, Baseline, BaselineTuning};
 
 /// A nominal set point at servo instant k (rad, rad/s, rad/s^2).

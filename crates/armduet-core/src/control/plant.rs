@@ -8,9 +8,9 @@ use nalgebra::Vector3;
 use crate::dynamics::Payload;
 use crate::error::{Error, Result};
 use crate::limits::Joints;
-use crate::pose::rotation_error;
 use crate::robot::Arm;
 
+use super::tracking::tracking_error;
 use super::{positive, Controller, SetPoint};
 
 /// The arm's rigid-body dynamics as a simulated plant.
@@ -173,10 +173,9 @@ pub fn run_closed_loop<A: Arm + Clone>(
             }
         }
         let out = controller.step(sp, &plant.q, &plant.qd).map_err(|e| at_step(k, e))?;
-        let pose = plant.arm.fk(&plant.q);
-        let nominal = plant.arm.fk(&sp.q);
-        rec.position_error.push((pose.position - nominal.position).norm());
-        rec.orientation_error.push(rotation_error(&nominal.rotation, &pose.rotation).norm());
+        let (position_error, orientation_error) = tracking_error(&plant.arm, &plant.q, &sp.q);
+        rec.position_error.push(position_error);
+        rec.orientation_error.push(orientation_error);
         rec.q.push(plant.q);
         rec.qd.push(plant.qd);
         rec.torque.push(out.torque);

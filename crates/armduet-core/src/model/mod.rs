@@ -9,6 +9,7 @@
 
 pub mod chain;
 pub mod chain_model;
+pub mod conditioning;
 pub mod dh;
 pub mod dh_dynamics;
 pub mod dynamics;

@@ -117,10 +117,15 @@ impl StraightLine {
     /// projection clamped to [0, 1].
     pub fn distance(&self, p: &Vector3<f64>) -> (f64, f64) {
         let d = self.p1 - self.p0;
-        let len2 = d.norm_squared();
-        let lambda = if len2 > 0.0 { ((p - self.p0).dot(&d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let lambda = if d.norm_squared() > 0.0 { projection_fraction(&self.p0, &self.p1, p) } else { 0.0 };
         ((p - (self.p0 + d * lambda)).norm(), lambda)
     }
+}
+
+/// The fraction lambda in [0, 1] of the projection of `p` on the segment
+/// `a` -> `b` (clamped to its ends; NaN for a zero-length segment).
+pub fn projection_fraction(a: &Vector3<f64>, b: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
+    ((p - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0)
 }
 
 /// Inverse kinematics along a line on one configuration branch, continuous in

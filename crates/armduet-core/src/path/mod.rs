@@ -9,4 +9,4 @@
 pub mod differences;
 pub mod line;
 
-pub use line::{Orientation, StraightLine};
+pub use line::{projection_fraction, Orientation, StraightLine};

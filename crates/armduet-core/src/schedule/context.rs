@@ -12,7 +12,7 @@ use super::occupancy::{Assessment, JointMotion, Motion};
 use super::outcome::{Limit, Outcome, Planned, Rejection};
 use super::rules::{Rules, Wait};
 use super::Mover;
-use crate::collide::chord_deviation_from_samples;
+use crate::collide::chord_deviation_of_accelerations;
 use crate::error::Result;
 use crate::limits::Joints;
 use crate::plan::{self, path_through, Phase, PlanOptions, Trajectory};
@@ -89,10 +89,9 @@ pub(crate) struct Sampled {
 pub(crate) fn sampled(base: &Pose, traj: &Trajectory) -> Result<Sampled> {
     let centres: Vec<Vector3<f64>> = traj.position.iter().map(|p| base.rotation * p + base.position).collect();
     let t = traj.period;
-    // Eq. of the chord bound: the sampled hand accelerations and the largest
+    // The chord bound from the sampled hand accelerations and the largest
     // finite-difference jerk between them (rotation keeps norms).
-    let jerk = traj.acceleration.windows(2).map(|w| (w[1] - w[0]).norm() / t).fold(0.0, f64::max);
-    let deviation = chord_deviation_from_samples(t, &traj.acceleration, jerk)?;
+    let deviation = chord_deviation_of_accelerations(t, &traj.acceleration)?;
     Ok(Sampled {
         centres,
         lengths: traj.length.clone(),

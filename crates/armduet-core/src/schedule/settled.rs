@@ -11,6 +11,7 @@ use super::timing::{waypoints_of, Conflict};
 use crate::collide::distance::point_segment;
 use crate::collide::{Measure, StationaryProblem};
 use crate::error::Result;
+use crate::path::projection_fraction;
 use crate::prelude::Arm;
 
 /// The detour around the settled robot nearest to the path, when the rules
@@ -78,8 +79,7 @@ fn around_settled<A: Arm + ?Sized>(
     let inner = &detour.points[1..detour.points.len() - 1];
     for (i, p) in inner.iter().enumerate() {
         // Orientation as on the original line at the point's projection.
-        let lam = ((p - world[seg]).dot(&(world[seg + 1] - world[seg])) / (world[seg + 1] - world[seg]).norm_squared())
-            .clamp(0.0, 1.0);
+        let lam = projection_fraction(&world[seg], &world[seg + 1], p);
         wps.insert(seg + 1 + i, (inv * (p - ctx.mover.base.position), line.euler_at(lam)));
     }
     let deviation = inner.iter().map(|p| point_segment(p, &world[seg], &world[seg + 1]).0).fold(0.0, f64::max);

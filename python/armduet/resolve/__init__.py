@@ -12,11 +12,11 @@ in the Rust core (:func:`armduet._core.resolve_cell`, and
 :func:`armduet._core.resolve_conflict` for assumed windows); the earliest
 admissible arrival of each move wins. The same run gives two baselines
 (one robot at a time; interference zones with interlocks). The result is
-checked once more here, independently (:func:`_check`): every final
+checked once more here, independently (:func:`final_check`): every final
 trajectory by the planner's verifier, and every pair by the swept sphere
 check between servo instants. With ``collision = "whole_arm"``
 two robots are resolved on whole arms, tools and fixed obstacles
-(:mod:`armduet.resolution.whole_arm`) and checked the same way.
+(:mod:`armduet.resolve.whole_arm`) and checked the same way.
 
 Units: s, m, rad; positions in the world frame unless a name says ``base``.
 """
@@ -28,11 +28,11 @@ from numpy.typing import NDArray
 
 from armduet import _core
 from armduet.errors import ScenarioError
-from armduet.resolution import cell as _cell
-from armduet.resolution import whole_arm as _whole_arm
-from armduet.resolution.check import _check, _windows_clear
-from armduet.resolution.model import Alternative, Attempt, Failure, Order
-from armduet.resolution.result import ConflictError, Resolution
+from armduet.resolve import cell as cell_step
+from armduet.resolve import whole_arm as whole_arm_step
+from armduet.resolve.check import final_check, windows_clear
+from armduet.resolve.model import Alternative, Attempt, Failure, Order
+from armduet.resolve.result import ConflictError, Resolution
 from armduet.workcell import StandStill, TimedPlan, Workcell
 
 
@@ -67,7 +67,7 @@ def _against_windows(cell: Workcell, plans: dict[str, TimedPlan], name: str) -> 
         detour_allowance=s.detour_allowance,
         windows=s.windows,
     )
-    a = _cell.attempt(raw, name, None, traj)
+    a = cell_step.attempt(raw, name, None, traj)
     final = dict(plans)
     if a.solved:
         alt = a.alternatives[a.chosen]
@@ -117,12 +117,12 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None, baselines
             )
         if cell.whole_arm:
             # Two robots on whole arms: the pair resolver of the core (whole_arm.py).
-            found, kept = _whole_arm.orders(cell, plans)
+            found, kept = whole_arm_step.orders(cell, plans)
             res = Resolution(cell, plans, found, kept, {})
-            res.check = _check(cell, res.final, windows_mode)
+            res.check = final_check(cell, res.final, windows_mode)
             return res
-        raw = _cell.coordinate(cell, plans, baselines)
-        orders = _cell.orders(raw, plans)
+        raw = cell_step.coordinate(cell, plans, baselines)
+        orders = cell_step.orders(raw, plans)
         res = Resolution(
             cell,
             plans,
@@ -133,9 +133,9 @@ def resolve(cell: Workcell, plans: dict[str, TimedPlan] | None = None, baselines
             raw["lower_bound"],
             raw["deadlock"],
         )
-    res.check = _check(cell, res.final, windows_mode)
+    res.check = final_check(cell, res.final, windows_mode)
     if windows_mode:
-        clear = _windows_clear(res.final[moving[0]], cell.resolve.windows)
+        clear = windows_clear(res.final[moving[0]], cell.resolve.windows)
         res.check["windows_clear"] = clear
         res.check["passed"] = res.check["passed"] and clear
     return res
@@ -154,7 +154,7 @@ __all__ = [
     "Failure",
     "Order",
     "Resolution",
-    "_check",
     "curve_against_windows",
+    "final_check",
     "resolve",
 ]

@@ -20,9 +20,9 @@ import numpy as np
 from armduet import _core
 from armduet.errors import ScenarioError
 from armduet.geometry import base_matrix
-from armduet.resolution import cell as _cell
-from armduet.resolution.model import Attempt, Failure, Order
-from armduet.workcell import Move, StandStill, TimedPlan, Workcell, _chord_deviation
+from armduet.resolve import cell as cell_step
+from armduet.resolve.model import Attempt, Failure, Order
+from armduet.workcell import Move, StandStill, TimedPlan, Workcell, chord_deviation
 
 
 def supported(cell: Workcell, plans: dict[str, TimedPlan]) -> None:
@@ -77,7 +77,7 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
         obstacle_start=other.start,
         obstacle_path=other.path_vertices(),
         obstacle_radius=cell.robot(keeping).sphere_radius,
-        obstacle_deviation=_chord_deviation(other.period, np.vstack([t.vdot for t in other.trajectories])),
+        obstacle_deviation=chord_deviation(other.period, np.vstack([t.vdot for t in other.trajectories])),
         geometry=robot.collision_geometry(),
         obstacle_arm=other.robot.model,
         obstacle_geometry=other.robot.collision_geometry(),
@@ -88,7 +88,7 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
         obstacle_jerk=oq[3],
         fixed_obstacles=[o.to_core() for o in cell.obstacles],
     )
-    a = _cell.attempt(raw, yielding, keeping, traj)
+    a = cell_step.attempt(raw, yielding, keeping, traj)
     if a.solved:
         alt = a.alternatives[a.chosen]
         wps = np.asarray(alt.trajectory.native.waypoints)
@@ -109,11 +109,11 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
 def orders(cell: Workcell, plans: dict[str, TimedPlan]) -> tuple[list[Order], int | None]:
     """The orders tried (the first robot keeps its plan, the second yields)
     and the index of the one kept: by ``[resolve].yield`` as the cell
-    coordinator orders robots (:func:`armduet.resolution.cell.preferred_order`);
+    coordinator orders robots (:func:`armduet.resolve.cell.preferred_order`);
     the other order is tried when the first cannot be completed, or always
     with ``"auto"``, which keeps the smaller makespan."""
     supported(cell, plans)
-    first, search = _cell.preferred_order(cell, list(plans))
+    first, search = cell_step.preferred_order(cell, list(plans))
     out: list[Order] = []
     for keeping, yielding in ((first[0], first[1]), (first[1], first[0])):
         a = _attempt(cell, plans, yielding, keeping)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import armduet
-from armduet import resolution, workcell
+from armduet import resolve, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
@@ -24,7 +24,7 @@ PATH_TOLERANCE = 1e-9
 
 
 @pytest.fixture(scope="module")
-def resolved(resolved_scenario) -> dict[str, resolution.Resolution]:
+def resolved(resolved_scenario) -> dict[str, resolve.Resolution]:
     names = [
         "case1_delay",
         "case2_path_modification",
@@ -60,7 +60,7 @@ def _distances(a: workcell.TimedPlan, b: workcell.TimedPlan) -> np.ndarray:
     return np.linalg.norm(ca[ia] - cb[ib], axis=1)
 
 
-def _independent_check(res: resolution.Resolution) -> None:
+def _independent_check(res: resolve.Resolution) -> None:
     for name, plan in res.final.items():
         for traj in plan.trajectories:
             if isinstance(traj, workcell.StandStill):
@@ -188,7 +188,7 @@ def test_no_solution_is_an_answer(tmp_path: Path) -> None:
     )
     path = tmp_path / "stuck.toml"
     path.write_text(text)
-    res = resolution.resolve(workcell.load_scenario(path))
+    res = resolve.resolve(workcell.load_scenario(path))
     assert not res.solved and "no solution under these constraints" in res.reason
     with pytest.raises(armduet.ConflictError):
         res.require()
@@ -297,7 +297,7 @@ end = [0.0, 0.60, 0.0, 0.0, 90.0, 90.0]
 def test_several_regions_several_segments_and_the_auto_mode(tmp_path: Path, mode: str) -> None:
     path = tmp_path / "sweep.toml"
     path.write_text(SWEEP_THERE_AND_BACK.format(mode=mode))
-    res = resolution.resolve(workcell.load_scenario(path))
+    res = resolve.resolve(workcell.load_scenario(path))
     assert res.solved, res.reason
     before = res.maps()["before"]["map"]
     # Robot 1 passes robot 2's path twice: two regions of the map.
@@ -340,7 +340,7 @@ def test_a_deadline_is_checked_even_without_a_conflict(tmp_path: Path) -> None:
         "windows = [{ t = [3.0, 3.1], length = [0.30, 0.31] }]",
     )
     path.write_text(text)
-    res = resolution.resolve(workcell.load_scenario(path))
+    res = resolve.resolve(workcell.load_scenario(path))
     assert not res.attempts[0].conflict and not res.solved
     assert "after the deadline 1.00 s" in res.reason
 
@@ -353,7 +353,7 @@ def test_a_deadline_before_the_start_is_refused(tmp_path: Path) -> None:
         path.read_text().replace("may_change_path = false", "may_change_path = false\ndeadline = 1.5")
     )
     with pytest.raises(armduet.ParameterError, match="deadline.*not after the robot's start"):
-        resolution.resolve(workcell.load_scenario(path))
+        resolve.resolve(workcell.load_scenario(path))
 
 
 def test_the_map_after_a_path_change_uses_the_new_path(resolved: dict) -> None:
@@ -379,7 +379,7 @@ def test_a_wait_at_ls_lands_at_ls_when_the_path_has_a_corner_before_it(tmp_path:
             "start = [-0.35, 0.50, 0.25", "start_time = 0.9\nstart = [-0.35, 0.50, 0.25", 1
         )
     )
-    d = resolution.resolve(workcell.load_scenario(path)).attempts[0]
+    d = resolve.resolve(workcell.load_scenario(path)).attempts[0]
     ls = d.window["length_start"]
     waits = [a for a in d.alternatives if a.strategy.endswith("_wait_at_ls") and a.ok and a.wait]
     assert waits and ls > 0.06

@@ -16,7 +16,7 @@ from armduet.geometry import whole_arm_check
 from armduet.workcell import StandStill, TimedPlan, Workcell, detect
 
 
-def _check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> dict[str, Any]:
+def final_check(cell: Workcell, plans: dict[str, TimedPlan], windows_mode: bool) -> dict[str, Any]:
     """The independent check of final plans: every trajectory verified, and
     each pair of robots clear by the swept check."""
     out: dict[str, Any] = {"verified": {}, "pairs": []}
@@ -93,7 +93,7 @@ def _check_whole_arm(
     return out
 
 
-def _windows_clear(plan: TimedPlan, windows: list[tuple[float, float, float, float]]) -> bool:
+def windows_clear(plan: TimedPlan, windows: list[tuple[float, float, float, float]]) -> bool:
     """Step TS4 checked here, independently of the core: at every servo
     instant on the plan's grid from the earliest window start to the latest
     window end, the robot's (time, traveled length) lies in no closed window;

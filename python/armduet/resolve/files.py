@@ -14,7 +14,7 @@ from armduet.outputs import write_json
 from armduet.workcell import StandStill, collision_map, curve_on_grid
 
 if TYPE_CHECKING:
-    from armduet.resolution.result import Resolution
+    from armduet.resolve.result import Resolution
 
 
 def write(res: Resolution, out: Path, plots: bool) -> list[Path]:

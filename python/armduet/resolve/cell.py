@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from armduet import _core
-from armduet.resolution.model import Alternative, Attempt, Failure, Order
+from armduet.resolve.model import Alternative, Attempt, Failure, Order
 from armduet.trajectory import Trajectory
 from armduet.workcell import Move, StandStill, TimedPlan, Workcell
 

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from armduet import _core
-from armduet.resolution.model import Attempt, Order
+from armduet.resolve.model import Attempt, Order
 from armduet.workcell import TimedPlan, Workcell
 
 # No collision-free plan under the constraints; raised by the core for a
@@ -224,7 +224,7 @@ class Resolution:
         for workcells built in Python), and two robots never write the same
         file. ``armduet plan`` stages the whole folder
         (:func:`armduet.outputs.transaction`)."""
-        from armduet.resolution import files
+        from armduet.resolve import files
 
         return files.write(self, Path(out_dir), plots)
 
@@ -232,7 +232,7 @@ class Resolution:
         """The collision map of the keeping robot's timed trajectory against
         the yielding robot's path, with the yielder's traveled-length curve,
         before and after (``{}`` for a one-robot scenario with windows)."""
-        from armduet.resolution import files
+        from armduet.resolve import files
 
         d = self.decision or (self.attempts[0] if self.attempts else None)
         if d is None or d.keeping is None or self.cell.whole_arm:
@@ -251,7 +251,7 @@ class Resolution:
         return [(a, b) for i, a in enumerate(names) for b in names[i + 1 :]]
 
     def map_figures(self, out: Path) -> list[Path]:
-        from armduet.resolution import files
+        from armduet.resolve import files
 
         return files.map_figures(self, out)
 
