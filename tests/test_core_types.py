@@ -15,7 +15,7 @@ import pytest
 
 import armduet
 from armduet import _core, core_types, workcell
-from armduet.resolution import cell as cell_resolution
+from armduet.resolve import cell as cell_resolution
 
 _HINTS = {**vars(core_types), **vars(_core)}
 

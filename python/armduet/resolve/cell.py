@@ -20,7 +20,7 @@ from armduet.core_types import (
     MoveResolution,
     Timeline,
 )
-from armduet.resolution.model import Alternative, Attempt, Failure, Order
+from armduet.resolve.model import Alternative, Attempt, Failure, Order
 from armduet.trajectory import Trajectory
 from armduet.workcell import Move, StandStill, TimedPlan, Workcell
 
