@@ -268,7 +268,7 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
 # generator's state just before it: three robots, delays only. The optimum over waits has every robot give a
 # little (the robot with the longest task first, waiting before a later move); the robot orders and the
 # interleaved schedules end at 14.76 s against the optimum's 13.44 s (+9.8 %), the improvement of the waits
-# (crates/armduet-core/src/schedule/cell/improve.rs) at 14.04 s (+4.5 %).
+# (crates/armduet-core/src/resolve/cell/improve.rs) at 14.04 s (+4.5 %).
 STUDY_CELL_156 = {
     "bit_generator": "PCG64",
     "state": {"state": 61082911640429858273783106710011118180, "inc": 52438131650696570866968121996265743549},
@@ -282,7 +282,7 @@ def test_improved_waits_bring_a_study_cell_within_5_percent() -> None:
     rng.bit_generator.state = STUDY_CELL_156
     cell = cellgen.random_cell(rng, 3, True, name="cell 156")
     plans = cell.plan_all()
-    res = resolution.resolve(cell, plans)
+    res = resolve.resolve(cell, plans)
     assert res.solved and res.check["passed"], res.check
     assert _independent_check(res) > 0.0
     # The kept schedule is the improved one (the orders and interleaved schedules end at 14.76 s).

@@ -199,7 +199,7 @@ def test_whole_arm_outputs(robot: armduet.Arm, line: armduet.Trajectory) -> None
 
 
 def test_resolution_outputs(robot: armduet.Arm, line: armduet.Trajectory) -> None:
-    raw = _core.resolve_conflict(
+    raw = _core.resolve_pair(
         robot,
         line.native,
         base_position=[0, 0, 0],

@@ -90,7 +90,7 @@ __all__ = [
     "points_at_lengths",
     "resample_lengths",
     "resolve_cell",
-    "resolve_conflict",
+    "resolve_pair",
     "rotation_from_euler",
     "stationary_crossing",
     "stationary_detour",
@@ -707,7 +707,7 @@ def detect_swept_whole_arm(
     """Whole-arm swept check of joint trajectories (N, 6) against another arm and fixed obstacles:
     {"pair", "obstacles"}, each with collides, min_distance, min_distance_time, closest(_names), lower_bound, contacts."""
 
-def resolve_conflict(
+def resolve_pair(
     robot: Arm,
     original: Trajectory,
     *,

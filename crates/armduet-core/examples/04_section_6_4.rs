@@ -7,7 +7,7 @@
 
 use armduet_core::plan::{plan_line, Method, Phase, PlanOptions, Start};
 use armduet_core::prelude::*;
-use armduet_core::schedule::{resolve, AssumedWindows, Mover, Rules, Strategy, Wait, Window};
+use armduet_core::resolve::{resolve, AssumedWindows, Mover, Rules, Strategy, Wait, Window};
 
 pub(crate) fn main() {
     let puma = Puma560::new();

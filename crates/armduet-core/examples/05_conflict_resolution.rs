@@ -9,7 +9,7 @@
 use armduet_core::collide::{chord_deviation_from_samples, Polyline, Track};
 use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine};
 use armduet_core::prelude::*;
-use armduet_core::schedule::{resolve, Mover, MovingRobot, Outcome, Rules};
+use armduet_core::resolve::{resolve, Mover, MovingRobot, Outcome, Rules};
 use nalgebra::{Matrix3, Vector3};
 
 /// Wrist-sphere radius of both robots (m), and the swept margin required (m).

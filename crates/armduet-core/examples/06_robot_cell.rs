@@ -8,10 +8,8 @@
 
 use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine, Trajectory};
 use armduet_core::prelude::*;
-use armduet_core::schedule::cell::{
-    coordinate, interlocks, sequential, CellRobot, CellSettings, OrderSearch, TaskMove,
-};
-use armduet_core::schedule::Rules;
+use armduet_core::resolve::cell::{coordinate, interlocks, sequential, CellRobot, CellSettings, OrderSearch, TaskMove};
+use armduet_core::resolve::Rules;
 use nalgebra::{Matrix3, Vector3};
 
 /// Swept margin required beyond touching (m), the scenarios' default.

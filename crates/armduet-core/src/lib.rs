@@ -15,7 +15,7 @@
 //!    path and bounds.
 //! 4. [`collide`]: wrist spheres and whole-arm capsules, detection at and
 //!    between servo instants, the collision map (Sections 2.4, 4.2, 4.3).
-//! 5. [`schedule`]: conflict resolution for two robots and the coordinator for
+//! 5. [`resolve`]: conflict resolution for two robots and the coordinator for
 //!    cells of up to eight (Sections 2.5, 4.4).
 //! 6. [`control`]: the resolved-motion adaptive controller and its baselines
 //!    (Chapter 5).
@@ -45,7 +45,7 @@
 //! use armduet_core::collide::{chord_deviation_from_samples, Polyline, Track};
 //! use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine};
 //! use armduet_core::prelude::*;
-//! use armduet_core::schedule::{resolve, MovingRobot, Mover, Rules};
+//! use armduet_core::resolve::{resolve, MovingRobot, Mover, Rules};
 //! use nalgebra::{Matrix3, Vector3};
 //!
 //! let deg = |a: f64, b: f64, c: f64| Vector3::new(a.to_radians(), b.to_radians(), c.to_radians());
@@ -92,7 +92,7 @@ pub mod model;
 pub mod path;
 pub mod plan;
 pub mod reference;
-pub mod schedule;
+pub mod resolve;
 pub mod tolerance;
 pub mod verify;
 

@@ -13,11 +13,11 @@ use armduet_core::collide::{chord_deviation_from_samples, detect_swept, Polyline
 use armduet_core::plan::{plan_line, Method, Orientation, PlanOptions, StraightLine, Trajectory};
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
-use armduet_core::schedule::cell::{
+use armduet_core::resolve::cell::{
     coordinate, interlocks, sequential, CellResolution, CellRobot, CellSettings, FailureKind, OrderSearch,
     ScheduleKind, TaskMove,
 };
-use armduet_core::schedule::{resolve, Mover, MovingRobot, Rules, Strategy};
+use armduet_core::resolve::{resolve, Mover, MovingRobot, Rules, Strategy};
 use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -12,8 +12,8 @@ mod errors;
 mod numerics;
 mod plan;
 mod pose;
+mod resolve;
 mod robot;
-mod schedule;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -29,7 +29,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::plan_path, m)?)?;
     m.add_function(wrap_pyfunction!(plan::verify_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(plan::table_6_2, m)?)?;
-    m.add_function(wrap_pyfunction!(schedule::resolve_conflict, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve::resolve_pair, m)?)?;
     m.add_function(wrap_pyfunction!(cell::resolve_cell, m)?)?;
     m.add_function(wrap_pyfunction!(pose::rotation_from_euler, m)?)?;
     m.add_function(wrap_pyfunction!(pose::euler_from_rotation, m)?)?;

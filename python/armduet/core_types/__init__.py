@@ -48,13 +48,7 @@ from armduet.core_types.plan import (
     VerifierReport,
     Violation,
 )
-from armduet.core_types.robot import (
-    ArmCapsule,
-    ArmDescription,
-    SmoothnessLimits,
-    TorqueEnvelope,
-)
-from armduet.core_types.schedule import (
+from armduet.core_types.resolve import (
     BaselineSchedule,
     Candidate,
     CellFailure,
@@ -72,6 +66,12 @@ from armduet.core_types.schedule import (
     TimedMove,
     Timeline,
     Window,
+)
+from armduet.core_types.robot import (
+    ArmCapsule,
+    ArmDescription,
+    SmoothnessLimits,
+    TorqueEnvelope,
 )
 
 __all__ = [

@@ -9,7 +9,7 @@ path, according to its rules (``may_retime``, ``may_change_path``,
 ``may_reduce_speed``, ``max_start_delay``, ``deadline``), which put it in
 one of the thesis's four cases. Every alternative is planned and verified
 in the Rust core (:func:`armduet._core.resolve_cell`, and
-:func:`armduet._core.resolve_conflict` for assumed windows); the earliest
+:func:`armduet._core.resolve_pair` for assumed windows); the earliest
 admissible arrival of each move wins. The same run gives two baselines
 (one robot at a time; interference zones with interlocks). The result is
 checked once more here, independently (:func:`final_check`): every final
@@ -50,7 +50,7 @@ def _against_windows(cell: Workcell, plans: dict[str, TimedPlan], name: str) -> 
         )
     traj = plan.trajectories[0]
     s = cell.resolve
-    raw = _core.resolve_conflict(
+    raw = _core.resolve_pair(
         robot.model,
         traj.native,
         base_position=robot.base_position,

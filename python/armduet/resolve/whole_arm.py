@@ -2,7 +2,7 @@
 each, every alternative of the resolver (delays, Procedure TS, C2, Procedure
 PM, via points around the settled robot) judged in the core on both arms'
 capsules, their tools and the cell's fixed obstacles
-(:func:`armduet._core.resolve_conflict` with the whole-arm keywords, the
+(:func:`armduet._core.resolve_pair` with the whole-arm keywords, the
 core's ``WholeArmOccupancy``).
 
 The cell coordinator (:func:`armduet._core.resolve_cell`: three to eight
@@ -57,7 +57,7 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
     settings = cell.resolve
     other = plans[keeping]
     oq = other.joints()
-    raw = _core.resolve_conflict(
+    raw = _core.resolve_pair(
         robot.model,
         traj.native,
         base_position=robot.base_position,

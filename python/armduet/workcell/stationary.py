@@ -22,7 +22,7 @@ def detour_poses(
     detour's length travelled (so the orientation still arrives with the position).
 
     Conflict resolution's detour around a settled robot (the core's
-    ``schedule/settled.rs``) takes instead the orientation of the line at each
+    ``resolve/settled.rs``) takes instead the orientation of the line at each
     point's projection on it (``path::projection_fraction``). Using that rule
     here changes Section 4.2's traveling times (``examples/02_stationary_robot.py``
     at 5 mm: 4.81 -> 4.99 s by Measure (1), 4.36 -> 4.49 s by Measure (2)), so

@@ -1,6 +1,6 @@
 //! Coordination of a cell's robots (three to eight, each with a task of
 //! several moves) for Python. Conversions only; the procedures live in
-//! `armduet_core::schedule::cell`.
+//! `armduet_core::resolve::cell`.
 //!
 //! Units: m, s, rad; world-frame points.
 
@@ -9,8 +9,8 @@ use std::sync::Arc;
 use armduet_core::plan::{PlanOptions, Trajectory};
 use armduet_core::pose::Pose;
 use armduet_core::prelude::Arm;
-use armduet_core::schedule::cell::{self, Baseline, CellResolution, CellRobot, CellSettings, OrderSearch, TaskMove};
-use armduet_core::schedule::Rules;
+use armduet_core::resolve::cell::{self, Baseline, CellResolution, CellRobot, CellSettings, OrderSearch, TaskMove};
+use armduet_core::resolve::Rules;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 

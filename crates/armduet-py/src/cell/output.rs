@@ -6,13 +6,13 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use armduet_core::plan::PlanOptions;
-use armduet_core::schedule::cell::{self, Baseline, Failure, RobotOutcome};
+use armduet_core::resolve::cell::{self, Baseline, Failure, RobotOutcome};
 use pyo3::prelude::*;
 
 use super::Found;
 use crate::convert::NamedValues;
 use crate::plan::PyTrajectory;
-use crate::schedule::{CandidateOut, GeometryOut, ResolutionOut, WindowOut};
+use crate::resolve::{CandidateOut, GeometryOut, ResolutionOut, WindowOut};
 
 /// Why a robot's task (or an order) could not be completed.
 #[derive(IntoPyObject)]

@@ -8,7 +8,7 @@ use armduet_core::collide::{
 };
 use armduet_core::error::Error;
 use armduet_core::limits::Joints;
-use armduet_core::schedule::JointSamples;
+use armduet_core::resolve::JointSamples;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 

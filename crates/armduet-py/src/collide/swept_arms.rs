@@ -2,7 +2,7 @@
 //! another arm on its own and against fixed obstacles.
 
 use armduet_core::collide::{detect_swept_arms, detect_swept_obstacles, ArmGeometry, ArmSweptDetection, ArmTrack};
-use armduet_core::schedule::arm_samples;
+use armduet_core::resolve::arm_samples;
 use pyo3::prelude::*;
 
 use super::arms::{joint_arrays, obstacle_list};

@@ -5,7 +5,7 @@ use armduet_core::collide::{Polyline, Track};
 use armduet_core::plan::{plan_line, Method, Orientation, Phase, PlanOptions, Start, StraightLine, Trajectory};
 use armduet_core::pose::Pose;
 use armduet_core::prelude::*;
-use armduet_core::schedule::{
+use armduet_core::resolve::{
     resolve, AssumedWindows, Case, Mover, MovingRobot, Rejection, Resolution, Rules, Strategy, Wait, Window,
 };
 use armduet_core::verify::LINE_TOLERANCE;
@@ -43,7 +43,7 @@ fn assert_sound(r: &Resolution, what: &str) {
     assert!(p.admissible(), "{what}: {:?}", p.inadmissible());
 }
 
-fn planned(r: &Resolution, strategy: Strategy) -> &armduet_core::schedule::Planned {
+fn planned(r: &Resolution, strategy: Strategy) -> &armduet_core::resolve::Planned {
     let c = r.candidates.iter().find(|c| c.strategy == strategy).unwrap_or_else(|| panic!("{strategy:?} not tried"));
     c.planned().unwrap_or_else(|| panic!("{strategy:?}: {:?}", c.rejection().map(|r| r.to_string())))
 }
@@ -379,7 +379,7 @@ fn random_conflicts_end_in_a_verified_clear_plan_or_no_solution() {
 /// for skew lines; each seeded case either does or is refused (typed).
 #[test]
 fn c2_legs_keep_the_radius_from_robot_1s_path() {
-    use armduet_core::schedule::{detour_geometry, segment_closest};
+    use armduet_core::resolve::{detour_geometry, segment_closest};
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let r = 0.1;
     let mut built = 0;

@@ -30,7 +30,7 @@ use super::{
 };
 use crate::collide::detect_swept;
 use crate::error::{Error, Result};
-use crate::schedule::PlanCache;
+use crate::resolve::PlanCache;
 
 /// Every order is tried up to this many moving robots (4! = 24 orders).
 pub const EXHAUSTIVE_UP_TO: usize = 4;

@@ -24,7 +24,7 @@ use super::task::period_of;
 use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, OrderOutcome, RobotOutcome, ScheduleKind};
 use crate::error::Result;
-use crate::schedule::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Span};
+use crate::resolve::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Span};
 
 /// Moves taken back at most, per move of the cell.
 pub const MAX_TAKEN_BACK: usize = 8;

@@ -1,11 +1,11 @@
 //! Conflict resolution between two moving robots (thesis Section 4.4) for
-//! Python. Conversions only; the procedures live in `armduet_core::schedule`.
+//! Python. Conversions only; the procedures live in `armduet_core::resolve`.
 //!
 //! Units: m, s, rad; world-frame points as (N, 3) arrays.
 
 use armduet_core::collide::{Polyline, Track};
 use armduet_core::pose::Pose;
-use armduet_core::schedule::{
+use armduet_core::resolve::{
     self, Alternative, AssumedWindows, CellArm, DetourGeometry, JointSamples, MovingRobot, Occupancy, Outcome, Rules,
     WholeArmOccupancy, Window,
 };
@@ -153,7 +153,7 @@ impl ResolutionOut {
     /// The resolution, with trajectories when `options` are given.
     pub(crate) fn new(
         py: Python<'_>,
-        res: &schedule::Resolution,
+        res: &resolve::Resolution,
         options: Option<&armduet_core::plan::PlanOptions>,
     ) -> PyResult<Self> {
         Ok(Self {
@@ -192,7 +192,7 @@ impl ResolutionOut {
     obstacle_qd = None, obstacle_qdd = None, obstacle_jerk = None, fixed_obstacles = None
 ))]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn resolve_conflict<'py>(
+pub(crate) fn resolve_pair<'py>(
     py: Python<'py>,
     robot: &PyArm,
     original: &PyTrajectory,
@@ -323,8 +323,8 @@ pub(crate) fn resolve_conflict<'py>(
         let opts = options.clone();
         let res = py
             .detach(move || {
-                let mover = schedule::Mover { arm: &arm, base, original: &traj, options: opts, start_time };
-                schedule::resolve(&mover, occupancy.as_ref(), &rules)
+                let mover = resolve::Mover { arm: &arm, base, original: &traj, options: opts, start_time };
+                resolve::resolve(&mover, occupancy.as_ref(), &rules)
             })
             .py()?;
         ResolutionOut::new(py, &res, Some(&options))

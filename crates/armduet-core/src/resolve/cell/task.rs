@@ -14,7 +14,7 @@ use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, RobotOutcome};
 use crate::error::Result;
 use crate::plan::Trajectory;
-use crate::schedule::{next_wait, resolve_among, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
+use crate::resolve::{next_wait, resolve_among, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
 
 /// The robot `index` of `robots` against the `earlier` robots' timelines
 /// (index, timeline), with `clearance` (m) of swept margin, its replans kept in
@@ -43,7 +43,7 @@ pub fn resolve_task(
             let ob = Obstacles::new(&parts)?;
             let sample = timeline.track.positions();
             let lengths = vec![0.0];
-            let motion = crate::schedule::Motion {
+            let motion = crate::resolve::Motion {
                 centres: sample,
                 lengths: &lengths,
                 start: timeline.track.start(),
@@ -214,7 +214,7 @@ fn chunk_delay(
     earliest: f64,
     before: Option<f64>,
     hold: f64,
-    rules: &crate::schedule::Rules,
+    rules: &crate::resolve::Rules,
     latest: Option<f64>,
     obstacles: &Obstacles<'_>,
     period: f64,
@@ -241,7 +241,7 @@ fn chunk_delay(
     let span = shape.track.end() - shape.track.start();
     let lengths = vec![0.0; shape.track.len()];
     let settle = obstacles.settles_at();
-    let mut most = (((settle - earliest) / period).ceil().max(0.0) + 2.0).min(crate::schedule::MAX_WAIT_PERIODS as f64);
+    let mut most = (((settle - earliest) / period).ceil().max(0.0) + 2.0).min(crate::resolve::MAX_WAIT_PERIODS as f64);
     if let Some(allow) = rules.max_start_delay {
         most = most.min((allow / period + 1e-9).floor());
     }
@@ -258,7 +258,7 @@ fn chunk_delay(
     let mut n = 0;
     while n <= most as usize {
         let departs = earliest + n as f64 * period;
-        let motion = crate::schedule::Motion {
+        let motion = crate::resolve::Motion {
             centres: shape.track.positions(),
             lengths: &lengths,
             start: departs,

@@ -11,7 +11,7 @@
 //!
 //! - `late` retimed against the others, `giving` counted only up to its
 //!   move `k` (resting at that move's start for good), each move of `late`
-//!   after the least wait that keeps it clear ([`retime`]);
+//!   after the least wait that keeps it clear (`retime`);
 //! - `giving` keeping its moves before `k` and retimed from `k` on against
 //!   the others with `late`'s new timeline.
 //!
@@ -41,7 +41,7 @@ use super::retime::{retime, retime_after};
 use super::timeline::{TimedMove, Timeline};
 use super::CellRobot;
 use crate::error::Result;
-use crate::schedule::{MovingRobot, Obstacles, Occupancy, Strategy};
+use crate::resolve::{MovingRobot, Obstacles, Occupancy, Strategy};
 
 /// Rounds of [`improve`] at most.
 pub const IMPROVE_ROUNDS: usize = 12;

@@ -7,7 +7,7 @@
 use super::timeline::{TimedMove, Timeline};
 use super::CellRobot;
 use crate::error::Result;
-use crate::schedule::{next_wait, Obstacles, Scan, Strategy, MAX_WAIT_PERIODS};
+use crate::resolve::{next_wait, Obstacles, Scan, Strategy, MAX_WAIT_PERIODS};
 
 /// The moves `rest` of `robot` after the moves `kept` (unchanged), each with
 /// its trajectory as it is, after the least wait (on the servo grid, within
@@ -65,7 +65,7 @@ pub(crate) fn retime_after(
         let mut found = None;
         while n as f64 <= most {
             let departs = earliest + n as f64 * period;
-            let motion = crate::schedule::Motion {
+            let motion = crate::resolve::Motion {
                 centres,
                 lengths: &lengths,
                 start: departs,

@@ -14,7 +14,7 @@
 use nalgebra::Vector3;
 
 use crate::collide::Track;
-use crate::schedule::segment_closest;
+use crate::resolve::segment_closest;
 
 /// Zones of each sample of each robot: `of[r][k]` lists the zone ids robot
 /// r occupies at its sample k (the zones of the steps on either side).

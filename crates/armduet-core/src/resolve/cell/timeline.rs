@@ -8,7 +8,7 @@ use super::CellRobot;
 use crate::collide::{chord_deviation_from_samples, Polyline, Track};
 use crate::error::Result;
 use crate::plan::Trajectory;
-use crate::schedule::{MovingRobot, Strategy};
+use crate::resolve::{MovingRobot, Strategy};
 
 /// One move as it will run.
 #[derive(Debug, Clone)]

@@ -1,4 +1,4 @@
-"""Conflict resolution (Section 4.4) and the coordination of a cell: what ``resolve_conflict``
+"""Conflict resolution (Section 4.4) and the coordination of a cell: what ``resolve_pair``
 and ``resolve_cell`` return, and the robot and move specifications ``resolve_cell`` reads."""
 
 from typing import TYPE_CHECKING, Any, Literal, NotRequired, TypedDict
@@ -64,7 +64,7 @@ Candidate = PlannedCandidate | RejectedCandidate
 
 
 class ConflictResolution(TypedDict):
-    """:func:`resolve_conflict <armduet._core.resolve_conflict>`."""
+    """:func:`resolve_pair <armduet._core.resolve_pair>`."""
 
     case: int
     conflict: bool
