@@ -111,3 +111,30 @@ def test_the_old_resolution_name_is_an_alias_of_resolve() -> None:
     assert old.resolve is armduet.resolve.resolve
     assert old_cell is armduet.resolve.cell
     assert old._check is armduet.resolve.final_check
+
+
+def test_detour_poses_interpolate_euler_angles_by_the_length_travelled() -> None:
+    from armduet.workcell import detour_poses
+
+    rng = np.random.default_rng(RNG_SEED)
+    start = np.concatenate([rng.uniform(-0.5, 0.5, 3), rng.uniform(-np.pi, np.pi, 3)])
+    end = np.concatenate([rng.uniform(-0.5, 0.5, 3), rng.uniform(-np.pi, np.pi, 3)])
+    inner = rng.uniform(-0.5, 0.5, size=(5, 3))
+    pts = np.vstack([start[:3], inner, end[:3]])
+    poses = detour_poses(start, end, pts)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    frac = np.concatenate([[0.0], np.cumsum(seg)]) / seg.sum()
+    # The formula the Python layer used before the core held it. Below nine
+    # points numpy sums the lengths in the core's order, so the angles agree to
+    # the last bit; 1e-15 rad allows one rounding of the fraction.
+    for p, pose, f in zip(pts[1:-1], poses[1:-1], frac[1:-1]):
+        np.testing.assert_array_equal(pose[:3], p)
+        np.testing.assert_allclose(pose[3:], start[3:] + f * (end[3:] - start[3:]), rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(poses[0], start)
+    np.testing.assert_array_equal(poses[-1], end)
+    # Projection: a point over the line's middle takes the middle orientation.
+    middle = (start[:3] + end[:3]) / 2
+    e = np.asarray(_core.detour_orientations(start, end, middle[None, :], "projection"))
+    np.testing.assert_allclose(e, (start[3:] + end[3:]) / 2, rtol=0, atol=1e-15)
+    with pytest.raises(armduet.InvalidInputError, match="rule"):
+        _core.detour_orientations(start, end, pts, "angle")

@@ -9,7 +9,7 @@ dicts the extension returns and reads are TypedDicts in armduet.core_types.
 
 import os
 from collections.abc import Sequence
-from typing import TypeAlias, final
+from typing import Literal, TypeAlias, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -82,6 +82,7 @@ __all__ = [
     "detect_spheres",
     "detect_swept",
     "detect_swept_whole_arm",
+    "detour_orientations",
     "euler_from_rotation",
     "euler_rate_map",
     "jacobian_condition",
@@ -871,3 +872,10 @@ def tracking_errors(
 
 def jacobian_condition(jacobian: ArrayLike) -> float:
     """2-norm condition number of a (6, 6) Jacobian (infinite at a singularity)."""
+
+def detour_orientations(
+    start: Sequence[float], end: Sequence[float], points: ArrayLike, rule: Literal["length", "projection"]
+) -> NDArray[np.float64]:
+    """Euler angles (rad) of a detour's points (N, 3) on the line from pose start to pose end, by the
+    fraction of the detour's length travelled ("length") or by each point's projection on the line
+    ("projection"), flattened (3 N,)."""

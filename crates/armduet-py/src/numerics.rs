@@ -14,6 +14,7 @@ use armduet_core::collide::{
 use armduet_core::control::tracking_errors as core_tracking_errors;
 use armduet_core::limits::Joints;
 use armduet_core::model::conditioning::condition_number;
+use armduet_core::path::{via_orientations, Orientation, StraightLine, ViaOrientation};
 use nalgebra::{Matrix6, Vector3};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -106,6 +107,38 @@ pub(crate) fn tracking_errors<'py>(
     })
 }
 
+/// Euler angles (rad), flattened (3 N,), of the N points (m) of a detour
+/// (N, 3) of the line from pose `start` to pose `end` (position m, Euler
+/// angles rad, eq. 2.2), by `rule`: "length" (the orientation at the fraction
+/// of the detour's length travelled; the polyline runs from the line's start
+/// to its end) or "projection" (at each point's projection on the line).
+#[pyfunction]
+pub(crate) fn detour_orientations<'py>(
+    py: Python<'py>,
+    start: [f64; 6],
+    end: [f64; 6],
+    points: &Bound<'py, PyAny>,
+    rule: &str,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    guard(|| {
+        let rule = match rule {
+            "length" => ViaOrientation::ByLength,
+            "projection" => ViaOrientation::ByProjection,
+            other => {
+                return Err(InvalidInputError::new_err(format!(
+                    "rule must be \"length\" or \"projection\", got {other:?}"
+                )))
+            }
+        };
+        let pts = point_rows("points", points)?;
+        let v = |a: &[f64]| Vector3::new(a[0], a[1], a[2]);
+        let line =
+            StraightLine::new(v(&start[..3]), v(&start[3..]), v(&end[..3]), v(&end[3..]), Orientation::Euler).py()?;
+        let eulers = via_orientations(&line, &line.p0, &line.p1, &pts, rule);
+        Ok(eulers.iter().flat_map(|e| e.iter().copied()).collect::<Vec<f64>>().into_pyarray(py))
+    })
+}
+
 /// The 2-norm condition number of a (6, 6) Jacobian: its largest over its
 /// smallest singular value (infinite at a singularity).
 #[pyfunction]
@@ -129,5 +162,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(chord_deviation_of_accelerations, m)?)?;
     m.add_function(wrap_pyfunction!(tracking_errors, m)?)?;
     m.add_function(wrap_pyfunction!(jacobian_condition, m)?)?;
+    m.add_function(wrap_pyfunction!(detour_orientations, m)?)?;
     Ok(())
 }

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from armduet import collision
+from armduet import _core, collision
 from armduet.planning import plan_path
 from armduet.workcell.detection import chord_deviation
 from armduet.workcell.robot import Move, Robot
@@ -17,21 +17,17 @@ from armduet.workcell.robot import Move, Robot
 def detour_poses(
     start: NDArray[np.float64], end: NDArray[np.float64], points: NDArray[np.float64]
 ) -> list[NDArray[np.float64]]:
-    """Full poses for a detour's corner points: positions from ``points``, Euler
-    angles interpolated from ``start`` to ``end`` by the fraction of the
-    detour's length travelled (so the orientation still arrives with the position).
-
-    Conflict resolution's detour around a settled robot (the core's
-    ``resolve/settled.rs``) takes instead the orientation of the line at each
-    point's projection on it (``path::projection_fraction``). Using that rule
-    here changes Section 4.2's traveling times (``examples/02_stationary_robot.py``
-    at 5 mm: 4.81 -> 4.99 s by Measure (1), 4.36 -> 4.49 s by Measure (2)), so
-    the two rules stay until that change of result is accepted."""
+    """Full poses for a detour's corner points: positions from ``points`` (from the
+    move's start to its end), Euler angles from ``start`` to ``end`` by the fraction
+    of the detour's length travelled (so the orientation still arrives with the
+    position). The core's one detour construction (``path::via_orientations``,
+    rule ``ByLength``); the resolver's detour around a settled robot uses the same
+    construction with the rule ``ByProjection``."""
     pts = np.asarray(points, dtype=float)
-    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    frac = np.concatenate([[0.0], np.cumsum(seg)]) / max(seg.sum(), 1e-300)
-    poses = [np.concatenate([p, start[3:] + f * (end[3:] - start[3:])]) for p, f in zip(pts, frac)]
-    poses[0], poses[-1] = start.copy(), end.copy()
+    s, e = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    eulers = np.asarray(_core.detour_orientations(s, e, pts, "length")).reshape(-1, 3)
+    poses = [np.concatenate([p, a]) for p, a in zip(pts, eulers)]
+    poses[0], poses[-1] = s.copy(), e.copy()
     return poses
 
 

@@ -6,7 +6,9 @@
 //! independent verifier ([`crate::verify`]) stand on this module; neither
 //! depends on the other through it.
 
+pub mod detour;
 pub mod differences;
 pub mod line;
 
+pub use detour::{via_orientations, ViaOrientation};
 pub use line::{projection_fraction, Orientation, StraightLine};

@@ -11,7 +11,7 @@ use super::timing::{waypoints_of, Conflict};
 use crate::collide::distance::point_segment;
 use crate::collide::{Measure, StationaryProblem};
 use crate::error::Result;
-use crate::path::projection_fraction;
+use crate::path::{via_orientations, ViaOrientation};
 use crate::prelude::Arm;
 
 /// The detour around the settled robot nearest to the path, when the rules
@@ -77,10 +77,10 @@ fn around_settled<A: Arm + ?Sized>(
     let line = &lines[seg];
     let mut wps = waypoints_of(lines);
     let inner = &detour.points[1..detour.points.len() - 1];
-    for (i, p) in inner.iter().enumerate() {
-        // Orientation as on the original line at the point's projection.
-        let lam = projection_fraction(&world[seg], &world[seg + 1], p);
-        wps.insert(seg + 1 + i, (inv * (p - ctx.mover.base.position), line.euler_at(lam)));
+    // Orientation as on the original line at each point's projection.
+    let eulers = via_orientations(line, &world[seg], &world[seg + 1], inner, ViaOrientation::ByProjection);
+    for (i, (p, euler)) in inner.iter().zip(eulers).enumerate() {
+        wps.insert(seg + 1 + i, (inv * (p - ctx.mover.base.position), euler));
     }
     let deviation = inner.iter().map(|p| point_segment(p, &world[seg], &world[seg + 1]).0).fold(0.0, f64::max);
     match ctx.replan(&wps) {
