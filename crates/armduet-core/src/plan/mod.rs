@@ -21,6 +21,7 @@ use crate::verify::{self, Checks};
 
 pub(crate) mod band_lp;
 mod branch_scan;
+mod cuts;
 mod options;
 mod work_bounds;
 pub use crate::path::{differences, line};
@@ -33,6 +34,7 @@ pub mod thesis;
 pub mod trajectory;
 
 pub(crate) use branch_scan::*;
+use cuts::{piece_bounds, sub_line, validate_cuts};
 pub use line::{Orientation, StraightLine};
 pub use options::{Method, PlanOptions, Start, MIN_PERIOD};
 pub use relax::Relaxation;
@@ -124,27 +126,6 @@ pub fn plan_path_joined<A: Arm + ?Sized>(
     }
 }
 
-/// The part of `line` between path ratios `a` and `b` (the same line, so
-/// that set points on the part are on the line).
-fn sub_line(line: &StraightLine, a: f64, b: f64) -> StraightLine {
-    if a == 0.0 && b == 1.0 {
-        return *line;
-    }
-    let d = line.p1 - line.p0;
-    StraightLine::new(line.p0 + d * a, line.euler_at(a), line.p0 + d * b, line.euler_at(b), line.orientation)
-        .expect("finite")
-}
-
-/// The path ratios [0, ..., 1] of line `s` (starting `offset` m along the
-/// path) at which the cuts fall inside it.
-fn piece_bounds(line: &StraightLine, offset: f64, cuts: &[f64]) -> Vec<f64> {
-    let len = line.length();
-    let mut bounds = vec![0.0];
-    bounds.extend(cuts.iter().filter(|&&c| c > offset && c < offset + len).map(|&c| (c - offset) / len));
-    bounds.push(1.0);
-    bounds
-}
-
 /// For a request with no plan: the largest s in (0, 1) for which the same
 /// request with bounds VB s, AB s^2, JB s^3 (the same motion played s times
 /// as fast) has one, to 1 %, or None if even s = 1/64 has none. Torque
@@ -174,37 +155,6 @@ fn largest_speed_scale<A: Arm + ?Sized>(
         }
     }
     Some(lo)
-}
-
-/// Checks the cuts of [`plan_path_joined`].
-fn validate_cuts(lines: &[StraightLine], offsets: &[f64], options: &PlanOptions, cuts: &[f64]) -> Result<()> {
-    if cuts.is_empty() {
-        return Ok(());
-    }
-    if options.method != Method::Thesis {
-        return Err(Error::InvalidParameter {
-            name: "cuts".into(),
-            detail: "pieces joined without a stop need the thesis method (FW/MFW hand-over); the optimal method plans rest to rest".into(),
-        });
-    }
-    let total: f64 = lines.iter().map(StraightLine::length).sum();
-    // 0.1 mm: a cut closer than that to a corner or another cut would leave
-    // a piece no servo step fits (the thesis line moves ~1 mm per period at speed).
-    const MIN_PIECE: f64 = 1e-4;
-    let mut previous = 0.0;
-    for (i, &c) in cuts.iter().enumerate() {
-        let near_corner = offsets.iter().chain(std::iter::once(&total)).any(|&o| (c - o).abs() < MIN_PIECE);
-        if !c.is_finite() || c < previous + MIN_PIECE || c > total - MIN_PIECE || near_corner {
-            return Err(Error::InvalidParameter {
-                name: format!("cuts[{i}]"),
-                detail: format!(
-                    "{c} m must be finite, increasing by at least {MIN_PIECE} m, and at least {MIN_PIECE} m from the path's corners and ends (0 to {total} m)"
-                ),
-            });
-        }
-        previous = c;
-    }
-    Ok(())
 }
 
 fn plan_path_once<A: Arm + ?Sized>(
