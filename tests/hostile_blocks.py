@@ -1,7 +1,17 @@
 """Helpers of the hostile-input regression tests (``tests/test_hostile_*.py``):
 the thesis line's poses as command-line words, the two-PUMA table scenario,
 a snapshot of a folder, and the check that a command is refused cleanly
-(exit 2, one line on stderr naming the error and the input)."""
+(exit 2, one line on stderr naming the error and the input).
+
+The tests run one per family, with the family's own examples. Commands run
+in-process through :func:`armduet.cli.main` (they cannot abort the session
+once their input is checked) except the planner's families 1 and 2, which run
+in a subprocess with a time limit, so that a regression to the aborts and
+hangs they once caused fails one test instead of the session. Every refused
+case is checked for the same three things: exit status 2, exactly one line on
+stderr naming the error class and the input, and nothing changed on disk (no
+output, no temporary file, no MUJOCO_LOG.TXT).
+"""
 
 from __future__ import annotations
 

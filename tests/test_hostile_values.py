@@ -1,14 +1,6 @@
-"""Regression tests of the hostile-input families 10-11 (bad values silently accepted, untyped Python errors), one per family,
-with the family's own examples (the others: ``tests/test_hostile_*.py``;
-shared helpers in :mod:`hostile_blocks`). Commands run in-process through :func:`armduet.cli.main` (they
-cannot abort the session once their input is checked) except the planner's
-families 1 and 2, which run in a subprocess with a time limit, so that a
-regression to the aborts and hangs they once caused fails one test instead
-of the session.
-
-Every refused case is checked for the same three things: exit status 2,
-exactly one line on stderr naming the error class and the input, and
-nothing changed on disk (no output, no temporary file, no MUJOCO_LOG.TXT).
+"""Regression tests of the hostile-input families 10-11 (bad values silently accepted, untyped Python errors), one per family, with the
+family's own examples. How commands are run and what every refused case is
+checked for: :mod:`hostile_blocks`.
 """
 
 from __future__ import annotations

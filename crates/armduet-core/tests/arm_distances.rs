@@ -219,50 +219,6 @@ fn shapes_refuse_bad_input_with_the_name() {
 
 // ------------------------------------------------------------ arms
 
-struct Cell {
-    chain: DhChain,
-    geometry: ArmGeometry,
-    bases: [Pose; 2],
-}
-
-fn yaw(angle: f64, position: V3) -> Pose {
-    Pose { position, rotation: Rotation3::from_axis_angle(&V3::z_axis(), angle).into_inner() }
-}
-
-/// Two PUMAs facing each other across `gap` m, with a tool on the first.
-fn cell(rng: &mut ChaCha8Rng, gap: f64) -> Cell {
-    let geometry = ArmGeometry::puma560();
-    let geometry = if rng.random_bool(0.5) {
-        geometry
-            .with_tool(Tool::Capsule { a: V3::new(0.0, 0.0, 0.0), b: V3::new(0.0, 0.0, 0.12), radius: 0.03 })
-            .unwrap()
-    } else {
-        geometry.with_tool(Tool::Sphere { centre: V3::new(0.0, 0.0, 0.05), radius: 0.05 }).unwrap()
-    };
-    let wobble = rng.random_range(-0.3..0.3);
-    Cell {
-        chain: thesis_chain(),
-        geometry,
-        bases: [
-            yaw(wobble, V3::zeros()),
-            yaw(PI + rng.random_range(-0.3..0.3), V3::new(gap, rng.random_range(-0.2..0.2), 0.0)),
-        ],
-    }
-}
-
-fn random_q(rng: &mut ChaCha8Rng) -> V6 {
-    V6::from_fn(|i, _| match i {
-        0 => rng.random_range(-0.8..0.8),
-        1 => rng.random_range(-1.6..0.2),
-        2 => rng.random_range(-0.5..2.5),
-        _ => rng.random_range(-1.5..1.5),
-    })
-}
-
-fn posed(cell: &Cell, arm: usize, q: &V6) -> armduet_core::collide::PosedArm {
-    cell.geometry.pose(&cell.bases[arm], &cell.chain.frames(q)).unwrap()
-}
-
 #[test]
 fn whole_arm_distance_is_the_least_pair_and_pruning_changes_nothing() {
     let mut rng = ChaCha8Rng::seed_from_u64(141);

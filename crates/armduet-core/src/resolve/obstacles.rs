@@ -126,6 +126,43 @@ impl<'a> Obstacles<'a> {
         None
     }
 
+    /// The earliest departure `earliest + n period` (s), for n from `first`
+    /// up to `most` periods, at which `motion` (started there) is clear of
+    /// every obstacle; None when none is. Each wait gets the quick test at
+    /// the servo instants first ([`Obstacles::contact_instant`], whose
+    /// contacts skip the waits [`next_wait`] shows cannot help), and only the
+    /// waits it cannot reject get the full check. `span` (s) is the time from
+    /// the motion's departure to its arrival. `scan` may carry hints from an
+    /// earlier search against the same obstacles.
+    ///
+    /// # Errors
+    /// As [`Obstacles::is_clear`].
+    pub(crate) fn earliest_clear_departure(
+        &self,
+        motion: Motion<'_>,
+        earliest: f64,
+        span: f64,
+        first: usize,
+        most: f64,
+        scan: &mut Scan,
+    ) -> Result<Option<f64>> {
+        let period = motion.period;
+        let mut n = first;
+        while n as f64 <= most {
+            let departs = earliest + n as f64 * period;
+            let moved = Motion { start: departs, ..motion };
+            match self.contact_instant(&moved, scan) {
+                Some(t) => match next_wait(t, n, departs, departs + span, period) {
+                    Some(next) => n = next,
+                    None => break,
+                },
+                None if self.is_clear(&moved, &mut scan.culprit)? => return Ok(Some(departs)),
+                None => n += 1,
+            }
+        }
+        Ok(None)
+    }
+
     /// The latest time any obstacle still moves (s): a delay beyond it cannot help.
     pub fn settles_at(&self) -> f64 {
         self.parts.iter().map(|p| p.settles_at()).fold(f64::NEG_INFINITY, f64::max)

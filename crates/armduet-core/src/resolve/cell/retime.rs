@@ -7,7 +7,7 @@
 use super::timeline::{TimedMove, Timeline};
 use super::CellRobot;
 use crate::error::Result;
-use crate::resolve::{next_wait, Obstacles, Scan, Strategy, MAX_WAIT_PERIODS};
+use crate::resolve::{Obstacles, Scan, Strategy, MAX_WAIT_PERIODS};
 
 /// The moves `rest` of `robot` after the moves `kept` (unchanged), each with
 /// its trajectory as it is, after the least wait (on the servo grid, within
@@ -61,32 +61,18 @@ pub(crate) fn retime_after(
         if let Some(allow) = robot.rules.max_start_delay {
             most = most.min((allow / period + 1e-9).floor());
         }
-        let mut n = if out.len() == kept.len() { (given / period).round() as usize } else { 0 };
-        let mut found = None;
-        while n as f64 <= most {
-            let departs = earliest + n as f64 * period;
-            let motion = crate::resolve::Motion {
-                centres,
-                lengths: &lengths,
-                start: departs,
-                period,
-                deviation: shape.deviation,
-                from,
-                hold,
-                joints: None,
-            };
-            match obstacles.contact_instant(&motion, &mut scan) {
-                Some(t) => match next_wait(t, n, departs, departs + span, period) {
-                    Some(next) => n = next,
-                    None => break,
-                },
-                None if obstacles.is_clear(&motion, &mut scan.culprit)? => {
-                    found = Some(departs);
-                    break;
-                }
-                None => n += 1,
-            }
-        }
+        let first = if out.len() == kept.len() { (given / period).round() as usize } else { 0 };
+        let motion = crate::resolve::Motion {
+            centres,
+            lengths: &lengths,
+            start: earliest,
+            period,
+            deviation: shape.deviation,
+            from,
+            hold,
+            joints: None,
+        };
+        let found = obstacles.earliest_clear_departure(motion, earliest, span, first, most, &mut scan)?;
         let Some(departs) = found else { return Ok(None) };
         let strategy = match m.strategy {
             Strategy::Original | Strategy::DelayAtStart if departs > earliest + 0.5 * period => Strategy::DelayAtStart,

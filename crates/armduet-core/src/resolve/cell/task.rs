@@ -14,7 +14,7 @@ use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, RobotOutcome};
 use crate::error::Result;
 use crate::plan::Trajectory;
-use crate::resolve::{next_wait, resolve_among, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
+use crate::resolve::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
 
 /// The robot `index` of `robots` against the `earlier` robots' timelines
 /// (index, timeline), with `clearance` (m) of swept margin, its replans kept in
@@ -251,64 +251,46 @@ fn chunk_delay(
     if most < 0.0 {
         return Ok(None);
     }
-    // As the resolver's wait search (`Context::smallest_wait`): the quick
-    // test at the servo instants first, the full check only where it finds
-    // no contact.
-    let mut scan = Scan::default();
-    let mut n = 0;
-    while n <= most as usize {
-        let departs = earliest + n as f64 * period;
-        let motion = crate::resolve::Motion {
-            centres: shape.track.positions(),
-            lengths: &lengths,
-            start: departs,
-            period,
-            deviation: shape.deviation,
-            from: before.unwrap_or(f64::NEG_INFINITY),
-            hold,
-            joints: None,
-        };
-        match obstacles.contact_instant(&motion, &mut scan) {
-            Some(t) => match next_wait(t, n, departs, departs + span, period) {
-                Some(next) => n = next,
-                None => break,
-            },
-            None if obstacles.is_clear(&motion, &mut scan.culprit)? => {
-                let wait = departs - earliest;
-                let plan = planned(departs);
-                // The checked motion is the shape shifted by the wait. When a
-                // later move's earliest start binds, `planned(departs)` would
-                // start it before its shifted time (the gap to its earliest
-                // start shrinks), which is not what was checked: then the
-                // shifted shape itself is the answer (every move later by the
-                // wait, each still after its earliest start).
-                let rigid = plan.iter().zip(&shape.moves).all(|(p, s)| (p.start - s.start - wait).abs() < 0.5 * period);
-                if rigid {
-                    return Ok(Some(plan));
-                }
-                let mut out: Vec<TimedMove> = Vec::with_capacity(shape.moves.len());
-                for (k, s) in shape.moves.iter().enumerate() {
-                    let i = *moves.start() + k;
-                    let could = match out.last() {
-                        None => earliest,
-                        Some(p) => {
-                            let e = p.arrival + robot.moves[i - 1].dwell;
-                            robot.moves[i].earliest_start.map_or(e, |x| x.max(e))
-                        }
-                    };
-                    out.push(TimedMove {
-                        start: s.start + wait,
-                        arrival: s.arrival + wait,
-                        earliest: could,
-                        ..s.clone()
-                    });
-                }
-                return Ok(Some(out));
-            }
-            None => n += 1,
-        }
+    // The least wait that keeps the chunk's shape clear of every obstacle.
+    let motion = crate::resolve::Motion {
+        centres: shape.track.positions(),
+        lengths: &lengths,
+        start: earliest,
+        period,
+        deviation: shape.deviation,
+        from: before.unwrap_or(f64::NEG_INFINITY),
+        hold,
+        joints: None,
+    };
+    let Some(departs) = obstacles.earliest_clear_departure(motion, earliest, span, 0, most, &mut Scan::default())?
+    else {
+        return Ok(None);
+    };
+    let wait = departs - earliest;
+    let plan = planned(departs);
+    // The checked motion is the shape shifted by the wait. When a
+    // later move's earliest start binds, `planned(departs)` would
+    // start it before its shifted time (the gap to its earliest
+    // start shrinks), which is not what was checked: then the
+    // shifted shape itself is the answer (every move later by the
+    // wait, each still after its earliest start).
+    let rigid = plan.iter().zip(&shape.moves).all(|(p, s)| (p.start - s.start - wait).abs() < 0.5 * period);
+    if rigid {
+        return Ok(Some(plan));
     }
-    Ok(None)
+    let mut out: Vec<TimedMove> = Vec::with_capacity(shape.moves.len());
+    for (k, s) in shape.moves.iter().enumerate() {
+        let i = *moves.start() + k;
+        let could = match out.last() {
+            None => earliest,
+            Some(p) => {
+                let e = p.arrival + robot.moves[i - 1].dwell;
+                robot.moves[i].earliest_start.map_or(e, |x| x.max(e))
+            }
+        };
+        out.push(TimedMove { start: s.start + wait, arrival: s.arrival + wait, earliest: could, ..s.clone() });
+    }
+    Ok(Some(out))
 }
 
 /// The servo period of the cell (every move of every robot shares it).
