@@ -37,6 +37,9 @@ use nalgebra::Vector3;
 
 use super::distance::{line_sphere_raw, point_segment};
 pub use super::map_curve::*;
+pub(super) use regions::{find, grow_region, union};
+
+mod regions;
 use super::polyline::Polyline;
 use super::{check_length, check_points, LENGTH_MERGE};
 use crate::error::{Error, Result};
@@ -118,29 +121,6 @@ pub(super) struct Piece {
     seg: usize,
     lo: f64,
     hi: f64,
-}
-
-pub(super) fn find(parent: &mut [usize], mut x: usize) -> usize {
-    let mut root = x;
-    while parent[root] != root {
-        root = parent[root];
-    }
-    while parent[x] != root {
-        let next = parent[x];
-        parent[x] = root;
-        x = next;
-    }
-    root
-}
-
-pub(super) fn union(parent: &mut [usize], a: usize, b: usize) {
-    let (ra, rb) = (find(parent, a), find(parent, b));
-    // The smaller index becomes the root, so the result does not depend on order.
-    if ra < rb {
-        parent[rb] = ra;
-    } else if rb < ra {
-        parent[ra] = rb;
-    }
 }
 
 impl CollisionMap {
@@ -389,20 +369,4 @@ impl CollisionMap {
         }
         Ok(CurveCheck { contacts })
     }
-}
-
-/// Adds the interval [lo, hi] at servo instant k to the region of its
-/// connected component (`slot`: the component's region index, usize::MAX
-/// until its first interval opens one), and returns the region's index.
-pub(super) fn grow_region(regions: &mut Vec<Region>, slot: &mut usize, k: usize, lo: f64, hi: f64) -> usize {
-    if *slot == usize::MAX {
-        *slot = regions.len();
-        regions.push(Region { k_start: k, k_end: k, length_start: lo, length_end: hi, intervals: 0 });
-    }
-    let r = &mut regions[*slot];
-    r.k_end = k;
-    r.length_start = r.length_start.min(lo);
-    r.length_end = r.length_end.max(hi);
-    r.intervals += 1;
-    *slot
 }
