@@ -63,26 +63,26 @@ fn puma_general_chain_equals_the_closed_forms() {
         for k in 0..7 {
             worst[1] = worst[1].max((fa[k].position - fb[k].position).norm());
         }
-        worst[2] = worst[2].max((puma.model.chain.jacobian(&q) - chain.jacobian(&q)).abs().max());
-        worst[3] = worst[3].max((puma.model.chain.jdot_qdot(&q, &qd) - chain.jdot_qdot(&q, &qd)).abs().max());
-        let t_dh = puma.model.inverse_dynamics(&q, &qd, &qdd, &load);
+        worst[2] = worst[2].max((puma.model().chain.jacobian(&q) - chain.jacobian(&q)).abs().max());
+        worst[3] = worst[3].max((puma.model().chain.jdot_qdot(&q, &qd) - chain.jdot_qdot(&q, &qd)).abs().max());
+        let t_dh = puma.model().inverse_dynamics(&q, &qd, &qdd, &load);
         let t_gen = puma.chain_model().inverse_dynamics(&q, &qd, &qdd, &load);
         worst[4] = worst[4].max((t_dh - t_gen).abs().max());
         // CRBA (the PUMA's mass matrix now) against the Newton-Euler columns it replaced.
-        let m_rne = puma.model.mass_matrix(&q, &load);
+        let m_rne = puma.model().mass_matrix(&q, &load);
         let m_crba = puma.mass_matrix(&q, &load);
         worst[5] = worst[5].max((m_rne - m_crba).abs().max());
         worst[6] = worst[6]
-            .max((puma.model.gravity_torques(&q, &load) - puma.chain_model().gravity_torques(&q, &load)).abs().max());
+            .max((puma.model().gravity_torques(&q, &load) - puma.chain_model().gravity_torques(&q, &load)).abs().max());
         // The arm's inverse dynamics (the general recursion with the DH
         // model's switches) against the DH recursion, rotor inertia and
         // friction switched both ways.
         for arm in [&puma, &variant] {
-            let dh = arm.model.inverse_dynamics(&q, &qd, &qdd, &load);
+            let dh = arm.model().inverse_dynamics(&q, &qd, &qdd, &load);
             worst[4] = worst[4].max((arm.inverse_dynamics(&q, &qd, &qdd, &load) - dh).abs().max());
-            let c = arm.model.coriolis_torques(&q, &qd, &load);
+            let c = arm.model().coriolis_torques(&q, &qd, &load);
             worst[4] = worst[4].max((arm.coriolis(&q, &qd, &load) - c).abs().max());
-            let g = arm.model.gravity_torques(&q, &load);
+            let g = arm.model().gravity_torques(&q, &load);
             worst[6] = worst[6].max((arm.gravity(&q, &load) - g).abs().max());
         }
     }
@@ -366,9 +366,9 @@ fn urdf_round_trip_and_errors() {
 fn link_frames_of_the_puma_are_the_dh_frames() {
     let puma = Puma560::new();
     let q = Joints::from([0.3, -0.2, 0.5, 0.1, -0.4, 0.7]);
-    assert_eq!(puma.link_frames(&q), puma.model.chain.frames(&q));
+    assert_eq!(puma.link_frames(&q), puma.model().chain.frames(&q));
     let shared: Arc<dyn Arm> = Arc::new(puma.clone());
-    assert_eq!(shared.link_frames(&q), puma.model.chain.frames(&q));
+    assert_eq!(shared.link_frames(&q), puma.model().chain.frames(&q));
     assert_eq!(shared.fk(&q), puma.fk(&q));
     let _ = (Pose::identity(), Matrix6::<f64>::zeros());
 }

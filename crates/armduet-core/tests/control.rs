@@ -72,7 +72,7 @@ fn rls_with_forgetting_tracks_a_parameter_change() {
 #[test]
 fn rk4_plant_conserves_energy_without_torque_or_gravity() {
     let mut arm = Puma560::new();
-    arm.model.gravity = Vector3::zeros();
+    arm.set_gravity(Vector3::zeros());
     let mut plant = Rk4Plant::new(arm, Payload::none(), Joints::from([0.3, -0.8, 0.5, 0.2, 0.9, -0.4]));
     plant.qd = Joints::from([0.8, -0.6, 1.0, 1.5, -1.2, 2.0]);
     let e0 = plant.kinetic_energy();

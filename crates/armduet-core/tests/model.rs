@@ -204,7 +204,7 @@ fn dynamics_identities() {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for n in 0..cases() / 10 {
         // Alternate with and without rotor inertia and payload.
-        puma.model.motor_inertia = n % 2 == 0;
+        puma.set_motor_inertia(n % 2 == 0);
         let load = if n % 3 == 0 { Payload::none() } else { payload() };
         let q = random_q(&mut rng, &puma);
         let qd = random_vec(&mut rng, 2.0);
@@ -238,13 +238,13 @@ fn dynamics_identities() {
 #[test]
 fn friction_adds_outside_the_rigid_body_terms() {
     let mut puma = Puma560::new();
-    puma.model.friction = true;
+    puma.set_friction(true);
     let q = Joints::from([0.1, -1.0, 0.5, 0.2, 0.3, 0.1]);
     let qd = Joints::from([0.5, -0.5, 0.5, -0.5, 0.5, -0.5]);
     let qdd = Joints::zeros();
     let tau = puma.inverse_dynamics(&q, &qd, &qdd, &Payload::none());
     let rigid = puma.coriolis(&q, &qd, &Payload::none()) + puma.gravity(&q, &Payload::none());
-    let f = puma.model.friction_torques(&qd);
+    let f = puma.model().friction_torques(&qd);
     assert!((tau - rigid - f).abs().max() < 1e-12);
     // Joint 1 viscous B G^2 = 1.48e-3 * 62.6111^2 = 5.80 N m s, Coulomb 0.395 * 62.6111 = 24.7 N m.
     assert!((f[0] - (1.48e-3 * 62.6111f64.powi(2) * 0.5 + 0.395 * 62.6111)).abs() < 1e-9);

@@ -44,14 +44,15 @@ pub fn thesis_chain() -> DhChain {
 ///
 /// Its closed forms (Appendix B forward kinematics, Appendix D inverse
 /// kinematics) are fast paths; the same arm as a general chain
-/// ([`Puma560::chain_model`], built from `model` at construction) gives the
-/// Newton-Euler torques and the composite-rigid-body mass matrix, with the
-/// switches, drives and gravity of `model`; the DH Newton-Euler of
-/// [`RigidBodyModel`] checks them in the tests.
+/// ([`Puma560::chain_model`], built from the [`RigidBodyModel`] at
+/// construction and rebuilt by every setter, so the two never disagree)
+/// gives the Newton-Euler torques and the composite-rigid-body mass matrix;
+/// the DH Newton-Euler of [`Puma560::model`] checks them in the tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Puma560 {
-    /// Dynamics (chain, links, drives, gravity).
-    pub model: RigidBodyModel,
+    /// Dynamics (chain, links, drives, gravity): read with [`Puma560::model`],
+    /// changed only through the setters, which rebuild `general` with it.
+    model: RigidBodyModel,
     /// Joint ranges.
     pub ranges: JointRanges,
     /// Torque envelope.
@@ -85,11 +86,14 @@ impl Puma560 {
         p.model.motor_inertia = motor_inertia;
         p.model.friction = friction;
         p.model.gravity = Vector3::new(0.0, 0.0, -gravity);
-        p.refresh();
+        p.general = Self::general_of(&p.model);
         p
     }
 
-    fn from_model(model: RigidBodyModel) -> Self {
+    /// The PUMA's closed-form kinematics with the dynamics of `model` (its
+    /// chain must keep the thesis's geometry for the closed forms to hold;
+    /// [`Puma560::validate`] checks the parameters).
+    pub fn from_model(model: RigidBodyModel) -> Self {
         let general = Self::general_of(&model);
         Self {
             model,
@@ -106,11 +110,27 @@ impl Puma560 {
         g
     }
 
-    /// Rebuilds the general-chain model from `model` after its chain or
-    /// links were changed (the switches and gravity are read from `model`
-    /// at every call and need no refresh).
-    pub fn refresh(&mut self) {
-        self.general = Self::general_of(&self.model);
+    /// The dynamics parameters (DH chain, links, drives, switches, gravity).
+    pub fn model(&self) -> &RigidBodyModel {
+        &self.model
+    }
+
+    /// Rotor inertia on or off (the mass matrix's reflected inertias).
+    pub fn set_motor_inertia(&mut self, on: bool) {
+        self.model.motor_inertia = on;
+        self.general.motor_inertia = on;
+    }
+
+    /// Joint friction on or off.
+    pub fn set_friction(&mut self, on: bool) {
+        self.model.friction = on;
+        self.general.friction = on;
+    }
+
+    /// Gravity (m/s^2, base frame).
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) {
+        self.model.gravity = gravity;
+        self.general.gravity = gravity;
     }
 
     /// Checks every parameter.
@@ -361,24 +381,16 @@ impl Arm for Puma560 {
     fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints, payload: &Payload) -> Joints {
         // The general chain's Newton-Euler (body frames, first moments, no
         // transport terms at the wrist's shared origins) is faster than the
-        // DH recursion of `model`, which stays as its check; the switches,
-        // drives and gravity are read from `model` at every call.
+        // DH recursion of `model`, which stays as its check.
         let m = &self.model;
         self.general.link_torques(q, qd, qdd, payload, -m.gravity)
             + drive_torques(&m.drives, m.motor_inertia, m.friction, qd, qdd)
     }
 
     fn mass_matrix(&self, q: &Joints, payload: &Payload) -> Matrix6<f64> {
-        // The composite-rigid-body algorithm on the general chain, with the
-        // rotor-inertia switch read from `model` (it may have been changed).
-        let mut d = self.general.mass_matrix(q, payload);
-        if self.general.motor_inertia != self.model.motor_inertia {
-            let sign = if self.model.motor_inertia { 1.0 } else { -1.0 };
-            for i in 0..6 {
-                d[(i, i)] += sign * self.model.drives[i].reflected_inertia();
-            }
-        }
-        d
+        // The composite-rigid-body algorithm on the general chain (its
+        // rotor-inertia switch follows `model`'s through the setters).
+        self.general.mass_matrix(q, payload)
     }
 
     fn gravity(&self, q: &Joints, payload: &Payload) -> Joints {

@@ -73,7 +73,7 @@ pub fn serial_arm(name: &str) -> Result<SerialArm> {
 pub fn puma_as_serial() -> SerialArm {
     let p = Puma560::new();
     let mut arm =
-        SerialArm::new("PUMA 560", p.model.chain.to_chain(), p.model.links, p.model.drives, p.ranges, p.envelope)
+        SerialArm::new("PUMA 560", p.model().chain.to_chain(), p.model().links, p.model().drives, p.ranges, p.envelope)
             .expect("the PUMA's data are valid");
     arm.info.key = "puma560".into();
     arm

@@ -37,7 +37,7 @@ impl PyArm {
     #[getter]
     fn dh<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let links = match &self.data {
-            ArmData::Puma(p) => p.model.chain.links,
+            ArmData::Puma(p) => p.model().chain.links,
             ArmData::Serial(s) => match s.dh_form() {
                 Some(f) => f.links,
                 None => armduet_core::dh::DhForm::of_chain(s.chain_model().chain()).py()?.links,
@@ -168,7 +168,7 @@ impl PyArm {
     #[getter]
     fn motor_inertia(&self) -> bool {
         match &self.data {
-            ArmData::Puma(p) => p.model.motor_inertia,
+            ArmData::Puma(p) => p.model().motor_inertia,
             ArmData::Serial(s) => s.chain_model().motor_inertia,
         }
     }
@@ -177,7 +177,7 @@ impl PyArm {
     #[getter]
     fn friction(&self) -> bool {
         match &self.data {
-            ArmData::Puma(p) => p.model.friction,
+            ArmData::Puma(p) => p.model().friction,
             ArmData::Serial(s) => s.chain_model().friction,
         }
     }
@@ -186,7 +186,7 @@ impl PyArm {
     #[getter]
     fn gravity_vector<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let g = match &self.data {
-            ArmData::Puma(p) => p.model.gravity,
+            ArmData::Puma(p) => p.model().gravity,
             ArmData::Serial(s) => s.chain_model().gravity,
         };
         g.as_slice().to_vec().into_pyarray(py)
