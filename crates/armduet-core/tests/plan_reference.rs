@@ -321,6 +321,7 @@ fn fresh_random_lines_compute_time_distribution() {
     let mut rng = ChaCha8Rng::seed_from_u64(SWEEP_SEED);
     let (mut planned, mut refused) = (0, 0);
     let mut times = Vec::new();
+    let mut slowest = (0.0, 0);
     let mut by_kind: std::collections::BTreeMap<&'static str, usize> = Default::default();
     for n in 0..total {
         let case = draw_case(&mut rng, &puma, n);
@@ -350,6 +351,9 @@ fn fresh_random_lines_compute_time_distribution() {
                 times.push(call);
             }
         }
+        if call > slowest.0 {
+            slowest = (call, n);
+        }
         if n > 0 && n % (total / 10).max(1) == 0 {
             eprintln!("sweep: {n}/{total}");
         }
@@ -357,9 +361,11 @@ fn fresh_random_lines_compute_time_distribution() {
     times.sort_by(f64::total_cmp);
     eprintln!(
         "sweep of {total} fresh lines: {planned} verified plans, {refused} refusals {by_kind:?}; \
-         time per case median {:.2} ms, p99 {:.2} ms, max {:.2} ms",
+         time per case median {:.2} ms, p99 {:.2} ms, max {:.2} ms (whole call {:.2} ms, case {})",
         quantile(&times, 0.5) * 1e3,
         quantile(&times, 0.99) * 1e3,
-        times.last().copied().unwrap_or(f64::NAN) * 1e3
+        times.last().copied().unwrap_or(f64::NAN) * 1e3,
+        slowest.0 * 1e3,
+        slowest.1
     );
 }
