@@ -11,6 +11,7 @@ import pytest
 
 import armduet
 from armduet import _core, collision
+from armduet.geometry import arm_geometry
 
 RNG_SEED = 20261217
 
@@ -80,6 +81,36 @@ def test_tracking_errors_match_the_rotation_angle_formula() -> None:
     np.testing.assert_allclose(oerr, arccos, rtol=0, atol=1e-11)
     with pytest.raises(armduet.InvalidInputError, match="q_ref"):
         _core.tracking_errors(robot, q, q_ref[:-1])
+
+
+def test_link_tracking_error_is_the_largest_end_point_displacement() -> None:
+    """The core's link tracking error against the numpy formula it replaced in
+    armduet.control.link_tracking_error: the largest |executed - planned| over
+    instants, parts and both axis ends, the parts posed by ArmGeometry.pose."""
+    rng = np.random.default_rng(RNG_SEED)
+    for robot, geometry in (
+        (armduet.Puma560(), _core.ArmGeometry.puma560().with_tool_capsule([0, 0, 0.05], [0, 0, 0.2], 0.04)),
+        (armduet.arm("ur5e"), arm_geometry(armduet.arm("ur5e"), None, None)),
+    ):
+        lim = np.asarray(robot.joint_limits)
+        q_ref = rng.uniform(lim[:, 0] * 0.8, lim[:, 1] * 0.8, size=(300, 6))
+        q = q_ref + rng.normal(scale=2e-3, size=q_ref.shape)
+        base = np.eye(4)
+        base[:3, :3] = armduet.rotation_from_euler([0.1, -0.2, 2.0])
+        base[:3, 3] = [0.3, 1.1, 0.05]
+        executed = geometry.pose(robot.link_frames(q, check_range=False), base)
+        planned = geometry.pose(robot.link_frames(q_ref, check_range=False), base)
+        expected = max(
+            float(np.sqrt(np.max(np.sum((executed[k] - planned[k]) ** 2, axis=-1)))) for k in ("a", "b")
+        )
+        # Exact: both sides pose the parts with the same core code and take the same
+        # three squares in the same order, and sqrt is correctly rounded and monotone
+        # (the largest norm is the sqrt of the largest squared norm).
+        assert _core.link_tracking_error(robot, geometry, q, q_ref, base=base) == expected
+        assert expected > 1e-4  # the perturbation really moved the parts
+    assert _core.link_tracking_error(robot, geometry, q_ref, q_ref) == 0.0
+    with pytest.raises(armduet.InvalidInputError, match="q_ref"):
+        _core.link_tracking_error(robot, geometry, q, q_ref[:-1])
 
 
 def test_jacobian_condition_is_numpys() -> None:

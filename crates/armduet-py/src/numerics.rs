@@ -1,8 +1,9 @@
 //! The core's numerics on arrays, for the Python layer (which keeps none of
 //! its own beyond plotting): traveled lengths and points along a polyline,
 //! a traveled-length curve resampled onto another servo grid, the
-//! chord-deviation bound of sampled hand accelerations, hand tracking errors
-//! of an executed motion, and the condition number of a Jacobian.
+//! chord-deviation bound of sampled hand accelerations, hand and link
+//! tracking errors of an executed motion, and the condition number of a
+//! Jacobian.
 //! Conversions and error mapping only; every algorithm lives in
 //! `armduet_core`.
 //!
@@ -11,7 +12,7 @@
 use armduet_core::collide::{
     chord_deviation_of_accelerations as core_chord_deviation, resample_lengths as core_resample, Polyline,
 };
-use armduet_core::control::tracking_errors as core_tracking_errors;
+use armduet_core::control::{link_tracking_error as core_link_tracking_error, tracking_errors as core_tracking_errors};
 use armduet_core::limits::Joints;
 use armduet_core::model::conditioning::condition_number;
 use armduet_core::path::{via_orientations, Orientation, StraightLine, ViaOrientation};
@@ -19,6 +20,7 @@ use nalgebra::{Matrix6, Vector3};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 
+use crate::collide::{base_pose, PyArmGeometry};
 use crate::convert::{rows, same_layout};
 use crate::errors::{guard, IntoPyResult, InvalidInputError};
 use crate::robot::PyArm;
@@ -107,6 +109,33 @@ pub(crate) fn tracking_errors<'py>(
     })
 }
 
+/// Link tracking error (m) of executed joint vectors `q` (N, 6) (rad)
+/// against the planned `q_ref` (N, 6): the largest distance between an
+/// executed and a planned end point of any part of `geometry`, posed from
+/// `arm`'s link frames (no range check) with the base at `base` ((4, 4) in
+/// the world; identity by default), over every instant.
+#[pyfunction]
+#[pyo3(signature = (arm, geometry, q, q_ref, base = None))]
+pub(crate) fn link_tracking_error<'py>(
+    py: Python<'py>,
+    arm: &PyArm,
+    geometry: &PyArmGeometry,
+    q: &Bound<'py, PyAny>,
+    q_ref: &Bound<'py, PyAny>,
+    base: Option<&Bound<'py, PyAny>>,
+) -> PyResult<f64> {
+    guard(|| {
+        let q = rows("q", q, 6)?;
+        let q_ref = rows("q_ref", q_ref, 6)?;
+        same_layout(&["q", "q_ref"], &[&q, &q_ref])?;
+        let base = base_pose(base)?;
+        let a: Vec<Joints> = (0..q.len()).map(|i| q.joints(i)).collect();
+        let b: Vec<Joints> = (0..q_ref.len()).map(|i| q_ref.joints(i)).collect();
+        let (shared, parts) = (arm.shared(), &geometry.inner);
+        py.detach(|| core_link_tracking_error(shared.as_ref(), parts, &base, &a, &b)).py()
+    })
+}
+
 /// Euler angles (rad), flattened (3 N,), of the N points (m) of a detour
 /// (N, 3) of the line from pose `start` to pose `end` (position m, Euler
 /// angles rad, eq. 2.2), by `rule`: "length" (the orientation at the fraction
@@ -161,6 +190,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resample_lengths, m)?)?;
     m.add_function(wrap_pyfunction!(chord_deviation_of_accelerations, m)?)?;
     m.add_function(wrap_pyfunction!(tracking_errors, m)?)?;
+    m.add_function(wrap_pyfunction!(link_tracking_error, m)?)?;
     m.add_function(wrap_pyfunction!(jacobian_condition, m)?)?;
     m.add_function(wrap_pyfunction!(detour_orientations, m)?)?;
     Ok(())

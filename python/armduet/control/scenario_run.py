@@ -6,8 +6,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from armduet.control.plans import ArmPlan, plans_from_workcell
 from armduet.control.simulation import Simulation, clearance, simulate
 
@@ -102,7 +100,6 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation, planned: bool = Fal
     planned joint vectors on the same instants (what the executed figures
     are compared with)."""
     from armduet import _core
-    from armduet.geometry import base_matrix
 
     runs = {r.name: r for r in sim.robots}
     joints = {r.name: r.q_n if planned else r.q for r in sim.robots}
@@ -110,11 +107,11 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation, planned: bool = Fal
     out: dict[str, Any] = {"pairs": [], "obstacles": [], "units": "m"}
     for i, a in enumerate(names):
         ra = cell.robot(a)
-        common = {"period": sim.period, "base_a": base_matrix(ra), "start_a": float(runs[a].t[0])}
+        common = {"period": sim.period, "base_a": ra.placement.base_matrix, "start_a": float(runs[a].t[0])}
         if cell.obstacles:
             for ob in cell.obstacles:
                 one = _core.detect_swept_whole_arm(
-                    ra.model, ra.collision_geometry(), joints[a], obstacles=[ob.to_core()], **common
+                    ra.placement.arm, ra.collision_geometry(), joints[a], obstacles=[ob.to_core()], **common
                 )["obstacles"]
                 out["obstacles"].append(
                     {
@@ -128,13 +125,13 @@ def executed_whole_arm_clearance(cell: Any, sim: Simulation, planned: bool = Fal
         for b in names[i + 1 :]:
             rb = cell.robot(b)
             d = _core.detect_swept_whole_arm(
-                ra.model,
+                ra.placement.arm,
                 ra.collision_geometry(),
                 joints[a],
-                arm_b=rb.model,
+                arm_b=rb.placement.arm,
                 geometry_b=rb.collision_geometry(),
                 q_b=joints[b],
-                base_b=base_matrix(rb),
+                base_b=rb.placement.base_matrix,
                 start_b=float(runs[b].t[0]),
                 **common,
             )["pair"]
@@ -174,21 +171,15 @@ def link_tracking_error(cell: Any, sim: Simulation) -> dict[str, float]:
     point of the axis by at most e), hence every executed clearance is at least
     the planned one less the two robots' link tracking errors (less one
     robot's, against a fixed obstacle). The whole-arm default clearance
-    (:data:`armduet.geometry.WHOLE_ARM_CLEARANCE`) is set from it."""
-    from armduet.geometry import base_matrix
+    (:data:`armduet.geometry.WHOLE_ARM_CLEARANCE`) is set from it. The core
+    computes it (:func:`armduet._core.link_tracking_error`)."""
+    from armduet import _core
 
     out = {}
     for run in sim.robots:
         robot = cell.robot(run.name)
-        geometry = robot.collision_geometry()
-        base = base_matrix(robot)
-        executed = geometry.pose(robot.model.link_frames(run.q, check_range=False), base)
-        planned = geometry.pose(robot.model.link_frames(run.q_n, check_range=False), base)
-        err = max(
-            # The largest distance between an executed and a planned end point: sqrt of the
-            # largest squared distance (sqrt is monotone, so the same number as the largest norm).
-            float(np.sqrt(np.max(np.sum((np.asarray(executed[k]) - np.asarray(planned[k])) ** 2, axis=-1))))
-            for k in ("a", "b")
+        place = robot.placement
+        out[run.name] = _core.link_tracking_error(
+            place.arm, robot.collision_geometry(), run.q, run.q_n, base=place.base_matrix
         )
-        out[run.name] = err
     return out

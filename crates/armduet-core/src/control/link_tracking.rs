@@ -1,0 +1,55 @@
+//! Link tracking error of an executed motion against its plan: how far any
+//! end point of any collision part (link capsules, tool) lies from where the
+//! plan puts it, the number the whole-arm clearance of an executed motion is
+//! bounded by.
+
+use crate::collide::{ArmGeometry, PosedArm};
+use crate::error::{Error, Result};
+use crate::limits::Joints;
+use crate::pose::Pose;
+use crate::robot::Arm;
+
+/// The largest distance (m) between an executed and a planned end point of
+/// `geometry`'s parts over every instant: max over k, parts and ends (a, b)
+/// of |p(q_k) - p(q_ref,k)|, each posed from the arm's link frames with its
+/// base at `base` (world).
+///
+/// Why it is the number that matters: the distance between two capsules is
+/// 1-Lipschitz in each end point of their axes (the closest points are convex
+/// combinations of the ends, so moving every end by at most e moves every
+/// point of the axis by at most e); every executed clearance is therefore at
+/// least the planned one less the two robots' link tracking errors (less one
+/// robot's, against a fixed obstacle).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] when `q` and `q_ref` have different lengths
+/// or none; as [`ArmGeometry::pose`] for a frame that places a part beyond
+/// the coordinate bound.
+pub fn link_tracking_error<A: Arm + ?Sized>(
+    arm: &A,
+    geometry: &ArmGeometry,
+    base: &Pose,
+    q: &[Joints],
+    q_ref: &[Joints],
+) -> Result<f64> {
+    if q.len() != q_ref.len() || q.is_empty() {
+        return Err(Error::InvalidParameter {
+            name: "q_ref".into(),
+            detail: format!(
+                "has {} rows, q has {}; one planned joint vector per executed one, at least one",
+                q_ref.len(),
+                q.len()
+            ),
+        });
+    }
+    let (mut executed, mut planned) = (PosedArm::default(), PosedArm::default());
+    let mut worst = 0.0_f64;
+    for (a, b) in q.iter().zip(q_ref) {
+        geometry.pose_into(base, &arm.link_frames(a), &mut executed)?;
+        geometry.pose_into(base, &arm.link_frames(b), &mut planned)?;
+        for (e, p) in executed.capsules().iter().zip(planned.capsules()) {
+            worst = worst.max((e.a() - p.a()).norm()).max((e.b() - p.b()).norm());
+        }
+    }
+    Ok(worst)
+}
