@@ -15,7 +15,7 @@ from armduet import workcell
 def main() -> None:
     cell = workcell.load_scenario(workcell.scenario_path("stationary_robot"))
     r1, r2 = cell.robot("robot1"), cell.robot("robot2")
-    obstacle = r2.to_world(r2.moves[0].start[:3])[0]
+    obstacle = r2.placement.to_world(r2.moves[0].start[:3])[0]
     print(
         f"{'measure':>8} {'allowable (mm)':>15} {'via points':>11} {'time (s)':>9} {'verified':>9} {'swept margin (mm)':>18}"
     )

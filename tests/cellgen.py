@@ -40,7 +40,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+import armduet
 from armduet.limits import Limits
+from armduet.placement import Placement
 from armduet.workcell import Move, ResolveSettings, Robot, StandStill, TimedPlan, Workcell, chord_deviation
 
 #: Orientation of every pose (deg): the hand along the base's y axis, as in the built-in scenarios.
@@ -100,9 +102,7 @@ def random_cell(
         )
         robots.append(
             Robot(
-                f"r{k}",
-                base,
-                np.radians([0.0, 0.0, phi + 90.0]),
+                Placement(f"r{k}", armduet.arm("puma560"), base, np.radians([0.0, 0.0, phi + 90.0])),
                 0.1,
                 Limits.table_6_2(),
                 moves,
@@ -119,7 +119,7 @@ def apart(cell: Workcell, margin: float = 0.01) -> bool:
     for i, a in enumerate(cell.robots):
         for b in cell.robots[i + 1 :]:
             for pa, pb in ((a.moves[0].start, b.moves[0].start), (a.moves[-1].end, b.moves[-1].end)):
-                d = np.linalg.norm(a.to_world(pa[:3])[0] - b.to_world(pb[:3])[0])
+                d = np.linalg.norm(a.placement.to_world(pa[:3])[0] - b.placement.to_world(pb[:3])[0])
                 if d < a.sphere_radius + b.sphere_radius + margin:
                     return False
     return True
@@ -142,7 +142,7 @@ def _robots(plans: dict[str, TimedPlan]) -> list[_Robot]:
         moves = [m for t, m in zip(plan.trajectories, plan.moves) if not isinstance(t, StandStill)]
         out.append(
             _Robot(
-                [plan.robot.to_world(np.asarray(t.p)) for t in trajs],
+                [plan.robot.placement.to_world(np.asarray(t.p)) for t in trajs],
                 [len(t) - 1 for t in trajs],
                 [round(m.dwell / plan.period) for m in moves],
                 round(plan.start / plan.period),

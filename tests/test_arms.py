@@ -248,7 +248,7 @@ def test_scenario_model_keys(tmp_path: Path) -> None:
         ],
     }
     cell = scenario.scenario_from_mapping(base, str(tmp_path / "cell.toml"))
-    assert cell.robots[0].model.key == "ur5e"
+    assert cell.robots[0].placement.arm.key == "ur5e"
     assert cell.describe()["robots"][0]["model"] == "ur5e"
     (tmp_path / "arm.urdf").write_text(armduet.arm("ur5e").to_urdf())
     base["robot"][0]["model"] = {"urdf": "arm.urdf"}
@@ -259,7 +259,7 @@ def test_scenario_model_keys(tmp_path: Path) -> None:
         scenario.scenario_from_mapping(base, str(tmp_path / "cell.toml"))
     base["scenario"]["collision"] = "wrist_sphere"
     cell = scenario.scenario_from_mapping(base, str(tmp_path / "cell.toml"))
-    assert cell.robots[0].model.family == "ur"
+    assert cell.robots[0].placement.arm.family == "ur"
     base["robot"][0]["model"] = "ur7"
     with pytest.raises(scenario.ScenarioError, match="ur7.*known models"):
         scenario.scenario_from_mapping(base, str(tmp_path / "cell.toml"))

@@ -60,7 +60,7 @@ def _independent_check(res: resolve.Resolution) -> float:
         free = -np.inf
         for traj, start, move in zip(plan.trajectories, plan.start_times, plan.moves):
             rep = armduet.check(
-                plan.robot.model,
+                plan.robot.placement.arm,
                 traj.q,
                 period=traj.period,
                 limits=traj.limits,
@@ -85,8 +85,8 @@ def _independent_check(res: resolve.Resolution) -> float:
         # Instants and sub-steps: q(k) + f (q(k+1) - q(k)), f in [0, 1).
         dense = (q[:-1, None, :] + frac[None, :, None] * (q[1:] - q[:-1])[:, None, :]).reshape(-1, 6)
         dense = np.vstack([dense, q[-1:]])
-        local = p.robot.model.fk(dense, check_range=False)[:, :3, 3]
-        centres.append(p.robot.to_world(local))
+        local = p.robot.placement.arm.fk(dense, check_range=False)[:, :3, 3]
+        centres.append(p.robot.placement.to_world(local))
     worst = np.inf
     for i in range(len(plans)):
         for j in range(i + 1, len(plans)):
@@ -194,7 +194,7 @@ def test_four_mixed_arms_around_a_conveyor(conveyor) -> None:
     from armduet import control
 
     cell, res = conveyor
-    assert sorted(r.model.key for r in cell.robots) == ["kuka_kr6_r900", "puma560", "ur10e", "ur5e"]
+    assert sorted(r.placement.arm.key for r in cell.robots) == ["kuka_kr6_r900", "puma560", "ur10e", "ur5e"]
     assert res.solved, res.reason
     assert res.check["passed"] and len(res.check["pairs"]) == 6
     _independent_check(res)

@@ -99,7 +99,7 @@ def test_identification_converges(runs):
 
 def test_mjcf_model_matches_the_core_dynamics():
     robot = armduet.Puma560()
-    spec = ArmSpec("arm")
+    spec = ArmSpec(armduet.Placement("arm", robot))
     # Dynamics are linear in the inertia: two MuJoCo models with link 3's
     # I_zz at 0.020 and 0.0275 extrapolate to the published 0.0125 exactly.
     a = MujocoPlant(robot, [spec], link3_izz=0.020)

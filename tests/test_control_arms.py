@@ -21,7 +21,7 @@ def _run(name: str, **options: object) -> dict:
     plan = turn_plan(robot, 90.0)
     # The move really turns joint 1 by 90 deg (same branch, the short way).
     assert abs(np.degrees(abs(plan.q[-1, 0] - plan.q[0, 0])) - 90.0) < 1.0, name
-    sim = simulate([plan], "adaptive", payload_kg=2.0, options=options or None, robot=robot)
+    sim = simulate([plan], "adaptive", payload_kg=2.0, options=options or None)
     return sim.robots[0].metrics()
 
 
@@ -81,7 +81,7 @@ def test_the_cause_a_held_input_matrix_turns_away_from_the_plants():
     robot = armduet.arm("kuka_kr6_r900")
     plan = turn_plan(robot, 90.0)
     ref = _core.control_reference(plan.q, 0.01)
-    payload = core_payload(2.0, ArmSpec("a", robot=robot))
+    payload = core_payload(2.0, ArmSpec(armduet.Placement("a", robot)))
     weights = np.diag([4 / 0.01**2] * 6 + [1.0] * 6)
 
     def input_map(k):

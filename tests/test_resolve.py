@@ -40,8 +40,8 @@ def _world_centres(plan: workcell.TimedPlan) -> tuple[np.ndarray, float]:
     """Hand-frame origins from FK of the joint vectors (not the planner's p), world frame, on the task's grid."""
     rows = []
     for traj, start in zip(plan.trajectories, plan.start_times):
-        p = plan.robot.model.fk(np.asarray(traj.q))[:, :3, 3]
-        w = plan.robot.to_world(p)
+        p = plan.robot.placement.arm.fk(np.asarray(traj.q))[:, :3, 3]
+        w = plan.robot.placement.to_world(p)
         gap = int(round((start - plan.start) / plan.period)) - len(rows)
         if rows and gap > 0:
             rows.extend([rows[-1]] * gap)
@@ -66,7 +66,7 @@ def _independent_check(res: resolve.Resolution) -> None:
             if isinstance(traj, workcell.StandStill):
                 continue
             rep = armduet.check(
-                plan.robot.model,
+                plan.robot.placement.arm,
                 traj.q,
                 period=traj.period,
                 limits=traj.limits,

@@ -23,7 +23,7 @@ VIEW_COLORS = [(0x2B, 0x6C, 0xB0), (0xC0, 0x56, 0x21)]
 @pytest.mark.parametrize("name", [n for n in armduet.arm_names() if n != "puma560"])
 def test_mujoco_plant_of_every_arm_matches_the_core(name: str) -> None:
     robot = armduet.arm(name)
-    spec = ArmSpec("arm", robot=robot)
+    spec = ArmSpec(armduet.Placement("arm", robot))
     plant = MujocoPlant(robot, [spec])
     plant.set_payload(0, 1.3)
     payload = core_payload(1.3, spec)
@@ -52,7 +52,7 @@ def executed() -> tuple:
 
 def test_ur5e_kr6_conflict_is_resolved_and_executed_within_a_millimetre(executed: tuple) -> None:
     plans, sims, info = executed
-    assert {p.name: p.robot.key for p in plans} == {"ur5e": "ur5e", "kr6": "kuka_kr6_r900"}
+    assert {p.name: p.placement.arm.key for p in plans} == {"ur5e": "ur5e", "kr6": "kuka_kr6_r900"}
     # The original plans collide; the KUKA (lower priority) yields and the resolved plans are checked.
     assert info["resolution"]["yielding"] == "kr6", info
     assert info["resolution"]["strategy"] == "delay_at_start", info
@@ -81,8 +81,8 @@ def test_ur5e_kr6_report_draws_both_arms(tmp_path) -> None:
     # The drawing's last point is each arm's hand (the wrist-sphere centre), its first the base.
     for r in cell.robots:
         q = np.zeros(6)
-        pts = link_points(r.model, q)[0]
-        assert np.abs(pts[-1] - r.model.fk(q, check_range=False)[:3, 3]).max() < 1e-12
+        pts = link_points(r.placement.arm, q)[0]
+        assert np.abs(pts[-1] - r.placement.arm.fk(q, check_range=False)[:3, 3]).max() < 1e-12
         assert np.abs(pts[0]).max() == 0.0
 
 

@@ -74,8 +74,8 @@ def world_capsules(robot, q: np.ndarray) -> list[tuple[str, int, coal.CollisionO
     """Every part of the robot's geometry at q, in the world."""
     frames = dh_frames(q)
     base = np.eye(4)
-    base[:3, :3] = robot.base_rotation
-    base[:3, 3] = robot.base_position
+    base[:3, :3] = robot.placement.base_rotation
+    base[:3, 3] = robot.placement.base_position
     out = []
     for part in robot.collision_geometry().parts:
         f = base @ frames[part["frame"]]
@@ -200,7 +200,7 @@ def hand_centres(robot, plan, times: np.ndarray) -> np.ndarray:
     out = []
     for t in times:
         f = dh_frames(q_at(plan, t))[6]
-        out.append(robot.base_rotation @ f[:3, 3] + robot.base_position)
+        out.append(robot.placement.base_rotation @ f[:3, 3] + robot.placement.base_position)
     return np.array(out)
 
 
@@ -354,7 +354,7 @@ def test_table_fixture_scene_draws_the_obstacles_and_marks_parts_inside_them(tab
     """The 3D view draws the table and the fixture (boxes by their corners),
     and marks red a part inside an obstacle: a sphere put around robot 2's
     hand marks its hand parts, and nothing of robot 1."""
-    from armduet.geometry import Obstacle, base_matrix
+    from armduet.geometry import Obstacle
     from armduet.report.scene import scene_from_plans
 
     cell, res = table_fixture
@@ -367,7 +367,9 @@ def test_table_fixture_scene_draws_the_obstacles_and_marks_parts_inside_them(tab
     )
     assert not scene.runs[0].colliding.any()
     robot2 = cell.robot("robot2")
-    hand = (base_matrix(robot2) @ robot2.model.link_frames(res.final["robot2"].joints()[0][0])[6])[:3, 3]
+    hand = (
+        robot2.placement.base_matrix @ robot2.placement.arm.link_frames(res.final["robot2"].joints()[0][0])[6]
+    )[:3, 3]
     ball = Obstacle("ball", "sphere", {"centre": hand, "radius": 0.02})
     run = scene_from_plans(res.final, None, obstacles=[*cell.obstacles, ball]).runs[0]
     names = [p["kind"] for p in robot2.collision_geometry().parts]

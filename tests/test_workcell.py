@@ -74,7 +74,7 @@ def test_world_frame_and_description(table: workcell.Workcell, report: dict) -> 
 def test_stationary_robot_both_measures() -> None:
     cell = workcell.load_scenario(SCENARIOS / "stationary_robot.toml")
     r1, r2 = cell.robot("robot1"), cell.robot("robot2")
-    obstacle = r2.to_world(r2.moves[0].start[:3])[0]
+    obstacle = r2.placement.to_world(r2.moves[0].start[:3])[0]
     results = {}
     for measure in ("curve", "path"):
         res = workcell.avoid_stationary(

@@ -15,6 +15,9 @@ Robots are values of one class, :class:`armduet.Arm`: ``armduet.arm("ur5e")``
 (the built-in ones: :func:`armduet.arm_names`), ``armduet.Puma560()`` (the
 thesis's arm, a shorthand for ``armduet.arm("puma560")``),
 ``armduet.Arm.from_urdf(path)``, ``Arm.from_dh(table)``, ``Arm.from_opw(...)``.
+An arm placed in the world (name, arm, base pose) is a :class:`armduet.Placement`,
+the one placement the workcell's robots, the controllers' plans and the MuJoCo
+plant's arms hold.
 """
 
 from armduet._core import (
@@ -42,6 +45,7 @@ from armduet._core import (
 )
 from armduet.errors import InputFileError, LimitsError, OutputError, ScenarioError, SimulationError
 from armduet.limits import Limits
+from armduet.placement import Placement
 from armduet.planning import check, plan_line, plan_path, read_csv
 from armduet.poses import (
     SECTION_6_3_END,
@@ -91,6 +95,7 @@ __all__ = [
     "ParameterError",
     "PathError",
     "Payload",
+    "Placement",
     "Puma560",
     "ScenarioError",
     "SimulationError",

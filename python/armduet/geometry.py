@@ -29,7 +29,7 @@ from armduet import _core
 from armduet.core_types import ObstacleSpec, SweptWholeArm
 
 if TYPE_CHECKING:
-    from armduet.workcell import Robot, TimedPlan
+    from armduet.workcell import TimedPlan
 
 __all__ = [
     "COLLISION_MODES",
@@ -37,7 +37,6 @@ __all__ = [
     "Obstacle",
     "Tool",
     "arm_geometry",
-    "base_matrix",
     "whole_arm_check",
 ]
 
@@ -155,14 +154,6 @@ def arm_geometry(
     return geometry
 
 
-def base_matrix(robot: Robot) -> NDArray[np.float64]:
-    """The robot's base pose in the world frame as a (4, 4) matrix."""
-    m = np.eye(4)
-    m[:3, :3] = robot.base_rotation
-    m[:3, 3] = robot.base_position
-    return m
-
-
 def whole_arm_check(
     a: TimedPlan,
     b: TimedPlan | None,
@@ -178,7 +169,7 @@ def whole_arm_check(
     qa = a.joints()
     kwargs: dict[str, Any] = {
         "period": a.period,
-        "base_a": base_matrix(a.robot),
+        "base_a": a.robot.placement.base_matrix,
         "start_a": a.start,
         "qd_a": qa[1],
         "qdd_a": qa[2],
@@ -188,10 +179,10 @@ def whole_arm_check(
     if b is not None:
         qb = b.joints()
         kwargs.update(
-            arm_b=b.robot.model,
+            arm_b=b.robot.placement.arm,
             geometry_b=b.robot.collision_geometry(),
             q_b=qb[0],
-            base_b=base_matrix(b.robot),
+            base_b=b.robot.placement.base_matrix,
             start_b=b.start,
             qd_b=qb[1],
             qdd_b=qb[2],
@@ -199,7 +190,7 @@ def whole_arm_check(
         )
     if obstacles:
         kwargs["obstacles"] = [o.to_core() for o in obstacles]
-    out = _core.detect_swept_whole_arm(a.robot.model, a.robot.collision_geometry(), qa[0], **kwargs)
+    out = _core.detect_swept_whole_arm(a.robot.placement.arm, a.robot.collision_geometry(), qa[0], **kwargs)
     if out["obstacles"] is not None and obstacles:
         o = out["obstacles"]
         o["closest_names"] = (o["closest_names"][0], obstacles[o["closest"][1]].name)

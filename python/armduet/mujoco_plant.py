@@ -59,6 +59,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import armduet
+from armduet.placement import Placement
 
 #: PUMA 560 link 3 I_zz passed to MuJoCo (kg m^2): the published 0.0125 violates
 #: 0.066 + 0.0125 >= 0.086; 0.086 - 0.066 = 0.020 is the least change that satisfies it.
@@ -119,17 +120,26 @@ def _fmt(values: Any) -> str:
 
 @dataclass
 class ArmSpec:
-    """One arm in the MuJoCo world: a name, base position (m) and yaw (rad)
-    (rotation about the world z axis, so the core's gravity holds), the
-    payload's centre (m, hand frame) and sphere radius (m), and the arm
-    (None: the plant's default arm)."""
+    """One arm in the MuJoCo world: its placement (name, arm, base pose; the
+    base turned about the world z axis only, so the core's gravity holds:
+    :attr:`armduet.Placement.yaw`), the payload's centre (m, hand frame) and
+    sphere radius (m)."""
 
-    name: str
-    base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
-    base_yaw: float = 0.0
+    placement: Placement
     payload_com: NDArray[np.float64] = field(default_factory=lambda: np.array([0.0, 0.0, 0.05]))
     payload_radius: float = 0.03
-    robot: armduet.Arm | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.placement, Placement):
+            raise armduet.InvalidInputError(
+                f"ArmSpec: placement must be an armduet.Placement, got {type(self.placement).__name__}"
+            )
+        _ = self.placement.yaw  # a tilted base is refused here (gravity along -z of every base)
+
+    @property
+    def name(self) -> str:
+        """The arm's name, the prefix of its MuJoCo bodies and joints (its placement's)."""
+        return self.placement.name
 
 
 def payload_inertia(mass: float, radius: float) -> NDArray[np.float64]:
@@ -148,8 +158,9 @@ def _triangle_ok(d: NDArray[np.float64]) -> bool:
     return a + b >= c - tol and a + c >= b - tol and b + c >= a - tol
 
 
-def arm_mjcf(robot: armduet.Arm, spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX) -> str:
-    """The MJCF ``<body>`` tree of one arm (see the module docstring)."""
+def arm_mjcf(spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX) -> str:
+    """The MJCF ``<body>`` tree of one arm, its placement's (see the module docstring)."""
+    robot = spec.placement.arm
     origins = np.asarray(robot.joint_origins)
     offsets = np.asarray(robot.joint_offsets)
     link_in_body = np.asarray(robot.link_in_body)
@@ -167,7 +178,8 @@ def arm_mjcf(robot: armduet.Arm, spec: ArmSpec, link3_izz: float = LINK3_IZZ_FIX
         )
     puma = robot.family == "puma560"
     n = spec.name
-    lines = [f'<body name="{n}_base" pos="{_fmt(spec.base_position)}" quat="{_fmt(_quat_z(spec.base_yaw))}">']
+    base = spec.placement
+    lines = [f'<body name="{n}_base" pos="{_fmt(base.base_position)}" quat="{_fmt(_quat_z(base.yaw))}">']
     indent = 1
     for i in range(6):
         x = origins[i]
@@ -223,14 +235,14 @@ def world_mjcf(
     robot: armduet.Arm, arms: list[ArmSpec], timestep: float = 1e-3, link3_izz: float = LINK3_IZZ_FIX
 ) -> str:
     """A MuJoCo model with every arm of ``arms`` in one world (each its
-    spec's robot, else ``robot``)."""
+    placement's arm), under ``robot``'s gravity, which every arm must share."""
     g = np.asarray(robot.gravity_vector)
     for s in arms:
-        if s.robot is not None and not np.allclose(np.asarray(s.robot.gravity_vector), g, rtol=0, atol=1e-12):
+        if not np.allclose(np.asarray(s.placement.arm.gravity_vector), g, rtol=0, atol=1e-12):
             raise armduet.ParameterError(
                 f"arm {s.name}: its gravity differs from the world's {g.tolist()} m/s^2"
             )
-    bodies = "\n".join(arm_mjcf(s.robot or robot, s, link3_izz) for s in arms)
+    bodies = "\n".join(arm_mjcf(s, link3_izz) for s in arms)
     return (
         '<mujoco model="armduet">\n'
         f'  <option timestep="{timestep:.17g}" integrator="RK4" gravity="{_fmt(g)}"/>\n'
@@ -239,7 +251,9 @@ def world_mjcf(
 
 
 class MujocoPlant:
-    """One or more arms simulated by MuJoCo (each spec's robot, else ``robot``, default the PUMA 560).
+    """One or more arms simulated by MuJoCo (each its spec's placement's arm),
+    under ``robot``'s gravity (default: the first spec's arm); without
+    ``arms``, one arm "arm" of ``robot`` (default the PUMA 560) at the origin.
 
     ``step(torques, duration)`` holds each arm's torques (N m) for
     ``duration`` (s) in MuJoCo steps of ``timestep``; ``measure(i)`` returns
@@ -262,8 +276,8 @@ class MujocoPlant:
 
         self._mj = mujoco
         _take_over_warnings(mujoco)
-        self.robot = robot or armduet.arm("puma560")
-        self.arms = arms or [ArmSpec("arm")]
+        self.robot = robot or (arms[0].placement.arm if arms else armduet.arm("puma560"))
+        self.arms = arms or [ArmSpec(Placement("arm", self.robot))]
         if not (math.isfinite(timestep) and timestep > 0):
             raise armduet.ParameterError(f"timestep must be > 0 s, got {timestep}")
         for name, v in (("noise_q", noise_q), ("noise_qd", noise_qd)):

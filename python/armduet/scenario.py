@@ -85,6 +85,7 @@ from armduet import inputs
 from armduet.errors import LimitsError, ScenarioError
 from armduet.inputs import boundary
 from armduet.limits import Limits
+from armduet.placement import Placement
 from armduet.readers import read_toml
 from armduet.scenario_fields import (
     check_keys,
@@ -305,9 +306,7 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
             )
         robots.append(
             Robot(
-                name,
-                base_p,
-                base_e,
+                Placement(name, model, base_p, base_e),
                 radius,
                 limits,
                 moves,
@@ -315,7 +314,6 @@ def scenario_from_mapping(data: dict[str, Any], source: str = "scenario") -> Wor
                 method,
                 flags,
                 priority,
-                model=model,
                 capsules=read_capsules(rr.get("capsules"), f"{where}.capsules"),
                 tool=read_tool(rr.get("tool"), f"{where}.tool"),
                 **rules,

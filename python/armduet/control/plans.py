@@ -1,38 +1,49 @@
 """The timed plans the controllers execute: one robot's joint arrays at the
-servo period with its base pose (:class:`ArmPlan`), built from a workcell's
+servo period with its placement (:class:`ArmPlan`), built from a workcell's
 plans, the thesis line, or a joint-1 turn of any arm."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 import armduet
+from armduet.placement import Placement
 
 
 @dataclass
 class ArmPlan:
-    """One robot's timed plan: joint positions q (N, 6) (rad) at period T (s)
-    from ``start_time`` (s), optional planner velocities/accelerations (kept
-    for reference; the feedforward uses central differences of q), base position (m) and yaw (rad) in the world
-    frame, wrist-sphere radius (m), and the arm (None: the simulation's default arm)."""
+    """One robot's timed plan: its placement (name, arm, base pose; the
+    simulator takes bases turned about z only, :attr:`Placement.yaw`), joint
+    positions q (N, 6) (rad) at period T (s) from ``start_time`` (s),
+    optional planner velocities/accelerations (kept for reference; the
+    feedforward uses central differences of q) and its wrist-sphere radius (m)."""
 
-    name: str
+    placement: Placement
     q: NDArray[np.float64]
     period: float
     start_time: float = 0.0
     qd: NDArray[np.float64] | None = None
     qdd: NDArray[np.float64] | None = None
-    base_position: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
-    base_yaw: float = 0.0
     sphere_radius: float = 0.1
-    robot: armduet.Arm | None = None
+
+    @property
+    def name(self) -> str:
+        """The robot's name (its placement's)."""
+        return self.placement.name
 
     def __post_init__(self) -> None:
+        if not isinstance(self.placement, Placement):
+            raise armduet.InvalidInputError(
+                f"ArmPlan: placement must be an armduet.Placement, got {type(self.placement).__name__}"
+            )
+        # The simulator's gravity acts along -z of every base: a tilted base is refused
+        # here, where the plan is made.
+        _ = self.placement.yaw
         self.q = np.asarray(self.q, dtype=float)
         if self.q.ndim != 2 or self.q.shape[1] != 6 or len(self.q) < 2:
             raise armduet.InvalidInputError(
@@ -42,7 +53,6 @@ class ArmPlan:
             raise armduet.InvalidInputError(f"plan {self.name}: q has non-finite entries")
         if not (math.isfinite(self.period) and self.period > 0):
             raise armduet.ParameterError(f"plan {self.name}: period must be > 0 s, got {self.period}")
-        self.base_position = np.asarray(self.base_position, dtype=float)
 
 
 def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | None = None) -> list[ArmPlan]:
@@ -51,28 +61,13 @@ def plans_from_workcell(plans: dict[str, Any], start_times: dict[str, float] | N
     out = []
     for name, tp in plans.items():
         r = tp.robot
-        if abs(r.base_euler[0]) > 1e-12 or abs(r.base_euler[1]) > 1e-12:
-            raise armduet.ParameterError(
-                f"robot {name}: only bases turned about z are simulated (gravity along -z)"
-            )
         q = tp.joints()[0]
         if len(q) < 2:
             # A robot that stands still for its whole task holds its rest joints (the
             # controller still works against gravity and the payload).
             q = np.repeat(q, 2, axis=0)
         start = (start_times or {}).get(name, tp.start)
-        out.append(
-            ArmPlan(
-                name,
-                q,
-                tp.period,
-                start,
-                base_position=r.base_position,
-                base_yaw=float(r.base_euler[2]),
-                sphere_radius=r.sphere_radius,
-                robot=r.model,
-            )
-        )
+        out.append(ArmPlan(r.placement, q, tp.period, start, sphere_radius=r.sphere_radius))
     return out
 
 
@@ -80,7 +75,7 @@ def thesis_line_plan(period: float = 0.01, robot: armduet.Arm | None = None) -> 
     """The thesis's line (Table 6.1) planned by the optimal method, as an ArmPlan."""
     robot = robot or armduet.arm("puma560")
     traj = armduet.plan_line(robot, armduet.THESIS_START, armduet.THESIS_END, period=period)
-    return ArmPlan("robot1", np.asarray(traj.q), period)
+    return ArmPlan(Placement("robot1", robot), np.asarray(traj.q), period)
 
 
 def turn_plan(robot: armduet.Arm, turn_deg: float = 90.0, period: float = 0.01, seed: int = 0) -> ArmPlan:
@@ -133,4 +128,4 @@ def turn_plan(robot: armduet.Arm, turn_deg: float = 90.0, period: float = 0.01, 
     n = max(2, math.ceil(duration / period))
     s = np.arange(n + 1) / n
     blend = s**3 * (10 - 15 * s + 6 * s**2)
-    return ArmPlan(robot.key, q0 + np.outer(blend, q1 - q0), period, robot=robot)
+    return ArmPlan(Placement(robot.key, robot), q0 + np.outer(blend, q1 - q0), period)

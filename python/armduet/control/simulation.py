@@ -96,11 +96,6 @@ class Simulation:
         return out
 
 
-def _yaw(angle: float) -> NDArray[np.float64]:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
 def _grid(plans: list[ArmPlan], hold: float) -> tuple[float, int, list[NDArray[np.float64]]]:
     """Every plan on one servo grid from the earliest start: at rest at its
     first set point before its start and at its last after its end."""
@@ -164,7 +159,6 @@ def simulate(
     timestep: float = 1e-3,
     hold: float = 0.2,
     options: dict[str, Any] | None = None,
-    robot: armduet.Arm | None = None,
     seed: int = 0,
 ) -> Simulation:
     """Runs every plan at once, each robot with its own ``controller``, on one
@@ -181,12 +175,11 @@ def simulate(
     """
     if not plans:
         raise armduet.InvalidInputError("simulate needs at least one plan")
-    robot = robot or armduet.arm("puma560")
-    robots = [p.robot or robot for p in plans]
+    robots = [p.placement.arm for p in plans]
     period = plans[0].period
     t0, n, qs = _grid(plans, hold)
-    specs = [ArmSpec(p.name, p.base_position, p.base_yaw, robot=r) for p, r in zip(plans, robots)]
-    plant = MujocoPlant(robot, specs, timestep=timestep, noise_q=noise_q, noise_qd=noise_qd, seed=seed)
+    specs = [ArmSpec(p.placement) for p in plans]
+    plant = MujocoPlant(None, specs, timestep=timestep, noise_q=noise_q, noise_qd=noise_qd, seed=seed)
     refs = [_core.control_reference(q, period) for q in qs]
     nominal = core_payload(nominal_payload_kg, specs[0]) if nominal_payload_kg > 0 else None
     ctrls = [make_controller(controller, period, q[0], r, nominal, options) for q, r in zip(qs, robots)]
@@ -235,7 +228,6 @@ def simulate(
         pose_n = robots[i].fk(qs[i], check_range=False)
         # The hand's position and orientation errors, as the core's closed loop records them.
         perr, oerr = (np.asarray(e) for e in _core.tracking_errors(robots[i], rec_q[i], qs[i]))
-        rot = _yaw(p.base_yaw)
         runs.append(
             RobotRun(
                 p.name,
@@ -248,8 +240,8 @@ def simulate(
                 rec_nom[i],
                 perr,
                 oerr,
-                pose[:, :3, 3] @ rot.T + p.base_position,
-                pose_n[:, :3, 3] @ rot.T + p.base_position,
+                p.placement.to_world(pose[:, :3, 3]),
+                p.placement.to_world(pose_n[:, :3, 3]),
                 rec_sat[i],
                 None if rec_pe is None else rec_pe[i],
                 None if rec_e is None else rec_e[i],
@@ -300,13 +292,11 @@ def _min_clearance(centres: list[NDArray[np.float64]], radii: list[float], perio
     return min(_pair_clearances(centres, radii, period).values())
 
 
-def clearance(plans: list[ArmPlan], robot: armduet.Arm | None = None) -> float:
+def clearance(plans: list[ArmPlan]) -> float:
     """Smallest planned wrist-sphere clearance (m), min over k and pairs of
     |c_a - c_b| - r_a - r_b, on the common grid (at rest outside each plan)."""
-    robot = robot or armduet.arm("puma560")
     _, _, qs = _grid(plans, 0.0)
     centres = [
-        (p.robot or robot).fk(q, check_range=False)[:, :3, 3] @ _yaw(p.base_yaw).T + p.base_position
-        for p, q in zip(plans, qs)
+        p.placement.to_world(p.placement.arm.fk(q, check_range=False)[:, :3, 3]) for p, q in zip(plans, qs)
     ]
     return _min_clearance(centres, [p.sphere_radius for p in plans], plans[0].period)

@@ -87,8 +87,8 @@ def scenario_report(
         rows.append(
             [
                 r.name,
-                ", ".join(f"{v:.3f}" for v in r.base_position),
-                ", ".join(f"{v:.1f}" for v in np.degrees(r.base_euler)),
+                ", ".join(f"{v:.3f}" for v in r.placement.base_position),
+                ", ".join(f"{v:.1f}" for v in np.degrees(r.placement.base_euler)),
                 r.sphere_radius,
                 len(r.moves),
                 plan.start,
@@ -210,7 +210,7 @@ def scenario_report(
     )
     for r in cell.robots:
         for label, traj in _planned_moves(r, plans):
-            add_torques(rep, traj, r.model, label)
+            add_torques(rep, traj, r.placement.arm, label)
     bar.update(1, "torques")
     if thesis_tables:
         add_thesis_tables(rep)

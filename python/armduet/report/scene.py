@@ -53,7 +53,7 @@ def _plan_joints(plan: Any) -> NDArray[np.float64]:
             return np.asarray(traj.q)
         pose = plan.moves[i].start
         flags = dict(zip(("arm", "elbow", "wrist"), robot.flags)) if robot.flags else {}
-        sol = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)[0]
+        sol = robot.placement.arm.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)[0]
         return np.asarray(sol.q)[None, :]
 
     return plan.joined("q_scene", per_move)
@@ -164,8 +164,8 @@ def run_from_plans(
         robot = plan.robot
         q = _plan_joints(plan)
         idx = np.clip(np.round((times - plan.start) / period).astype(int), 0, len(q) - 1)
-        local = link_points(robot.model, q)[:, _link_point_mask(robot.model)]
-        world = local @ robot.base_rotation.T + robot.base_position
+        local = link_points(robot.placement.arm, q)[:, _link_point_mask(robot.placement.arm)]
+        world = robot.placement.to_world(local)
         points[rname] = world[idx]
         centres[rname] = world[idx, -1]
         radii[rname] = robot.sphere_radius
@@ -217,7 +217,6 @@ def _whole_arm_frames(
     distance (:func:`armduet._core.capsule_distance`) over every pair. A
     moving part (frame > 0) that overlaps a fixed obstacle is marked too."""
     from armduet import _core
-    from armduet.geometry import base_matrix
 
     n = len(times)
     posed: dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]] = {}
@@ -226,7 +225,9 @@ def _whole_arm_frames(
         q = _plan_joints(plan)
         idx = np.clip(np.round((times - plan.start) / period).astype(int), 0, len(q) - 1)
         g = robot.collision_geometry()
-        parts = g.pose(robot.model.link_frames(q[idx], check_range=False), base_matrix(robot))
+        parts = g.pose(
+            robot.placement.arm.link_frames(q[idx], check_range=False), robot.placement.base_matrix
+        )
         radii = np.array([p["radius"] for p in g.parts])
         posed[rname] = (np.asarray(parts["a"]), np.asarray(parts["b"]), radii)
     hits = {k: np.zeros((n, len(v[2])), dtype=bool) for k, v in posed.items()}
@@ -321,8 +322,8 @@ def scene_from_plans(
         robots.append(
             {
                 "name": rname,
-                "basePosition": np.round(r.base_position, 6).tolist(),
-                "baseRotation": np.round(r.base_rotation, 9).tolist(),
+                "basePosition": np.round(r.placement.base_position, 6).tolist(),
+                "baseRotation": np.round(r.placement.base_rotation, 9).tolist(),
                 "sphereRadius": r.sphere_radius,
                 "path": np.round(plan.path_vertices(), 5).tolist(),
                 **(

@@ -51,10 +51,10 @@ def _against_windows(cell: Workcell, plans: dict[str, TimedPlan], name: str) -> 
     traj = plan.trajectories[0]
     s = cell.resolve
     raw = _core.resolve_pair(
-        robot.model,
+        robot.placement.arm,
         traj.native,
-        base_position=robot.base_position,
-        base_rotation=robot.base_rotation,
+        base_position=robot.placement.base_position,
+        base_rotation=robot.placement.base_rotation,
         start_time=plan.start,
         radius=robot.sphere_radius,
         clearance=s.clearance,

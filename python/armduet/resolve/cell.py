@@ -65,13 +65,13 @@ def core_robots(cell: Workcell, plans: dict[str, TimedPlan]) -> list[CellRobotSp
                 first_start = start
         stands_at = None
         if not moves:
-            stands_at = r.to_world(plan.trajectories[0].p[0][:3])[0]
+            stands_at = r.placement.to_world(plan.trajectories[0].p[0][:3])[0]
         out.append(
             {
                 "name": r.name,
-                "model": r.model,
-                "base_position": r.base_position,
-                "base_rotation": r.base_rotation,
+                "model": r.placement.arm,
+                "base_position": r.placement.base_position,
+                "base_rotation": r.placement.base_rotation,
                 "radius": r.sphere_radius,
                 "start_time": plan.start if first_start is None else first_start,
                 "moves": moves,

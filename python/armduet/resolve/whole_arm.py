@@ -19,7 +19,6 @@ import numpy as np
 
 from armduet import _core
 from armduet.errors import ScenarioError
-from armduet.geometry import base_matrix
 from armduet.resolve import cell as cell_step
 from armduet.resolve.model import Attempt, Failure, Order
 from armduet.workcell import Move, StandStill, TimedPlan, Workcell, chord_deviation
@@ -58,10 +57,10 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
     other = plans[keeping]
     oq = other.joints()
     raw = _core.resolve_pair(
-        robot.model,
+        robot.placement.arm,
         traj.native,
-        base_position=robot.base_position,
-        base_rotation=robot.base_rotation,
+        base_position=robot.placement.base_position,
+        base_rotation=robot.placement.base_rotation,
         start_time=plan.start_times[index],
         radius=robot.sphere_radius,
         clearance=settings.clearance,
@@ -79,9 +78,9 @@ def _attempt(cell: Workcell, plans: dict[str, TimedPlan], yielding: str, keeping
         obstacle_radius=cell.robot(keeping).sphere_radius,
         obstacle_deviation=chord_deviation(other.period, np.vstack([t.vdot for t in other.trajectories])),
         geometry=robot.collision_geometry(),
-        obstacle_arm=other.robot.model,
+        obstacle_arm=other.robot.placement.arm,
         obstacle_geometry=other.robot.collision_geometry(),
-        obstacle_base=base_matrix(other.robot),
+        obstacle_base=other.robot.placement.base_matrix,
         obstacle_q=oq[0],
         obstacle_qd=oq[1],
         obstacle_qdd=oq[2],

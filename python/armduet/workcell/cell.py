@@ -81,7 +81,7 @@ class Workcell(ObstacleAvoidance):
                     *((f"via[{j}]", v) for j, v in enumerate(m.via)),
                 ):
                     try:
-                        r.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]))
+                        r.placement.arm.ik(armduet.pose_from_euler(pose[:3], pose[3:]))
                     except armduet.Error as err:
                         raise ScenarioError(f"robot {r.name!r} move {i + 1} {which}: {err}") from None
         if self.whole_arm:
@@ -95,8 +95,8 @@ class Workcell(ObstacleAvoidance):
                     ("start", a.moves[0].start, b.moves[0].start),
                     ("final", a.moves[-1].end, b.moves[-1].end),
                 ):
-                    ca = a.to_world(pa[:3])[0]
-                    cb = b.to_world(pb[:3])[0]
+                    ca = a.placement.to_world(pa[:3])[0]
+                    cb = b.placement.to_world(pb[:3])[0]
                     d = math.dist(ca, cb)
                     if d < a.sphere_radius + b.sphere_radius:
                         raise ScenarioError(
@@ -109,21 +109,23 @@ class Workcell(ObstacleAvoidance):
         """The joint vector (rad) a robot holds at ``pose`` (base frame): the
         inverse kinematics solution of its ``flags``, or the first one."""
         flags = dict(zip(("arm", "elbow", "wrist"), robot.flags)) if robot.flags else {}
-        sols = robot.model.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)
+        sols = robot.placement.arm.ik(armduet.pose_from_euler(pose[:3], pose[3:]), **flags)
         return np.asarray(sols[0].q, dtype=float)
 
     def _validate_whole_arm(self) -> None:
         """Whole arms: no two robots and no robot and fixed obstacle overlap
         where they stand still, at their start and at their final poses."""
-        from armduet.geometry import base_matrix
 
         for label, which in (("start", lambda r: r.moves[0].start), ("final", lambda r: r.moves[-1].end)):
-            frames = {r.name: r.model.link_frames(self.rest_joints(r, which(r))) for r in self.robots}
+            frames = {r.name: r.placement.arm.link_frames(self.rest_joints(r, which(r))) for r in self.robots}
             for a_i, a in enumerate(self.robots):
                 ga = a.collision_geometry()
                 if self.obstacles:
                     d = _core.arm_obstacle_distance(
-                        ga, frames[a.name], [o.to_core() for o in self.obstacles], base=base_matrix(a)
+                        ga,
+                        frames[a.name],
+                        [o.to_core() for o in self.obstacles],
+                        base=a.placement.base_matrix,
                     )
                     if d["distance"] < 0:
                         part = ga.parts[d["part"]]["kind"]
@@ -135,7 +137,12 @@ class Workcell(ObstacleAvoidance):
                 for b in self.robots[a_i + 1 :]:
                     gb = b.collision_geometry()
                     d = _core.arm_distance(
-                        ga, frames[a.name], gb, frames[b.name], base_a=base_matrix(a), base_b=base_matrix(b)
+                        ga,
+                        frames[a.name],
+                        gb,
+                        frames[b.name],
+                        base_a=a.placement.base_matrix,
+                        base_b=b.placement.base_matrix,
                     )
                     if d["distance"] < 0:
                         raise ScenarioError(
@@ -252,7 +259,7 @@ class Workcell(ObstacleAvoidance):
         task's first move) or from the joint vector ``q_start`` (a later
         move: the previous move's last)."""
         return plan_path(
-            r.model,
+            r.placement.arm,
             poses,
             period=self.period,
             limits=r.limits,

@@ -30,7 +30,7 @@ class ObstacleAvoidance:
         the distance (m) there, the unit normal from the obstacle towards
         the part (world) and the penetration (m, > 0: clearance less the
         distance, or less the swept lower bound where the set points are clear)."""
-        from armduet.geometry import base_matrix, whole_arm_check
+        from armduet.geometry import whole_arm_check
 
         clearance = self.resolve.clearance
         single = TimedPlan(r, [traj], [0.0], self.period)
@@ -38,9 +38,9 @@ class ObstacleAvoidance:
         if sw is None or not sw["collides"]:
             return None
         geometry = r.collision_geometry()
-        frames = r.model.link_frames(np.asarray(traj.q), check_range=False)
+        frames = r.placement.arm.link_frames(np.asarray(traj.q), check_range=False)
         d = _core.arm_obstacle_distance(
-            geometry, frames, [o.to_core() for o in self.obstacles], base=base_matrix(r)
+            geometry, frames, [o.to_core() for o in self.obstacles], base=r.placement.base_matrix
         )
         first = sw["contacts"][0]
         k0 = int(np.floor(first["start"] / self.period + 1e-9))
@@ -100,7 +100,7 @@ class ObstacleAvoidance:
         the joint vector ``q_start``, as :meth:`plan` plans the move. Raises
         :class:`ObstacleError` (the last contact) when no plan keeps clear."""
         m = r.moves[move]
-        inv = r.base_rotation.T
+        inv = r.placement.base_rotation.T
         corners = [np.asarray(p, dtype=float) for p in m.poses()]
         vias: list[dict[str, Any]] = []
         traj = self._plan_move(r, corners, flags, q_start)

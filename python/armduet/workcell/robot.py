@@ -1,6 +1,7 @@
-"""A robot placed in a workcell: its base pose in the world frame, collision
-geometry, limits and task (:class:`Robot`, :class:`Move`), and the set point
-of a robot that does not move (:class:`StandStill`)."""
+"""A robot of a workcell: its placement in the world
+(:class:`armduet.Placement`), collision geometry, limits and task
+(:class:`Robot`, :class:`Move`), and the set point of a robot that does not
+move (:class:`StandStill`)."""
 
 from __future__ import annotations
 
@@ -8,16 +9,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 import armduet
 from armduet import _core
 from armduet.geometry import Tool, arm_geometry
 from armduet.limits import Limits
-
-
-def _rotation(euler: ArrayLike) -> NDArray[np.float64]:
-    return np.asarray(_core.rotation_from_euler(np.asarray(euler, dtype=float)))
+from armduet.placement import Placement
 
 
 @dataclass
@@ -41,13 +39,11 @@ class Move:
 
 @dataclass
 class Robot:
-    """One arm of a workcell: base pose in the world frame (position m, Euler
-    angles rad), wrist-sphere radius (m), limits, payload, planner options and
-    its task (a list of moves)."""
+    """One arm of a workcell: its placement (name, arm, base pose in the
+    world frame; :class:`armduet.Placement`), wrist-sphere radius (m),
+    limits, payload, planner options and its task (a list of moves)."""
 
-    name: str
-    base_position: NDArray[np.float64]
-    base_euler: NDArray[np.float64]
+    placement: Placement
     sphere_radius: float
     limits: Limits
     moves: list[Move]
@@ -55,7 +51,6 @@ class Robot:
     method: str = "optimal"
     flags: tuple[int, int, int] | None = None
     priority: int = 0
-    model: armduet.Arm = field(default_factory=lambda: armduet.arm("puma560"))
     may_retime: bool = True
     may_change_path: bool = False
     max_start_delay: float | None = None
@@ -70,6 +65,11 @@ class Robot:
     tool: Tool | None = None
     _geometry: Any = field(default=None, init=False, repr=False, compare=False)
 
+    @property
+    def name(self) -> str:
+        """The robot's name in its cell (its placement's)."""
+        return self.placement.name
+
     def collision_geometry(self) -> _core.ArmGeometry:
         """The geometry collisions are checked with: the wrist sphere of
         ``sphere_radius`` (the thesis's model), or the whole arm (capsules
@@ -78,7 +78,7 @@ class Robot:
             if self.collision == "wrist_sphere":
                 self._geometry = _core.ArmGeometry.wrist_sphere(self.sphere_radius)
             else:
-                self._geometry = arm_geometry(self.model, self.capsules, self.tool)
+                self._geometry = arm_geometry(self.placement.arm, self.capsules, self.tool)
         return self._geometry
 
     def task(self) -> list[Move]:
@@ -87,16 +87,6 @@ class Robot:
         later = [Move(m.start, m.end, m.via, None, m.dwell) for m in self.moves]
         return list(self.moves) + later * (self.cycles - 1)
 
-    @property
-    def base_rotation(self) -> NDArray[np.float64]:
-        """Rotation (3, 3) of the base frame in the world frame, from ``base_euler`` (rad, eq. 2.2)."""
-        return _rotation(self.base_euler)
-
-    def to_world(self, points: ArrayLike) -> NDArray[np.float64]:
-        """Points (N, 3) in the base frame to the world frame."""
-        p = np.atleast_2d(np.asarray(points, dtype=float))
-        return p @ self.base_rotation.T + self.base_position
-
     def payload(self) -> armduet.Payload | None:
         """The point-mass payload of ``payload_kg`` (kg) at the hand origin, or None."""
         return armduet.Payload(self.payload_kg) if self.payload_kg > 0 else None
@@ -104,10 +94,7 @@ class Robot:
     def describe(self) -> dict[str, Any]:
         """What an independent checker needs: base pose, sphere, limits, task."""
         return {
-            "name": self.name,
-            "model": self.model.key,
-            "base_position_m": self.base_position.tolist(),
-            "base_euler_deg": np.degrees(self.base_euler).tolist(),
+            **self.placement.describe(),
             "sphere_radius_m": self.sphere_radius,
             "limits": self.limits.to_dict(),
             "payload_kg": self.payload_kg,

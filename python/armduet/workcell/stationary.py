@@ -56,7 +56,7 @@ def avoid_stationary(
     the swept check, which also allows for the hand's deviation from the chord
     between servo instants, keeps a positive margin."""
     centre_world = np.asarray(obstacle_world, dtype=float)
-    centre_base = (centre_world - robot.base_position) @ robot.base_rotation
+    centre_base = robot.placement.to_base(centre_world)
     radius_sum = robot.sphere_radius + obstacle_radius
     detour = collision.stationary_detour(
         move.start[:3], move.end[:3], centre_base, radius_sum + clearance, measure, allowable
@@ -66,7 +66,7 @@ def avoid_stationary(
     else:
         poses = detour_poses(move.start, move.end, detour["points"])
     traj = plan_path(
-        robot.model,
+        robot.placement.arm,
         poses,
         period=period,
         limits=robot.limits,
@@ -74,7 +74,7 @@ def avoid_stationary(
         payload=robot.payload(),
         flags=robot.flags,
     )
-    centres = robot.to_world(traj.p)
+    centres = robot.placement.to_world(traj.p)
     dev = chord_deviation(period, traj.vdot)
     swept = collision.detect_swept(
         centres,

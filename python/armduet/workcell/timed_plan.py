@@ -69,7 +69,7 @@ class TimedPlan:
     def centres(self) -> NDArray[np.float64]:
         """World-frame sphere centres at k = 0 .. N-1 of the whole task, at rest
         between moves; sample i is at time start + i T."""
-        return self.joined("centres", lambda _, traj: self.robot.to_world(traj.p))
+        return self.joined("centres", lambda _, traj: self.robot.placement.to_world(traj.p))
 
     @property
     def start(self) -> float:
@@ -90,7 +90,7 @@ class TimedPlan:
         )
         verts = []
         for p in corners:
-            w = self.robot.to_world(p[:3])[0]
+            w = self.robot.placement.to_world(p[:3])[0]
             if not verts or not np.array_equal(w, verts[-1]):
                 verts.append(w)
         return np.array(verts)
