@@ -162,7 +162,7 @@ def _report(cell: Any, res: Any, sims: list[Any], out: Path) -> Path:
                             s.controller,
                             r.name,
                             r.position_error.max() * 1e3,
-                            np.sqrt(np.mean(r.position_error**2)) * 1e3,
+                            r.rms_position_error * 1e3,
                             np.degrees(r.orientation_error.max()),
                         ]
                     )

@@ -21,7 +21,7 @@ def describe_runs(sims: list[Simulation]) -> list[str]:
             lines.append(
                 f"{s.controller:16s} {r.name}: hand error max {r.position_error.max() * 1e3:6.3f} mm, "
                 f"{np.degrees(r.orientation_error.max()):6.4f} deg; RMS "
-                f"{np.sqrt(np.mean(r.position_error**2)) * 1e3:6.3f} mm"
+                f"{r.rms_position_error * 1e3:6.3f} mm"
             )
         if s.plan_clearance is not None:
             lines.append(
@@ -49,8 +49,7 @@ def baseline_ratios(sims: list[Simulation]) -> list[dict[str, Any]]:
         if s.controller not in ("pd", "computed_torque"):
             continue
         for ra, rb in zip(adaptive.robots, s.robots):
-            a = float(np.sqrt(np.mean(ra.position_error**2)))
-            b = float(np.sqrt(np.mean(rb.position_error**2)))
+            a, b = ra.rms_position_error, rb.rms_position_error
             out.append(
                 {
                     "robot": ra.name,

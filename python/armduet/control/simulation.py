@@ -42,13 +42,19 @@ class RobotRun:
     omega: float | None = None  # rad/s: a baseline's bandwidth, tuned at the period unless given
     peak: NDArray[np.float64] | None = None  # N m: this robot's peak torques
 
+    @property
+    def rms_position_error(self) -> float:
+        """Root mean square of the hand position error over the run (m): the figure
+        every report of a run quotes beside the largest error."""
+        return float(np.sqrt(np.mean(self.position_error**2)))
+
     def metrics(self, peak: NDArray[np.float64] | None = None) -> dict[str, Any]:
         peak = self.peak if self.peak is not None else peak
         return {
             "controller": self.controller,
             "omega_rad_s": self.omega,
             "max_position_error_mm": float(self.position_error.max() * 1e3),
-            "rms_position_error_mm": float(np.sqrt(np.mean(self.position_error**2)) * 1e3),
+            "rms_position_error_mm": self.rms_position_error * 1e3,
             "max_orientation_error_deg": float(np.degrees(self.orientation_error.max())),
             "rms_orientation_error_deg": float(np.degrees(np.sqrt(np.mean(self.orientation_error**2)))),
             "rms_torque_Nm": np.sqrt(np.mean(self.torque**2, axis=0)).tolist(),

@@ -53,3 +53,43 @@ pub fn link_tracking_error<A: Arm + ?Sized>(
     }
     Ok(worst)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::puma560::Puma560;
+
+    /// A turn of joint 1 alone by delta turns every part about the base z axis
+    /// (joint 1's axis), so each end of a part on links 1-6 moves by the chord
+    /// 2 r sin(delta / 2), r its distance from that axis, and a part fixed to the
+    /// base (frame 0) not at all: the error is the chord of the farthest moving end.
+    #[test]
+    fn a_joint_1_turn_moves_the_farthest_end_by_its_chord() {
+        let puma = Puma560::new();
+        let geometry = ArmGeometry::puma560();
+        let q_ref: Vec<Joints> =
+            (0..5).map(|k| Joints::from([0.1 * k as f64, -0.5, 0.3, 0.2, 0.4 + 0.1 * k as f64, -0.1])).collect();
+        let delta = 0.01;
+        let q: Vec<Joints> = q_ref.iter().map(|j| j + Joints::from([delta, 0.0, 0.0, 0.0, 0.0, 0.0])).collect();
+        let base = Pose::identity();
+        let mut expected = 0.0_f64;
+        for j in &q_ref {
+            let posed = geometry.pose(&base, &puma.link_frames(j)).unwrap();
+            for (c, part) in posed.capsules().iter().zip(geometry.parts()) {
+                if part.frame == 0 {
+                    continue;
+                }
+                for p in [c.a(), c.b()] {
+                    expected = expected.max(2.0 * p.x.hypot(p.y) * (delta / 2.0).sin());
+                }
+            }
+        }
+        let got = link_tracking_error(&puma, &geometry, &base, &q, &q_ref).unwrap();
+        // 1e-12 m: the chord formula and the posed difference agree to a few roundings
+        // of coordinates below 1 m.
+        assert!((got - expected).abs() < 1e-12, "{got} vs {expected}");
+        assert_eq!(link_tracking_error(&puma, &geometry, &base, &q_ref, &q_ref).unwrap(), 0.0);
+        assert!(link_tracking_error(&puma, &geometry, &base, &q, &q_ref[1..]).is_err());
+        assert!(link_tracking_error(&puma, &geometry, &base, &[], &[]).is_err());
+    }
+}
