@@ -5,6 +5,7 @@ checked for: :mod:`hostile_blocks`.
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -136,7 +137,9 @@ def test_family3_a_safe_name_writes_inside_out_only(tmp_path: Path, monkeypatch:
     monkeypatch.chdir(tmp_path)
     cell = scenario.scenario_from_mapping(__import__("tomllib").loads(cheap_scenario("arm-1.a", "arm-2.b")))
     # A workcell built in Python bypasses the loader: the writer checks the names again.
-    cell.robots[1].name = "../escaped"
+    # (A robot's name is its placement's, and a placement is frozen: the robot gets a new one.)
+    robot = cell.robots[1]
+    robot.placement = dataclasses.replace(robot.placement, name="../escaped")
     res = resolve.resolve(cell)
     with pytest.raises(armduet.OutputError, match="robot name"):
         res.write(tmp_path / "o", plots=False)
