@@ -48,6 +48,32 @@ pub(crate) fn push(h: &History, q: Joints) -> History {
     [q, h[0], h[1]]
 }
 
+/// How the search passes decide their bisection steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Certify {
+    /// Exact IK at every step.
+    Off,
+    /// Certified decisions where the enclosure decides (`thesis/certified.rs`).
+    On,
+    /// Certified decisions, each also checked against the exact IK (tests).
+    Audit,
+}
+
+/// Counts of the search passes' oracle work.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct SearchStats {
+    /// Exact IK calls (`q_at`) in the bisections and their final points.
+    pub(crate) exact_ik: u64,
+    /// Steps decided by the certified enclosure.
+    pub(crate) certified: u64,
+    /// Search points whose bound did not close (all steps exact).
+    pub(crate) uncertified_points: u64,
+    /// Audit: certified decisions the exact IK contradicted.
+    pub(crate) mismatches: u64,
+    /// Search points redone exactly because the final check failed.
+    pub(crate) redone: u64,
+}
+
 /// The feasibility oracle of FW6/FW7.
 #[derive(Debug)]
 pub(crate) struct Oracle<'a, A: Arm + ?Sized> {
@@ -56,6 +82,8 @@ pub(crate) struct Oracle<'a, A: Arm + ?Sized> {
     pub(crate) line: &'a StraightLine,
     pub(crate) period: f64,
     pub(crate) limits: &'a PlanLimits,
+    pub(crate) certify: Certify,
+    pub(crate) stats: std::cell::Cell<SearchStats>,
 }
 
 impl<'a, A: Arm + ?Sized> Oracle<'a, A> {
@@ -66,7 +94,22 @@ impl<'a, A: Arm + ?Sized> Oracle<'a, A> {
         period: f64,
         limits: &'a PlanLimits,
     ) -> Self {
-        Self { arm, ik: BranchIk { arm, line, config }, line, period, limits }
+        Self {
+            arm,
+            ik: BranchIk { arm, line, config },
+            line,
+            period,
+            limits,
+            certify: Certify::On,
+            stats: Default::default(),
+        }
+    }
+
+    /// Adds to the counts.
+    pub(crate) fn count(&self, f: impl FnOnce(&mut SearchStats)) {
+        let mut s = self.stats.get();
+        f(&mut s);
+        self.stats.set(s);
     }
 
     /// Whether q (after `history`) meets every bound: the differences of eqs.

@@ -11,6 +11,9 @@
 //! holds their types and the whole procedure (`plan_from`).
 
 mod break_point;
+mod certified;
+#[cfg(test)]
+mod certified_tests;
 mod pass;
 
 use break_point::{br1, br_from};

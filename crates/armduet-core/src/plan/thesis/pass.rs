@@ -2,12 +2,14 @@
 //! Section 3.3) and Algorithm MFW (the smallest, Section 3.4.1), with the
 //! initial estimates of eqs. (3.61)-(3.74) and the bisection of FW4-FW8.
 
+use std::cell::RefCell;
+
 use nalgebra::Vector3;
 
+use super::certified::{Bracket, CurveBound};
 use super::{Pass, PassEnd, SearchPoint, Tuning};
-use crate::error::Result;
 use crate::limits::Joints;
-use crate::plan::search::{at_rest, push, History, Oracle};
+use crate::plan::search::{at_rest, push, Certify, History, Oracle};
 use crate::pose::rotation_error;
 use crate::robot::Arm;
 
@@ -107,12 +109,11 @@ pub(super) fn run_pass<A: Arm + ?Sized>(
     from_rest: bool,
     goal: Goal,
 ) -> Pass {
-    let (rho1, rho2) = match goal {
-        Goal::Largest => (tuning.rho1_fw, tuning.rho2_fw),
-        Goal::Smallest => (tuning.rho1_mfw, tuning.rho2_mfw),
-    };
     let mut points = Vec::new();
-    let eval = |lambda: f64, reference: &Joints| -> Result<Joints> { o.ik.q_at(lambda, reference) };
+    // The enclosure's constants; its samples must be exact IK results of
+    // this pass, so the first search point (whose q(lambda) came from
+    // elsewhere) is searched exactly.
+    let bound = if o.certify == Certify::Off { None } else { CurveBound::new(o, &history[0]) };
     for k in 1..=MAX_PASS_STEPS {
         let first = k == 1 && from_rest;
         // FW3: the initial estimate and the bracket.
@@ -120,92 +121,18 @@ pub(super) fn run_pass<A: Arm + ?Sized>(
         if !(estimate > 0.0) {
             return Pass { points, end: PassEnd::NoFeasibleStep };
         }
-        let mut low = if first { 0.0 } else { rho1 * estimate };
-        let mut high = rho2 * estimate;
-        let feasible = |step: f64| -> std::result::Result<Option<Joints>, ()> {
-            if step <= 0.0 {
-                // Standing still: feasible if holding the last joint vector is.
-                let q = history[0];
-                return Ok(o.feasible(&q, &history).then_some(q));
+        let certified = bound.as_ref().filter(|_| k > 1);
+        let step = match search_point(o, tuning, lambda, &history, first, goal, estimate, certified) {
+            Step::Redo => {
+                o.count(|s| s.redone += 1);
+                search_point(o, tuning, lambda, &history, first, goal, estimate, None)
             }
-            match eval(lambda + step, &history[0]) {
-                Ok(q) => Ok(o.feasible(&q, &history).then_some(q)),
-                Err(_) => Err(()),
-            }
+            step => step,
         };
-        let mut accepted: Option<(f64, Joints)> = None;
-        let mut m = 0;
-        // The widening probe around an infeasible bracket end: nearest factors first.
-        let widen = |center: f64| -> Option<(f64, Joints)> {
-            for j in (1..=13).rev() {
-                let f = 2f64.powi(-j);
-                for factor in [1.0 + f, 1.0 - f] {
-                    if let Ok(Some(q)) = feasible(center * factor) {
-                        return Some((center * factor, q));
-                    }
-                }
-            }
-            None
-        };
-        match goal {
-            Goal::Largest => {
-                if low > 0.0 {
-                    match feasible(low) {
-                        Ok(Some(q)) => accepted = Some((low, q)),
-                        Ok(None) if !tuning.strict_estimate => match widen(low) {
-                            Some((s, q)) => {
-                                low = s;
-                                high = high.max(2.0 * s);
-                                accepted = Some((s, q));
-                            }
-                            None => return Pass { points, end: PassEnd::EstimateInfeasible },
-                        },
-                        Ok(None) => return Pass { points, end: PassEnd::EstimateInfeasible },
-                        Err(()) => return Pass { points, end: PassEnd::Kinematics },
-                    }
-                }
-                // FW4-FW8.
-                while m < tuning.max_bisections && high - low > tuning.delta2 * estimate {
-                    let mid = 0.5 * (low + high);
-                    m += 1;
-                    match feasible(mid) {
-                        Ok(Some(q)) => {
-                            low = mid;
-                            accepted = Some((mid, q));
-                        }
-                        _ => high = mid,
-                    }
-                }
-            }
-            Goal::Smallest => {
-                match feasible(high) {
-                    Ok(Some(q)) => accepted = Some((high, q)),
-                    _ if tuning.strict_estimate => return Pass { points, end: PassEnd::EstimateInfeasible },
-                    _ => match widen(high) {
-                        Some((s, q)) => {
-                            high = s;
-                            low = low.min(0.5 * s);
-                            accepted = Some((s, q));
-                        }
-                        None => return Pass { points, end: PassEnd::NoFeasibleStep },
-                    },
-                }
-                // MFW7: a feasible estimate becomes the upper end.
-                while m < tuning.max_bisections && high - low > tuning.delta2 * estimate {
-                    let mid = 0.5 * (low + high);
-                    m += 1;
-                    match feasible(mid) {
-                        Ok(Some(q)) => {
-                            high = mid;
-                            accepted = Some((mid, q));
-                        }
-                        _ => low = mid,
-                    }
-                }
-            }
-        }
-        let Some((step, q)) = accepted else {
-            return Pass { points, end: PassEnd::NoFeasibleStep };
+        let (step, q, m) = match step {
+            Step::Accepted(step, q, m) => (step, q, m),
+            Step::End(end) => return Pass { points, end },
+            Step::Redo => unreachable!("the exact search is final"),
         };
         // "Completed": the chosen next step reaches or passes the end of the line.
         if lambda + step >= 1.0 - tuning.delta1 {
@@ -219,6 +146,157 @@ pub(super) fn run_pass<A: Arm + ?Sized>(
         points.push(SearchPoint { lambda, q, bisections: m });
     }
     Pass { points, end: PassEnd::StepLimit }
+}
+
+/// What one search point's bracket search found.
+enum Step {
+    /// The step in lambda, its joint vector and the bisections used.
+    Accepted(f64, Joints, u32),
+    /// The pass ends here.
+    End(PassEnd),
+    /// The certified search's final point failed its exact check: search again exactly.
+    Redo,
+}
+
+/// FW3-FW8 (or MFW's) at one search point: the bracket from `estimate`, the
+/// widening probes and the bisection. With `bound`, steps are decided by the
+/// certified enclosure where it decides them (the same answers as the exact
+/// oracle), and the exact IK runs for the others and the accepted step.
+#[allow(clippy::too_many_arguments)]
+fn search_point<A: Arm + ?Sized>(
+    o: &Oracle<'_, A>,
+    tuning: &Tuning,
+    lambda: f64,
+    history: &History,
+    first: bool,
+    goal: Goal,
+    estimate: f64,
+    bound: Option<&CurveBound>,
+) -> Step {
+    let (rho1, rho2) = match goal {
+        Goal::Largest => (tuning.rho1_fw, tuning.rho2_fw),
+        Goal::Smallest => (tuning.rho1_mfw, tuning.rho2_mfw),
+    };
+    let mut low = if first { 0.0 } else { rho1 * estimate };
+    let mut high = rho2 * estimate;
+    // The enclosure covers the bisection's bracket and the nearest widening
+    // probes (factors up to 1 + 2^-4); probes beyond it take the exact IK.
+    let width = 1.0625 * high.max(low);
+    let bracket = RefCell::new(bound.and_then(|b| Bracket::new(o, b, lambda, history, width)));
+    if bound.is_some() && bracket.borrow().is_none() {
+        o.count(|s| s.uncertified_points += 1);
+    }
+    let exact = |step: f64| -> std::result::Result<Option<Joints>, ()> {
+        o.count(|s| s.exact_ik += 1);
+        match o.ik.q_at(lambda + step, &history[0]) {
+            Ok(q) => {
+                if let Some(b) = bracket.borrow_mut().as_mut() {
+                    b.record(step, q);
+                }
+                Ok(o.feasible(&q, history).then_some(q))
+            }
+            Err(_) => Err(()),
+        }
+    };
+    // Ok(Some(q)): feasible (q None when decided without IK); Ok(None):
+    // infeasible; Err: the IK failed.
+    let feasible = |step: f64| -> std::result::Result<Option<Option<Joints>>, ()> {
+        if step <= 0.0 {
+            // Standing still: feasible if holding the last joint vector is.
+            let q = history[0];
+            return Ok(o.feasible(&q, history).then_some(Some(q)));
+        }
+        let decided = bracket.borrow_mut().as_mut().and_then(|b| b.decide(o, step, history));
+        if let Some(ok) = decided {
+            o.count(|s| s.certified += 1);
+            if o.certify == Certify::Audit && exact(step).map(|q| q.is_some()) != Ok(ok) {
+                o.count(|s| s.mismatches += 1);
+            }
+            return Ok(ok.then_some(None));
+        }
+        exact(step).map(|q| q.map(Some))
+    };
+    let mut accepted: Option<(f64, Option<Joints>)> = None;
+    let mut m = 0;
+    // The widening probe around an infeasible bracket end: nearest factors first.
+    let widen = |center: f64| -> Option<(f64, Option<Joints>)> {
+        for j in (1..=13).rev() {
+            let f = 2f64.powi(-j);
+            for factor in [1.0 + f, 1.0 - f] {
+                if let Ok(Some(q)) = feasible(center * factor) {
+                    return Some((center * factor, q));
+                }
+            }
+        }
+        None
+    };
+    match goal {
+        Goal::Largest => {
+            if low > 0.0 {
+                match feasible(low) {
+                    Ok(Some(q)) => accepted = Some((low, q)),
+                    Ok(None) if !tuning.strict_estimate => match widen(low) {
+                        Some((s, q)) => {
+                            low = s;
+                            high = high.max(2.0 * s);
+                            accepted = Some((s, q));
+                        }
+                        None => return Step::End(PassEnd::EstimateInfeasible),
+                    },
+                    Ok(None) => return Step::End(PassEnd::EstimateInfeasible),
+                    Err(()) => return Step::End(PassEnd::Kinematics),
+                }
+            }
+            // FW4-FW8.
+            while m < tuning.max_bisections && high - low > tuning.delta2 * estimate {
+                let mid = 0.5 * (low + high);
+                m += 1;
+                match feasible(mid) {
+                    Ok(Some(q)) => {
+                        low = mid;
+                        accepted = Some((mid, q));
+                    }
+                    _ => high = mid,
+                }
+            }
+        }
+        Goal::Smallest => {
+            match feasible(high) {
+                Ok(Some(q)) => accepted = Some((high, q)),
+                _ if tuning.strict_estimate => return Step::End(PassEnd::EstimateInfeasible),
+                _ => match widen(high) {
+                    Some((s, q)) => {
+                        high = s;
+                        low = low.min(0.5 * s);
+                        accepted = Some((s, q));
+                    }
+                    None => return Step::End(PassEnd::NoFeasibleStep),
+                },
+            }
+            // MFW7: a feasible estimate becomes the upper end.
+            while m < tuning.max_bisections && high - low > tuning.delta2 * estimate {
+                let mid = 0.5 * (low + high);
+                m += 1;
+                match feasible(mid) {
+                    Ok(Some(q)) => {
+                        high = mid;
+                        accepted = Some((mid, q));
+                    }
+                    _ => low = mid,
+                }
+            }
+        }
+    }
+    match accepted {
+        None => Step::End(PassEnd::NoFeasibleStep),
+        Some((step, Some(q))) => Step::Accepted(step, q, m),
+        // Decided feasible without IK: the exact call the plain search made
+        // there (the same arguments, so the same bits), checked once more.
+        Some((step, None)) => match exact(step) {
+            Ok(Some(q)) => Step::Accepted(step, q, m),
+            _ => Step::Redo,
+        },
+    }
 }
 
 /// Why no step is possible from a state: the bounds violated at the initial

@@ -1,0 +1,328 @@
+//! Certified bisection decisions (FW4-FW8, MFW7) without most of the exact
+//! IK calls.
+//!
+//! Each bisection step needs only the sign of the oracle at q(lambda + s).
+//! Without torque and hand-speed limits the oracle is a box per joint: the
+//! differences of eqs. (3.5)-(3.7) against VB/AB/JB (eqs. 3.13-3.19) and the
+//! joint range. The differences are formed in floating point by subtractions
+//! and divisions by T > 0 only, so each is a non-decreasing function of q_i
+//! (IEEE rounding is monotone), and "|x| <= bound" is an interval of x: every
+//! float q_i between two values that both pass passes, and a value beyond
+//! one that fails on the same side fails. So an enclosure [q - e, q + e] of
+//! q(lambda + s) decides the step whenever both its ends agree; otherwise
+//! the exact IK runs (and becomes one more sample of the curve).
+//!
+//! The enclosure. Along the line J(q) q' = t(lambda) (t = `StraightLine::tangent`),
+//! and J q'' = t' - Jdot(q, q') q'. On a joint box B = {|q_k - q_ck| <= r_k}
+//! around the sample at the bracket's start (q_c at lambda):
+//! - |J(q) - J(q_c)| <= sum_k r_k L_k, with L_k >= |dJ/dq_k| from the
+//!   geometry: column i is [z_i x (p - A_i); z_i] (A_i on axis i); for k < i
+//!   joint k turns column i rigidly, so dJ_i/dq_k = z_k x J_i, of norm at most
+//!   sqrt(R_i^2 + 1); for k >= i, dJ_i/dq_k = [z_i x (z_k x (p - A_k)); 0], at
+//!   most R_k. R_i >= |p - A_i| is the length of the chain of axis points
+//!   from A_i to the hand (each link's segment is rigid, so the sum is a bound
+//!   for every q).
+//! - With e = |J_c^-1| sum_k r_k L_k < 1: |J(q)^-1| <= |J_c^-1| / (1 - e), and
+//!   q' = J_c^-1 t + d with |d| <= |J_c^-1| e / (1 - e) |t|.
+//! - |t'| <= (|d beta| + |d gamma|) |d Phi| for the Euler line of eq. (3.2)
+//!   (dE/dbeta and dE/dgamma of eq. (2.12) have 2-norm at most 1), 0 for slerp.
+//! - If W V_k <= r_k for the resulting bound V_k of |q'_k| on B, the branch
+//!   q(lambda + s), 0 <= s <= W, cannot leave B (at the first exit some
+//!   |q_k - q_ck| = r_k > V_k s), so the bounds hold along it, and
+//!   |q''| <= M = |J^-1|_B (|t'| + sum_ik c_ik V_i V_k).
+//! - Between or beyond two samples a, b of the curve, linear interpolation is
+//!   off by at most M/2 |s - a| |s - b| (the remainder of Lagrange
+//!   interpolation, which holds outside [a, b] too); from the one sample at
+//!   s = 0 with q'(lambda) it is M/2 s^2.
+//!
+//! Norms are 2-norms (the Frobenius norm bounds the 2-norm of J_c^-1). The
+//! one figure that is not derived is the accuracy of the floating-point IK
+//! itself: the enclosures are widened by IK_ACCURACY per sample used (see it).
+
+use nalgebra::{Matrix6, Vector6};
+
+use crate::limits::Joints;
+use crate::path::line::Orientation;
+use crate::plan::search::{History, Oracle};
+use crate::robot::Arm;
+
+/// The distance (rad) within which the closed-form IK's float result is taken
+/// to be of the true branch solution, for a sample and for the value a
+/// bisection step would see. A closed-form 6R solution is a few dozen
+/// operations on values of order 1 (errors of order 1e-15 rad) away from the
+/// singularities the bound excludes (|e| < 1/2 above); 1e-9 rad leaves six
+/// orders of magnitude. `tests::certified_decisions_match_exact` checks the
+/// enclosures against the exact IK on seeded random lines.
+const IK_ACCURACY: f64 = 1e-9;
+
+/// Row scale of the position rows (m): J's rows in m and in rad, brought to
+/// comparable size so that |J^-1| is not inflated by the units.
+const LENGTH_SCALE: f64 = 0.5;
+
+/// The per-arm and per-line constants of the bound.
+#[derive(Debug, Clone)]
+pub(crate) struct CurveBound {
+    /// c[k][i]: the bound of |d J_i / d q_k| (scaled rows).
+    c: [[f64; 6]; 6],
+    /// Bound of |t'(lambda)| (scaled).
+    tangent_rate: f64,
+}
+
+impl CurveBound {
+    /// The constants for `o`'s arm and line, or None when the oracle is not a
+    /// box (torque or hand-speed limits on).
+    pub(crate) fn new<A: Arm + ?Sized>(o: &Oracle<'_, A>, q: &Joints) -> Option<Self> {
+        if o.limits.torque || o.limits.hand_speed.is_some() || o.limits.hand_angular_speed.is_some() {
+            return None;
+        }
+        let sk = o.arm.skeleton(q);
+        let axis = |i: usize| if i < 6 { sk[1 + 2 * i] } else { sk[13] };
+        // R_i: the chain of segments A_i -> A_i+1 -> ... -> hand.
+        let mut reach = [0.0; 6];
+        let mut acc = 0.0;
+        for i in (0..6).rev() {
+            acc += (axis(i + 1) - axis(i)).norm();
+            reach[i] = acc * (1.0 + 1e-12) / LENGTH_SCALE;
+        }
+        let mut c = [[0.0; 6]; 6];
+        for (k, row) in c.iter_mut().enumerate() {
+            for (i, c_ki) in row.iter_mut().enumerate() {
+                *c_ki = if k < i { (reach[i] * reach[i] + 1.0).sqrt() } else { reach[k] };
+            }
+        }
+        let tangent_rate = match o.line.orientation {
+            Orientation::Euler => {
+                let d = o.line.euler1 - o.line.euler0;
+                (d.y.abs() + d.z.abs()) * d.norm()
+            }
+            Orientation::Slerp => 0.0,
+        };
+        Some(Self { c, tangent_rate: tangent_rate * (1.0 + 1e-12) })
+    }
+}
+
+fn scaled(mut v: Vector6<f64>) -> Vector6<f64> {
+    for r in 0..3 {
+        v[r] /= LENGTH_SCALE;
+    }
+    v
+}
+
+/// One search point's enclosure of q(lambda + s), 0 <= s <= width, and its
+/// exact samples.
+#[derive(Debug)]
+pub(crate) struct Bracket {
+    width: f64,
+    /// Bound of |q_k''| over the bracket, per joint.
+    curvature: Joints,
+    /// q'(lambda) from J_c^-1 t, and the bound of its error.
+    slope: Joints,
+    slope_error: f64,
+    /// (s, q) of the exact samples, s = 0 first.
+    samples: Vec<(f64, Joints)>,
+}
+
+/// The least x with x >= a + row (col . x) component-wise (a, row, col >= 0):
+/// the system |y| <= a + G |y| for the rank-one G = row col^T has every
+/// solution below x = a + row (col . a) / (1 - col . row) when col . row < 1
+/// (then G's spectral radius, col . row, is below 1 and (I - G)^-1 >= 0).
+/// Rounded upward by a relative 1e-9.
+fn rank_one_bound(row: &[f64; 6], col: &[f64; 6], a: &[f64; 6]) -> Option<[f64; 6]> {
+    let gain: f64 = (0..6).map(|k| col[k] * row[k]).sum::<f64>() * (1.0 + 1e-12);
+    if !(gain < 0.9) {
+        return None;
+    }
+    let sigma = (0..6).map(|k| col[k] * a[k]).sum::<f64>() / (1.0 - gain);
+    Some(std::array::from_fn(|k| (a[k] + row[k] * sigma) * (1.0 + 1e-9)))
+}
+
+impl Bracket {
+    /// The enclosure over [lambda, lambda + width] from the sample q_c =
+    /// history[0] at lambda (an exact IK result at that lambda), or None
+    /// where the bound does not close (near a singularity, or a bracket too
+    /// wide for it).
+    ///
+    /// On the box B of radii r: J_c q' = t(lambda) - (J(q) - J_c) q', so
+    /// |q'_k| <= |row_k J_c^-1| (|t(lambda) - t_c| + sum_{l,i} r_l c_li |q'_i|)
+    /// + |(J_c^-1 t_c)_k|, a system |q'| <= a + G |q'| with the rank-one G
+    /// of `rank_one_bound`; likewise J_c q'' = t' - Jdot q' q' - (J(q) - J_c) q''.
+    pub(crate) fn new<A: Arm + ?Sized>(
+        o: &Oracle<'_, A>,
+        bound: &CurveBound,
+        lambda: f64,
+        history: &History,
+        width: f64,
+    ) -> Option<Self> {
+        let qc = history[0];
+        let mut j: Matrix6<f64> = o.arm.jacobian(&qc);
+        for r in 0..3 {
+            for col in 0..6 {
+                j[(r, col)] /= LENGTH_SCALE;
+            }
+        }
+        let jinv = j.try_inverse()?;
+        // Row norms of J_c^-1, padded for the rounding of the inverse
+        // (relative 1e-13 at the condition numbers accepted here; 1e-6 is generous).
+        let row: [f64; 6] = std::array::from_fn(|k| jinv.row(k).norm() * (1.0 + 1e-6));
+        let tc = scaled(o.line.tangent(lambda));
+        let slope: Joints = jinv * tc;
+        if !(row.iter().all(|x| x.is_finite()) && slope.iter().all(|x| x.is_finite())) {
+            return None;
+        }
+        // The float slope against q'(lambda) at the true q(lambda), within
+        // IK_ACCURACY of q_c: the same system with radii IK_ACCURACY, plus rounding.
+        let rounding = 1e-12 * (1.0 + slope.amax());
+        let mut radius: [f64; 6] = std::array::from_fn(|k| 1.5 * width * slope[k].abs() + 4.0 * IK_ACCURACY);
+        for _ in 0..8 {
+            // The unwrapping of `BranchIk::q_at` (within pi of q_c) must
+            // see the continuation itself: keep the box well inside.
+            if radius.iter().any(|r| !(*r < 1.0)) {
+                return None;
+            }
+            // G_ki = |row_k| col_i, col_i = sum_l r_l c_li.
+            let col: [f64; 6] = std::array::from_fn(|i| (0..6).map(|l| radius[l] * bound.c[l][i]).sum::<f64>());
+            let a: [f64; 6] = std::array::from_fn(|k| {
+                slope[k].abs() + rounding + row[k] * bound.tangent_rate * width * (1.0 + 1e-12)
+            });
+            let speed = rank_one_bound(&row, &col, &a)?;
+            // The box is centred on the float sample; the true curve starts
+            // within IK_ACCURACY of it, and moves at most W V_k.
+            if (0..6).all(|k| width * speed[k] * (1.0 + 1e-12) + IK_ACCURACY <= radius[k]) {
+                let quad: f64 = (0..6).map(|i| (0..6).map(|k| bound.c[k][i] * speed[i] * speed[k]).sum::<f64>()).sum();
+                let b: [f64; 6] = std::array::from_fn(|k| row[k] * (bound.tangent_rate + quad) * (1.0 + 1e-12));
+                let curvature = rank_one_bound(&row, &col, &b)?;
+                // q'(lambda) at the true q(lambda) differs from the float
+                // slope by J_c^-1 (J(q) - J_c) q' with |q - q_c| <= IK_ACCURACY.
+                let drift: f64 = (0..6).map(|i| (0..6).map(|l| bound.c[l][i]).sum::<f64>() * speed[i]).sum();
+                let slope_error =
+                    row.iter().fold(0.0, |m: f64, r| m.max(*r)) * IK_ACCURACY * drift * (1.0 + 1e-9) + rounding;
+                let mut samples = Vec::with_capacity(8);
+                samples.push((0.0, qc));
+                return Some(Self {
+                    width,
+                    curvature: Joints::from_fn(|k, _| curvature[k]),
+                    slope,
+                    slope_error,
+                    samples,
+                });
+            }
+            radius = std::array::from_fn(|k| (width * speed[k] + IK_ACCURACY) * 1.25);
+        }
+        None
+    }
+
+    /// An enclosure (centre, half-width per joint) of the float IK at s.
+    fn enclose(&self, s: f64) -> Option<(Joints, Joints)> {
+        if !(s > 0.0 && s <= self.width) {
+            return None;
+        }
+        // The two samples nearest s (the first alone uses the slope).
+        let mut best: [Option<(f64, &Joints)>; 2] = [None, None];
+        for (a, q) in &self.samples {
+            let d = (a - s).abs();
+            match best {
+                [None, _] => best[0] = Some((*a, q)),
+                [Some((b0, _)), None] => {
+                    if d < (b0 - s).abs() {
+                        best = [Some((*a, q)), best[0]];
+                    } else {
+                        best[1] = Some((*a, q));
+                    }
+                }
+                [Some((b0, _)), Some((b1, _))] => {
+                    if d < (b0 - s).abs() {
+                        best = [Some((*a, q)), best[0]];
+                    } else if d < (b1 - s).abs() {
+                        best[1] = Some((*a, q));
+                    }
+                }
+            }
+        }
+        let (a, qa) = best[0]?;
+        let half_m = self.curvature * 0.5;
+        match best[1] {
+            Some((b, qb)) if a != b => {
+                let wa = (b - s) / (b - a);
+                let wb = (s - a) / (b - a);
+                let centre = qa * wa + qb * wb;
+                let pad = IK_ACCURACY * (1.0 + wa.abs() + wb.abs()) + 1e-15 * (1.0 + centre.amax());
+                let err = half_m.map(|m| (m * (s - a).abs() * (s - b).abs() + pad) * (1.0 + 1e-9));
+                Some((centre, err))
+            }
+            _ => {
+                // Only the sample at s = 0, with the slope.
+                let (qc, ds) = (self.samples[0].1, s);
+                let centre = qc + self.slope * ds;
+                let pad = self.slope_error * ds + 2.0 * IK_ACCURACY + 1e-15 * (1.0 + centre.amax());
+                let err = half_m.map(|m| (m * ds * ds + pad) * (1.0 + 1e-9));
+                Some((centre, err))
+            }
+        }
+    }
+
+    /// The oracle's answer at lambda + s when the enclosure decides it.
+    pub(crate) fn decide<A: Arm + ?Sized>(&mut self, o: &Oracle<'_, A>, s: f64, history: &History) -> Option<bool> {
+        let (centre, err) = self.enclose(s)?;
+        let lo = centre - err;
+        let hi = centre + err;
+        let mut all_pass = true;
+        for i in 0..6 {
+            match joint_verdict(o, i, lo[i], hi[i], history) {
+                Verdict::Fails => return Some(false),
+                Verdict::Undecided => all_pass = false,
+                Verdict::Passes => {}
+            }
+        }
+        all_pass.then_some(true)
+    }
+
+    /// Adds an exact sample at s.
+    pub(crate) fn record(&mut self, s: f64, q: Joints) {
+        if s > 0.0 && s <= self.width {
+            self.samples.push((s, q));
+        }
+    }
+}
+
+enum Verdict {
+    Passes,
+    Fails,
+    Undecided,
+}
+
+/// Joint i's box test for every float q_i in [lo, hi], by the oracle's own
+/// expressions (`Differences::from_history`, the range test) at both ends.
+fn joint_verdict<A: Arm + ?Sized>(o: &Oracle<'_, A>, i: usize, lo: f64, hi: f64, h: &History) -> Verdict {
+    let t = o.period;
+    let b = &o.limits.smoothness;
+    let ranges = o.arm.joint_ranges();
+    let v1 = (h[0][i] - h[1][i]) / t;
+    let v2 = (h[1][i] - h[2][i]) / t;
+    let a1 = (v1 - v2) / t;
+    // Each difference and its bound; the value is non-decreasing in q_i.
+    let values = |q: f64| {
+        let v0 = (q - h[0][i]) / t;
+        let a0 = (v0 - v1) / t;
+        [(v0, b.velocity[i]), (a0, b.acceleration[i]), ((a0 - a1) / t, b.jerk[i])]
+    };
+    let (at_lo, at_hi) = (values(lo), values(hi));
+    let mut undecided = false;
+    for ((x_lo, bound), (x_hi, _)) in at_lo.into_iter().zip(at_hi) {
+        if x_lo.is_nan() || x_hi.is_nan() {
+            return Verdict::Undecided;
+        }
+        if x_lo > bound || x_hi < -bound {
+            return Verdict::Fails;
+        }
+        if !(x_lo.abs() <= bound && x_hi.abs() <= bound) {
+            undecided = true;
+        }
+    }
+    if lo > ranges.max[i] || hi < ranges.min[i] {
+        return Verdict::Fails;
+    }
+    if undecided || lo < ranges.min[i] || hi > ranges.max[i] {
+        return Verdict::Undecided;
+    }
+    Verdict::Passes
+}
