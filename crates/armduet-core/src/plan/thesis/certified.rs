@@ -108,18 +108,37 @@ fn scaled(mut v: Vector6<f64>) -> Vector6<f64> {
     v
 }
 
-/// One search point's enclosure of q(lambda + s), 0 <= s <= width, and its
-/// exact samples.
+/// One search point's enclosure of q(lambda + s) for s in [start, end], and
+/// its exact samples.
 #[derive(Debug)]
 pub(crate) struct Bracket {
-    width: f64,
+    start: f64,
+    end: f64,
     /// Bound of |q_k''| over the bracket, per joint.
     curvature: Joints,
-    /// q'(lambda) from J_c^-1 t, and the bound of its error.
+    /// The centre sample (s_c, q_c), q'(lambda + s_c) from J_c^-1 t, and the bound of its error.
+    centre: (f64, Joints),
     slope: Joints,
     slope_error: f64,
-    /// (s, q) of the exact samples, s = 0 first.
+    /// (s, q) of the exact samples, the centre first.
     samples: Vec<(f64, Joints)>,
+    /// Per joint: the velocity and acceleration of the history's newest
+    /// instant, as `Differences::from_history` forms them, and the bounds.
+    joints: [JointBox; 6],
+}
+
+/// One joint's part of the oracle after a fixed history.
+#[derive(Debug, Clone, Copy)]
+struct JointBox {
+    t: f64,
+    q1: f64,
+    v1: f64,
+    a1: f64,
+    vb: f64,
+    ab: f64,
+    jb: f64,
+    min: f64,
+    max: f64,
 }
 
 /// The least x with x >= a + row (col . x) component-wise (a, row, col >= 0):
@@ -137,23 +156,28 @@ fn rank_one_bound(row: &[f64; 6], col: &[f64; 6], a: &[f64; 6]) -> Option<[f64; 
 }
 
 impl Bracket {
-    /// The enclosure over [lambda, lambda + width] from the sample q_c =
-    /// history[0] at lambda (an exact IK result at that lambda), or None
-    /// where the bound does not close (near a singularity, or a bracket too
-    /// wide for it).
+    /// The enclosure over [lambda + start, lambda + end] from the exact
+    /// sample q_c = q(lambda + s_c) (an IK result at that lambda, s_c inside
+    /// the range), or None where the bound does not close (near a
+    /// singularity, or a bracket too wide for it).
     ///
     /// On the box B of radii r: J_c q' = t(lambda) - (J(q) - J_c) q', so
     /// |q'_k| <= |row_k J_c^-1| (|t(lambda) - t_c| + sum_{l,i} r_l c_li |q'_i|)
     /// + |(J_c^-1 t_c)_k|, a system |q'| <= a + G |q'| with the rank-one G
     /// of `rank_one_bound`; likewise J_c q'' = t' - Jdot q' q' - (J(q) - J_c) q''.
+    /// The continuation argument runs both ways from s_c over the larger
+    /// distance, `width`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn new<A: Arm + ?Sized>(
         o: &Oracle<'_, A>,
         bound: &CurveBound,
         lambda: f64,
         history: &History,
-        width: f64,
+        centre: (f64, Joints),
+        (start, end): (f64, f64),
     ) -> Option<Self> {
-        let qc = history[0];
+        let (sc, qc) = centre;
+        let width = (sc - start).max(end - sc);
         let mut j: Matrix6<f64> = o.arm.jacobian(&qc);
         for r in 0..3 {
             for col in 0..6 {
@@ -164,19 +188,17 @@ impl Bracket {
         // Row norms of J_c^-1, padded for the rounding of the inverse
         // (relative 1e-13 at the condition numbers accepted here; 1e-6 is generous).
         let row: [f64; 6] = std::array::from_fn(|k| jinv.row(k).norm() * (1.0 + 1e-6));
-        let tc = scaled(o.line.tangent(lambda));
+        let tc = scaled(o.line.tangent(lambda + sc));
         let slope: Joints = jinv * tc;
         if !(row.iter().all(|x| x.is_finite()) && slope.iter().all(|x| x.is_finite())) {
             return None;
         }
-        // The float slope against q'(lambda) at the true q(lambda), within
-        // IK_ACCURACY of q_c: the same system with radii IK_ACCURACY, plus rounding.
         let rounding = 1e-12 * (1.0 + slope.amax());
         let mut radius: [f64; 6] = std::array::from_fn(|k| 1.5 * width * slope[k].abs() + 4.0 * IK_ACCURACY);
         for _ in 0..8 {
-            // The unwrapping of `BranchIk::q_at` (within pi of q_c) must
-            // see the continuation itself: keep the box well inside.
-            if radius.iter().any(|r| !(*r < 1.0)) {
+            // The unwrapping of `BranchIk::q_at` (within pi of q(lambda))
+            // must see the continuation itself: keep the box well inside.
+            if radius.iter().any(|r| !(*r < 0.5)) || (qc - history[0]).amax() > 0.5 {
                 return None;
             }
             // G_ki = |row_k| col_i, col_i = sum_l r_l c_li.
@@ -191,19 +213,39 @@ impl Bracket {
                 let quad: f64 = (0..6).map(|i| (0..6).map(|k| bound.c[k][i] * speed[i] * speed[k]).sum::<f64>()).sum();
                 let b: [f64; 6] = std::array::from_fn(|k| row[k] * (bound.tangent_rate + quad) * (1.0 + 1e-12));
                 let curvature = rank_one_bound(&row, &col, &b)?;
-                // q'(lambda) at the true q(lambda) differs from the float
+                // q' at the true q(lambda + s_c) differs from the float
                 // slope by J_c^-1 (J(q) - J_c) q' with |q - q_c| <= IK_ACCURACY.
                 let drift: f64 = (0..6).map(|i| (0..6).map(|l| bound.c[l][i]).sum::<f64>() * speed[i]).sum();
                 let slope_error =
                     row.iter().fold(0.0, |m: f64, r| m.max(*r)) * IK_ACCURACY * drift * (1.0 + 1e-9) + rounding;
                 let mut samples = Vec::with_capacity(8);
-                samples.push((0.0, qc));
+                samples.push(centre);
+                let (t, b, ranges) = (o.period, &o.limits.smoothness, o.arm.joint_ranges());
+                let joints = std::array::from_fn(|i| {
+                    let h = history;
+                    let v1 = (h[0][i] - h[1][i]) / t;
+                    let v2 = (h[1][i] - h[2][i]) / t;
+                    JointBox {
+                        t,
+                        q1: h[0][i],
+                        v1,
+                        a1: (v1 - v2) / t,
+                        vb: b.velocity[i],
+                        ab: b.acceleration[i],
+                        jb: b.jerk[i],
+                        min: ranges.min[i],
+                        max: ranges.max[i],
+                    }
+                });
                 return Some(Self {
-                    width,
+                    start,
+                    end,
                     curvature: Joints::from_fn(|k, _| curvature[k]),
+                    centre,
                     slope,
                     slope_error,
                     samples,
+                    joints,
                 });
             }
             radius = std::array::from_fn(|k| (width * speed[k] + IK_ACCURACY) * 1.25);
@@ -211,63 +253,44 @@ impl Bracket {
         None
     }
 
-    /// An enclosure (centre, half-width per joint) of the float IK at s.
-    fn enclose(&self, s: f64) -> Option<(Joints, Joints)> {
-        if !(s > 0.0 && s <= self.width) {
+    /// The oracle's answer at lambda + s when the enclosure decides it: per
+    /// joint, the float IK lies in centre -+ err, from the two samples
+    /// nearest s (linear interpolation, error M/2 |s - a| |s - b|) or from
+    /// the centre sample alone with the slope (error M/2 (s - s_c)^2).
+    pub(crate) fn decide(&self, s: f64) -> Option<bool> {
+        if !(s > 0.0 && s >= self.start && s <= self.end) {
             return None;
         }
-        // The two samples nearest s (the first alone uses the slope).
-        let mut best: [Option<(f64, &Joints)>; 2] = [None, None];
-        for (a, q) in &self.samples {
-            let d = (a - s).abs();
-            match best {
-                [None, _] => best[0] = Some((*a, q)),
-                [Some((b0, _)), None] => {
-                    if d < (b0 - s).abs() {
-                        best = [Some((*a, q)), best[0]];
-                    } else {
-                        best[1] = Some((*a, q));
-                    }
-                }
-                [Some((b0, _)), Some((b1, _))] => {
-                    if d < (b0 - s).abs() {
-                        best = [Some((*a, q)), best[0]];
-                    } else if d < (b1 - s).abs() {
-                        best[1] = Some((*a, q));
-                    }
-                }
+        let (mut ia, mut ib): (usize, Option<usize>) = (0, None);
+        for (n, &(x, _)) in self.samples.iter().enumerate().skip(1) {
+            let d = (x - s).abs();
+            if d < (self.samples[ia].0 - s).abs() {
+                ib = Some(ia);
+                ia = n;
+            } else if ib.is_none_or(|m| d < (self.samples[m].0 - s).abs()) {
+                ib = Some(n);
             }
         }
-        let (a, qa) = best[0]?;
-        let half_m = self.curvature * 0.5;
-        match best[1] {
+        let (a, qa) = &self.samples[ia];
+        // Per joint (centre, err) as a function of the joint index.
+        let (wa, wb, qb, spread, pad) = match ib.map(|m| &self.samples[m]) {
             Some((b, qb)) if a != b => {
                 let wa = (b - s) / (b - a);
                 let wb = (s - a) / (b - a);
-                let centre = qa * wa + qb * wb;
-                let pad = IK_ACCURACY * (1.0 + wa.abs() + wb.abs()) + 1e-15 * (1.0 + centre.amax());
-                let err = half_m.map(|m| (m * (s - a).abs() * (s - b).abs() + pad) * (1.0 + 1e-9));
-                Some((centre, err))
+                (wa, wb, qb, (s - a).abs() * (s - b).abs(), IK_ACCURACY * (1.0 + wa.abs() + wb.abs()))
             }
             _ => {
-                // Only the sample at s = 0, with the slope.
-                let (qc, ds) = (self.samples[0].1, s);
-                let centre = qc + self.slope * ds;
-                let pad = self.slope_error * ds + 2.0 * IK_ACCURACY + 1e-15 * (1.0 + centre.amax());
-                let err = half_m.map(|m| (m * ds * ds + pad) * (1.0 + 1e-9));
-                Some((centre, err))
+                let ds = s - self.centre.0;
+                (1.0, ds, &self.slope, ds * ds, self.slope_error * ds.abs() + 2.0 * IK_ACCURACY)
             }
-        }
-    }
-
-    /// The oracle's answer at lambda + s when the enclosure decides it.
-    pub(crate) fn decide<A: Arm + ?Sized>(&mut self, o: &Oracle<'_, A>, s: f64, history: &History) -> Option<bool> {
-        let (centre, err) = self.enclose(s)?;
-        let lo = centre - err;
-        let hi = centre + err;
+        };
+        // With the slope, "qb" is q' and wb the offset: the same expression.
+        let qa = if ib.is_some_and(|m| self.samples[m].0 != *a) { qa } else { &self.centre.1 };
         let mut all_pass = true;
-        for i in 0..6 {
-            match joint_verdict(o, i, lo[i], hi[i], history) {
+        for (i, joint) in self.joints.iter().enumerate() {
+            let centre = qa[i] * wa + qb[i] * wb;
+            let err = (0.5 * self.curvature[i] * spread + pad + 1e-15 * (1.0 + centre.abs())) * (1.0 + 1e-9);
+            match joint.verdict(centre - err, centre + err) {
                 Verdict::Fails => return Some(false),
                 Verdict::Undecided => all_pass = false,
                 Verdict::Passes => {}
@@ -278,7 +301,7 @@ impl Bracket {
 
     /// Adds an exact sample at s.
     pub(crate) fn record(&mut self, s: f64, q: Joints) {
-        if s > 0.0 && s <= self.width {
+        if s >= self.start && s <= self.end {
             self.samples.push((s, q));
         }
     }
@@ -290,39 +313,35 @@ enum Verdict {
     Undecided,
 }
 
-/// Joint i's box test for every float q_i in [lo, hi], by the oracle's own
-/// expressions (`Differences::from_history`, the range test) at both ends.
-fn joint_verdict<A: Arm + ?Sized>(o: &Oracle<'_, A>, i: usize, lo: f64, hi: f64, h: &History) -> Verdict {
-    let t = o.period;
-    let b = &o.limits.smoothness;
-    let ranges = o.arm.joint_ranges();
-    let v1 = (h[0][i] - h[1][i]) / t;
-    let v2 = (h[1][i] - h[2][i]) / t;
-    let a1 = (v1 - v2) / t;
-    // Each difference and its bound; the value is non-decreasing in q_i.
-    let values = |q: f64| {
-        let v0 = (q - h[0][i]) / t;
-        let a0 = (v0 - v1) / t;
-        [(v0, b.velocity[i]), (a0, b.acceleration[i]), ((a0 - a1) / t, b.jerk[i])]
-    };
-    let (at_lo, at_hi) = (values(lo), values(hi));
-    let mut undecided = false;
-    for ((x_lo, bound), (x_hi, _)) in at_lo.into_iter().zip(at_hi) {
-        if x_lo.is_nan() || x_hi.is_nan() {
-            return Verdict::Undecided;
+impl JointBox {
+    /// The box test for every float q_i in [lo, hi], by the oracle's own
+    /// expressions (`Differences::from_history`, the range test) at both ends.
+    fn verdict(&self, lo: f64, hi: f64) -> Verdict {
+        // Each difference is non-decreasing in q (true divisions by T > 0).
+        let values = |q: f64| {
+            let v0 = (q - self.q1) / self.t;
+            let a0 = (v0 - self.v1) / self.t;
+            [(v0, self.vb), (a0, self.ab), ((a0 - self.a1) / self.t, self.jb)]
+        };
+        let (at_lo, at_hi) = (values(lo), values(hi));
+        let mut undecided = false;
+        for ((x_lo, bound), (x_hi, _)) in at_lo.into_iter().zip(at_hi) {
+            if x_lo.is_nan() || x_hi.is_nan() {
+                return Verdict::Undecided;
+            }
+            if x_lo > bound || x_hi < -bound {
+                return Verdict::Fails;
+            }
+            if !(x_lo.abs() <= bound && x_hi.abs() <= bound) {
+                undecided = true;
+            }
         }
-        if x_lo > bound || x_hi < -bound {
+        if lo > self.max || hi < self.min {
             return Verdict::Fails;
         }
-        if !(x_lo.abs() <= bound && x_hi.abs() <= bound) {
-            undecided = true;
+        if undecided || lo < self.min || hi > self.max {
+            return Verdict::Undecided;
         }
+        Verdict::Passes
     }
-    if lo > ranges.max[i] || hi < ranges.min[i] {
-        return Verdict::Fails;
-    }
-    if undecided || lo < ranges.min[i] || hi > ranges.max[i] {
-        return Verdict::Undecided;
-    }
-    Verdict::Passes
 }

@@ -180,18 +180,35 @@ fn search_point<A: Arm + ?Sized>(
     let mut low = if first { 0.0 } else { rho1 * estimate };
     let mut high = rho2 * estimate;
     // The enclosure covers the bisection's bracket and the nearest widening
-    // probes (factors up to 1 + 2^-4); probes beyond it take the exact IK.
-    let width = 1.0625 * high.max(low);
-    let bracket = RefCell::new(bound.and_then(|b| Bracket::new(o, b, lambda, history, width)));
-    if bound.is_some() && bracket.borrow().is_none() {
+    // probes (factors 1 -+ 2^-4); probes beyond it take the exact IK. It is
+    // centred on q(lambda) or, where that does not close, on the first
+    // exact sample (FW's lower end: half the distance to the far end).
+    let end = 1.0625 * high.max(low);
+    let start = if low > 0.0 { 0.9375 * low } else { 0.0 };
+    let bracket = RefCell::new(bound.and_then(|b| Bracket::new(o, b, lambda, history, (0.0, history[0]), (0.0, end))));
+    let recentre = std::cell::Cell::new(bound.is_some() && bracket.borrow().is_none());
+    if recentre.get() {
         o.count(|s| s.uncertified_points += 1);
     }
     let exact = |step: f64| -> std::result::Result<Option<Joints>, ()> {
         o.count(|s| s.exact_ik += 1);
         match o.ik.q_at(lambda + step, &history[0]) {
             Ok(q) => {
-                if let Some(b) = bracket.borrow_mut().as_mut() {
-                    b.record(step, q);
+                let mut b = bracket.borrow_mut();
+                match b.as_mut() {
+                    Some(b) => b.record(step, q),
+                    None if recentre.get() && step >= start && step <= end => {
+                        recentre.set(false);
+                        *b = Bracket::new(
+                            o,
+                            bound.expect("recentre needs the bound"),
+                            lambda,
+                            history,
+                            (step, q),
+                            (start, end),
+                        );
+                    }
+                    None => {}
                 }
                 Ok(o.feasible(&q, history).then_some(q))
             }
@@ -206,7 +223,7 @@ fn search_point<A: Arm + ?Sized>(
             let q = history[0];
             return Ok(o.feasible(&q, history).then_some(Some(q)));
         }
-        let decided = bracket.borrow_mut().as_mut().and_then(|b| b.decide(o, step, history));
+        let decided = bracket.borrow().as_ref().and_then(|b| b.decide(step));
         if let Some(ok) = decided {
             o.count(|s| s.certified += 1);
             if o.certify == Certify::Audit && exact(step).map(|q| q.is_some()) != Ok(ok) {
