@@ -158,13 +158,14 @@ fn rank_one_bound(row: &[f64; 6], col: &[f64; 6], a: &[f64; 6]) -> Option<[f64; 
 impl Bracket {
     /// The enclosure over [lambda + start, lambda + end] from the exact
     /// sample q_c = q(lambda + s_c) (an IK result at that lambda, s_c inside
-    /// the range), or None where the bound does not close (near a
-    /// singularity, or a bracket too wide for it).
+    /// the range), or where the bound does not close (near a singularity,
+    /// or a bracket too wide for it) the half-width at which it might.
     ///
-    /// On the box B of radii r: J_c q' = t(lambda) - (J(q) - J_c) q', so
-    /// |q'_k| <= |row_k J_c^-1| (|t(lambda) - t_c| + sum_{l,i} r_l c_li |q'_i|)
-    /// + |(J_c^-1 t_c)_k|, a system |q'| <= a + G |q'| with the rank-one G
-    /// of `rank_one_bound`; likewise J_c q'' = t' - Jdot q' q' - (J(q) - J_c) q''.
+    /// On the box B of radii r: J_c q' = t(lambda) - (J(q) - J_c) q', so each
+    /// |q'_k| is at most |(J_c^-1 t_c)_k| plus |row_k J_c^-1| times
+    /// (|t(lambda) - t_c| + sum over l, i of r_l c_li |q'_i|): a system
+    /// |q'| <= a + G |q'| with the rank-one G of `rank_one_bound`; likewise
+    /// J_c q'' = t' - Jdot q' q' - (J(q) - J_c) q''.
     /// The continuation argument runs both ways from s_c over the larger
     /// distance, `width`.
     #[allow(clippy::too_many_arguments)]
@@ -175,7 +176,7 @@ impl Bracket {
         history: &History,
         centre: (f64, Joints),
         (start, end): (f64, f64),
-    ) -> Option<Self> {
+    ) -> Result<Self, f64> {
         let (sc, qc) = centre;
         let width = (sc - start).max(end - sc);
         let mut j: Matrix6<f64> = o.arm.jacobian(&qc);
@@ -184,35 +185,42 @@ impl Bracket {
                 j[(r, col)] /= LENGTH_SCALE;
             }
         }
-        let jinv = j.try_inverse()?;
+        let jinv = j.try_inverse().ok_or(0.0)?;
         // Row norms of J_c^-1, padded for the rounding of the inverse
         // (relative 1e-13 at the condition numbers accepted here; 1e-6 is generous).
         let row: [f64; 6] = std::array::from_fn(|k| jinv.row(k).norm() * (1.0 + 1e-6));
         let tc = scaled(o.line.tangent(lambda + sc));
         let slope: Joints = jinv * tc;
         if !(row.iter().all(|x| x.is_finite()) && slope.iter().all(|x| x.is_finite())) {
-            return None;
+            return Err(0.0);
         }
+        // On failure: the half-width at which a retry may close, from the
+        // first gain (it grows about linearly with the width).
+        let mut retry = 0.0;
         let rounding = 1e-12 * (1.0 + slope.amax());
         let mut radius: [f64; 6] = std::array::from_fn(|k| 1.5 * width * slope[k].abs() + 4.0 * IK_ACCURACY);
         for _ in 0..8 {
             // The unwrapping of `BranchIk::q_at` (within pi of q(lambda))
             // must see the continuation itself: keep the box well inside.
             if radius.iter().any(|r| !(*r < 0.5)) || (qc - history[0]).amax() > 0.5 {
-                return None;
+                return Err(retry);
             }
             // G_ki = |row_k| col_i, col_i = sum_l r_l c_li.
             let col: [f64; 6] = std::array::from_fn(|i| (0..6).map(|l| radius[l] * bound.c[l][i]).sum::<f64>());
             let a: [f64; 6] = std::array::from_fn(|k| {
                 slope[k].abs() + rounding + row[k] * bound.tangent_rate * width * (1.0 + 1e-12)
             });
-            let speed = rank_one_bound(&row, &col, &a)?;
+            if retry == 0.0 {
+                let gain: f64 = (0..6).map(|k| row[k] * col[k]).sum();
+                retry = width * 0.3 / gain.max(1e-300);
+            }
+            let Some(speed) = rank_one_bound(&row, &col, &a) else { return Err(retry) };
             // The box is centred on the float sample; the true curve starts
             // within IK_ACCURACY of it, and moves at most W V_k.
             if (0..6).all(|k| width * speed[k] * (1.0 + 1e-12) + IK_ACCURACY <= radius[k]) {
                 let quad: f64 = (0..6).map(|i| (0..6).map(|k| bound.c[k][i] * speed[i] * speed[k]).sum::<f64>()).sum();
                 let b: [f64; 6] = std::array::from_fn(|k| row[k] * (bound.tangent_rate + quad) * (1.0 + 1e-12));
-                let curvature = rank_one_bound(&row, &col, &b)?;
+                let Some(curvature) = rank_one_bound(&row, &col, &b) else { return Err(retry) };
                 // q' at the true q(lambda + s_c) differs from the float
                 // slope by J_c^-1 (J(q) - J_c) q' with |q - q_c| <= IK_ACCURACY.
                 let drift: f64 = (0..6).map(|i| (0..6).map(|l| bound.c[l][i]).sum::<f64>() * speed[i]).sum();
@@ -237,7 +245,7 @@ impl Bracket {
                         max: ranges.max[i],
                     }
                 });
-                return Some(Self {
+                return Ok(Self {
                     start,
                     end,
                     curvature: Joints::from_fn(|k, _| curvature[k]),
@@ -250,7 +258,7 @@ impl Bracket {
             }
             radius = std::array::from_fn(|k| (width * speed[k] + IK_ACCURACY) * 1.25);
         }
-        None
+        Err(retry)
     }
 
     /// The oracle's answer at lambda + s when the enclosure decides it: per

@@ -72,7 +72,7 @@ fn certified_decisions_match_exact() {
     let mut rng = ChaCha8Rng::seed_from_u64(1212);
     let mut total = SearchStats::default();
     let mut exact_total = 0;
-    let r = puma.joint_ranges().clone();
+    let r = *puma.joint_ranges();
     for _ in 0..lines {
         let q = Joints::from_fn(|i, _| rng.random_range(r.min[i]..r.max[i]));
         let start = puma.fk(&q);

@@ -181,15 +181,26 @@ fn search_point<A: Arm + ?Sized>(
     let mut high = rho2 * estimate;
     // The enclosure covers the bisection's bracket and the nearest widening
     // probes (factors 1 -+ 2^-4); probes beyond it take the exact IK. It is
-    // centred on q(lambda) or, where that does not close, on the first
-    // exact sample (FW's lower end: half the distance to the far end).
+    // centred on q(lambda) or, where that does not close, on one of the
+    // first exact samples (nearer the far end of the bracket).
     let end = 1.0625 * high.max(low);
     let start = if low > 0.0 { 0.9375 * low } else { 0.0 };
-    let bracket = RefCell::new(bound.and_then(|b| Bracket::new(o, b, lambda, history, (0.0, history[0]), (0.0, end))));
-    let recentre = std::cell::Cell::new(bound.is_some() && bracket.borrow().is_none());
-    if recentre.get() {
+    let first = bound.map(|b| Bracket::new(o, b, lambda, history, (0.0, history[0]), (0.0, end)));
+    // Where it does not close: the half-width a recentred one might close
+    // over, and the attempts left (each costs a Jacobian and its inverse,
+    // about two IK calls; the first exact samples are FW's lower end and the
+    // bisection's first midpoint, each nearer the far end than the last).
+    let (retry, attempts) = match &first {
+        Some(Err(w)) => (*w, 2),
+        _ => (0.0, 0),
+    };
+    if bound.is_some() && attempts > 0 {
         o.count(|s| s.uncertified_points += 1);
     }
+    let bracket = RefCell::new(first.and_then(|b| b.ok()));
+    let recentre = std::cell::Cell::new(attempts);
+    // The exact samples taken before a recentred enclosure exists.
+    let taken = RefCell::new(Vec::new());
     let exact = |step: f64| -> std::result::Result<Option<Joints>, ()> {
         o.count(|s| s.exact_ik += 1);
         match o.ik.q_at(lambda + step, &history[0]) {
@@ -197,16 +208,18 @@ fn search_point<A: Arm + ?Sized>(
                 let mut b = bracket.borrow_mut();
                 match b.as_mut() {
                     Some(b) => b.record(step, q),
-                    None if recentre.get() && step >= start && step <= end => {
-                        recentre.set(false);
-                        *b = Bracket::new(
-                            o,
-                            bound.expect("recentre needs the bound"),
-                            lambda,
-                            history,
-                            (step, q),
-                            (start, end),
-                        );
+                    None if recentre.get() > 0 && step >= start && step <= end => {
+                        recentre.set(recentre.get() - 1);
+                        let centre = (step, q);
+                        // Only where the smaller half-width may close.
+                        if (step - start).max(end - step) <= retry {
+                            let bound = bound.expect("recentre needs the bound");
+                            *b = Bracket::new(o, bound, lambda, history, centre, (start, end)).ok();
+                        }
+                        match b.as_mut() {
+                            Some(b) => taken.borrow().iter().for_each(|&(s, q)| b.record(s, q)),
+                            None => taken.borrow_mut().push(centre),
+                        }
                     }
                     None => {}
                 }
