@@ -14,30 +14,37 @@
 //!
 //! The enclosure. Along the line J(q) q' = t(lambda) (t = `StraightLine::tangent`),
 //! and J q'' = t' - Jdot(q, q') q'. On a joint box B = {|q_k - q_ck| <= r_k}
-//! around the sample at the bracket's start (q_c at lambda):
-//! - |J(q) - J(q_c)| <= sum_k r_k L_k, with L_k >= |dJ/dq_k| from the
-//!   geometry: column i is [z_i x (p - A_i); z_i] (A_i on axis i); for k < i
-//!   joint k turns column i rigidly, so dJ_i/dq_k = z_k x J_i, of norm at most
-//!   sqrt(R_i^2 + 1); for k >= i, dJ_i/dq_k = [z_i x (z_k x (p - A_k)); 0], at
-//!   most R_k. R_i >= |p - A_i| is the length of the chain of axis points
-//!   from A_i to the hand (each link's segment is rigid, so the sum is a bound
-//!   for every q).
-//! - With e = |J_c^-1| sum_k r_k L_k < 1: |J(q)^-1| <= |J_c^-1| / (1 - e), and
-//!   q' = J_c^-1 t + d with |d| <= |J_c^-1| e / (1 - e) |t|.
+//! around an exact sample q_c (at lambda, or at one of the bracket's first
+//! exact points):
+//! - |dJ_i/dq_k| <= c_ki from the geometry: column i is [z_i x (p - A_i); z_i]
+//!   (A_i on axis i); for k < i joint k turns column i rigidly, so
+//!   dJ_i/dq_k = z_k x J_i, of norm at most sqrt(R_i^2 + 1); for k >= i,
+//!   dJ_i/dq_k = [z_i x (z_k x (p - A_k)); 0], at most R_k. R_i >= |p - A_i|
+//!   is the length of the chain of axis points from A_i to the hand (each
+//!   link's segment is rigid, so the sum is a bound for every q). Hence
+//!   |(J(q) - J_c) v| <= sum_i col_i |v_i| with col_i = sum_l r_l c_li.
+//! - J_c q' = t(lambda) - (J(q) - J_c) q' gives, per joint, |q'_k| <=
+//!   |(J_c^-1 t_c)_k| + |row_k J_c^-1| (|t(lambda) - t_c| + col . |q'|): a
+//!   system |q'| <= a + G |q'| with G = row col^T of rank one, whose least
+//!   bound V is explicit when col . row < 1 (`rank_one_bound`; that also
+//!   proves J(q) invertible on B).
 //! - |t'| <= (|d beta| + |d gamma|) |d Phi| for the Euler line of eq. (3.2)
 //!   (dE/dbeta and dE/dgamma of eq. (2.12) have 2-norm at most 1), 0 for slerp.
-//! - If W V_k <= r_k for the resulting bound V_k of |q'_k| on B, the branch
-//!   q(lambda + s), 0 <= s <= W, cannot leave B (at the first exit some
-//!   |q_k - q_ck| = r_k > V_k s), so the bounds hold along it, and
-//!   |q''| <= M = |J^-1|_B (|t'| + sum_ik c_ik V_i V_k).
+//! - If W V_k <= r_k (W the farthest s from the sample), the branch cannot
+//!   leave B over the bracket (at the first exit some |q_k - q_ck| = r_k >
+//!   V_k |s - s_c|), so the bounds hold along it, and the same rank-one
+//!   system with t' - Jdot q' q' (|Jdot q' q'| <= sum_ik c_ki V_i V_k) bounds
+//!   each |q_k''| by M_k.
 //! - Between or beyond two samples a, b of the curve, linear interpolation is
-//!   off by at most M/2 |s - a| |s - b| (the remainder of Lagrange
-//!   interpolation, which holds outside [a, b] too); from the one sample at
-//!   s = 0 with q'(lambda) it is M/2 s^2.
+//!   off by at most M_k/2 |s - a| |s - b| (the remainder of Lagrange
+//!   interpolation, which holds outside [a, b] too); from the centre sample
+//!   alone with its slope it is M_k/2 (s - s_c)^2.
 //!
-//! Norms are 2-norms (the Frobenius norm bounds the 2-norm of J_c^-1). The
+//! Norms are 2-norms; the position rows are divided by LENGTH_SCALE. The
 //! one figure that is not derived is the accuracy of the floating-point IK
-//! itself: the enclosures are widened by IK_ACCURACY per sample used (see it).
+//! itself: the enclosures are widened by IK_ACCURACY per sample used (see
+//! it). The continuation also assumes the arm's configuration flags change
+//! only where J is singular (true of the closed-form 6R solutions).
 
 use nalgebra::{Matrix6, Vector6};
 
@@ -50,8 +57,8 @@ use crate::robot::Arm;
 /// to be of the true branch solution, for a sample and for the value a
 /// bisection step would see. A closed-form 6R solution is a few dozen
 /// operations on values of order 1 (errors of order 1e-15 rad) away from the
-/// singularities the bound excludes (|e| < 1/2 above); 1e-9 rad leaves six
-/// orders of magnitude. `tests::certified_decisions_match_exact` checks the
+/// singularities the bound excludes (gain below 0.9); 1e-9 rad leaves six
+/// orders of magnitude. `certified_tests::certified_decisions_match_exact` checks the
 /// enclosures against the exact IK on seeded random lines.
 const IK_ACCURACY: f64 = 1e-9;
 
