@@ -293,6 +293,41 @@ def test_improved_waits_bring_a_study_cell_within_5_percent() -> None:
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
 
 
+# Cell 261 of the same study, drawn alone likewise: four robots, delays only. In each of the 24 robot
+# orders a robot comes to rest (between its moves or at its end) where a later robot's first move must
+# pass, and the moves interleaved with the preferred order's priority end the same way; the optimum over
+# waits (9.90 s) lets every robot start within 1.8 s of the others. The interleaved schedule under the
+# other priorities, tried when neither a robot order nor the preferred priority completes
+# (crates/armduet-core/src/resolve/cell/order.rs), finds it: 18 of the 24 priorities end at 9.90 s,
+# the first tried that completes, (r0, r2, r1, r3), among them.
+STUDY_CELL_261 = {
+    "bit_generator": "PCG64",
+    "state": {
+        "state": 298944048342493191710889879729788359727,
+        "inc": 52438131650696570866968121996265743549,
+    },
+    "has_uint32": 1,
+    "uinteger": 718126023,
+}
+
+
+def test_a_cell_no_robot_order_completes_is_solved_by_interleaving() -> None:
+    rng = np.random.default_rng()
+    rng.bit_generator.state = STUDY_CELL_261
+    cell = cellgen.random_cell(rng, 4, True, name="cell 261")
+    plans = cell.plan_all()
+    res = resolve.resolve(cell, plans, baselines=False)
+    orders = [o for o in res.orders if o.kind == "order"]
+    assert len(orders) == 24 and all(o.failure is not None and o.failure.reason for o in orders)
+    assert res.solved and res.check["passed"], res.check
+    assert _independent_check(res) > 0.0
+    assert res.order.kind in ("interleaved", "refined")
+    opt = cellgen.milp_optimum(cell, plans)
+    assert opt.makespan is not None, opt.message
+    # Within 5 % of the optimum over waits (1e-9 s: whole periods); it reaches it.
+    assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
+
+
 # The cell property test at CI size; ARMDUET_CELL_STUDY_CASES=300 runs the full study
 # (`bench/bench_cells.py study` prints the same study's figures: 300 cells in about 5 minutes on two
 # loaded cores; the test adds the independent check of every solved cell).

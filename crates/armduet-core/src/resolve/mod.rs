@@ -202,12 +202,18 @@ pub fn resolve_among<A: Arm + Sync + ?Sized>(
     // detour constructions of Section 4.4.2 (a thread per side) and the
     // detour around the settled robot run at once. Their order in the
     // result is fixed, whatever finishes first.
-    let (timed, paths, settled) = std::thread::scope(|scope| {
-        let paths = scope.spawn(|| path::family(&ctx, &conflict, &base));
-        let settled = scope.spawn(|| settled::family(&ctx, &conflict, &base));
-        let timed = timing::family(&ctx, &conflict);
-        (timed, joined(paths), joined(settled))
-    });
+    // Without path changes both geometric families are empty at once: no
+    // thread is worth starting for them.
+    let (timed, paths, settled) = if rules.may_change_path {
+        std::thread::scope(|scope| {
+            let paths = scope.spawn(|| path::family(&ctx, &conflict, &base));
+            let settled = scope.spawn(|| settled::family(&ctx, &conflict, &base));
+            let timed = timing::family(&ctx, &conflict);
+            (timed, joined(paths), joined(settled))
+        })
+    } else {
+        (timing::family(&ctx, &conflict), path::family(&ctx, &conflict, &base), settled::family(&ctx, &conflict, &base))
+    };
     candidates.extend(timed?);
     let (found, geometry) = paths?;
     candidates.extend(found);

@@ -18,13 +18,16 @@
 //! committed is taken back and put off until another robot has moved, up to
 //! [`MAX_TAKEN_BACK`] times; then the schedule fails.
 
+use std::collections::hash_map::DefaultHasher;
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
 use super::task::period_of;
 use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, OrderOutcome, RobotOutcome, ScheduleKind};
 use crate::error::Result;
-use crate::resolve::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Span};
+use crate::resolve::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Resolution, Span};
 
 /// Moves taken back at most, per move of the cell.
 pub const MAX_TAKEN_BACK: usize = 8;
@@ -40,6 +43,55 @@ pub fn interleave(
     priority: &[usize],
     clearance: f64,
     caches: &[Vec<PlanCache>],
+) -> Result<OrderOutcome> {
+    interleave_shared(robots, priority, clearance, caches, &mut MoveMemo::default())
+}
+
+/// Move resolutions of interleaved schedules by everything they depend on:
+/// the robot, its move, when it may start, when it came to that move's start,
+/// and every other robot's timeline as committed (its sphere centres, their
+/// start, its path and chord bound; the radii, rules, clearance and plans are
+/// the cell's). Schedules of the same cell tried with other priorities often
+/// meet the same state again (two robots that do not meet committed in the
+/// other order, or the schedules joining after their first moves); the
+/// resolution found then is the one that would be found again. The inputs
+/// are kept as two 64-bit hashes of them with different salts (the
+/// timelines of eight robots would take hundreds of kB per move): two
+/// different states share both with a probability of about 2^-128.
+#[derive(Debug, Default)]
+pub(crate) struct MoveMemo {
+    found: HashMap<(u64, u64), Resolution>,
+}
+
+impl MoveMemo {
+    fn key(r: usize, i: usize, start: f64, from: f64, lines: &[Timeline]) -> (u64, u64) {
+        let hash = |salt: u64| {
+            let mut h = DefaultHasher::new();
+            (salt, r, i, start.to_bits(), from.to_bits()).hash(&mut h);
+            for (o, line) in lines.iter().enumerate().filter(|(o, _)| *o != r) {
+                let track = &line.track;
+                (o, track.len(), track.start().to_bits(), line.deviation.to_bits()).hash(&mut h);
+                line.path.vertices().len().hash(&mut h);
+                for p in track.positions().iter().chain(line.path.vertices()) {
+                    (p.x.to_bits(), p.y.to_bits(), p.z.to_bits()).hash(&mut h);
+                }
+            }
+            h.finish()
+        };
+        (hash(0), hash(1))
+    }
+}
+
+/// [`interleave`], its move resolutions kept in (and taken from) `memo`.
+///
+/// # Errors
+/// As [`interleave`].
+pub(crate) fn interleave_shared(
+    robots: &[CellRobot<'_>],
+    priority: &[usize],
+    clearance: f64,
+    caches: &[Vec<PlanCache>],
+    memo: &mut MoveMemo,
 ) -> Result<OrderOutcome> {
     let n = robots.len();
     let period = period_of(robots);
@@ -97,6 +149,7 @@ pub fn interleave(
             let ob = Obstacles::new(&parts)?;
             let start = ready_at(r);
             let from = committed[r].last().map_or(f64::NEG_INFINITY, |p| p.arrival);
+            let key = MoveMemo::key(r, i, start, from, &lines);
             // Its rest at the end, until its next move, must keep clear of every
             // move committed so far (the moves committed later keep clear of it):
             // judged for good, or a robot could come to rest in another's way.
@@ -108,7 +161,14 @@ pub fn interleave(
                 options: m.options.clone(),
                 start_time: start,
             };
-            let res = resolve_among(&mover, ob, &robot.rules, span, caches[r].get(m.plan))?;
+            let res = match memo.found.get(&key) {
+                Some(known) => known.clone(),
+                None => {
+                    let res = resolve_among(&mover, ob, &robot.rules, span, caches[r].get(m.plan))?;
+                    memo.found.insert(key, res.clone());
+                    res
+                }
+            };
             let chosen = res.chosen().map(|p| (res.candidates[res.chosen.unwrap_or(0)].strategy, p.clone()));
             let blocking = others[res.blocking];
             let settled = ob.part(res.blocking).settles_at() <= start;

@@ -17,12 +17,17 @@
 //! served ([`super::interleave()`]) are tried too, ties broken by the
 //! preferred order and by each of the [`INTERLEAVE_ORDERS`] shortest robot
 //! orders, and the best schedule is then refined ([`REFINE_ROUNDS`]). With a given order, the interleaved
-//! schedule is the last resort when no robot order can be completed.
+//! schedule is the last resort when no robot order can be completed. When
+//! none can and these interleaved schedules fail too, the other priorities
+//! are tried (every one up to [`EXHAUSTIVE_UP_TO`] moving robots; above, the
+//! preferred order's rotations) until one completes: in a cell where every
+//! robot order leaves a robot resting where a later one must pass, the robot
+//! in the way often gets out of it when it takes its turn later.
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use super::interleave::interleave;
+use super::interleave::{interleave_shared, MoveMemo};
 use super::task::{period_of, resolve_task};
 use super::timeline::Timeline;
 use super::{
@@ -184,12 +189,43 @@ pub fn coordinate(robots: &[CellRobot<'_>], settings: &CellSettings) -> Result<C
                 }
             }
         }
+        let mut moves = MoveMemo::default();
         for priority in &priorities {
-            let shared = interleave(robots, priority, settings.clearance, &search.caches)?;
+            let shared = interleave_shared(robots, priority, settings.clearance, &search.caches, &mut moves)?;
             let reached = shared.makespan.is_some_and(|t| t <= lower_bound + 1e-9);
             search.orders.push(shared);
             if reached {
                 break;
+            }
+        }
+        if !search.orders.iter().any(|o| o.makespan.is_some()) {
+            // Neither a robot order nor these priorities completed (in each, a
+            // robot rests where a later one must pass): the other priorities
+            // until one completes, where the robot in the way may take its
+            // turn after the other has passed. Every priority up to
+            // EXHAUSTIVE_UP_TO moving robots; above, the preferred order's
+            // rotations.
+            let more: Vec<Vec<usize>> = if moving.len() <= EXHAUSTIVE_UP_TO {
+                permutations(moving.len())
+                    .into_iter()
+                    .map(|p| full(&p.iter().map(|&k| moving[k]).collect::<Vec<_>>()))
+                    .collect()
+            } else {
+                (1..moving.len())
+                    .map(|k| {
+                        let mut m = moving.clone();
+                        m.rotate_left(k);
+                        full(&m)
+                    })
+                    .collect()
+            };
+            for priority in more.iter().filter(|p| !priorities.contains(p)) {
+                let shared = interleave_shared(robots, priority, settings.clearance, &search.caches, &mut moves)?;
+                let completed = shared.makespan.is_some();
+                search.orders.push(shared);
+                if completed {
+                    break;
+                }
             }
         }
         if !first_only {
