@@ -43,6 +43,7 @@ pub mod occupancy;
 pub mod outcome;
 pub mod path;
 pub mod rules;
+mod sampled;
 pub mod settled;
 pub mod timing;
 mod windows;
