@@ -17,7 +17,7 @@ fn main() {
         let t0 = Instant::now();
         let tr = plan_line(&puma, &line, &o).unwrap();
         println!(
-            "{method:?}: {:.1} ms (compute {:.1} ms), {} points",
+            "{method:?}: {:.3} ms (compute {:.3} ms), {} points",
             t0.elapsed().as_secs_f64() * 1e3,
             tr.summary.compute_time * 1e3,
             tr.len()

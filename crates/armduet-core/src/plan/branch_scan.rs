@@ -57,8 +57,6 @@ pub(super) fn singular_below(j: &nalgebra::Matrix6<f64>, det: f64, threshold: f6
 /// keeping the factors: the scan needs one right-hand side per matrix), and
 /// det J as the signed product of the pivots. None where a pivot is zero or
 /// x is not finite (J singular to working precision).
-// Row and column indices read as the elimination's; iterators would hide them.
-#[allow(clippy::needless_range_loop)]
 pub(super) fn solve_6(j: &nalgebra::Matrix6<f64>, b: &nalgebra::Vector6<f64>) -> (Option<Joints>, f64) {
     let mut a = [[0.0f64; 7]; 6];
     for (r, row) in a.iter_mut().enumerate() {
@@ -68,41 +66,71 @@ pub(super) fn solve_6(j: &nalgebra::Matrix6<f64>, b: &nalgebra::Vector6<f64>) ->
         row[6] = b[r];
     }
     let mut det = 1.0;
-    for k in 0..6 {
-        let mut pivot_row = k;
-        let mut largest = a[k][k].abs();
-        for r in k + 1..6 {
-            if a[r][k].abs() > largest {
-                largest = a[r][k].abs();
-                pivot_row = r;
-            }
-        }
-        if largest == 0.0 {
-            return (None, 0.0);
-        }
-        if pivot_row != k {
-            a.swap(pivot_row, k);
-            det = -det;
-        }
-        let pivot = a[k][k];
-        det *= pivot;
-        for r in k + 1..6 {
-            let f = a[r][k] / pivot;
-            for c in k + 1..7 {
-                a[r][c] -= f * a[k][c];
-            }
-        }
+    // One elimination step per column, each with its bounds known at
+    // compile time (so unrolled): the same operations in the same order as
+    // the loop over k.
+    if !(eliminate::<0>(&mut a, &mut det)
+        && eliminate::<1>(&mut a, &mut det)
+        && eliminate::<2>(&mut a, &mut det)
+        && eliminate::<3>(&mut a, &mut det)
+        && eliminate::<4>(&mut a, &mut det)
+        && eliminate::<5>(&mut a, &mut det))
+    {
+        return (None, 0.0);
     }
     let mut x = [0.0; 6];
-    for k in (0..6).rev() {
-        let mut s = a[k][6];
-        for c in k + 1..6 {
-            s -= a[k][c] * x[c];
-        }
-        x[k] = s / a[k][k];
-    }
+    back_substitute::<5>(&a, &mut x);
+    back_substitute::<4>(&a, &mut x);
+    back_substitute::<3>(&a, &mut x);
+    back_substitute::<2>(&a, &mut x);
+    back_substitute::<1>(&a, &mut x);
+    back_substitute::<0>(&a, &mut x);
     let x = Joints::from(x);
     (x.iter().all(|v| v.is_finite()).then_some(x), det)
+}
+
+/// Column K of [`solve_6`]'s elimination: the largest pivot of rows K..6
+/// swapped into row K (negating det), det times the pivot, and column K
+/// eliminated below it. False where the column is zero.
+// Row and column indices read as the elimination's; iterators would hide them.
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn eliminate<const K: usize>(a: &mut [[f64; 7]; 6], det: &mut f64) -> bool {
+    let mut pivot_row = K;
+    let mut largest = a[K][K].abs();
+    for r in K + 1..6 {
+        if a[r][K].abs() > largest {
+            largest = a[r][K].abs();
+            pivot_row = r;
+        }
+    }
+    if largest == 0.0 {
+        return false;
+    }
+    if pivot_row != K {
+        a.swap(pivot_row, K);
+        *det = -*det;
+    }
+    let pivot = a[K][K];
+    *det *= pivot;
+    for r in K + 1..6 {
+        let f = a[r][K] / pivot;
+        for c in K + 1..7 {
+            a[r][c] -= f * a[K][c];
+        }
+    }
+    true
+}
+
+/// Row K of [`solve_6`]'s back substitution (rows above K are next).
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn back_substitute<const K: usize>(a: &[[f64; 7]; 6], x: &mut [f64; 6]) {
+    let mut s = a[K][6];
+    for c in K + 1..6 {
+        s -= a[K][c] * x[c];
+    }
+    x[K] = s / a[K][K];
 }
 
 /// Follows the line on `config` from `q_start` at 1/`samples` steps of

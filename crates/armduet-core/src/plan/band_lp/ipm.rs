@@ -1,0 +1,387 @@
+//! Mehrotra's predictor-corrector iteration of [`BandLp::solve`], with
+//! three passes over the rows per iteration.
+//!
+//! The textbook order (Nocedal and Wright, Algorithm 14.3) passes over the
+//! rows six times an iteration: residuals and normal matrix, predictor
+//! right-hand side, predictor directions, corrector right-hand side,
+//! corrector directions, the step. Here the predictor's right-hand side is
+//! summed with the normal matrix (its complementarity target s y is known
+//! there), the corrector's is the predictor's plus
+//! `sum_i G_i^T (ds_i dy_i - sigma mu) / s_i`, whose two sums come from the
+//! pass that forms the affine directions and from the first pass, and the
+//! step is applied at the start of the next iteration's first pass. The
+//! iterates are those of the textbook order up to rounding.
+
+// `!(x > 0.0)` is meant: it also catches NaN. Index loops mirror the
+// algebra (rows and their four consecutive columns).
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+use super::cholesky::{factor_band, solve_band, solve_band_2};
+use super::{least_t_at, BandLp, BandOutcome};
+
+/// Per-row state of the iteration.
+#[derive(Debug, Default, Clone, Copy)]
+pub(super) struct RowState {
+    /// Slack s = b - a . x - t_coef t and dual y.
+    s: f64,
+    y: f64,
+    /// 1 / s at the current iterate.
+    inv_s: f64,
+    /// Primal residual a . x + t_coef t + s - b.
+    rp: f64,
+    /// Product of the affine (predictor) directions ds dy.
+    p: f64,
+    /// The step's (corrector) directions, applied at the next iteration's start.
+    ds: f64,
+    dy: f64,
+}
+
+/// Per-x state of the box bounds lo <= x <= hi.
+#[derive(Debug, Default, Clone, Copy)]
+pub(super) struct BoxState {
+    // Lower: -x + sl = -lo; upper: x + su = hi. Slacks, duals, residuals,
+    // the affine directions' products, the step's directions.
+    sl: f64,
+    zl: f64,
+    su: f64,
+    zu: f64,
+    rpl: f64,
+    rpu: f64,
+    pl: f64,
+    pu: f64,
+    dsl: f64,
+    dzl: f64,
+    dsu: f64,
+    dzu: f64,
+}
+
+/// Storage of the iteration (one allocation per size).
+#[derive(Debug, Default)]
+pub(super) struct Work {
+    rows: Vec<RowState>,
+    boxes: Vec<BoxState>,
+    // Per x, padded by three (a row's four columns may reach past n):
+    // the normal matrix's band (N[j][j-k] at band[j][k]) and border N[j][t],
+    // N^-1 border, the dual residual, the predictor's right-hand side,
+    // sum G^T (1 / s) and sum G^T (ds dy / s) for the corrector's, the direction.
+    band: Vec<[f64; 4]>,
+    border: Vec<f64>,
+    u: Vec<f64>,
+    rd: Vec<f64>,
+    rhs: Vec<f64>,
+    g_inv: Vec<f64>,
+    g_p: Vec<f64>,
+    dx: Vec<f64>,
+}
+
+/// Relative accuracy of a solution: primal residuals against the largest
+/// right-hand side, dual residuals against the largest term that cancels in
+/// them, the duality gap against |t|. The planner only needs the step
+/// direction; 1e-8 is far below the 1e-7 margin it keeps from each bound.
+const TOLERANCE: f64 = 1e-8;
+
+/// The most interior-point iterations of one solve.
+const MAX_ITERATIONS: usize = 80;
+
+/// Slacks at the start are floored at this (relative to a box's width for
+/// the boxes) so that the iterates are interior; the residual carries the
+/// difference (an infeasible start).
+const FLOOR: f64 = 1e-4;
+
+#[inline]
+fn four(v: &[f64], c: usize) -> &[f64; 4] {
+    (&v[c..c + 4]).try_into().expect("four columns")
+}
+
+#[inline]
+fn four_mut(v: &mut [f64], c: usize) -> &mut [f64; 4] {
+    (&mut v[c..c + 4]).try_into().expect("four columns")
+}
+
+#[inline]
+fn dot4(a: &[f64; 4], x: &[f64; 4]) -> f64 {
+    a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3]
+}
+
+/// Step limit: the largest alpha with v + alpha dv >= 0 (or `alpha`); the
+/// division only where the limit binds.
+#[inline]
+fn limit(alpha: f64, v: f64, dv: f64) -> f64 {
+    if v + alpha * dv < 0.0 {
+        -v / dv
+    } else {
+        alpha
+    }
+}
+
+fn resize<T: Default + Clone>(v: &mut Vec<T>, n: usize) {
+    v.clear();
+    v.resize(n, T::default());
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl BandLp {
+    /// Solves; on success the point is in `self.x`, `self.t`. `x0` (length n,
+    /// inside the boxes) is the starting x.
+    pub(crate) fn solve(&mut self, x0: &[f64]) -> BandOutcome {
+        let n = self.n;
+        let np = n + 3;
+        let m = self.rows.len();
+        let w = &mut self.work;
+        resize(&mut w.rows, m);
+        resize(&mut w.boxes, n);
+        for v in [&mut w.border, &mut w.u, &mut w.rd, &mut w.rhs, &mut w.g_inv, &mut w.g_p, &mut w.dx] {
+            resize(v, np);
+        }
+        resize(&mut w.band, np);
+        resize(&mut self.x, np);
+        self.x[..n].copy_from_slice(&x0[..n]);
+        let rows = &self.rows;
+        let (lo, hi) = (&self.lo[..n], &self.hi[..n]);
+        let x = &mut self.x;
+        // Start: x0, t high enough that every row with t has slack >= 1.
+        let mut t = self.t_lo + 1.0;
+        for r in rows {
+            if r.t_coef < 0.0 {
+                t = t.max((dot4(&r.a, four(x, r.col)) - r.b + 1.0) / -r.t_coef);
+            }
+        }
+        for (r, st) in rows.iter().zip(w.rows.iter_mut()) {
+            st.s = (r.b - dot4(&r.a, four(x, r.col)) - r.t_coef * t).max(FLOOR);
+            st.y = 1.0 / st.s.max(1.0);
+        }
+        for j in 0..n {
+            let width = (hi[j] - lo[j]).max(FLOOR);
+            let b = &mut w.boxes[j];
+            b.sl = (x[j] - lo[j]).max(FLOOR * width);
+            b.su = (hi[j] - x[j]).max(FLOOR * width);
+            b.zl = 1.0 / width;
+            b.zu = 1.0 / width;
+        }
+        let mut st = (t - self.t_lo).max(FLOOR);
+        let mut zt = 1.0;
+        let total = (m + 2 * n + 1) as f64;
+        let scale_b = rows.iter().map(|r| r.b.abs()).fold(1.0, f64::max);
+        // The step of the previous iteration, applied to the rows and boxes in the first pass.
+        let (mut ap, mut ad) = (0.0, 0.0);
+        for iteration in 0..MAX_ITERATIONS {
+            // Boxes: the step, residuals, complementarity, the band's diagonal,
+            // and their terms of r_d, the predictor's right-hand side and sum G^T / s.
+            let rpt = -t + st + self.t_lo;
+            let mut gap = st * zt;
+            let mut primal_inf = rpt.abs();
+            let mut dual_scale = 1.0f64;
+            for j in 0..n {
+                let b = &mut w.boxes[j];
+                x[j] += ap * w.dx[j];
+                b.sl += ap * b.dsl;
+                b.su += ap * b.dsu;
+                b.zl += ad * b.dzl;
+                b.zu += ad * b.dzu;
+                let (sl, zl, su, zu) = (b.sl, b.zl, b.su, b.zu);
+                b.rpl = -x[j] + sl + lo[j];
+                b.rpu = x[j] + su - hi[j];
+                primal_inf = primal_inf.max(b.rpl.abs()).max(b.rpu.abs());
+                gap += sl * zl + su * zu;
+                dual_scale = dual_scale.max(zl).max(zu);
+                w.rd[j] = -zl + zu;
+                w.band[j] = [zl / sl + zu / su, 0.0, 0.0, 0.0];
+                w.border[j] = 0.0;
+                // Lower box: G = -e_j, r_c = s z; upper: +e_j.
+                w.rhs[j] = -(sl * zl - zl * b.rpl) / sl + (su * zu - zu * b.rpu) / su;
+                w.g_inv[j] = -1.0 / sl + 1.0 / su;
+            }
+            for j in n..np {
+                (w.rd[j], w.band[j], w.border[j], w.rhs[j], w.g_inv[j]) = (0.0, [0.0; 4], 0.0, 0.0, 0.0);
+            }
+            if let Some(threshold) = self.witness_below {
+                let witness = least_t_at(rows, lo, hi, self.t_lo, x);
+                if witness < threshold {
+                    self.t = witness;
+                    return BandOutcome::Witness { iterations: iteration };
+                }
+            }
+            // Rows: the step, residuals, complementarity, the normal matrix
+            // N = G^T W G, r_d, the predictor's right-hand side sum G_i^T v_i with
+            // v_i = (s_i y_i - y_i r_p,i) / s_i, and sum G^T / s.
+            let mut rdt = 1.0 - zt;
+            let mut ntt = zt / st;
+            let mut rhs_t = 0.0;
+            let mut g_inv_t = -1.0 / st;
+            for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
+                let (c, a, tc) = (r.col, &r.a, r.t_coef);
+                rs.s += ap * rs.ds;
+                rs.y += ad * rs.dy;
+                let (s, y) = (rs.s, rs.y);
+                let rp = dot4(a, four(x, c)) + tc * t + s - r.b;
+                rs.rp = rp;
+                primal_inf = primal_inf.max(rp.abs());
+                gap += s * y;
+                let inv = 1.0 / s;
+                rs.inv_s = inv;
+                let wi = y * inv;
+                let v = (s * y - y * rp) * inv;
+                let rd = four_mut(&mut w.rd, c);
+                let border = four_mut(&mut w.border, c);
+                let rhs = four_mut(&mut w.rhs, c);
+                let g_inv = four_mut(&mut w.g_inv, c);
+                for p in 0..4 {
+                    let term = y * a[p];
+                    rd[p] += term;
+                    dual_scale = dual_scale.max(term.abs());
+                    border[p] += wi * a[p] * tc;
+                    rhs[p] += a[p] * v;
+                    g_inv[p] += a[p] * inv;
+                }
+                let band: &mut [[f64; 4]; 4] = (&mut w.band[c..c + 4]).try_into().expect("four columns");
+                let wa = [wi * a[0], wi * a[1], wi * a[2], wi * a[3]];
+                band[0][0] += wa[0] * a[0];
+                band[1][0] += wa[1] * a[1];
+                band[1][1] += wa[1] * a[0];
+                band[2][0] += wa[2] * a[2];
+                band[2][1] += wa[2] * a[1];
+                band[2][2] += wa[2] * a[0];
+                band[3][0] += wa[3] * a[3];
+                band[3][1] += wa[3] * a[2];
+                band[3][2] += wa[3] * a[1];
+                band[3][3] += wa[3] * a[0];
+                rdt += y * tc;
+                ntt += wi * tc * tc;
+                rhs_t += tc * v;
+                g_inv_t += tc * inv;
+            }
+            // rhs = -r_d + sum G^T v; the dual infeasibility on the way.
+            let mut dual_inf = rdt.abs();
+            for j in 0..n {
+                dual_inf = dual_inf.max(w.rd[j].abs());
+                w.rhs[j] -= w.rd[j];
+            }
+            rhs_t += -rdt - (st * zt - zt * rpt) / st;
+            let mu = gap / total;
+            if primal_inf <= TOLERANCE * scale_b
+                && dual_inf <= TOLERANCE * dual_scale
+                && (gap <= TOLERANCE * (1.0 + t.abs()) || mu <= 1e-15 * (1.0 + t.abs()))
+            {
+                self.t = t;
+                return BandOutcome::Optimal { iterations: iteration };
+            }
+            if !factor_band(&mut w.band[..n]) {
+                return BandOutcome::Failed("band Cholesky broke down");
+            }
+            // u = N_xx^-1 border and the predictor's N_xx^-1 rhs in one sweep.
+            w.u[..n].copy_from_slice(&w.border[..n]);
+            w.dx[..n].copy_from_slice(&w.rhs[..n]);
+            solve_band_2(&w.band[..n], &mut w.u[..n], &mut w.dx[..n]);
+            let schur = ntt - dot(&w.border[..n], &w.u[..n]);
+            if !(schur > 0.0) {
+                return BandOutcome::Failed("Schur complement not positive");
+            }
+            // Schur: dt = (rhs_t - c . B^-1 rhs_x) / (d - c . u); dx = B^-1 rhs_x - u dt.
+            let dt = (rhs_t - dot(&w.border[..n], &w.dx[..n])) / schur;
+            for j in 0..n {
+                w.dx[j] -= w.u[j] * dt;
+            }
+            // Predictor (affine) directions: ds = -r_p - G dz, dy = -(s y + y ds) / s;
+            // their step limits, the sums of the affine complementarity, and
+            // sum G^T (ds dy / s) for the corrector's right-hand side.
+            let (mut ap_aff, mut ad_aff) = (1.0f64, 1.0f64);
+            let (mut s_dy, mut ds_y, mut ds_dy) = (0.0, 0.0, 0.0);
+            let mut g_p_t = 0.0;
+            for j in n..np {
+                w.g_p[j] = 0.0;
+            }
+            for j in 0..n {
+                let b = &mut w.boxes[j];
+                let dsl = -b.rpl + w.dx[j];
+                let dzl = -(b.sl * b.zl + b.zl * dsl) / b.sl;
+                let dsu = -b.rpu - w.dx[j];
+                let dzu = -(b.su * b.zu + b.zu * dsu) / b.su;
+                ap_aff = limit(limit(ap_aff, b.sl, dsl), b.su, dsu);
+                ad_aff = limit(limit(ad_aff, b.zl, dzl), b.zu, dzu);
+                s_dy += b.sl * dzl + b.su * dzu;
+                ds_y += dsl * b.zl + dsu * b.zu;
+                ds_dy += dsl * dzl + dsu * dzu;
+                (b.pl, b.pu) = (dsl * dzl, dsu * dzu);
+                w.g_p[j] = -b.pl / b.sl + b.pu / b.su;
+            }
+            for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
+                let (s, y) = (rs.s, rs.y);
+                let ds = -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt;
+                let dy = -(s * y + y * ds) * rs.inv_s;
+                ap_aff = limit(ap_aff, s, ds);
+                ad_aff = limit(ad_aff, y, dy);
+                s_dy += s * dy;
+                ds_y += ds * y;
+                ds_dy += ds * dy;
+                let p = ds * dy;
+                rs.p = p;
+                let pv = p * rs.inv_s;
+                let g_p = four_mut(&mut w.g_p, r.col);
+                for q in 0..4 {
+                    g_p[q] += r.a[q] * pv;
+                }
+                g_p_t += r.t_coef * pv;
+            }
+            let dst_aff = -rpt + dt;
+            let dzt_aff = -(st * zt + zt * dst_aff) / st;
+            ap_aff = limit(ap_aff, st, dst_aff);
+            ad_aff = limit(ad_aff, zt, dzt_aff);
+            s_dy += st * dzt_aff;
+            ds_y += dst_aff * zt;
+            ds_dy += dst_aff * dzt_aff;
+            let pt = dst_aff * dzt_aff;
+            g_p_t -= pt / st;
+            // Mehrotra's centering from the affine step's complementarity.
+            let mu_aff = (gap + ap_aff * ds_y + ad_aff * s_dy + ap_aff * ad_aff * ds_dy) / total;
+            let sigma_mu = (mu_aff / mu).clamp(0.0, 1.0).powi(3) * mu;
+            // Corrector: r_c = s y + ds_aff dy_aff - sigma mu, so its right-hand
+            // side is the predictor's plus sum G^T (ds dy - sigma mu) / s.
+            for j in 0..n {
+                w.dx[j] = w.rhs[j] + w.g_p[j] - sigma_mu * w.g_inv[j];
+            }
+            let rhs_t = rhs_t + g_p_t - sigma_mu * g_inv_t;
+            solve_band(&w.band[..n], &mut w.dx[..n]);
+            let dt = (rhs_t - dot(&w.border[..n], &w.dx[..n])) / schur;
+            for j in 0..n {
+                w.dx[j] -= w.u[j] * dt;
+            }
+            let (mut ap_c, mut ad_c) = (1.0f64, 1.0f64);
+            for j in 0..n {
+                let b = &mut w.boxes[j];
+                let dsl = -b.rpl + w.dx[j];
+                let dzl = -(b.sl * b.zl + b.pl - sigma_mu + b.zl * dsl) / b.sl;
+                let dsu = -b.rpu - w.dx[j];
+                let dzu = -(b.su * b.zu + b.pu - sigma_mu + b.zu * dsu) / b.su;
+                ap_c = limit(limit(ap_c, b.sl, dsl), b.su, dsu);
+                ad_c = limit(limit(ad_c, b.zl, dzl), b.zu, dzu);
+                (b.dsl, b.dzl, b.dsu, b.dzu) = (dsl, dzl, dsu, dzu);
+            }
+            for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
+                let ds = -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt;
+                let dy = -(rs.s * rs.y + rs.p - sigma_mu + rs.y * ds) * rs.inv_s;
+                ap_c = limit(ap_c, rs.s, ds);
+                ad_c = limit(ad_c, rs.y, dy);
+                (rs.ds, rs.dy) = (ds, dy);
+            }
+            let dst = -rpt + dt;
+            let dzt = -(st * zt + pt - sigma_mu + zt * dst) / st;
+            ap_c = limit(ap_c, st, dst);
+            ad_c = limit(ad_c, zt, dzt);
+            // Step to 99.5 % of the boundary; x, the boxes and the rows take it
+            // at the start of the next iteration.
+            (ap, ad) = ((0.995 * ap_c).min(1.0), (0.995 * ad_c).min(1.0));
+            t += ap * dt;
+            st += ap * dst;
+            zt += ad * dzt;
+            if !t.is_finite() {
+                return BandOutcome::Failed("non-finite iterate");
+            }
+        }
+        self.t = t;
+        BandOutcome::Failed("no convergence within the iteration limit")
+    }
+}
