@@ -96,9 +96,34 @@ fn solve_band_short(band: &[[f64; 4]], v: &mut [f64]) {
     }
 }
 
-/// [`solve_band`] for two right-hand sides (one sweep would share the loads
-/// of the factor; two sweeps give the same numbers).
+/// [`solve_band`] for two right-hand sides, interleaved (two independent
+/// recurrences in flight; each gets the operations of [`solve_band`]).
 pub(crate) fn solve_band_2(band: &[[f64; 4]], v: &mut [f64], w: &mut [f64]) {
-    solve_band(band, v);
-    solve_band(band, w);
+    let n = band.len();
+    if n < 4 {
+        solve_band_short(band, v);
+        return solve_band_short(band, w);
+    }
+    v[0] *= band[0][0];
+    w[0] *= band[0][0];
+    v[1] = (v[1] - band[1][1] * v[0]) * band[1][0];
+    w[1] = (w[1] - band[1][1] * w[0]) * band[1][0];
+    v[2] = (v[2] - band[2][2] * v[0] - band[2][1] * v[1]) * band[2][0];
+    w[2] = (w[2] - band[2][2] * w[0] - band[2][1] * w[1]) * band[2][0];
+    for j in 3..n {
+        let r = &band[j];
+        v[j] = (v[j] - r[3] * v[j - 3] - r[2] * v[j - 2] - r[1] * v[j - 1]) * r[0];
+        w[j] = (w[j] - r[3] * w[j - 3] - r[2] * w[j - 2] - r[1] * w[j - 1]) * r[0];
+    }
+    v[n - 1] *= band[n - 1][0];
+    w[n - 1] *= band[n - 1][0];
+    v[n - 2] = (v[n - 2] - band[n - 1][1] * v[n - 1]) * band[n - 2][0];
+    w[n - 2] = (w[n - 2] - band[n - 1][1] * w[n - 1]) * band[n - 2][0];
+    v[n - 3] = (v[n - 3] - band[n - 2][1] * v[n - 2] - band[n - 1][2] * v[n - 1]) * band[n - 3][0];
+    w[n - 3] = (w[n - 3] - band[n - 2][1] * w[n - 2] - band[n - 1][2] * w[n - 1]) * band[n - 3][0];
+    for j in (0..n - 3).rev() {
+        let (l1, l2, l3, d) = (band[j + 1][1], band[j + 2][2], band[j + 3][3], band[j][0]);
+        v[j] = (v[j] - l1 * v[j + 1] - l2 * v[j + 2] - l3 * v[j + 3]) * d;
+        w[j] = (w[j] - l1 * w[j + 1] - l2 * w[j + 2] - l3 * w[j + 3]) * d;
+    }
 }

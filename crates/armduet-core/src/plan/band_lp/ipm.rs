@@ -25,8 +25,9 @@ pub(super) struct RowState {
     /// Slack s = b - a . x - t_coef t and dual y.
     s: f64,
     y: f64,
-    /// 1 / s at the current iterate.
+    /// 1 / s and 1 / y at the current iterate.
     inv_s: f64,
+    inv_y: f64,
     /// Primal residual a . x + t_coef t + s - b.
     rp: f64,
     /// Product of the affine (predictor) directions ds dy.
@@ -45,6 +46,10 @@ pub(super) struct BoxState {
     zl: f64,
     su: f64,
     zu: f64,
+    inv_sl: f64,
+    inv_zl: f64,
+    inv_su: f64,
+    inv_zu: f64,
     rpl: f64,
     rpu: f64,
     pl: f64,
@@ -103,15 +108,12 @@ fn dot4(a: &[f64; 4], x: &[f64; 4]) -> f64 {
     a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3]
 }
 
-/// Step limit: the largest alpha with v + alpha dv >= 0 (or `alpha`); the
-/// division only where the limit binds.
+/// Step limits: the largest alpha <= 1 with v + alpha dv >= 0 for every
+/// v > 0 is 1 / max(1, max(-dv / v)); `ratio` keeps that maximum, from 1 /
+/// v computed once an iteration (no division per direction).
 #[inline]
-fn limit(alpha: f64, v: f64, dv: f64) -> f64 {
-    if v + alpha * dv < 0.0 {
-        -v / dv
-    } else {
-        alpha
-    }
+fn ratio(r: f64, inv_v: f64, dv: f64) -> f64 {
+    r.max(-dv * inv_v)
 }
 
 fn resize<T: Default + Clone>(v: &mut Vec<T>, n: usize) {
@@ -183,17 +185,19 @@ impl BandLp {
                 b.zl += ad * b.dzl;
                 b.zu += ad * b.dzu;
                 let (sl, zl, su, zu) = (b.sl, b.zl, b.su, b.zu);
+                let (inv_sl, inv_su) = (1.0 / sl, 1.0 / su);
+                (b.inv_sl, b.inv_su, b.inv_zl, b.inv_zu) = (inv_sl, inv_su, 1.0 / zl, 1.0 / zu);
                 b.rpl = -x[j] + sl + lo[j];
                 b.rpu = x[j] + su - hi[j];
                 primal_inf = primal_inf.max(b.rpl.abs()).max(b.rpu.abs());
                 gap += sl * zl + su * zu;
                 dual_scale = dual_scale.max(zl).max(zu);
                 w.rd[j] = -zl + zu;
-                w.band[j] = [zl / sl + zu / su, 0.0, 0.0, 0.0];
+                w.band[j] = [zl * inv_sl + zu * inv_su, 0.0, 0.0, 0.0];
                 w.border[j] = 0.0;
                 // Lower box: G = -e_j, r_c = s z; upper: +e_j.
-                w.rhs[j] = -(sl * zl - zl * b.rpl) / sl + (su * zu - zu * b.rpu) / su;
-                w.g_inv[j] = -1.0 / sl + 1.0 / su;
+                w.rhs[j] = -(sl * zl - zl * b.rpl) * inv_sl + (su * zu - zu * b.rpu) * inv_su;
+                w.g_inv[j] = -inv_sl + inv_su;
             }
             for j in n..np {
                 (w.rd[j], w.band[j], w.border[j], w.rhs[j], w.g_inv[j]) = (0.0, [0.0; 4], 0.0, 0.0, 0.0);
@@ -223,6 +227,7 @@ impl BandLp {
                 gap += s * y;
                 let inv = 1.0 / s;
                 rs.inv_s = inv;
+                rs.inv_y = 1.0 / y;
                 let wi = y * inv;
                 let v = (s * y - y * rp) * inv;
                 let rd = four_mut(&mut w.rd, c);
@@ -288,7 +293,7 @@ impl BandLp {
             // Predictor (affine) directions: ds = -r_p - G dz, dy = -(s y + y ds) / s;
             // their step limits, the sums of the affine complementarity, and
             // sum G^T (ds dy / s) for the corrector's right-hand side.
-            let (mut ap_aff, mut ad_aff) = (1.0f64, 1.0f64);
+            let (mut rp_aff, mut rd_aff) = (1.0f64, 1.0f64);
             let (mut s_dy, mut ds_y, mut ds_dy) = (0.0, 0.0, 0.0);
             let mut g_p_t = 0.0;
             for j in n..np {
@@ -297,23 +302,23 @@ impl BandLp {
             for j in 0..n {
                 let b = &mut w.boxes[j];
                 let dsl = -b.rpl + w.dx[j];
-                let dzl = -(b.sl * b.zl + b.zl * dsl) / b.sl;
+                let dzl = -(b.sl * b.zl + b.zl * dsl) * b.inv_sl;
                 let dsu = -b.rpu - w.dx[j];
-                let dzu = -(b.su * b.zu + b.zu * dsu) / b.su;
-                ap_aff = limit(limit(ap_aff, b.sl, dsl), b.su, dsu);
-                ad_aff = limit(limit(ad_aff, b.zl, dzl), b.zu, dzu);
+                let dzu = -(b.su * b.zu + b.zu * dsu) * b.inv_su;
+                rp_aff = ratio(ratio(rp_aff, b.inv_sl, dsl), b.inv_su, dsu);
+                rd_aff = ratio(ratio(rd_aff, b.inv_zl, dzl), b.inv_zu, dzu);
                 s_dy += b.sl * dzl + b.su * dzu;
                 ds_y += dsl * b.zl + dsu * b.zu;
                 ds_dy += dsl * dzl + dsu * dzu;
                 (b.pl, b.pu) = (dsl * dzl, dsu * dzu);
-                w.g_p[j] = -b.pl / b.sl + b.pu / b.su;
+                w.g_p[j] = -b.pl * b.inv_sl + b.pu * b.inv_su;
             }
             for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
                 let (s, y) = (rs.s, rs.y);
                 let ds = -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt;
                 let dy = -(s * y + y * ds) * rs.inv_s;
-                ap_aff = limit(ap_aff, s, ds);
-                ad_aff = limit(ad_aff, y, dy);
+                rp_aff = ratio(rp_aff, rs.inv_s, ds);
+                rd_aff = ratio(rd_aff, rs.inv_y, dy);
                 s_dy += s * dy;
                 ds_y += ds * y;
                 ds_dy += ds * dy;
@@ -328,8 +333,9 @@ impl BandLp {
             }
             let dst_aff = -rpt + dt;
             let dzt_aff = -(st * zt + zt * dst_aff) / st;
-            ap_aff = limit(ap_aff, st, dst_aff);
-            ad_aff = limit(ad_aff, zt, dzt_aff);
+            rp_aff = ratio(rp_aff, 1.0 / st, dst_aff);
+            rd_aff = ratio(rd_aff, 1.0 / zt, dzt_aff);
+            let (ap_aff, ad_aff) = (1.0 / rp_aff, 1.0 / rd_aff);
             s_dy += st * dzt_aff;
             ds_y += dst_aff * zt;
             ds_dy += dst_aff * dzt_aff;
@@ -349,31 +355,31 @@ impl BandLp {
             for j in 0..n {
                 w.dx[j] -= w.u[j] * dt;
             }
-            let (mut ap_c, mut ad_c) = (1.0f64, 1.0f64);
+            let (mut rp_c, mut rd_c) = (1.0f64, 1.0f64);
             for j in 0..n {
                 let b = &mut w.boxes[j];
                 let dsl = -b.rpl + w.dx[j];
-                let dzl = -(b.sl * b.zl + b.pl - sigma_mu + b.zl * dsl) / b.sl;
+                let dzl = -(b.sl * b.zl + b.pl - sigma_mu + b.zl * dsl) * b.inv_sl;
                 let dsu = -b.rpu - w.dx[j];
-                let dzu = -(b.su * b.zu + b.pu - sigma_mu + b.zu * dsu) / b.su;
-                ap_c = limit(limit(ap_c, b.sl, dsl), b.su, dsu);
-                ad_c = limit(limit(ad_c, b.zl, dzl), b.zu, dzu);
+                let dzu = -(b.su * b.zu + b.pu - sigma_mu + b.zu * dsu) * b.inv_su;
+                rp_c = ratio(ratio(rp_c, b.inv_sl, dsl), b.inv_su, dsu);
+                rd_c = ratio(ratio(rd_c, b.inv_zl, dzl), b.inv_zu, dzu);
                 (b.dsl, b.dzl, b.dsu, b.dzu) = (dsl, dzl, dsu, dzu);
             }
             for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
                 let ds = -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt;
                 let dy = -(rs.s * rs.y + rs.p - sigma_mu + rs.y * ds) * rs.inv_s;
-                ap_c = limit(ap_c, rs.s, ds);
-                ad_c = limit(ad_c, rs.y, dy);
+                rp_c = ratio(rp_c, rs.inv_s, ds);
+                rd_c = ratio(rd_c, rs.inv_y, dy);
                 (rs.ds, rs.dy) = (ds, dy);
             }
             let dst = -rpt + dt;
             let dzt = -(st * zt + pt - sigma_mu + zt * dst) / st;
-            ap_c = limit(ap_c, st, dst);
-            ad_c = limit(ad_c, zt, dzt);
+            rp_c = ratio(rp_c, 1.0 / st, dst);
+            rd_c = ratio(rd_c, 1.0 / zt, dzt);
             // Step to 99.5 % of the boundary; x, the boxes and the rows take it
             // at the start of the next iteration.
-            (ap, ad) = ((0.995 * ap_c).min(1.0), (0.995 * ad_c).min(1.0));
+            (ap, ad) = ((0.995 / rp_c).min(1.0), (0.995 / rd_c).min(1.0));
             t += ap * dt;
             st += ap * dst;
             zt += ad * dzt;

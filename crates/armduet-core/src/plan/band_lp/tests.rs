@@ -137,3 +137,43 @@ fn a_witness_is_a_point_below_the_threshold_and_never_below_the_optimum() {
     // The comparison is about early stops: most problems give one.
     assert!(witnesses >= 20, "only {witnesses} witnesses in 60 problems");
 }
+
+/// The band solves against a dense reference: L L^T v = b for random band
+/// factors of every size from 1 (the short path) to 12, one and two
+/// right-hand sides (the interleaved sweep must give the same numbers).
+#[test]
+fn band_solves_match_the_dense_factor() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for n in 1..=12 {
+        // A diagonally dominant band matrix (half-bandwidth 3), its factor in place.
+        let mut band = vec![[0.0f64; 4]; n];
+        for (j, row) in band.iter_mut().enumerate() {
+            row[0] = 8.0 + rng.random_range(0.0..1.0);
+            for (k, v) in row.iter_mut().enumerate().skip(1) {
+                *v = if k <= j { rng.random_range(-1.0..1.0) } else { 0.0 };
+            }
+        }
+        let dense = nalgebra::DMatrix::from_fn(n, n, |r, c| {
+            let (hi, lo) = (r.max(c), r.min(c));
+            if hi - lo <= 3 {
+                band[hi][hi - lo]
+            } else {
+                0.0
+            }
+        });
+        assert!(cholesky::factor_band(&mut band), "n = {n}");
+        let b: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let c: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let mut v = b.clone();
+        cholesky::solve_band(&band, &mut v);
+        let (mut v2, mut w2) = (b.clone(), c.clone());
+        cholesky::solve_band_2(&band, &mut v2, &mut w2);
+        let mut w = c.clone();
+        cholesky::solve_band(&band, &mut w);
+        assert_eq!(v, v2, "n = {n}");
+        assert_eq!(w, w2, "n = {n}");
+        // 1e-12: a well-conditioned (diagonally dominant) system of order <= 12.
+        let residual = &dense * nalgebra::DVector::from_vec(v) - nalgebra::DVector::from_vec(b);
+        assert!(residual.amax() < 1e-12, "n = {n}: residual {}", residual.amax());
+    }
+}
