@@ -138,7 +138,7 @@ impl Puma560 {
     /// Checks every parameter.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the offending parameter.
+    /// [`crate::error::Error::InvalidParameter`] naming the offending parameter.
     pub fn validate(&self) -> Result<()> {
         self.model.validate()?;
         self.ranges.validate()?;
