@@ -156,26 +156,46 @@ pub struct GridInstant {
 /// (within [`TIME_COINCIDENT`] of the shorter period) merged; see the module
 /// documentation. Its length is at most a.len() + b.len().
 pub fn common_grid(a: &Track, b: &Track) -> Vec<GridInstant> {
-    let tol = TIME_COINCIDENT * a.period.min(b.period);
-    let (na, nb) = (a.len(), b.len());
-    let mut out = Vec::with_capacity(na + nb);
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    merge_sample_times(
+        (a.len(), a.period),
+        (b.len(), b.period),
+        |i| a.sample_time(i),
+        |j| b.sample_time(j),
+        |time, index_a, index_b| out.push(GridInstant { time, index_a, index_b }),
+    );
+    out
+}
+
+/// The merge behind [`common_grid`] and the whole-arm swept check's grid:
+/// two tracks of `na` and `nb` samples (counts and periods given) with
+/// sample times `time_a(i)`, `time_b(j)` (each increasing), visited in time
+/// order; times within [`TIME_COINCIDENT`] of the shorter period are one
+/// instant, at the first track's time, with both indices.
+pub(crate) fn merge_sample_times(
+    (na, period_a): (usize, f64),
+    (nb, period_b): (usize, f64),
+    time_a: impl Fn(usize) -> f64,
+    time_b: impl Fn(usize) -> f64,
+    mut visit: impl FnMut(f64, Option<usize>, Option<usize>),
+) {
+    let tol = TIME_COINCIDENT * period_a.min(period_b);
     let (mut i, mut j) = (0, 0);
     while i < na || j < nb {
-        let ta = if i < na { a.sample_time(i) } else { f64::INFINITY };
-        let tb = if j < nb { b.sample_time(j) } else { f64::INFINITY };
+        let ta = if i < na { time_a(i) } else { f64::INFINITY };
+        let tb = if j < nb { time_b(j) } else { f64::INFINITY };
         if (ta - tb).abs() <= tol {
-            out.push(GridInstant { time: ta, index_a: Some(i), index_b: Some(j) });
+            visit(ta, Some(i), Some(j));
             i += 1;
             j += 1;
         } else if ta < tb {
-            out.push(GridInstant { time: ta, index_a: Some(i), index_b: None });
+            visit(ta, Some(i), None);
             i += 1;
         } else {
-            out.push(GridInstant { time: tb, index_a: None, index_b: Some(j) });
+            visit(tb, None, Some(j));
             j += 1;
         }
     }
-    out
 }
 
 /// Resamples a traveled-length curve (m, one value per servo instant

@@ -5,7 +5,7 @@
 use super::V3;
 use crate::collide::motion::{lerp_seg, ArmSamples, ArmTrack, Located};
 use crate::collide::separation::Seg;
-use crate::collide::TIME_COINCIDENT;
+use crate::collide::track::merge_sample_times;
 
 /// A grid instant: time, and for each arm its sample or (interval, fraction).
 #[derive(Debug, Clone, Copy)]
@@ -16,29 +16,17 @@ pub(in crate::collide) struct Instant {
 }
 
 /// The union of both tracks' sample times (coincident within
-/// [`TIME_COINCIDENT`] of the shorter period merged, the first track's time
-/// kept), as [`super::track::common_grid`].
+/// [`crate::collide::TIME_COINCIDENT`] of the shorter period merged, the first track's time
+/// kept), as [`crate::collide::track::common_grid`].
 pub(in crate::collide) fn union_grid(a: &ArmTrack, b: &ArmTrack) -> Vec<Instant> {
-    let tol = TIME_COINCIDENT * a.period().min(b.period());
-    let (na, nb) = (a.len(), b.len());
-    let mut out = Vec::with_capacity(na + nb);
-    let (mut i, mut j) = (0, 0);
-    while i < na || j < nb {
-        let ta = if i < na { a.sample_time(i) } else { f64::INFINITY };
-        let tb = if j < nb { b.sample_time(j) } else { f64::INFINITY };
-        let time = if (ta - tb).abs() <= tol {
-            i += 1;
-            j += 1;
-            ta
-        } else if ta < tb {
-            i += 1;
-            ta
-        } else {
-            j += 1;
-            tb
-        };
-        out.push(Instant { time, a: a.locate(time), b: b.locate(time) });
-    }
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    merge_sample_times(
+        (a.len(), a.period()),
+        (b.len(), b.period()),
+        |i| a.sample_time(i),
+        |j| b.sample_time(j),
+        |time, _, _| out.push(Instant { time, a: a.locate(time), b: b.locate(time) }),
+    );
     out
 }
 
