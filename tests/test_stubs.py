@@ -78,7 +78,7 @@ def test_the_stub_package_re_exports_each_topic_stub_once() -> None:
     public = {n for n in defined if not n.startswith("_")}
     assert public == reexported, "every topic stub's public name is imported by __init__.pyi"
     assert _defined(_init_tree().body) == [], "__init__.pyi only re-exports"
-    # Issue 17: no source file over about 400 lines.
+    # The project's structure rule: no source file over about 400 lines (one job per file).
     for p in [INIT, *_topic_stubs()]:
         assert len(p.read_text().splitlines()) <= 400, p.name
 
