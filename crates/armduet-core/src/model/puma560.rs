@@ -47,13 +47,13 @@ pub fn thesis_chain() -> DhChain {
 /// Its closed forms (Appendix B forward kinematics, Appendix D inverse
 /// kinematics) are fast paths; the same arm as a general chain
 /// ([`Puma560::chain_model`], built from the [`RigidBodyModel`] at
-/// construction and rebuilt by every setter, so the two never disagree)
+/// construction and kept in step by every setter, so the two never disagree)
 /// gives the Newton-Euler torques and the composite-rigid-body mass matrix;
 /// the DH Newton-Euler of [`Puma560::model`] checks them in the tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Puma560 {
     /// Dynamics (chain, links, drives, gravity): read with [`Puma560::model`],
-    /// changed only through the setters, which rebuild `general` with it.
+    /// changed only through the setters, which keep `general` in step.
     model: RigidBodyModel,
     /// Joint ranges.
     pub ranges: JointRanges,
