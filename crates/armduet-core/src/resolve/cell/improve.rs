@@ -41,7 +41,7 @@ use super::retime::{retime, retime_after};
 use super::timeline::{TimedMove, Timeline};
 use super::CellRobot;
 use crate::error::Result;
-use crate::resolve::{MovingRobot, Obstacles, Occupancy, Strategy};
+use crate::resolve::{MovingRobot, Obstacles, Occupancy};
 
 /// Rounds of [`improve`] at most.
 pub const IMPROVE_ROUNDS: usize = 12;
@@ -237,19 +237,7 @@ fn order_kept(
                 let at = out.last().map_or(robot.start_time, |p| p.arrival + robot.moves[i - 1].dwell);
                 let earliest = robot.moves[i].earliest_start.map_or(at, |e| e.max(at));
                 let start = if i == give.0 { earliest + give.1 } else { earliest };
-                out.push(TimedMove {
-                    start,
-                    earliest,
-                    arrival: start + (m.arrival - m.start),
-                    strategy: match m.strategy {
-                        Strategy::Original | Strategy::DelayAtStart if start > earliest + 0.5 * period => {
-                            Strategy::DelayAtStart
-                        }
-                        Strategy::Original | Strategy::DelayAtStart => Strategy::Original,
-                        other => other,
-                    },
-                    ..m.clone()
-                });
+                out.push(m.moved_to(start, earliest, period));
             }
             Some(out)
         } else {

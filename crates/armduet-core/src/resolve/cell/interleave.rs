@@ -176,15 +176,7 @@ pub(crate) fn interleave_shared(
             resolutions[r].push(MoveResolution { move_index: i, obstacles: others.clone(), span, resolution: res });
             match chosen {
                 Some((strategy, p)) => {
-                    committed[r].push(TimedMove {
-                        deviation: p.deviation(),
-                        wait_inside: p.wait,
-                        trajectory: p.trajectory,
-                        start: p.start_time,
-                        earliest: start,
-                        arrival: p.arrival,
-                        strategy,
-                    });
+                    committed[r].push(TimedMove::chosen(strategy, p, start));
                     lines[r] = line(r, &committed[r])?;
                     stack.push(r);
                     put_off[r] = None;

@@ -7,7 +7,7 @@
 use super::timeline::{TimedMove, Timeline};
 use super::CellRobot;
 use crate::error::Result;
-use crate::resolve::{Obstacles, Scan, Strategy, MAX_WAIT_PERIODS};
+use crate::resolve::{Obstacles, Scan, MAX_WAIT_PERIODS};
 
 /// The moves `rest` of `robot` after the moves `kept` (unchanged), each with
 /// its trajectory as it is, after the least wait (on the servo grid, within
@@ -74,20 +74,7 @@ pub(crate) fn retime_after(
         };
         let found = obstacles.earliest_clear_departure(motion, earliest, span, first, most, &mut scan)?;
         let Some(departs) = found else { return Ok(None) };
-        let strategy = match m.strategy {
-            Strategy::Original | Strategy::DelayAtStart if departs > earliest + 0.5 * period => Strategy::DelayAtStart,
-            Strategy::Original | Strategy::DelayAtStart => Strategy::Original,
-            other => other,
-        };
-        out.push(TimedMove {
-            trajectory: m.trajectory.clone(),
-            start: departs,
-            earliest,
-            arrival: departs + (m.arrival - m.start),
-            strategy,
-            deviation: m.deviation,
-            wait_inside: m.wait_inside,
-        });
+        out.push(m.moved_to(departs, earliest, period));
     }
     let end = out.last().map_or(robot.start_time, |m| m.arrival);
     if robot.rules.deadline.is_some_and(|d| end > d + 1e-9) {

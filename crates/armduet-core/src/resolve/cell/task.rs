@@ -123,15 +123,7 @@ pub fn resolve_task(
             resolution: res,
         });
         match chosen {
-            Some((strategy, p)) => committed.push(TimedMove {
-                deviation: p.deviation(),
-                wait_inside: p.wait,
-                trajectory: p.trajectory,
-                start: p.start_time,
-                earliest: start,
-                arrival: p.arrival,
-                strategy,
-            }),
+            Some((strategy, p)) => committed.push(TimedMove::chosen(strategy, p, start)),
             None if i > 0 => {
                 // The robot cannot leave the previous move's end in time. First
                 // the moves before this one with it, unchanged, after one

@@ -8,7 +8,7 @@ use super::CellRobot;
 use crate::collide::{chord_deviation_from_samples, Polyline, Track};
 use crate::error::Result;
 use crate::plan::Trajectory;
-use crate::resolve::{MovingRobot, Strategy};
+use crate::resolve::{MovingRobot, Planned, Strategy};
 
 /// One move as it will run.
 #[derive(Debug, Clone)]
@@ -31,6 +31,33 @@ pub struct TimedMove {
 }
 
 impl TimedMove {
+    /// The move a resolution chose: `strategy`'s plan `p`, which could have
+    /// started at `earliest` (s).
+    pub(crate) fn chosen(strategy: Strategy, p: Planned, earliest: f64) -> Self {
+        Self {
+            deviation: p.deviation(),
+            wait_inside: p.wait,
+            trajectory: p.trajectory,
+            start: p.start_time,
+            earliest,
+            arrival: p.arrival,
+            strategy,
+        }
+    }
+
+    /// The same move started at `start` instead (s), which could have
+    /// started at `earliest`: a move that runs unchanged is [`Strategy::Original`]
+    /// when it leaves within half a servo period of `earliest`, else
+    /// [`Strategy::DelayAtStart`]; any other strategy is kept.
+    pub(crate) fn moved_to(&self, start: f64, earliest: f64, period: f64) -> Self {
+        let strategy = match self.strategy {
+            Strategy::Original | Strategy::DelayAtStart if start > earliest + 0.5 * period => Strategy::DelayAtStart,
+            Strategy::Original | Strategy::DelayAtStart => Strategy::Original,
+            other => other,
+        };
+        Self { start, earliest, arrival: start + (self.arrival - self.start), strategy, ..self.clone() }
+    }
+
     /// The wait before the move beyond its dwell (s).
     pub fn wait(&self) -> f64 {
         self.start - self.earliest
