@@ -15,13 +15,12 @@ from pathlib import Path
 import cellgen
 import numpy as np
 import pytest
+from plan_checks import assert_move_verified
 
 import armduet
 from armduet import resolve, scenario, workcell
 from armduet.errors import ScenarioError
 
-# 1e-9 m: the verifier's path tolerance; set points are on their lines to ~1e-16 m.
-PATH_TOLERANCE = 1e-9
 SUBSTEPS = 10
 
 
@@ -59,16 +58,7 @@ def _independent_check(res: resolve.Resolution) -> float:
     for name, plan in res.final.items():
         free = -np.inf
         for traj, start, move in zip(plan.trajectories, plan.start_times, plan.moves):
-            rep = armduet.check(
-                plan.robot.placement.arm,
-                traj.q,
-                period=traj.period,
-                limits=traj.limits,
-                waypoints=traj.native.waypoints,
-                off_path=[p == "relaxation" for p in traj.phase],
-            )
-            assert rep["passed"], (name, rep["violations"][:3])
-            assert rep["max_line_deviation_m"] <= PATH_TOLERANCE
+            assert_move_verified(name, plan.robot, traj)
             # 1e-9 s: whole periods.
             assert start >= free - 1e-9, (name, start, free)
             free = start + traj.duration + move.dwell

@@ -13,14 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from plan_checks import assert_move_verified
 
 import armduet
 from armduet import resolve, workcell
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-
-# 1e-9 m: the verifier's path tolerance; set points are on their lines to ~1e-16 m.
-PATH_TOLERANCE = 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -65,16 +63,7 @@ def _independent_check(res: resolve.Resolution) -> None:
         for traj in plan.trajectories:
             if isinstance(traj, workcell.StandStill):
                 continue
-            rep = armduet.check(
-                plan.robot.placement.arm,
-                traj.q,
-                period=traj.period,
-                limits=traj.limits,
-                waypoints=traj.native.waypoints,
-                off_path=[p == "relaxation" for p in traj.phase],
-            )
-            assert rep["passed"], (name, rep["violations"][:3])
-            assert rep["max_line_deviation_m"] <= PATH_TOLERANCE
+            assert_move_verified(name, plan.robot, traj)
     names = list(res.final)
     if len(names) == 2:
         a, b = (res.final[n] for n in names)
