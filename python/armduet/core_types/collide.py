@@ -100,21 +100,9 @@ class Crossing(TypedDict):
     through_centre: bool | None
 
 
-class Detour(TypedDict):
+class Detour(Crossing):
     """:func:`stationary_detour <armduet._core.stationary_detour>`: the crossing's keys, then the detour's."""
 
-    crosses: bool
-    A: _F | None
-    B: _F | None
-    lambda_a: float | None
-    lambda_b: float | None
-    phi: float | None
-    normal: _F | None
-    plane_a: Plane | None
-    plane_b: Plane | None
-    plane_q: Plane | None
-    tangent_meet: _F | None
-    through_centre: bool | None
     measure: str
     allowable: float
     via_count: int
