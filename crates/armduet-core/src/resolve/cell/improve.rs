@@ -16,7 +16,7 @@
 //!   the others with `late`'s new timeline.
 //!
 //! Before that, with every trajectory kept (cheap: only waits are searched,
-//! no move is planned again), three searches give the start:
+//! no move is planned again), four searches give the start:
 //!
 //! 1. the moves interleaved first come first served (`interleave_kept`), ties
 //!    broken by every priority of the robots (up to [`KEPT_PRIORITIES_UP_TO`]
@@ -25,7 +25,10 @@
 //!    before one of its later moves;
 //! 3. the best robot orders, their first robot given such a wait, each later
 //!    robot after the least waits that keep it clear of those before it
-//!    (`order_kept`).
+//!    (`order_kept`, in `given`);
+//! 4. up to [`KEPT_PRIORITIES_UP_TO`] robots that may wait, every robot
+//!    order, any one robot of it given such a wait before one of its moves,
+//!    the others as in 3 (`given`).
 //!
 //! The best candidate (smallest makespan, then the smallest sum of the
 //! robots' arrivals) is kept when it improves on both counts in that order,
@@ -36,6 +39,7 @@
 //! `giving`'s retimed moves against every other robot with `late`'s new
 //! timeline, and the pairs of robots that did not change were clear before.
 
+use super::given::{better, order_kept, Kept};
 use super::order::permutations;
 use super::retime::{retime, retime_after};
 use super::timeline::{TimedMove, Timeline};
@@ -77,7 +81,6 @@ pub fn improve(
         let ends = (0..n).filter(|&r| !robots[r].moves.is_empty()).map(|r| ls[r].end());
         ends.fold((f64::NEG_INFINITY, 0.0), |(m, s), e| (m.max(e), s + e))
     };
-    let better = |a: (f64, f64), b: (f64, f64)| a.0 < b.0 - 1e-9 || (a.0 <= b.0 + 1e-9 && a.1 < b.1 - 1e-9);
     let mut current: Vec<Timeline> = lines.to_vec();
     let mut now = score(&current);
     let start = now;
@@ -158,6 +161,23 @@ pub fn improve(
             }
         }
     }
+    // Every robot order, one robot of it (not only the first) waiting a
+    // little before one of its moves (given.rs), up to KEPT_PRIORITIES_UP_TO
+    // robots that may wait.
+    if movers.len() <= KEPT_PRIORITIES_UP_TO {
+        let base = current.clone();
+        let kept = Kept { robots, current: &base, shapes: &shapes, free: &free, clearance, period };
+        for p in permutations(movers.len()) {
+            if now.0 <= lower_bound + 1e-9 {
+                break;
+            }
+            let order: Vec<usize> = p.iter().map(|&k| movers[k]).collect();
+            if let Some((s, next)) = kept.give_one(&order, now)? {
+                now = s;
+                current = next;
+            }
+        }
+    }
     for _ in 0..IMPROVE_ROUNDS {
         if now.0 <= lower_bound + 1e-9 {
             break;
@@ -201,63 +221,6 @@ pub const KEPT_PRIORITIES_UP_TO: usize = 3;
 /// search tries (see [`improve`]): the optimum's gives of BENCHMARKS.md's
 /// delays-only cells are 0.2 s to 2 s.
 pub const FIRST_WAITS: &[f64] = &[0.1, 0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5];
-
-/// The robots that may wait (`free`) in `order`, with their trajectories as
-/// in `current` (the others keep their timelines): the first at its nominal
-/// times but for a wait `give.1` (s) before its move `give.0`, each later one
-/// after the least waits that keep it clear of those before it (as
-/// [`super::task`] judges a task). None when one finds no such waits or
-/// arrives after `cutoff` (s), and when a robot keeps its timeline (stands
-/// still or may not retime).
-#[allow(clippy::too_many_arguments)]
-fn order_kept(
-    robots: &[CellRobot<'_>],
-    current: &[Timeline],
-    shapes: &[Vec<Timeline>],
-    free: &[bool],
-    order: &[usize],
-    give: (usize, f64),
-    clearance: f64,
-    period: f64,
-    cutoff: f64,
-) -> Result<Option<Vec<Timeline>>> {
-    let n = robots.len();
-    let mut lines: Vec<Timeline> = current.to_vec();
-    let mut settled: Vec<usize> = (0..n).filter(|&r| !free[r]).collect();
-    if !settled.is_empty() {
-        // The first robot's given waits would have to be checked against
-        // the robots that keep their timelines too: not tried.
-        return Ok(None);
-    }
-    for (pos, &r) in order.iter().enumerate() {
-        let robot = &robots[r];
-        let moves = if pos == 0 {
-            let mut out: Vec<TimedMove> = Vec::with_capacity(robot.moves.len());
-            for (i, m) in current[r].moves.iter().enumerate() {
-                let at = out.last().map_or(robot.start_time, |p| p.arrival + robot.moves[i - 1].dwell);
-                let earliest = robot.moves[i].earliest_start.map_or(at, |e| e.max(at));
-                let start = if i == give.0 { earliest + give.1 } else { earliest };
-                out.push(m.moved_to(start, earliest, period));
-            }
-            Some(out)
-        } else {
-            let obstacles = settled
-                .iter()
-                .map(|&o| lines[o].obstacle(robots[o].radius, robot.radius, clearance))
-                .collect::<Result<Vec<_>>>()?;
-            let parts: Vec<&dyn Occupancy> = obstacles.iter().map(|o| o as &dyn Occupancy).collect();
-            let ob = Obstacles::new(&parts)?;
-            retime(robot, &[], &current[r].moves, &shapes[r], &ob, period, false)?
-        };
-        let Some(moves) = moves else { return Ok(None) };
-        if moves.last().is_some_and(|m| m.arrival > cutoff + 1e-9) {
-            return Ok(None);
-        }
-        lines[r] = Timeline::new(robot, moves, period)?;
-        settled.push(r);
-    }
-    Ok(Some(lines))
-}
 
 /// The moves of the robots that may wait (`free`) interleaved first come first
 /// served, each with its trajectory as in `current`, ties by `priority`

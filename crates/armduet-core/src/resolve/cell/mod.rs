@@ -16,6 +16,7 @@
 //! ([`baseline`]): one robot at a time, and interference zones with interlocks.
 
 pub mod baseline;
+mod given;
 pub mod improve;
 pub mod interleave;
 pub mod order;
