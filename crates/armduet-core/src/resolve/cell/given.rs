@@ -126,6 +126,9 @@ impl Kept<'_, '_> {
         let robots = self.robots;
         let period = self.period;
         let order: Vec<usize> = order.iter().copied().filter(|&r| self.free[r]).collect();
+        if order.is_empty() {
+            return Ok(None);
+        }
         let zero: Vec<Vec<f64>> = robots.iter().map(|r| vec![0.0; r.moves.len()]).collect();
         // The robots before each position with no given wait. A wait given
         // to a robot after the first that finds no waits cannot help it.
