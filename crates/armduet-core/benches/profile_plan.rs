@@ -38,6 +38,14 @@ fn main() {
                 r.relaxation_used
             );
         }
+        // A fingerprint of the set points (every bit of q and lambda), to
+        // tell a change of result from a change of speed between binaries.
+        let fingerprint =
+            tr.q.iter()
+                .flat_map(|q| q.iter().copied())
+                .chain(tr.lambda.iter().copied())
+                .fold(0xcbf2_9ce4_8422_2325u64, |h, v| (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3));
+        println!("  set points fingerprint {fingerprint:016x}, duration {:.3} s", tr.summary.duration);
         for st in &tr.summary.optimal {
             println!("  optimal: {} LP solves, K tried {:?}", st.lp_solves, st.tried);
         }

@@ -23,6 +23,7 @@
 
 mod cholesky;
 mod ipm;
+mod ipm_state;
 
 /// One inequality row: `sum_{i < len} a[i] x[col + i] + t_coef t <= b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,7 +93,7 @@ pub(crate) struct BandLp {
     /// for callers that only ask whether the minimum is below a threshold.
     /// `None` (the default, and after [`BandLp::reset`]): solve to optimality.
     pub(crate) witness_below: Option<f64>,
-    work: ipm::Work,
+    work: ipm_state::Work,
 }
 
 impl BandLp {

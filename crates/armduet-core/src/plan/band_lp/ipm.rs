@@ -17,67 +17,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use super::cholesky::{factor_band, solve_band, solve_band_2};
+use super::ipm_state::{dot, dot4, four, four_mut, ratio, resize};
 use super::{least_t_at, BandLp, BandOutcome};
-
-/// Per-row state of the iteration.
-#[derive(Debug, Default, Clone, Copy)]
-pub(super) struct RowState {
-    /// Slack s = b - a . x - t_coef t and dual y.
-    s: f64,
-    y: f64,
-    /// 1 / s and 1 / y at the current iterate.
-    inv_s: f64,
-    inv_y: f64,
-    /// Primal residual a . x + t_coef t + s - b.
-    rp: f64,
-    /// Product of the affine (predictor) directions ds dy.
-    p: f64,
-    /// The step's (corrector) directions, applied at the next iteration's start.
-    ds: f64,
-    dy: f64,
-}
-
-/// Per-x state of the box bounds lo <= x <= hi.
-#[derive(Debug, Default, Clone, Copy)]
-pub(super) struct BoxState {
-    // Lower: -x + sl = -lo; upper: x + su = hi. Slacks, duals, residuals,
-    // the affine directions' products, the step's directions.
-    sl: f64,
-    zl: f64,
-    su: f64,
-    zu: f64,
-    inv_sl: f64,
-    inv_zl: f64,
-    inv_su: f64,
-    inv_zu: f64,
-    rpl: f64,
-    rpu: f64,
-    pl: f64,
-    pu: f64,
-    dsl: f64,
-    dzl: f64,
-    dsu: f64,
-    dzu: f64,
-}
-
-/// Storage of the iteration (one allocation per size).
-#[derive(Debug, Default)]
-pub(super) struct Work {
-    rows: Vec<RowState>,
-    boxes: Vec<BoxState>,
-    // Per x, padded by three (a row's four columns may reach past n):
-    // the normal matrix's band (N[j][j-k] at band[j][k]) and border N[j][t],
-    // N^-1 border, the dual residual, the predictor's right-hand side,
-    // sum G^T (1 / s) and sum G^T (ds dy / s) for the corrector's, the direction.
-    band: Vec<[f64; 4]>,
-    border: Vec<f64>,
-    u: Vec<f64>,
-    rd: Vec<f64>,
-    rhs: Vec<f64>,
-    g_inv: Vec<f64>,
-    g_p: Vec<f64>,
-    dx: Vec<f64>,
-}
 
 /// Relative accuracy of a solution: primal residuals against the largest
 /// right-hand side, dual residuals against the largest term that cancels in
@@ -88,43 +29,19 @@ const TOLERANCE: f64 = 1e-8;
 /// The most interior-point iterations of one solve.
 const MAX_ITERATIONS: usize = 80;
 
+/// The slack of the tightest row with t at the start (t is set that far
+/// above the start's largest row excess). The rows of the planner are
+/// normalised (bound 1): a slack of 1, as before, put the start's t a whole
+/// bound above the optimum and took two to three iterations to come down;
+/// 0.05 saves 12-18 % of the iterations on the thesis line (68 -> 56 at
+/// 10 ms, 47 -> 40 at 20 ms, 35 -> 31 at 30 ms, the same plans' K) and
+/// 0.01-0.05 all give about the same.
+const START_SLACK: f64 = 0.05;
+
 /// Slacks at the start are floored at this (relative to a box's width for
 /// the boxes) so that the iterates are interior; the residual carries the
 /// difference (an infeasible start).
 const FLOOR: f64 = 1e-4;
-
-#[inline]
-fn four(v: &[f64], c: usize) -> &[f64; 4] {
-    (&v[c..c + 4]).try_into().expect("four columns")
-}
-
-#[inline]
-fn four_mut(v: &mut [f64], c: usize) -> &mut [f64; 4] {
-    (&mut v[c..c + 4]).try_into().expect("four columns")
-}
-
-#[inline]
-fn dot4(a: &[f64; 4], x: &[f64; 4]) -> f64 {
-    a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3]
-}
-
-/// Step limits: the largest alpha <= 1 with v + alpha dv >= 0 for every
-/// v > 0 is 1 / max(1, max(-dv / v)); `ratio` keeps that maximum, from 1 /
-/// v computed once an iteration (no division per direction).
-#[inline]
-fn ratio(r: f64, inv_v: f64, dv: f64) -> f64 {
-    r.max(-dv * inv_v)
-}
-
-fn resize<T: Default + Clone>(v: &mut Vec<T>, n: usize) {
-    v.clear();
-    v.resize(n, T::default());
-}
-
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
 
 impl BandLp {
     /// Solves; on success the point is in `self.x`, `self.t`. `x0` (length n,
@@ -143,13 +60,19 @@ impl BandLp {
         resize(&mut self.x, np);
         self.x[..n].copy_from_slice(&x0[..n]);
         let rows = &self.rows;
+        // Rows of at most two columns without t take a shorter path in the
+        // row passes: the terms it leaves out are products with a zero
+        // coefficient (+-0, which change no sum), so the iterates are the same.
+        w.pair.clear();
+        w.pair.extend(rows.iter().map(|r| r.t_coef == 0.0 && r.a[2] == 0.0 && r.a[3] == 0.0));
+        let pair = &w.pair;
         let (lo, hi) = (&self.lo[..n], &self.hi[..n]);
         let x = &mut self.x;
-        // Start: x0, t high enough that every row with t has slack >= 1.
-        let mut t = self.t_lo + 1.0;
+        // Start: x0, t high enough that every row with t has slack >= START_SLACK.
+        let mut t = self.t_lo + START_SLACK;
         for r in rows {
             if r.t_coef < 0.0 {
-                t = t.max((dot4(&r.a, four(x, r.col)) - r.b + 1.0) / -r.t_coef);
+                t = t.max((dot4(&r.a, four(x, r.col)) - r.b + START_SLACK) / -r.t_coef);
             }
         }
         for (r, st) in rows.iter().zip(w.rows.iter_mut()) {
@@ -216,7 +139,7 @@ impl BandLp {
             let mut ntt = zt / st;
             let mut rhs_t = 0.0;
             let mut g_inv_t = -1.0 / st;
-            for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
+            for (i, (r, rs)) in rows.iter().zip(w.rows.iter_mut()).enumerate() {
                 let (c, a, tc) = (r.col, &r.a, r.t_coef);
                 rs.s += ap * rs.ds;
                 rs.y += ad * rs.dy;
@@ -230,6 +153,27 @@ impl BandLp {
                 rs.inv_y = 1.0 / y;
                 let wi = y * inv;
                 let v = (s * y - y * rp) * inv;
+                if pair[i] {
+                    // Two columns, no t (the monotonicity rows): the terms of
+                    // the general branch that are not zeros, in its order.
+                    let rd = four_mut(&mut w.rd, c);
+                    let (t0, t1) = (y * a[0], y * a[1]);
+                    rd[0] += t0;
+                    rd[1] += t1;
+                    dual_scale = dual_scale.max(t0.abs()).max(t1.abs());
+                    let rhs = four_mut(&mut w.rhs, c);
+                    rhs[0] += a[0] * v;
+                    rhs[1] += a[1] * v;
+                    let g_inv = four_mut(&mut w.g_inv, c);
+                    g_inv[0] += a[0] * inv;
+                    g_inv[1] += a[1] * inv;
+                    let band: &mut [[f64; 4]; 2] = (&mut w.band[c..c + 2]).try_into().expect("two columns");
+                    let (wa0, wa1) = (wi * a[0], wi * a[1]);
+                    band[0][0] += wa0 * a[0];
+                    band[1][0] += wa1 * a[1];
+                    band[1][1] += wa1 * a[0];
+                    continue;
+                }
                 let rd = four_mut(&mut w.rd, c);
                 let border = four_mut(&mut w.border, c);
                 let rhs = four_mut(&mut w.rhs, c);
@@ -313,9 +257,13 @@ impl BandLp {
                 (b.pl, b.pu) = (dsl * dzl, dsu * dzu);
                 w.g_p[j] = -b.pl * b.inv_sl + b.pu * b.inv_su;
             }
-            for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
+            for (i, (r, rs)) in rows.iter().zip(w.rows.iter_mut()).enumerate() {
                 let (s, y) = (rs.s, rs.y);
-                let ds = -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt;
+                let ds = if pair[i] {
+                    -rs.rp - (r.a[0] * w.dx[r.col] + r.a[1] * w.dx[r.col + 1])
+                } else {
+                    -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt
+                };
                 let dy = -(s * y + y * ds) * rs.inv_s;
                 rp_aff = ratio(rp_aff, rs.inv_s, ds);
                 rd_aff = ratio(rd_aff, rs.inv_y, dy);
@@ -325,6 +273,11 @@ impl BandLp {
                 let p = ds * dy;
                 rs.p = p;
                 let pv = p * rs.inv_s;
+                if pair[i] {
+                    w.g_p[r.col] += r.a[0] * pv;
+                    w.g_p[r.col + 1] += r.a[1] * pv;
+                    continue;
+                }
                 let g_p = four_mut(&mut w.g_p, r.col);
                 for q in 0..4 {
                     g_p[q] += r.a[q] * pv;
@@ -366,8 +319,12 @@ impl BandLp {
                 rd_c = ratio(ratio(rd_c, b.inv_zl, dzl), b.inv_zu, dzu);
                 (b.dsl, b.dzl, b.dsu, b.dzu) = (dsl, dzl, dsu, dzu);
             }
-            for (r, rs) in rows.iter().zip(w.rows.iter_mut()) {
-                let ds = -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt;
+            for (i, (r, rs)) in rows.iter().zip(w.rows.iter_mut()).enumerate() {
+                let ds = if pair[i] {
+                    -rs.rp - (r.a[0] * w.dx[r.col] + r.a[1] * w.dx[r.col + 1])
+                } else {
+                    -rs.rp - dot4(&r.a, four(&w.dx, r.col)) - r.t_coef * dt
+                };
                 let dy = -(rs.s * rs.y + rs.p - sigma_mu + rs.y * ds) * rs.inv_s;
                 rp_c = ratio(rp_c, rs.inv_s, ds);
                 rd_c = ratio(rd_c, rs.inv_y, dy);

@@ -175,9 +175,21 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
 
     /// dq/dlambda from the table (or from J^-1 tangent where it marks exact IK).
     fn slope(&self, lambda: f64) -> Joints {
+        self.slope_with(lambda, None)
+    }
+
+    /// [`Planner::slope`], given the exact q at `lambda` when the caller has
+    /// it: where the table marks exact IK, [`Planner::q_table`] made the
+    /// same IK call (same lambda, same reference, the table's q, so the same
+    /// bits), and an iterate on the table holds its answer.
+    fn slope_with(&self, lambda: f64, exact_q: Option<&Joints>) -> Joints {
         let (q, dq) = self.table.q_dq(lambda);
         if self.table.error_at(lambda) > self.exact_above {
-            if let Ok(q) = self.o.ik.q_at(lambda.clamp(0.0, 1.0), &q) {
+            let q = match exact_q {
+                Some(q) => Ok(*q),
+                None => self.o.ik.q_at(lambda.clamp(0.0, 1.0), &q),
+            };
+            if let Ok(q) = q {
                 if let Ok(d) = self.o.ik.dq_dlambda(lambda, &q) {
                     return d;
                 }

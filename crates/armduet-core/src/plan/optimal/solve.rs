@@ -34,7 +34,9 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                 break;
             }
             for k in 1..k_total {
-                grads[k] = self.slope(it.lambdas[k]);
+                // On the table, the iterate's q is q_table's: exact IK where the table marks it.
+                let exact_q = (source == Source::Table).then(|| &it.qs[k]);
+                grads[k] = self.slope_with(it.lambdas[k], exact_q);
             }
             self.torque_rows(&it, &grads, &mut torque_rows);
             // The LP, with a working set of rows: those above 0.6 of their bound
