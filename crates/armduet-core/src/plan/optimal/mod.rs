@@ -34,7 +34,7 @@ mod seed;
 mod solve;
 
 pub use seed::scurve_time;
-use seed::{quintic, resample};
+use seed::{quintic, resample, resample_in_time};
 
 /// Statistics of an optimal plan.
 #[derive(Debug, Clone, PartialEq)]
@@ -273,24 +273,28 @@ impl<'p, 'a, A: Arm + ?Sized> Planner<'p, 'a, A> {
                     let sampled: Vec<f64> = (0..=k)
                         .map(|i| if i == k { 1.0 } else { seed_at(seed_duration * i as f64 / k as f64) })
                         .collect();
-                    let mut chosen = (f64::INFINITY, quintic.clone());
+                    let mut chosen: Option<Iterate> = None;
                     for w in SEED_BLENDS {
                         let blend: Vec<f64> = sampled.iter().zip(&quintic).map(|(s, q)| s + w * (q - s)).collect();
-                        let v = self.evaluate(blend.clone(), Source::Table).map_or(f64::INFINITY, |it| it.violation);
-                        if v < chosen.0 {
-                            chosen = (v, blend);
+                        if let Some(it) = self.evaluate(blend, Source::Table) {
+                            if it.violation < chosen.as_ref().map_or(f64::INFINITY, |c| c.violation) {
+                                chosen = Some(it);
+                            }
                         }
                     }
-                    chosen.1
+                    match chosen {
+                        Some(it) => it,
+                        None => self.evaluate(quintic, Source::Table)?,
+                    }
                 } else {
-                    quintic
+                    self.evaluate(quintic, Source::Table)?
                 }
             } else {
                 // A motion of K periods spans (K + 2) T (see `resample`). The first
                 // trial is one period shorter than the coarser level's duration: the
                 // search then needs that trial and one more whether or not it holds.
                 let k = (((duration / self.period).round() as usize).saturating_sub(3)).clamp(2, max_k);
-                resample(&profile, k)
+                self.restart(&profile, k)?
             };
             let it = self.search_k(first, max_k)?;
             duration = (it.lambdas.len() + 1) as f64 * self.period;

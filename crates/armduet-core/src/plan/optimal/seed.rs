@@ -213,6 +213,36 @@ pub(super) fn resample(from: &[f64], k_total: usize) -> Vec<f64> {
     out
 }
 
+/// `from` played at another number of periods by interpolating lambda
+/// itself in time: the new set point k, at (k + 1) / (K + 2) of the motion,
+/// takes the source's lambda at the same share of its motion (cubic
+/// Catmull-Rom interpolation between the source's set points, at rest 0
+/// before and 1 after), kept monotone.
+pub(super) fn resample_in_time(from: &[f64], k_total: usize) -> Vec<f64> {
+    let src = from.len() - 1;
+    let lam = |k: isize| -> f64 {
+        if k <= 0 {
+            0.0
+        } else if k as usize >= src {
+            1.0
+        } else {
+            from[k as usize]
+        }
+    };
+    let mut out = Vec::with_capacity(k_total + 1);
+    out.push(0.0);
+    for k in 1..k_total {
+        let x = (k + 1) as f64 * (src + 2) as f64 / (k_total + 2) as f64 - 1.0;
+        let i = x.floor() as isize;
+        let f = x - i as f64;
+        let (p0, p1, p2, p3) = (lam(i - 1), lam(i), lam(i + 1), lam(i + 2));
+        let v = p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
+        out.push(v.clamp(out[k - 1], 1.0));
+    }
+    out.push(1.0);
+    out
+}
+
 /// Per-joint rest-to-rest minimum time (s) for a move of `distance` under
 /// velocity, acceleration and jerk bounds (continuous time, the usual
 /// seven-phase profile). A lower estimate for the discrete problem.
