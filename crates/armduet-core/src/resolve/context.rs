@@ -7,10 +7,10 @@ use std::sync::Mutex;
 
 use nalgebra::Vector3;
 
-use super::obstacles::{next_wait, Obstacles, Scan};
+use super::obstacles::Obstacles;
 use super::occupancy::{Assessment, JointMotion, Motion};
-use super::outcome::{Limit, Outcome, Planned, Rejection};
-use super::rules::{Rules, Wait};
+use super::outcome::{Limit, Planned};
+use super::rules::Rules;
 pub(crate) use super::sampled::{insert_rest, sampled, with_rest, Sampled};
 use super::Mover;
 use crate::error::Result;
@@ -85,6 +85,9 @@ pub(crate) struct Context<'m, 'a, A: Arm + ?Sized> {
     pub(crate) max_delay: usize,
     pub(crate) span: Span,
     pub(crate) cache: Option<&'m PlanCache>,
+    /// Whether alternatives that cannot be chosen may be left out (see
+    /// `timing::family`); the choice is the same either way.
+    pub(crate) prune: bool,
 }
 
 impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
@@ -135,7 +138,7 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
             // Corners need a relaxation that ends at rest on the path.
             options.relaxation = plan::Relaxation::Stop;
         }
-        Ok(Self { mover, obstacles, rules, options, period, deadline, max_delay, span, cache })
+        Ok(Self { mover, obstacles, rules, options, period, deadline, max_delay, span, cache, prune: false })
     }
 
     pub(crate) fn replan(&self, waypoints: &[(Vector3<f64>, Vector3<f64>)]) -> std::result::Result<Trajectory, Error> {
@@ -179,70 +182,6 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
         Ok(self.obstacles.assess(&self.motion(s, start))?.0)
     }
 
-    /// The smallest number of periods of waiting — at the start (`rest_at`
-    /// None) or after set point `rest_at` — that makes the motion clear, with
-    /// its verdict; None and the verdict at the longest wait when none does.
-    fn smallest_wait(&self, s: &Sampled, rest_at: Option<usize>) -> Result<(Option<usize>, Assessment)> {
-        let t = self.period;
-        let start = self.mover.start_time;
-        let last = s.centres.len().max(1) - 1;
-        let full = |n: usize| match rest_at {
-            None => (None, start + n as f64 * t),
-            Some(at) => (
-                Some(Sampled {
-                    centres: with_rest(&s.centres, at, n),
-                    lengths: with_rest(&s.lengths, at, n),
-                    deviation: s.deviation,
-                    q: with_rest(&s.q, at, n),
-                    qd: with_rest(&s.qd, at, n),
-                    qdd: with_rest(&s.qdd, at, n),
-                    jerk: with_rest(&s.jerk, at, n),
-                }),
-                start,
-            ),
-        };
-        // Each wait is judged by the obstacles' quick test at the servo
-        // instants, on the centres alone, and only the waits it cannot reject
-        // get the full check (stopping at the first obstacle that is not
-        // clear); the full verdict is taken once, at the answer.
-        let mut scan = Scan::default();
-        let mut n = 0;
-        while n <= self.max_delay {
-            let (departs, arrives) = match rest_at {
-                None => (start + n as f64 * t, start + (last + n) as f64 * t),
-                Some(at) => (start + (at + n) as f64 * t, start + (last + n) as f64 * t),
-            };
-            let centres = rest_at.map(|at| (with_rest(&s.centres, at, n), with_rest(&s.lengths, at, n)));
-            let (c, l) = centres.as_ref().map_or((&s.centres[..], &s.lengths[..]), |(c, l)| (&c[..], &l[..]));
-            let moved = Motion {
-                centres: c,
-                lengths: l,
-                start: if rest_at.is_some() { start } else { departs },
-                period: t,
-                deviation: s.deviation,
-                from: self.span.from,
-                hold: self.span.hold,
-                joints: None,
-            };
-            match self.obstacles.contact_instant(&moved, &mut scan) {
-                Some(tc) => match next_wait(tc, n, departs, arrives, t) {
-                    Some(next) => n = next,
-                    None => break,
-                },
-                None => {
-                    let (shifted, at) = full(n);
-                    let m = self.motion(shifted.as_ref().unwrap_or(s), at);
-                    if self.obstacles.is_clear(&m, &mut scan.culprit)? {
-                        return Ok((Some(n), self.obstacles.assess(&m)?.0));
-                    }
-                    n += 1;
-                }
-            }
-        }
-        let (shifted, at) = full(self.max_delay);
-        Ok((None, self.obstacles.assess(&self.motion(shifted.as_ref().unwrap_or(s), at))?.0))
-    }
-
     /// A planned alternative with its waits, judged against the rules.
     pub(crate) fn finish(
         &self,
@@ -278,46 +217,5 @@ impl<'m, 'a, A: Arm + ?Sized> Context<'m, 'a, A> {
             }
         }
         Planned { trajectory, start_time, start_delay, wait, arrival, via, assessment, limits }
-    }
-
-    /// The least wait of the given kind (none, at the start, or at the rest
-    /// point `rest_at`) that makes `traj` clear, as a judged alternative.
-    pub(crate) fn timed(
-        &self,
-        traj: &Trajectory,
-        wait: Wait,
-        rest_at: Option<usize>,
-        via: Option<(Vector3<f64>, f64)>,
-    ) -> Result<Outcome> {
-        let s = sampled(&self.mover.base, traj)?;
-        let found = match wait {
-            Wait::None => {
-                let a = self.assess(&s, self.mover.start_time)?;
-                if !a.clear {
-                    return Ok(Outcome::Rejected(Rejection::StillCollides { margin: a.margin, at: a.first_contact }));
-                }
-                (Some(0), a)
-            }
-            Wait::Start => self.smallest_wait(&s, None)?,
-            Wait::CollisionStart => match rest_at {
-                Some(at) => self.smallest_wait(&s, Some(at))?,
-                None => return Ok(Outcome::Rejected(Rejection::NoRestAtLs)),
-            },
-        };
-        Ok(match found {
-            (None, a) => Outcome::Rejected(Rejection::NoWait {
-                longest: self.max_delay as f64 * self.period,
-                margin: a.margin,
-                at: a.first_contact,
-            }),
-            (Some(n), a) => {
-                let (start_periods, rest) = match wait {
-                    Wait::CollisionStart => (0, rest_at.map(|at| (at, n))),
-                    Wait::Start => (n, None),
-                    Wait::None => (0, None),
-                };
-                Outcome::Planned(self.finish(traj.clone(), start_periods, rest, via, a))
-            }
-        })
     }
 }

@@ -35,6 +35,7 @@
 //! periods, because set points are.
 
 pub mod arm_occupancy;
+mod beat;
 pub mod cell;
 mod context;
 mod moving;
@@ -46,6 +47,7 @@ pub mod rules;
 mod sampled;
 pub mod settled;
 pub mod timing;
+mod waits;
 mod windows;
 
 pub use arm_occupancy::{arm_samples, joint_bounds, CellArm, JointSamples, WholeArmOccupancy};
@@ -169,7 +171,26 @@ pub fn resolve_among<A: Arm + Sync + ?Sized>(
     span: Span,
     cache: Option<&PlanCache>,
 ) -> Result<Resolution> {
-    let ctx = Context::new(mover, obstacles, rules, span, cache)?;
+    resolve_pruned(mover, obstacles, rules, span, cache, false)
+}
+
+/// [`resolve_among`], and with `prune` Procedure TS's splits are skipped
+/// once none of them can be chosen: the same choice, with fewer
+/// alternatives listed (for cells of three robots or more, whose outputs
+/// need not list every alternative; two-robot outputs list them all).
+///
+/// # Errors
+/// As [`resolve`].
+pub(crate) fn resolve_pruned<A: Arm + Sync + ?Sized>(
+    mover: &Mover<'_, A>,
+    obstacles: Obstacles<'_>,
+    rules: &Rules,
+    span: Span,
+    cache: Option<&PlanCache>,
+    prune: bool,
+) -> Result<Resolution> {
+    let mut ctx = Context::new(mover, obstacles, rules, span, cache)?;
+    ctx.prune = prune;
     let case = rules.case();
     let base = sampled(&mover.base, mover.original)?;
     let (first, blocking) = ctx.obstacles.assess(&ctx.motion(&base, mover.start_time))?;

@@ -10,6 +10,7 @@
 
 use nalgebra::Vector3;
 
+use super::beat;
 use super::context::{Context, Sampled};
 use super::occupancy::Window;
 use super::outcome::{Alternative, Outcome, Rejection};
@@ -136,13 +137,21 @@ pub(crate) fn family<A: Arm + ?Sized>(ctx: &Context<'_, '_, A>, conflict: &Confl
                 (Some(p), Wait::None | Wait::Start) => p,
                 _ => at_rest.get_or_init(|| ctx.replan(&waypoints)),
             };
-            let outcome = match plan {
-                Err(e) => Outcome::Rejected(Rejection::NoPlan(e.clone())),
-                Ok(traj) => ctx.timed(traj, wait, corner_rest(traj, ls_segment), None)?,
+            // In a cell of three robots or more, an alternative that surely
+            // arrives no earlier than the one chosen so far is left out
+            // (`beat`): every alternative of this family is on the original
+            // path (no deviation) and on the mover's servo grid.
+            let beat = if ctx.prune { beat::to_beat(&out, mover.start_time, ctx.period) } else { None };
+            let outcome = match (plan, beat) {
+                (Err(e), _) => Some(Outcome::Rejected(Rejection::NoPlan(e.clone()))),
+                (Ok(traj), None) => Some(ctx.timed(traj, wait, corner_rest(traj, ls_segment), None)?),
+                (Ok(traj), Some(beat)) => ctx.timed_to_beat(traj, wait, corner_rest(traj, ls_segment), beat)?,
             };
             failed |= wait == Wait::None && plan.is_err();
-            cleared = wait == Wait::None && matches!(outcome, Outcome::Planned(_));
-            out.push(Alternative { strategy, outcome });
+            cleared = wait == Wait::None && matches!(outcome, Some(Outcome::Planned(_)));
+            if let Some(outcome) = outcome {
+                out.push(Alternative { strategy, outcome });
+            }
         }
         if cleared || failed {
             break;

@@ -27,7 +27,7 @@ use super::task::period_of;
 use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, OrderOutcome, RobotOutcome, ScheduleKind};
 use crate::error::Result;
-use crate::resolve::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Resolution, Span};
+use crate::resolve::{resolve_pruned, Mover, Obstacles, Occupancy, PlanCache, Resolution, Span};
 
 /// Moves taken back at most, per move of the cell.
 pub const MAX_TAKEN_BACK: usize = 8;
@@ -94,6 +94,9 @@ pub(crate) fn interleave_shared(
     memo: &mut MoveMemo,
 ) -> Result<OrderOutcome> {
     let n = robots.len();
+    // Alternatives that cannot be chosen are left out in cells of three
+    // robots or more (two-robot outputs list every alternative).
+    let prune = robots.len() > 2;
     let period = period_of(robots);
     let rank: Vec<usize> = (0..n).map(|r| priority.iter().position(|&p| p == r).unwrap_or(n)).collect();
     let mut committed: Vec<Vec<TimedMove>> = vec![Vec::new(); n];
@@ -164,7 +167,7 @@ pub(crate) fn interleave_shared(
             let res = match memo.found.get(&key) {
                 Some(known) => known.clone(),
                 None => {
-                    let res = resolve_among(&mover, ob, &robot.rules, span, caches[r].get(m.plan))?;
+                    let res = resolve_pruned(&mover, ob, &robot.rules, span, caches[r].get(m.plan), prune)?;
                     memo.found.insert(key, res.clone());
                     res
                 }

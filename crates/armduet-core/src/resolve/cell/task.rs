@@ -14,7 +14,7 @@ use super::timeline::{TimedMove, Timeline};
 use super::{CellRobot, Failure, FailureKind, MoveResolution, RobotOutcome};
 use crate::error::Result;
 use crate::plan::Trajectory;
-use crate::resolve::{resolve_among, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
+use crate::resolve::{resolve_pruned, Mover, Obstacles, Occupancy, PlanCache, Scan, Span, Strategy};
 
 /// The robot `index` of `robots` against the `earlier` robots' timelines
 /// (index, timeline), with `clearance` (m) of swept margin, its replans kept in
@@ -30,6 +30,9 @@ pub fn resolve_task(
     caches: &[PlanCache],
 ) -> Result<RobotOutcome> {
     let robot = &robots[index];
+    // Alternatives that cannot be chosen are left out in cells of three
+    // robots or more (two-robot outputs list every alternative).
+    let prune = robots.len() > 2;
     let period = period_of(robots);
     let obstacles: Vec<_> =
         earlier.iter().map(|(i, t)| t.obstacle(robots[*i].radius, robot.radius, clearance)).collect::<Result<_>>()?;
@@ -113,7 +116,7 @@ pub fn resolve_task(
             start_time: start,
         };
         let span = Span { from, hold };
-        let res = resolve_among(&mover, ob, &rules, span, caches.get(m.plan))?;
+        let res = resolve_pruned(&mover, ob, &rules, span, caches.get(m.plan), prune)?;
         let chosen = res.chosen().map(|p| (res.candidates[res.chosen.unwrap_or(0)].strategy, p.clone()));
         let blocking = res.blocking;
         outcome.resolutions.push(MoveResolution {
