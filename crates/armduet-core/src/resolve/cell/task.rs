@@ -1,11 +1,12 @@
 //! One robot's task resolved against the timed tasks of the robots before it.
 //!
 //! Its moves are resolved in turn, each against every earlier robot at once
-//! ([`resolve_among`]). A move is judged from the robot's arrival at its
-//! start (the end of the previous move) until its dwell after the move is
-//! over; the next move is judged from there. When a move finds no plan
-//! because the robot cannot leave the previous move's end in time, the moves
-//! before it (up to [`CHUNK_MOVES`] in all) go with it, unchanged, after the
+//! (as [`resolve_among`](crate::resolve::resolve_among), with the speed
+//! reductions that cannot be chosen left out). A move is judged from the
+//! robot's arrival at its start (the end of the previous move) until its
+//! dwell after the move is over; the next move is judged from there. When a
+//! move finds no plan because the robot cannot leave the previous move's end
+//! in time, the moves before it (up to [`CHUNK_MOVES`] in all) go with it, unchanged, after the
 //! least wait before the first that keeps them all clear; failing that, the
 //! previous move is resolved again so that its end stays clear for good (a
 //! robot can then wait there as long as it needs), and the task goes on.
