@@ -123,6 +123,20 @@ pub(super) fn quintic(k_total: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Set point `k` of the lambda sequence `from`, held at rest outside it: 0
+/// before the start, 1 from its last set point on (both resamples read the
+/// source this way).
+fn held_at_rest(from: &[f64], k: isize) -> f64 {
+    let src = from.len() - 1;
+    if k <= 0 {
+        0.0
+    } else if k as usize >= src {
+        1.0
+    } else {
+        from[k as usize]
+    }
+}
+
 /// A profile (lambda at equal time steps, 0 to 1, at rest before and
 /// after) carried over to `k_total` steps by its jerk.
 ///
@@ -145,15 +159,7 @@ pub(super) fn resample(from: &[f64], k_total: usize) -> Vec<f64> {
     if src == k_total {
         return from.to_vec();
     }
-    let lam = |k: isize| -> f64 {
-        if k <= 0 {
-            0.0
-        } else if k as usize >= src {
-            1.0
-        } else {
-            from[k as usize]
-        }
-    };
+    let lam = |k: isize| held_at_rest(from, k);
     // Source jerk per unit normalised time^3 at u = (k - 0.5) / (K + 2), k = 1 ..= K + 2.
     let scale_src = ((src + 2) as f64).powi(3);
     let jerk_src: Vec<f64> = (1..=(src + 2) as isize)
@@ -220,15 +226,7 @@ pub(super) fn resample(from: &[f64], k_total: usize) -> Vec<f64> {
 /// before and 1 after), kept monotone.
 pub(super) fn resample_in_time(from: &[f64], k_total: usize) -> Vec<f64> {
     let src = from.len() - 1;
-    let lam = |k: isize| -> f64 {
-        if k <= 0 {
-            0.0
-        } else if k as usize >= src {
-            1.0
-        } else {
-            from[k as usize]
-        }
-    };
+    let lam = |k: isize| held_at_rest(from, k);
     let mut out = Vec::with_capacity(k_total + 1);
     out.push(0.0);
     for k in 1..k_total {
