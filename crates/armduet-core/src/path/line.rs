@@ -113,6 +113,37 @@ impl StraightLine {
         Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
     }
 
+    /// [`Self::pose_at`] and [`Self::tangent`] at one lambda, bit for bit the
+    /// same values, with the Euler angles' sines and cosines taken once (the
+    /// branch scan needs both at every sample): R of eq. (2.2) as
+    /// [`rotation_from_euler`] forms it and E(Phi) of eq. (2.12) as
+    /// [`angular_velocity_map`] does.
+    pub fn pose_and_tangent(&self, lambda: f64) -> (Pose, Vector6<f64>) {
+        let Orientation::Euler = self.orientation else {
+            return (self.pose_at(lambda), self.tangent(lambda));
+        };
+        let euler = self.euler_at(lambda);
+        let (sa, ca) = euler.x.sin_cos();
+        let (sb, cb) = euler.y.sin_cos();
+        let (sg, cg) = euler.z.sin_cos();
+        let rotation = Matrix3::new(
+            cg * cb,
+            cg * sb * sa - sg * ca,
+            cg * sb * ca + sg * sa,
+            sg * cb,
+            sg * sb * sa + cg * ca,
+            sg * sb * ca - cg * sa,
+            -sb,
+            cb * sa,
+            cb * ca,
+        );
+        let map = Matrix3::new(cg * cb, -sg, 0.0, sg * cb, cg, 0.0, -sb, 0.0, 1.0);
+        let dp = self.p1 - self.p0;
+        let w = map * (self.euler1 - self.euler0);
+        let position = self.p0 + dp * lambda;
+        (Pose { position, rotation }, Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z))
+    }
+
     /// Distance (m) of a point from the segment, and the lambda of its
     /// projection clamped to [0, 1].
     pub fn distance(&self, p: &Vector3<f64>) -> (f64, f64) {
@@ -146,8 +177,16 @@ impl<A: Arm + ?Sized> BranchIk<'_, A> {
     /// # Errors
     /// [`Error::Unreachable`] where the line leaves the workspace.
     pub fn q_at(&self, lambda: f64, reference: &Joints) -> Result<Joints> {
-        let pose = self.line.pose_at(lambda);
-        let b = self.arm.ik_branch(&pose, self.config, Some(reference))?;
+        self.q_at_pose(&self.line.pose_at(lambda), reference)
+    }
+
+    /// q on the branch at a pose of the line (`pose_at` of some lambda),
+    /// each joint within pi of `reference`.
+    ///
+    /// # Errors
+    /// [`Error::Unreachable`] where the pose is out of the workspace.
+    pub fn q_at_pose(&self, pose: &Pose, reference: &Joints) -> Result<Joints> {
+        let b = self.arm.ik_branch(pose, self.config, Some(reference))?;
         Ok(unwrap_near(&b.q, reference))
     }
 
@@ -169,4 +208,33 @@ impl<A: Arm + ?Sized> BranchIk<'_, A> {
 /// Each joint of `q` moved by a multiple of 2 pi to lie within pi of `reference`.
 pub fn unwrap_near(q: &Joints, reference: &Joints) -> Joints {
     Joints::from_fn(|i, _| reference[i] + crate::pose::wrap_angle(q[i] - reference[i]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn pose_and_tangent_equal_pose_at_and_tangent_bit_for_bit() {
+        // Exact equality: the branch scan's samples must not depend on which
+        // of the two ways computed them (the thesis plans are pinned bit for bit).
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        let mut v = || Vector3::from_fn(|_, _| rng.random_range(-4.0..4.0));
+        for orientation in [Orientation::Euler, Orientation::Slerp] {
+            for _ in 0..200 {
+                let line = StraightLine::new(v(), v(), v(), v(), orientation).expect("finite");
+                for k in 0..=16 {
+                    let lambda = k as f64 / 16.0;
+                    let (pose, tangent) = line.pose_and_tangent(lambda);
+                    let want = line.pose_at(lambda);
+                    let bits = |m: &[f64]| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(pose.position.as_slice()), bits(want.position.as_slice()));
+                    assert_eq!(bits(pose.rotation.as_slice()), bits(want.rotation.as_slice()));
+                    assert_eq!(bits(tangent.as_slice()), bits(line.tangent(lambda).as_slice()));
+                }
+            }
+        }
+    }
 }

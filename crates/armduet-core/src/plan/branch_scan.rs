@@ -163,12 +163,12 @@ pub(crate) fn scan<A: Arm + ?Sized>(
     // `Arm::jacobian` to rounding, 1e-14, see tests/arms.rs): the scan only
     // tests the samples and tabulates them, the set points come from IK.
     let chain = arm.chain_model().chain();
-    let slope = |lambda: f64, q: &Joints| {
+    let slope = |q: &Joints, tangent: &nalgebra::Vector6<f64>| {
         let j = chain.jacobian(q);
-        let (dq, det) = solve_6(&j, &line.tangent(lambda));
+        let (dq, det) = solve_6(&j, tangent);
         (j, det, dq)
     };
-    let (_, _, dq0) = slope(0.0, &q);
+    let (_, _, dq0) = slope(&q, &line.tangent(0.0));
     let mut dq_prev = dq0.ok_or_else(|| path_error(0.0, singular(0.0, &q)))?;
     let mut table = record.then(|| BranchTable::with_capacity(samples));
     if let Some(t) = table.as_mut() {
@@ -177,7 +177,10 @@ pub(crate) fn scan<A: Arm + ?Sized>(
     let h = 1.0 / samples as f64;
     for j in 1..=samples {
         let lambda = j as f64 / samples as f64;
-        let next = ik.q_at(lambda, &q).map_err(|e| path_error(lambda, e))?;
+        // The pose for the IK and the tangent for dq/dlambda share the
+        // line's trigonometry (the same values as `q_at` and `tangent`).
+        let (pose, tangent) = line.pose_and_tangent(lambda);
+        let next = ik.q_at_pose(&pose, &q).map_err(|e| path_error(lambda, e))?;
         if let Err(e) = ranges.check(&next) {
             return Err(Error::Path {
                 lambda,
@@ -185,7 +188,7 @@ pub(crate) fn scan<A: Arm + ?Sized>(
                 detail: format!("the {config} branch leaves its joint range: {e}"),
             });
         }
-        let (jac, det, dq) = slope(lambda, &next);
+        let (jac, det, dq) = slope(&next, &tangent);
         if singular_values && (j % 4 == 0 || j == samples) {
             if let Some(sigma) = singular_below(&jac, det, SINGULAR_SIGMA) {
                 return Err(Error::Path { lambda, segment, detail: format!("the line crosses a singularity: smallest singular value of J is {sigma:.3e} < {SINGULAR_SIGMA:.0e}") });
