@@ -57,14 +57,17 @@ pub(super) fn singular_below(j: &nalgebra::Matrix6<f64>, det: f64, threshold: f6
 /// keeping the factors: the scan needs one right-hand side per matrix), and
 /// det J as the signed product of the pivots. None where a pivot is zero or
 /// x is not finite (J singular to working precision).
+///
+/// [J | b] is held by columns, as nalgebra holds J: a row operation then
+/// updates each column's rows below the pivot together (in vector
+/// registers), and a row swap is one element per column. Each element sees
+/// the same operations in the same order as in a row-by-row elimination.
 pub(super) fn solve_6(j: &nalgebra::Matrix6<f64>, b: &nalgebra::Vector6<f64>) -> (Option<Joints>, f64) {
-    let mut a = [[0.0f64; 7]; 6];
-    for (r, row) in a.iter_mut().enumerate() {
-        for c in 0..6 {
-            row[c] = j[(r, c)];
-        }
-        row[6] = b[r];
+    let mut a = [[0.0f64; 6]; 7];
+    for (c, column) in a.iter_mut().take(6).enumerate() {
+        column.copy_from_slice(j.column(c).as_slice());
     }
+    a[6].copy_from_slice(b.as_slice());
     let mut det = 1.0;
     // One elimination step per column, each with its bounds known at
     // compile time (so unrolled): the same operations in the same order as
@@ -89,18 +92,20 @@ pub(super) fn solve_6(j: &nalgebra::Matrix6<f64>, b: &nalgebra::Vector6<f64>) ->
     (x.iter().all(|v| v.is_finite()).then_some(x), det)
 }
 
-/// Column K of [`solve_6`]'s elimination: the largest pivot of rows K..6
-/// swapped into row K (negating det), det times the pivot, and column K
-/// eliminated below it. False where the column is zero.
+/// Column K of [`solve_6`]'s elimination (`a` holds [J | b] by columns):
+/// the largest pivot of rows K..6 swapped into row K (negating det), det
+/// times the pivot, and column K eliminated below it. False where the
+/// column is zero. Columns left of K are not swapped: their rows below the
+/// diagonal are never read again.
 // Row and column indices read as the elimination's; iterators would hide them.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn eliminate<const K: usize>(a: &mut [[f64; 7]; 6], det: &mut f64) -> bool {
+fn eliminate<const K: usize>(a: &mut [[f64; 6]; 7], det: &mut f64) -> bool {
     let mut pivot_row = K;
     let mut largest = a[K][K].abs();
     for r in K + 1..6 {
-        if a[r][K].abs() > largest {
-            largest = a[r][K].abs();
+        if a[K][r].abs() > largest {
+            largest = a[K][r].abs();
             pivot_row = r;
         }
     }
@@ -108,15 +113,21 @@ fn eliminate<const K: usize>(a: &mut [[f64; 7]; 6], det: &mut f64) -> bool {
         return false;
     }
     if pivot_row != K {
-        a.swap(pivot_row, K);
+        for c in K..7 {
+            a[c].swap(pivot_row, K);
+        }
         *det = -*det;
     }
     let pivot = a[K][K];
     *det *= pivot;
+    let mut f = [0.0; 6];
     for r in K + 1..6 {
-        let f = a[r][K] / pivot;
-        for c in K + 1..7 {
-            a[r][c] -= f * a[K][c];
+        f[r] = a[K][r] / pivot;
+    }
+    for c in K + 1..7 {
+        let top = a[c][K];
+        for r in K + 1..6 {
+            a[c][r] -= f[r] * top;
         }
     }
     true
@@ -125,10 +136,10 @@ fn eliminate<const K: usize>(a: &mut [[f64; 7]; 6], det: &mut f64) -> bool {
 /// Row K of [`solve_6`]'s back substitution (rows above K are next).
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn back_substitute<const K: usize>(a: &[[f64; 7]; 6], x: &mut [f64; 6]) {
-    let mut s = a[K][6];
+fn back_substitute<const K: usize>(a: &[[f64; 6]; 7], x: &mut [f64; 6]) {
+    let mut s = a[6][K];
     for c in K + 1..6 {
-        s -= a[K][c] * x[c];
+        s -= a[c][K] * x[c];
     }
     x[K] = s / a[K][K];
 }
