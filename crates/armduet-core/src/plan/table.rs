@@ -52,17 +52,18 @@ impl BranchTable {
                 (self.q[j] - self.q[j + 1]) * (12.0 / (h * h * h)) + (self.dq[j] + self.dq[j + 1]) * (6.0 / (h * h))
             })
             .collect();
-        let jump = |a: usize, b: usize| -> f64 { (c3[a] - c3[b]).amax() };
+        // The change across knot k + 1 (between intervals k and k + 1), once per knot.
+        let jump: Vec<f64> = c3.windows(2).map(|w| (w[0] - w[1]).amax()).collect();
         self.error = (0..s)
             .map(|j| {
                 let change = if s == 1 {
                     0.0
                 } else if j == 0 {
-                    jump(0, 1)
+                    jump[0]
                 } else if j == s - 1 {
-                    jump(s - 2, s - 1)
+                    jump[s - 2]
                 } else {
-                    jump(j - 1, j).max(jump(j, j + 1))
+                    jump[j - 1].max(jump[j])
                 };
                 // q'''' ~ change / h; error ~ q'''' h^4 / 384 (NaN counts as unbounded).
                 let e = change * h * h * h / 384.0;
