@@ -97,21 +97,50 @@ pub fn check_rotation(name: &'static str, r: &Matrix3<f64>) -> Result<()> {
 
 /// R = Rz(gamma) Ry(beta) Rx(alpha), eq. (2.2); `euler` = (alpha, beta, gamma) in rad.
 pub fn rotation_from_euler(euler: Vector3<f64>) -> Matrix3<f64> {
-    let (sa, ca) = euler.x.sin_cos();
-    let (sb, cb) = euler.y.sin_cos();
-    let (sg, cg) = euler.z.sin_cos();
-    // Appendix D lists the same entries: n = (CgCb, SgCb, -Sb), ...
-    Matrix3::new(
-        cg * cb,
-        cg * sb * sa - sg * ca,
-        cg * sb * ca + sg * sa,
-        sg * cb,
-        sg * sb * sa + cg * ca,
-        sg * sb * ca - cg * sa,
-        -sb,
-        cb * sa,
-        cb * ca,
-    )
+    EulerTrig::of(euler).rotation()
+}
+
+/// The sines and cosines of Euler angles (alpha, beta, gamma), taken once
+/// where both R and E(Phi) are needed at the same angles (the branch scan).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct EulerTrig {
+    sa: f64,
+    ca: f64,
+    sb: f64,
+    cb: f64,
+    sg: f64,
+    cg: f64,
+}
+
+impl EulerTrig {
+    pub(crate) fn of(euler: Vector3<f64>) -> Self {
+        let (sa, ca) = euler.x.sin_cos();
+        let (sb, cb) = euler.y.sin_cos();
+        let (sg, cg) = euler.z.sin_cos();
+        Self { sa, ca, sb, cb, sg, cg }
+    }
+
+    /// R of eq. (2.2), as [`rotation_from_euler`].
+    pub(crate) fn rotation(&self) -> Matrix3<f64> {
+        let Self { sa, ca, sb, cb, sg, cg } = *self;
+        // Appendix D lists the same entries: n = (CgCb, SgCb, -Sb), ...
+        Matrix3::new(
+            cg * cb,
+            cg * sb * sa - sg * ca,
+            cg * sb * ca + sg * sa,
+            sg * cb,
+            sg * sb * sa + cg * ca,
+            sg * sb * ca - cg * sa,
+            -sb,
+            cb * sa,
+            cb * ca,
+        )
+    }
+
+    /// E(Phi) of eq. (2.12), as [`angular_velocity_map`].
+    pub(crate) fn angular_velocity_map(&self) -> Matrix3<f64> {
+        angular_map(self.sb, self.cb, self.sg, self.cg)
+    }
 }
 
 /// Euler angles (alpha, beta, gamma) in rad of a rotation, Appendix C.
@@ -193,6 +222,11 @@ fn wrap_angle_remainder(a: f64) -> f64 {
 pub fn angular_velocity_map(euler: Vector3<f64>) -> Matrix3<f64> {
     let (sb, cb) = euler.y.sin_cos();
     let (sg, cg) = euler.z.sin_cos();
+    angular_map(sb, cb, sg, cg)
+}
+
+/// E(Phi) from the sines and cosines of beta and gamma (alpha does not enter).
+fn angular_map(sb: f64, cb: f64, sg: f64, cg: f64) -> Matrix3<f64> {
     Matrix3::new(cg * cb, -sg, 0.0, sg * cb, cg, 0.0, -sb, 0.0, 1.0)
 }
 

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 use crate::error::{Error, Result};
 use crate::limits::Joints;
-use crate::pose::{angular_velocity_map, rotation_error, rotation_from_euler, Pose};
+use crate::pose::{angular_velocity_map, rotation_error, rotation_from_euler, EulerTrig, Pose};
 use crate::robot::{Arm, Configuration};
 
 /// How the orientation moves along the line.
@@ -122,22 +122,8 @@ impl StraightLine {
         let Orientation::Euler = self.orientation else {
             return (self.pose_at(lambda), self.tangent(lambda));
         };
-        let euler = self.euler_at(lambda);
-        let (sa, ca) = euler.x.sin_cos();
-        let (sb, cb) = euler.y.sin_cos();
-        let (sg, cg) = euler.z.sin_cos();
-        let rotation = Matrix3::new(
-            cg * cb,
-            cg * sb * sa - sg * ca,
-            cg * sb * ca + sg * sa,
-            sg * cb,
-            sg * sb * sa + cg * ca,
-            sg * sb * ca - cg * sa,
-            -sb,
-            cb * sa,
-            cb * ca,
-        );
-        let map = Matrix3::new(cg * cb, -sg, 0.0, sg * cb, cg, 0.0, -sb, 0.0, 1.0);
+        let trig = EulerTrig::of(self.euler_at(lambda));
+        let (rotation, map) = (trig.rotation(), trig.angular_velocity_map());
         let dp = self.p1 - self.p0;
         let w = map * (self.euler1 - self.euler0);
         let position = self.p0 + dp * lambda;
