@@ -258,7 +258,7 @@ def test_delays_only_cells_against_the_milp_optimum(seed: int) -> None:
 # generator's state just before it: three robots, delays only. The optimum over waits has every robot give a
 # little (the robot with the longest task first, waiting before a later move); the robot orders and the
 # interleaved schedules end at 14.76 s against the optimum's 13.44 s (+9.8 %), the improvement of the waits
-# (crates/armduet-core/src/resolve/cell/improve.rs) at 14.04 s (+4.5 %).
+# (crates/armduet-core/src/resolve/cell/improve.rs and given.rs) at 13.66 s (+1.6 %).
 STUDY_CELL_156 = {
     "bit_generator": "PCG64",
     "state": {"state": 61082911640429858273783106710011118180, "inc": 52438131650696570866968121996265743549},
@@ -267,18 +267,26 @@ STUDY_CELL_156 = {
 }
 
 
-def test_improved_waits_bring_a_study_cell_within_5_percent() -> None:
+def _study_cell(state: dict, robots: int, name: str, **options):
+    """A delays-only study cell drawn alone from the generator's `state`:
+    planned, resolved (`options` go to `resolve.resolve`), checked by the
+    core and independently, with the MILP optimum over its waits."""
     rng = np.random.default_rng()
-    rng.bit_generator.state = STUDY_CELL_156
-    cell = cellgen.random_cell(rng, 3, True, name="cell 156")
+    rng.bit_generator.state = state
+    cell = cellgen.random_cell(rng, robots, True, name=name)
     plans = cell.plan_all()
-    res = resolve.resolve(cell, plans)
+    res = resolve.resolve(cell, plans, **options)
     assert res.solved and res.check["passed"], res.check
     assert _independent_check(res) > 0.0
-    # The kept schedule is the improved one (the orders and interleaved schedules end at 14.76 s).
-    assert res.order.kind == "refined"
     opt = cellgen.milp_optimum(cell, plans)
     assert opt.makespan is not None, opt.message
+    return res, opt
+
+
+def test_improved_waits_bring_a_study_cell_within_5_percent() -> None:
+    res, opt = _study_cell(STUDY_CELL_156, 3, "cell 156")
+    # The kept schedule is the improved one (the orders and interleaved schedules end at 14.76 s).
+    assert res.order.kind == "refined"
     # The study's target, 5 % of the optimum (1e-9 s: whole periods).
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
 
@@ -302,18 +310,10 @@ STUDY_CELL_261 = {
 
 
 def test_a_cell_no_robot_order_completes_is_solved_by_interleaving() -> None:
-    rng = np.random.default_rng()
-    rng.bit_generator.state = STUDY_CELL_261
-    cell = cellgen.random_cell(rng, 4, True, name="cell 261")
-    plans = cell.plan_all()
-    res = resolve.resolve(cell, plans, baselines=False)
+    res, opt = _study_cell(STUDY_CELL_261, 4, "cell 261", baselines=False)
     orders = [o for o in res.orders if o.kind == "order"]
     assert len(orders) == 24 and all(o.failure is not None and o.failure.reason for o in orders)
-    assert res.solved and res.check["passed"], res.check
-    assert _independent_check(res) > 0.0
     assert res.order.kind in ("interleaved", "refined")
-    opt = cellgen.milp_optimum(cell, plans)
-    assert opt.makespan is not None, opt.message
     # Within 5 % of the optimum over waits (1e-9 s: whole periods); it reaches it.
     assert res.makespan <= 1.05 * opt.makespan + 1e-9, (res.makespan, opt.makespan)
 
